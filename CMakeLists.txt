@@ -1,0 +1,77 @@
+# Formwerk: one C++17 core built natively (build/native) and to WebAssembly (build/wasm, via emcmake).
+cmake_minimum_required(VERSION 3.20)
+project(formwerk VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FORMWERK_WERROR "Treat warnings in Formwerk's own code as errors (CI)" OFF)
+option(FORMWERK_TESTS "Build the GoogleTest suites (native only)" ON)
+option(FORMWERK_FUZZ "Build only the libFuzzer targets (configure with clang)" OFF)
+set(FORMWERK_TETGEN_DIR "${CMAKE_SOURCE_DIR}/.deps/tetgen" CACHE PATH
+    "TetGen 1.5 source folder (fetched by scripts/setup from Debian's source archive)")
+
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# Warnings for Formwerk's own targets (third-party code is compiled without them).
+add_library(formwerk_warnings INTERFACE)
+target_compile_options(formwerk_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+  $<$<BOOL:${FORMWERK_WERROR}>:-Werror>)
+
+# ---- Third-party headers -------------------------------------------------------------------------
+# Under Emscripten, find_package cannot see /usr/include, and adding /usr/include itself would pull
+# the host's libc headers into the wasm build. A folder of symlinks exposes only the header-only
+# libraries we use.
+add_library(formwerk_thirdparty INTERFACE)
+if(EMSCRIPTEN)
+  set(_sysinc ${CMAKE_BINARY_DIR}/sysinc)
+  file(MAKE_DIRECTORY ${_sysinc})
+  foreach(_item CGAL boost nlohmann tiny_gltf.h)
+    if(NOT EXISTS ${_sysinc}/${_item})
+      file(CREATE_LINK /usr/include/${_item} ${_sysinc}/${_item} SYMBOLIC)
+    endif()
+  endforeach()
+  if(NOT EXISTS ${_sysinc}/Eigen)
+    file(CREATE_LINK /usr/include/eigen3/Eigen ${_sysinc}/Eigen SYMBOLIC)
+  endif()
+  foreach(_stb stb_image.h stb_image_write.h)
+    if(NOT EXISTS ${_sysinc}/${_stb})
+      file(CREATE_LINK /usr/include/stb/${_stb} ${_sysinc}/${_stb} SYMBOLIC)
+    endif()
+  endforeach()
+  target_include_directories(formwerk_thirdparty SYSTEM INTERFACE ${_sysinc})
+  # CGAL needs exceptions; Emscripten's default is to disable catching them.
+  target_compile_definitions(formwerk_thirdparty INTERFACE CGAL_ALWAYS_ROUND_TO_NEAREST CGAL_DISABLE_GMP
+    CGAL_EIGEN3_ENABLED)
+  add_compile_options(-fexceptions)
+  add_link_options(-fexceptions)
+else()
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(CGAL REQUIRED)
+  target_link_libraries(formwerk_thirdparty INTERFACE Eigen3::Eigen CGAL::CGAL)
+  target_include_directories(formwerk_thirdparty SYSTEM INTERFACE /usr/include/stb)
+  target_compile_definitions(formwerk_thirdparty INTERFACE CGAL_EIGEN3_ENABLED)
+endif()
+
+if(FORMWERK_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
+add_subdirectory(cpp)
+if(EMSCRIPTEN)
+  add_subdirectory(wasm_bindings)
+else()
+  add_subdirectory(native_cli)
+  if(FORMWERK_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+endif()

@@ -1,0 +1,13 @@
+# core: the mesh struct, file formats, repair, normalisation, PCA, spatial queries, rasterisation,
+# direction sampling, tetrahedralisation and sample models. Every module depends on it alone.
+add_library(core STATIC
+  src/mesh.cpp src/random.cpp
+  src/io.cpp src/io_obj.cpp src/io_ply.cpp src/io_stl.cpp src/io_off.cpp src/io_gltf.cpp
+  src/repair.cpp src/normalize.cpp src/pca.cpp src/sphere_sampling.cpp src/samples.cpp
+  src/rasterizer.cpp src/aabb_tree.cpp src/tetrahedralize.cpp src/describe.cpp)
+add_library(formwerk::core ALIAS core)
+target_include_directories(core PUBLIC include)
+target_link_libraries(core PUBLIC formwerk_thirdparty PRIVATE formwerk_warnings tetgen)
+set_target_properties(core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Third-party headers with many warnings compile in their own translation units.
+set_source_files_properties(src/io_gltf.cpp PROPERTIES COMPILE_OPTIONS "-Wno-pedantic")

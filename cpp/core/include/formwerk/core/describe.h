@@ -1,0 +1,19 @@
+// Machine-readable summaries shared by the CLI (`formwerk info`, `tetra`) and the wasm bindings,
+// so both report exactly the same fields.
+#pragma once
+#include <string>
+
+#include "formwerk/core/mesh.h"
+#include "formwerk/core/tetrahedralize.h"
+
+namespace formwerk {
+
+// JSON object: vertices, triangles, elements [{id, name, triangles}], materials, textures,
+// has_normals, has_uvs, closed, manifold, oriented, boundary_edges, boundary_loops,
+// non_manifold_edges, non_manifold_vertices, degenerate_triangles, bounds {min, max, diagonal}.
+std::string mesh_info_json(const Mesh& mesh, int indent = 2);
+
+// JSON object: points, tets, boundary_faces, min/max dihedral angle (degrees), volume.
+std::string tet_stats_json(const TetMesh& tets, int indent = 2);
+
+}  // namespace formwerk

@@ -1,0 +1,57 @@
+// Validation and repair of triangle meshes: welding, degenerate/duplicate removal, manifoldness.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "formwerk/core/mesh.h"
+
+namespace formwerk {
+
+struct ValidationReport {
+  size_t vertices = 0;
+  size_t triangles = 0;
+  size_t boundary_edges = 0;      // edges with exactly one incident triangle
+  size_t boundary_loops = 0;      // closed chains of boundary edges
+  size_t non_manifold_edges = 0;  // edges with more than two incident triangles
+  size_t non_manifold_vertices = 0;  // vertices whose incident triangles form more than one fan
+  size_t inconsistent_edges = 0;  // manifold edges whose two triangles disagree on orientation
+  size_t degenerate_triangles = 0;  // repeated index or zero area
+  bool closed = false;    // no boundary edges, no non-manifold edges (watertight)
+  bool manifold = false;  // no non-manifold edges or vertices
+  bool oriented = false;  // manifold and consistently oriented
+};
+
+// Topology is computed on positions welded exactly (vertices with identical coordinates are one
+// vertex), so UV or normal seams do not count as boundaries. The mesh is not changed.
+ValidationReport validate(const Mesh& mesh);
+
+struct RepairOptions {
+  double weld_tolerance = 0.0;  // vertices closer than this are merged; 0 = identical positions only;
+                                // units: the mesh's own units
+  bool keep_attribute_seams = true;  // vertices at one position with different normals or UVs
+                                     // (seams) stay separate; false merges them (first one's kept)
+  bool drop_degenerate = true;   // triangles with a repeated vertex or zero area
+  bool drop_duplicates = true;   // triangles on the same three vertices (any order); the first stays
+  bool drop_unused_vertices = true;
+};
+
+struct RepairReport {
+  size_t welded_vertices = 0;
+  size_t dropped_degenerate = 0;
+  size_t dropped_duplicates = 0;
+  size_t dropped_unused_vertices = 0;
+  ValidationReport after;
+};
+
+RepairReport repair(Mesh& mesh, const RepairOptions& options = {});
+
+// Gives every connected component (triangles sharing a welded vertex) its own element id, named
+// "<prefix><index>", ordered by the first triangle of each component.
+// Returns the number of components.
+size_t segment_connected_components(Mesh& mesh, const std::string& prefix = "component_");
+
+// Vertex map that merges vertices with identical positions: result[i] is the smallest index with the
+// same coordinates as vertex i.
+std::vector<uint32_t> exact_weld_map(const Mesh& mesh);
+
+}  // namespace formwerk

@@ -1,0 +1,27 @@
+// Built-in sample models, generated in code (no binary fixtures): they open the web app and serve
+// as test inputs for every module.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "formwerk/core/mesh.h"
+
+namespace formwerk {
+
+// "tree": trunk and branches as closed tubes plus separate alpha-textured leaf quads;
+// "facade": a building block with a grid of window elements;
+// "temple": a stylobate, a row of column elements and a roof;
+// "torus": one closed torus.
+std::vector<std::string> sample_names();
+// Throws formwerk::Error for an unknown name. Deterministic.
+Mesh make_sample(const std::string& name);
+
+// Closed primitives used by the samples and the tests.
+Mesh make_box(const std::array<float, 3>& min, const std::array<float, 3>& max);
+Mesh make_uv_sphere(float radius, int segments, int rings);
+Mesh make_torus(float major_radius, float minor_radius, int major_segments, int minor_segments);
+// Closed tube from a to b (capped cylinder, or cone frustum when radii differ).
+Mesh make_tube(const std::array<float, 3>& a, const std::array<float, 3>& b, float radius_a,
+               float radius_b, int segments);
+
+}  // namespace formwerk

@@ -1,0 +1,56 @@
+#include "formwerk/core/describe.h"
+
+#include <nlohmann/json.hpp>
+
+#include "formwerk/core/repair.h"
+
+namespace formwerk {
+
+std::string mesh_info_json(const Mesh& mesh, int indent) {
+  const ValidationReport v = validate(mesh);
+  nlohmann::ordered_json j;
+  j["vertices"] = mesh.vertex_count();
+  j["triangles"] = mesh.triangle_count();
+  std::vector<size_t> per_element(std::max<size_t>(1, mesh.element_count()), 0);
+  for (size_t t = 0; t < mesh.triangle_count(); ++t) ++per_element[mesh.element_of(t)];
+  nlohmann::ordered_json elements = nlohmann::ordered_json::array();
+  for (size_t e = 0; e < mesh.element_count(); ++e) {
+    nlohmann::ordered_json el;
+    el["id"] = e;
+    el["name"] = e < mesh.element_names.size() ? mesh.element_names[e] : "mesh";
+    el["triangles"] = per_element[e];
+    elements.push_back(el);
+  }
+  j["elements"] = elements;
+  nlohmann::ordered_json mats = nlohmann::ordered_json::array();
+  for (const Material& m : mesh.materials) mats.push_back(m.name);
+  j["materials"] = mats;
+  j["textures"] = mesh.textures.size();
+  j["has_normals"] = !mesh.normals.empty();
+  j["has_uvs"] = !mesh.uvs.empty();
+  j["closed"] = v.closed;
+  j["manifold"] = v.manifold;
+  j["oriented"] = v.oriented;
+  j["boundary_edges"] = v.boundary_edges;
+  j["boundary_loops"] = v.boundary_loops;
+  j["non_manifold_edges"] = v.non_manifold_edges;
+  j["non_manifold_vertices"] = v.non_manifold_vertices;
+  j["degenerate_triangles"] = v.degenerate_triangles;
+  Bounds b = bounds(mesh);
+  j["bounds"] = {{"min", b.min}, {"max", b.max}, {"diagonal", b.diagonal()}};
+  return j.dump(indent);
+}
+
+std::string tet_stats_json(const TetMesh& tets, int indent) {
+  TetQuality q = tet_quality(tets);
+  nlohmann::ordered_json j;
+  j["points"] = tets.point_count();
+  j["tets"] = tets.tet_count();
+  j["boundary_faces"] = tets.boundary_faces.size() / 3;
+  j["min_dihedral_deg"] = q.min_dihedral_deg;
+  j["max_dihedral_deg"] = q.max_dihedral_deg;
+  j["volume"] = q.total_volume;
+  return j.dump(indent);
+}
+
+}  // namespace formwerk

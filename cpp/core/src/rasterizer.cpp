@@ -1,0 +1,285 @@
+// Scan-conversion by edge functions over each triangle's bounding box (Pineda 1988), homogeneous
+// near-plane clipping, perspective-correct texture coordinates, per-sample depth buffering.
+#include "formwerk/core/rasterizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "formwerk/core/error.h"
+
+namespace formwerk {
+
+Mat4 multiply(const Mat4& a, const Mat4& b) {
+  Mat4 r{};
+  for (int c = 0; c < 4; ++c)
+    for (int rr = 0; rr < 4; ++rr) {
+      double s = 0;
+      for (int k = 0; k < 4; ++k) s += a[k * 4 + rr] * b[c * 4 + k];
+      r[c * 4 + rr] = s;
+    }
+  return r;
+}
+
+std::array<double, 4> transform(const Mat4& m, const std::array<double, 4>& v) {
+  std::array<double, 4> r{};
+  for (int rr = 0; rr < 4; ++rr) r[rr] = m[rr] * v[0] + m[4 + rr] * v[1] + m[8 + rr] * v[2] + m[12 + rr] * v[3];
+  return r;
+}
+
+namespace {
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3 normalized(const Vec3& a) {
+  double n = std::sqrt(dot(a, a));
+  if (!(n > 0)) throw Error("camera vectors must be non-zero");
+  return {a[0] / n, a[1] / n, a[2] / n};
+}
+}  // namespace
+
+Camera Camera::look_at(const Vec3& eye, const Vec3& target, const Vec3& up) {
+  Vec3 f = normalized(sub(target, eye));
+  Vec3 s = cross(f, up);
+  if (dot(s, s) < 1e-24) throw Error("camera up vector is parallel to the view direction");
+  s = normalized(s);
+  Vec3 u = cross(s, f);
+  Camera c;
+  c.view = {s[0], u[0], -f[0], 0, s[1], u[1], -f[1], 0, s[2], u[2], -f[2], 0,
+            -dot(s, eye), -dot(u, eye), dot(f, eye), 1};
+  c.set_orthographic(-1, 1, -1, 1, 0.01, 100);
+  return c;
+}
+
+Camera& Camera::set_orthographic(double l, double r, double b, double t, double n, double f) {
+  if (!(r > l && t > b && f > n)) throw Error("orthographic camera needs right > left, top > bottom, far > near");
+  projection = {2 / (r - l), 0, 0, 0, 0, 2 / (t - b), 0, 0, 0, 0, -2 / (f - n), 0,
+                -(r + l) / (r - l), -(t + b) / (t - b), -(f + n) / (f - n), 1};
+  orthographic = true;
+  return *this;
+}
+
+Camera& Camera::set_perspective(double fovy_deg, double aspect, double n, double f) {
+  if (!(fovy_deg > 0 && fovy_deg < 180 && aspect > 0 && n > 0 && f > n))
+    throw Error("perspective camera needs 0 < fov < 180 degrees, aspect > 0, 0 < near < far");
+  double t = 1.0 / std::tan(fovy_deg * 3.14159265358979323846 / 360.0);
+  projection = {t / aspect, 0, 0, 0, 0, t, 0, 0, 0, 0, (f + n) / (n - f), -1, 0, 0, 2 * f * n / (n - f), 0};
+  orthographic = false;
+  return *this;
+}
+
+Camera Camera::orthographic_fit(const Bounds& bounds, const Vec3& toward_eye, double aspect) {
+  if (bounds.empty) throw Error("cannot frame an empty mesh");
+  Vec3 d = normalized(toward_eye);
+  Vec3 c = bounds.center();
+  double r = std::max(bounds.diagonal() / 2, 1e-12);
+  Vec3 eye{c[0] + 2 * r * d[0], c[1] + 2 * r * d[1], c[2] + 2 * r * d[2]};
+  Vec3 up = std::fabs(d[1]) > 0.999 ? Vec3{0, 0, -1} : Vec3{0, 1, 0};
+  Camera cam = look_at(eye, c, up);
+  double w = aspect >= 1 ? r * aspect : r, h = aspect >= 1 ? r : r / aspect;
+  cam.set_orthographic(-w, w, -h, h, r * 0.5, r * 3.5);
+  return cam;
+}
+
+size_t RasterResult::covered_pixels() const {
+  return size_t(std::count_if(coverage.begin(), coverage.end(), [](float c) { return c > 0; }));
+}
+double RasterResult::covered_area() const {
+  double s = 0;
+  for (float c : coverage) s += c;
+  return s;
+}
+
+namespace {
+
+struct ClipVertex {
+  double x, y, z, w;  // clip space
+  double u, v;        // texture coordinates
+};
+
+// Window-space vertex with perspective-correct attribute terms.
+struct ScreenVertex {
+  double x, y, z;   // window x, y (y down) and NDC depth
+  double inv_w;     // 1 / w_clip (1 for orthographic)
+  double u_w, v_w;  // u / w, v / w
+};
+
+void sample_texture(const Texture& t, double u, double v, float out[4]) {
+  // Bilinear, repeat wrap; v = 0 at the image top.
+  double x = (u - std::floor(u)) * t.width - 0.5, y = (v - std::floor(v)) * t.height - 0.5;
+  int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+  double fx = x - x0, fy = y - y0;
+  auto texel = [&](int xi, int yi, int c) {
+    xi = ((xi % t.width) + t.width) % t.width;
+    yi = ((yi % t.height) + t.height) % t.height;
+    return t.rgba[(size_t(yi) * t.width + xi) * 4 + c] / 255.0;
+  };
+  for (int c = 0; c < 4; ++c)
+    out[c] = float((1 - fy) * ((1 - fx) * texel(x0, y0, c) + fx * texel(x0 + 1, y0, c)) +
+                   fy * ((1 - fx) * texel(x0, y0 + 1, c) + fx * texel(x0 + 1, y0 + 1, c)));
+}
+
+}  // namespace
+
+RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptions& o) {
+  if (o.width <= 0 || o.height <= 0 || o.width > 16384 || o.height > 16384)
+    throw Error("raster size must be between 1 and 16384 pixels per side");
+  if (o.samples_per_axis < 1 || o.samples_per_axis > 64) throw Error("samples per axis must be between 1 and 64");
+  const int n = o.samples_per_axis;
+  const size_t W = size_t(o.width), H = size_t(o.height), S = size_t(n) * n;
+  if (W * H * S > (size_t(1) << 28)) throw Error("raster too large (width x height x samples above 268M)");
+  check_consistent(mesh);
+
+  const Mat4 pv = multiply(camera.projection, camera.view);
+  const size_t nv = mesh.vertex_count();
+  std::vector<ClipVertex> clip(nv);
+  for (size_t v = 0; v < nv; ++v) {
+    auto c = transform(pv, {mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2], 1.0});
+    clip[v] = {c[0], c[1], c[2], c[3], mesh.uvs.empty() ? 0.0 : mesh.uvs[2 * v], mesh.uvs.empty() ? 0.0 : mesh.uvs[2 * v + 1]};
+  }
+
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> sdepth(W * H * S, inf);
+  std::vector<int32_t> stri(W * H * S, -1);
+  std::vector<float> scolor(o.shade_color ? W * H * S * 4 : 0, 0.f);
+
+  auto to_screen = [&](const ClipVertex& c) {
+    double iw = 1.0 / c.w;
+    return ScreenVertex{(c.x * iw + 1) * 0.5 * double(W), (1 - c.y * iw) * 0.5 * double(H), c.z * iw, iw, c.u * iw, c.v * iw};
+  };
+
+  for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+    const Material* mat = mesh.materials.empty() ? nullptr : &mesh.materials[mesh.material_of(t)];
+    const Texture* tex = (mat && mat->base_color_texture >= 0 && !mesh.uvs.empty()) ? &mesh.textures[mat->base_color_texture] : nullptr;
+    const bool alpha_test = o.alpha_test && mat && mat->alpha_mask;
+
+    // Clip against the near plane (z >= -w) and w > 0 (Sutherland-Hodgman in clip space).
+    ClipVertex poly[4];
+    int count = 0;
+    ClipVertex in[3] = {clip[mesh.triangles[3 * t]], clip[mesh.triangles[3 * t + 1]], clip[mesh.triangles[3 * t + 2]]};
+    for (int i = 0; i < 3; ++i) {
+      const ClipVertex& a = in[i];
+      const ClipVertex& b = in[(i + 1) % 3];
+      double da = a.z + a.w, db = b.z + b.w;
+      if (da >= 0) poly[count++] = a;
+      if ((da >= 0) != (db >= 0)) {
+        double s = da / (da - db);
+        poly[count++] = {a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), a.z + s * (b.z - a.z), a.w + s * (b.w - a.w),
+                         a.u + s * (b.u - a.u), a.v + s * (b.v - a.v)};
+      }
+    }
+    if (count < 3) continue;
+    bool behind = false;
+    for (int i = 0; i < count; ++i) behind |= !(poly[i].w > 1e-12);
+    if (behind) continue;
+
+    for (int fan = 1; fan + 1 < count; ++fan) {
+      ScreenVertex v0 = to_screen(poly[0]), v1 = to_screen(poly[fan]), v2 = to_screen(poly[fan + 1]);
+      // Signed area in window space (y down): negative means counter-clockwise in NDC = front.
+      double area = (v1.x - v0.x) * (v2.y - v0.y) - (v1.y - v0.y) * (v2.x - v0.x);
+      if (area == 0 || !std::isfinite(area)) continue;
+      if (o.cull_back_faces && area > 0) continue;
+      if (area < 0) {
+        std::swap(v1, v2);
+        area = -area;
+      }
+      const ScreenVertex* V[3] = {&v0, &v1, &v2};
+      double minx = std::min({v0.x, v1.x, v2.x}), maxx = std::max({v0.x, v1.x, v2.x});
+      double miny = std::min({v0.y, v1.y, v2.y}), maxy = std::max({v0.y, v1.y, v2.y});
+      long x0 = std::max(0L, long(std::floor(minx))), x1 = std::min(long(W) - 1, long(std::floor(maxx)));
+      long y0 = std::max(0L, long(std::floor(miny))), y1 = std::min(long(H) - 1, long(std::floor(maxy)));
+      if (x0 > x1 || y0 > y1) continue;
+      // Edge i is opposite vertex i: from V[(i+1)%3] to V[(i+2)%3].
+      double ex[3], ey[3];
+      bool owns_tie[3];
+      for (int i = 0; i < 3; ++i) {
+        const ScreenVertex& a = *V[(i + 1) % 3];
+        const ScreenVertex& b = *V[(i + 2) % 3];
+        ex[i] = b.x - a.x;
+        ey[i] = b.y - a.y;
+        // Antisymmetric in the edge direction: of two triangles sharing an edge, exactly one owns it.
+        owns_tie[i] = ey[i] > 0 || (ey[i] == 0 && ex[i] < 0);
+      }
+      for (long py = y0; py <= y1; ++py)
+        for (long px = x0; px <= x1; ++px)
+          for (int sj = 0; sj < n; ++sj)
+            for (int si = 0; si < n; ++si) {
+              const double sx = double(px) + (si + 0.5) / n, sy = double(py) + (sj + 0.5) / n;
+              double b[3];
+              bool inside = true;
+              for (int i = 0; i < 3 && inside; ++i) {
+                // Evaluated from the edge's lexicographically smaller end, so that the two
+                // triangles sharing an edge compute bitwise-opposite values and a sample on the
+                // edge can never be lost to rounding by both.
+                const ScreenVertex& a = *V[(i + 1) % 3];
+                const ScreenVertex& b2 = *V[(i + 2) % 3];
+                double e;
+                if (a.x < b2.x || (a.x == b2.x && a.y < b2.y)) e = ex[i] * (sy - a.y) - ey[i] * (sx - a.x);
+                else e = -((-ex[i]) * (sy - b2.y) - (-ey[i]) * (sx - b2.x));
+                if (e < 0 || (e == 0 && !owns_tie[i])) inside = false;
+                b[i] = e;
+              }
+              if (!inside) continue;
+              const double l0 = b[0] / area, l1 = b[1] / area, l2 = 1.0 - l0 - l1;
+              const double z = l0 * v0.z + l1 * v1.z + l2 * v2.z;
+              if (z < -1.0 - 1e-12 || z > 1.0) continue;  // outside the near/far range
+              const size_t idx = ((py * W + size_t(px)) * S) + size_t(sj) * n + size_t(si);
+              if (!(z < sdepth[idx])) continue;
+              float rgba[4] = {1, 1, 1, 1};
+              if (mat)
+                for (int c = 0; c < 4; ++c) rgba[c] = mat->base_color[c];
+              if (tex) {
+                const double iw = l0 * v0.inv_w + l1 * v1.inv_w + l2 * v2.inv_w;
+                const double u = (l0 * v0.u_w + l1 * v1.u_w + l2 * v2.u_w) / iw;
+                const double v = (l0 * v0.v_w + l1 * v1.v_w + l2 * v2.v_w) / iw;
+                float texel[4];
+                sample_texture(*tex, u, v, texel);
+                for (int c = 0; c < 4; ++c) rgba[c] *= texel[c];
+              }
+              if (alpha_test && rgba[3] < mat->alpha_cutoff) continue;
+              sdepth[idx] = float(z);
+              stri[idx] = int32_t(t);
+              if (o.shade_color)
+                for (int c = 0; c < 4; ++c) scolor[idx * 4 + c] = c == 3 ? 1.f : rgba[c];
+            }
+    }
+  }
+
+  RasterResult r;
+  r.width = o.width;
+  r.height = o.height;
+  r.depth.assign(W * H, inf);
+  r.element_id.assign(W * H, -1);
+  r.triangle_id.assign(W * H, -1);
+  r.coverage.assign(W * H, 0.f);
+  if (o.shade_color) r.color.assign(W * H * 4, 0);
+  for (size_t p = 0; p < W * H; ++p) {
+    size_t covered = 0;
+    float best = inf;
+    int32_t best_tri = -1;
+    double col[4] = {0, 0, 0, 0};
+    for (size_t s = 0; s < S; ++s) {
+      size_t idx = p * S + s;
+      if (stri[idx] < 0) continue;
+      ++covered;
+      if (sdepth[idx] < best) {
+        best = sdepth[idx];
+        best_tri = stri[idx];
+      }
+      if (o.shade_color)
+        for (int c = 0; c < 4; ++c) col[c] += scolor[idx * 4 + c];
+    }
+    if (!covered) continue;
+    r.depth[p] = best;
+    r.triangle_id[p] = best_tri;
+    r.element_id[p] = int32_t(mesh.element_of(size_t(best_tri)));
+    r.coverage[p] = float(double(covered) / double(S));
+    if (o.shade_color)
+      for (int c = 0; c < 4; ++c) r.color[p * 4 + c] = uint8_t(std::lround(std::clamp(col[c] / double(S), 0.0, 1.0) * 255));
+  }
+  return r;
+}
+
+}  // namespace formwerk

@@ -1,0 +1,196 @@
+// formwerk: the command-line front end of the Formwerk core, for batch work and regression tests.
+// Exit codes: 0 success, 2 bad input or bad usage (one line on stderr), 1 unexpected internal error.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "formwerk/core/describe.h"
+#include "formwerk/core/error.h"
+#include "formwerk/core/io.h"
+#include "formwerk/core/normalize.h"
+#include "formwerk/core/repair.h"
+#include "formwerk/core/samples.h"
+#include "formwerk/core/tetrahedralize.h"
+
+using namespace formwerk;
+
+namespace {
+
+const char* kUsage = R"(formwerk - abstraction, simplification and growth of 3D shapes
+
+Usage:
+  formwerk info FILE                      JSON summary: vertices, triangles, elements, closed, manifold, bounds
+  formwerk convert IN OUT [options]       convert between formats (by extension)
+      --repair                            weld identical vertices, drop degenerate/duplicate triangles
+      --segment                           one element per connected component
+      --normalize                         scale and centre into the unit cube [0,1]^3
+  formwerk tetra IN [options]             tetrahedralise a closed mesh with TetGen; JSON stats to stdout
+      --quality Q                         radius-edge ratio bound (default 2.0; 0 = off; >= 1.0)
+      --max-volume V                      largest tet volume in mesh units^3 (default: unbounded)
+      -o OUT                              write the tets (.vtk) or their boundary surface (.glb .gltf .obj .stl)
+  formwerk sample NAME -o OUT             write a built-in sample (tree, facade, temple, torus)
+  formwerk --help | --version
+
+Readers: .obj .ply .stl .off .gltf .glb   Writers: .glb .gltf .obj .stl
+Exit codes: 0 success, 2 bad input or usage (message on stderr), 1 internal error.
+)";
+
+struct Args {
+  std::vector<std::string> positional;
+  std::map<std::string, std::string> options;  // "--flag" -> value ("" for switches)
+};
+
+Args parse(int argc, char** argv, int first, const std::vector<std::string>& with_value,
+           const std::vector<std::string>& switches) {
+  Args a;
+  for (int i = first; i < argc; ++i) {
+    std::string s = argv[i];
+    if (s.size() > 1 && s[0] == '-') {
+      bool takes = std::find(with_value.begin(), with_value.end(), s) != with_value.end();
+      bool flag = std::find(switches.begin(), switches.end(), s) != switches.end();
+      if (!takes && !flag) throw Error("unknown option '" + s + "' (see formwerk --help)");
+      if (takes) {
+        if (i + 1 >= argc) throw Error("option " + s + " needs a value");
+        a.options[s] = argv[++i];
+      } else {
+        a.options[s] = "";
+      }
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+double number_option(const Args& a, const std::string& name, double fallback) {
+  auto it = a.options.find(name);
+  if (it == a.options.end()) return fallback;
+  char* end = nullptr;
+  double v = std::strtod(it->second.c_str(), &end);
+  if (it->second.empty() || *end != '\0' || !std::isfinite(v))
+    throw Error("option " + name + " needs a number, got '" + it->second + "'");
+  return v;
+}
+
+void progress(const std::string& stage) {
+  if (isatty(STDERR_FILENO)) std::fprintf(stderr, "formwerk: %s\n", stage.c_str());
+}
+
+void write_vtk(const TetMesh& m, const std::string& path) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "# vtk DataFile Version 3.0\nFormwerk tetrahedra\nASCII\nDATASET UNSTRUCTURED_GRID\n";
+  out << "POINTS " << m.point_count() << " double\n";
+  for (size_t i = 0; i < m.point_count(); ++i)
+    out << m.points[3 * i] << ' ' << m.points[3 * i + 1] << ' ' << m.points[3 * i + 2] << '\n';
+  out << "CELLS " << m.tet_count() << ' ' << 5 * m.tet_count() << '\n';
+  for (size_t t = 0; t < m.tet_count(); ++t)
+    out << "4 " << m.tets[4 * t] << ' ' << m.tets[4 * t + 1] << ' ' << m.tets[4 * t + 2] << ' ' << m.tets[4 * t + 3] << '\n';
+  out << "CELL_TYPES " << m.tet_count() << '\n';
+  for (size_t t = 0; t < m.tet_count(); ++t) out << "10\n";
+  std::string s = out.str();
+  write_file_atomically(path, std::vector<uint8_t>(s.begin(), s.end()));
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+int cmd_info(int argc, char** argv) {
+  Args a = parse(argc, argv, 2, {}, {});
+  if (a.positional.size() != 1) throw Error("usage: formwerk info FILE");
+  Mesh m = read_mesh_file(a.positional[0]);
+  std::cout << mesh_info_json(m) << std::endl;
+  return 0;
+}
+
+int cmd_convert(int argc, char** argv) {
+  Args a = parse(argc, argv, 2, {}, {"--repair", "--segment", "--normalize"});
+  if (a.positional.size() != 2) throw Error("usage: formwerk convert IN OUT [--repair] [--segment] [--normalize]");
+  format_from_filename(a.positional[1]);  // fail on an unknown output type before reading
+  Mesh m = read_mesh_file(a.positional[0]);
+  if (a.options.count("--repair")) repair(m);
+  if (a.options.count("--segment")) segment_connected_components(m);
+  if (a.options.count("--normalize")) normalize_to_unit_cube(m);
+  write_mesh_file(m, a.positional[1]);
+  return 0;
+}
+
+int cmd_tetra(int argc, char** argv) {
+  Args a = parse(argc, argv, 2, {"--quality", "--max-volume", "-o"}, {});
+  if (a.positional.size() != 1) throw Error("usage: formwerk tetra IN [--quality Q] [--max-volume V] [-o OUT]");
+  TetrahedralizeOptions o;
+  o.quality = number_option(a, "--quality", o.quality);
+  o.max_volume = number_option(a, "--max-volume", o.max_volume);
+  std::string out = a.options.count("-o") ? a.options["-o"] : "";
+  if (!out.empty() && !ends_with(out, ".vtk")) format_from_filename(out);
+  progress("reading " + a.positional[0]);
+  Mesh m = read_mesh_file(a.positional[0]);
+  progress("tetrahedralising");
+  auto t0 = std::chrono::steady_clock::now();
+  TetMesh tets = tetrahedralize(m, o);
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!out.empty()) {
+    progress("writing " + out);
+    if (ends_with(out, ".vtk")) write_vtk(tets, out);
+    else write_mesh_file(boundary_mesh(tets), out);
+  }
+  std::string j = tet_stats_json(tets);
+  // Append timing without re-parsing: the stats object ends with "}".
+  j.pop_back();
+  while (!j.empty() && (j.back() == '\n' || j.back() == ' ')) j.pop_back();
+  std::ostringstream s;
+  s << j << ",\n  \"input_triangles\": " << m.triangle_count() << ",\n  \"seconds\": " << seconds << "\n}";
+  std::cout << s.str() << std::endl;
+  return 0;
+}
+
+int cmd_sample(int argc, char** argv) {
+  Args a = parse(argc, argv, 2, {"-o"}, {});
+  if (a.positional.size() != 1 || !a.options.count("-o")) throw Error("usage: formwerk sample NAME -o OUT");
+  write_mesh_file(make_sample(a.positional[0]), a.options["-o"]);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  try {
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (cmd == "--version") {
+      std::cout << "formwerk 0.1.0\n";
+      return 0;
+    }
+    if (cmd == "info") return cmd_info(argc, argv);
+    if (cmd == "convert") return cmd_convert(argc, argv);
+    if (cmd == "tetra") return cmd_tetra(argc, argv);
+    if (cmd == "sample") return cmd_sample(argc, argv);
+    throw Error("unknown command '" + cmd + "' (see formwerk --help)");
+  } catch (const Error& e) {
+    std::cerr << "formwerk: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "formwerk: out of memory (input too large?)" << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "formwerk: internal error: " << e.what() << std::endl;
+    return 1;
+  }
+}

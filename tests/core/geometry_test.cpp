@@ -1,0 +1,131 @@
+#include <cmath>
+
+#include "formwerk/core/error.h"
+#include "formwerk/core/normalize.h"
+#include "formwerk/core/pca.h"
+#include "formwerk/core/random.h"
+#include "formwerk/core/samples.h"
+#include "formwerk/core/sphere_sampling.h"
+#include "test_util.h"
+
+using namespace formwerk;
+using namespace formwerk::test;
+
+TEST(Normalize, LongestSideSpansTheUnitCubeAndInverts) {
+  Mesh m = make_box({-4, 2, 10}, {4, 3, 12});
+  Mesh original = m;
+  UnitCubeTransform tr = normalize_to_unit_cube(m);
+  Bounds b = bounds(m);
+  EXPECT_NEAR(b.min[0], 0, 1e-6);
+  EXPECT_NEAR(b.max[0], 1, 1e-6);
+  EXPECT_NEAR((b.min[1] + b.max[1]) / 2, 0.5, 1e-6);  // centred in the cube
+  EXPECT_NEAR(b.max[1] - b.min[1], 1.0 / 8, 1e-6);     // uniform scale
+  apply_inverse(m, tr);
+  EXPECT_TRUE(BoundsNear(bounds(m), bounds(original), 1e-5));
+  Mesh empty;
+  EXPECT_THROW(normalize_to_unit_cube(empty), Error);
+}
+
+TEST(Pca, AxesOfAnElongatedPointSet) {
+  // Points along the direction (1, 1, 0)/sqrt2 with a little spread in z.
+  std::vector<float> pts;
+  Random rng(3);
+  for (int i = 0; i < 2000; ++i) {
+    double t = rng.uniform(-5, 5), z = rng.uniform(-0.5, 0.5);
+    pts.insert(pts.end(), {float(1 + t), float(2 + t), float(z)});
+  }
+  PcaResult r = pca(pts);
+  EXPECT_NEAR(r.mean[0], 1, 0.2);
+  EXPECT_NEAR(r.mean[1], 2, 0.2);
+  EXPECT_NEAR(std::fabs(r.axes[0][0]), std::sqrt(0.5), 1e-3);
+  EXPECT_NEAR(std::fabs(r.axes[0][1]), std::sqrt(0.5), 1e-3);
+  EXPECT_NEAR(std::fabs(r.axes[1][2]), 1.0, 1e-3);  // z spread is the second axis
+  // Variance of uniform t in [-5,5] along the diagonal is 2 * 100/12 (in the rotated frame).
+  EXPECT_NEAR(r.eigenvalues[0], 2 * 100.0 / 12, 0.6);
+  EXPECT_GE(r.eigenvalues[0], r.eigenvalues[1]);
+  EXPECT_GE(r.eigenvalues[1], r.eigenvalues[2]);
+  EXPECT_THROW(pca({}), Error);
+}
+
+TEST(Pca, SurfacePcaOfABoxIsTessellationIndependent) {
+  Mesh box = make_box({0, 0, 0}, {4, 2, 1});
+  PcaResult r = surface_pca(box);
+  EXPECT_NEAR(r.mean[0], 2, 1e-9);
+  EXPECT_NEAR(r.mean[1], 1, 1e-9);
+  EXPECT_NEAR(std::fabs(r.axes[0][0]), 1, 1e-9);
+  EXPECT_NEAR(std::fabs(r.axes[1][1]), 1, 1e-9);
+  EXPECT_NEAR(std::fabs(r.axes[2][2]), 1, 1e-9);
+}
+
+TEST(Random, SequenceIsDeterministicAndUniform) {
+  Random a(42), b(42), c(43);
+  EXPECT_EQ(a.next_u64(), b.next_u64());
+  EXPECT_NE(a.next_u64(), c.next_u64());
+  Random r(1);
+  double sum = 0;
+  for (int i = 0; i < 100000; ++i) {
+    double u = r.uniform();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    sum += u;
+  }
+  EXPECT_NEAR(sum / 100000, 0.5, 0.01);
+  for (int i = 0; i < 1000; ++i) ASSERT_LT(r.below(7), 7u);
+}
+
+TEST(SphereSampling, MinimumGeodesicDistanceHolds) {
+  SphereSamplingOptions o;
+  o.min_geodesic_distance = 0.1;
+  auto dirs = poisson_disk_sphere(o);
+  // Area per sample of a maximal Poisson-disk set lies between the disc of radius r/2 and r:
+  // count between 4 pi / (pi r^2) = 400 and 4 pi / (pi (r/2)^2) = 1600.
+  EXPECT_GT(dirs.size(), 400u);
+  EXPECT_LT(dirs.size(), 1600u);
+  double min_angle = 10;
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    const auto& a = dirs[i];
+    EXPECT_NEAR(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], 1.0, 1e-12);
+    for (size_t j = i + 1; j < dirs.size(); ++j) {
+      const auto& b = dirs[j];
+      double d = std::acos(std::min(1.0, a[0] * b[0] + a[1] * b[1] + a[2] * b[2]));
+      min_angle = std::min(min_angle, d);
+    }
+  }
+  EXPECT_GE(min_angle, 0.1 - 1e-12);
+}
+
+TEST(SphereSampling, SeededAndHemisphere) {
+  SphereSamplingOptions o;
+  o.min_geodesic_distance = 0.3;
+  EXPECT_EQ(poisson_disk_sphere(o), poisson_disk_sphere(o));
+  o.seed = 2;
+  auto other = poisson_disk_sphere(o);
+  o.seed = 1;
+  EXPECT_NE(poisson_disk_sphere(o), other);
+  o.upper_hemisphere_only = true;
+  auto upper = poisson_disk_sphere(o);
+  for (const auto& d : upper) EXPECT_GE(d[1], 0.0);
+  EXPECT_GT(upper.size(), 10u);
+  o.min_geodesic_distance = 0;
+  EXPECT_THROW(poisson_disk_sphere(o), Error);
+  o.min_geodesic_distance = 4;
+  EXPECT_THROW(poisson_disk_sphere(o), Error);
+}
+
+TEST(Mesh, AppendAndExtractElement) {
+  Mesh a = tetrahedron();
+  a.element_names = {"first"};
+  a.element_ids.assign(4, 0);
+  Mesh b = make_box({2, 0, 0}, {3, 1, 1});
+  append(a, b);
+  EXPECT_EQ(a.element_names, (std::vector<std::string>{"first", "box"}));
+  EXPECT_EQ(a.triangle_count(), 16u);
+  EXPECT_EQ(a.normals.size(), a.positions.size());  // filled with zeros for the tetrahedron
+  Mesh box = extract_element(a, 1);
+  EXPECT_EQ(box.triangle_count(), 12u);
+  EXPECT_EQ(box.vertex_count(), 24u);
+  EXPECT_TRUE(IsClosedManifold(box));
+  Mesh bad = a;
+  bad.triangles.back() = 999;
+  EXPECT_THROW(check_consistent(bad), Error);
+}

@@ -1,0 +1,129 @@
+#include "formwerk/core/error.h"
+#include "formwerk/core/repair.h"
+#include "formwerk/core/samples.h"
+#include "test_util.h"
+
+using namespace formwerk;
+using namespace formwerk::test;
+
+TEST(Repair, SquareIsOpenWithOneBoundaryLoop) {
+  ValidationReport r = validate(unit_square());
+  EXPECT_FALSE(r.closed);
+  EXPECT_TRUE(r.manifold);
+  EXPECT_EQ(r.boundary_edges, 4u);
+  EXPECT_EQ(r.boundary_loops, 1u);
+}
+
+TEST(Repair, TetrahedronIsClosedAndOriented) {
+  ValidationReport r = validate(tetrahedron());
+  EXPECT_TRUE(r.closed);
+  EXPECT_TRUE(r.oriented);
+  EXPECT_EQ(r.boundary_edges, 0u);
+}
+
+TEST(Repair, FlippedTriangleIsReportedAsInconsistent) {
+  Mesh t = tetrahedron();
+  std::swap(t.triangles[1], t.triangles[2]);
+  ValidationReport r = validate(t);
+  EXPECT_TRUE(r.closed);
+  EXPECT_FALSE(r.oriented);
+  EXPECT_EQ(r.inconsistent_edges, 3u);
+}
+
+TEST(Repair, WeldsSplitCornersAndClosesTheSurface) {
+  // A tetrahedron as a triangle soup: 12 vertices, topologically closed only after welding.
+  Mesh t = tetrahedron(), soup;
+  for (uint32_t v : t.triangles) {
+    soup.positions.insert(soup.positions.end(), &t.positions[3 * v], &t.positions[3 * v] + 3);
+    soup.triangles.push_back(uint32_t(soup.triangles.size()));
+  }
+  EXPECT_TRUE(validate(soup).closed);  // validation welds identical positions itself
+  RepairReport r = repair(soup);
+  EXPECT_EQ(r.welded_vertices, 8u);
+  EXPECT_EQ(soup.vertex_count(), 4u);
+  EXPECT_TRUE(r.after.closed);
+}
+
+TEST(Repair, ToleranceWeldMergesNearbyVertices) {
+  Mesh m = unit_square();
+  // A second square sharing an edge, with its shared corners displaced by 1e-5.
+  m.positions.insert(m.positions.end(), {1.00001f, 0, 0, 2, 0, 0, 2, 1, 0, 1.00001f, 1, 0});
+  m.triangles.insert(m.triangles.end(), {4, 5, 6, 4, 6, 7});
+  EXPECT_EQ(validate(m).boundary_edges, 8u);
+  RepairOptions o;
+  o.weld_tolerance = 1e-4;
+  RepairReport r = repair(m, o);
+  EXPECT_EQ(r.welded_vertices, 2u);
+  EXPECT_EQ(r.after.boundary_edges, 6u);
+  RepairOptions bad;
+  bad.weld_tolerance = -1;
+  EXPECT_THROW(repair(m, bad), Error);
+}
+
+TEST(Repair, DropsDegenerateAndDuplicateTriangles) {
+  Mesh m = tetrahedron();
+  m.triangles.insert(m.triangles.end(), {0, 0, 1});  // repeated index
+  m.positions.insert(m.positions.end(), {2, 0, 0});  // vertex 4 collinear with 0 and 1
+  m.triangles.insert(m.triangles.end(), {0, 1, 4});  // zero area
+  m.triangles.insert(m.triangles.end(), {2, 1, 0});  // duplicate of (0 2 1), other orientation
+  EXPECT_EQ(validate(m).degenerate_triangles, 2u);
+  RepairReport r = repair(m);
+  EXPECT_EQ(r.dropped_degenerate, 2u);
+  EXPECT_EQ(r.dropped_duplicates, 1u);
+  EXPECT_EQ(r.dropped_unused_vertices, 1u);
+  EXPECT_EQ(m.triangle_count(), 4u);
+  EXPECT_TRUE(IsClosedManifold(m));
+  EXPECT_TRUE(HasNoDegenerateTriangles(m));
+}
+
+TEST(Repair, ReportsNonManifoldEdgesAndVertices) {
+  // Three triangles on one edge (0,1): a "book" with three pages.
+  Mesh book;
+  book.positions = {0, 0, 0, 0, 0, 1, 1, 0, 0, -1, 0, 0, 0, 1, 0};
+  book.triangles = {0, 1, 2, 1, 0, 3, 0, 1, 4};
+  ValidationReport r = validate(book);
+  EXPECT_EQ(r.non_manifold_edges, 1u);
+  EXPECT_FALSE(r.manifold);
+  EXPECT_FALSE(r.closed);
+  // Two tetrahedra touching at one vertex: every edge is manifold, the vertex is not.
+  Mesh bow = tetrahedron();
+  Mesh other = tetrahedron();
+  for (size_t i = 0; i < other.positions.size(); ++i) other.positions[i] = -other.positions[i];
+  for (size_t t = 0; t < 4; ++t) std::swap(other.triangles[3 * t + 1], other.triangles[3 * t + 2]);
+  append(bow, other);
+  ValidationReport rb = validate(bow);
+  EXPECT_EQ(rb.non_manifold_edges, 0u);
+  EXPECT_EQ(rb.non_manifold_vertices, 1u);
+  EXPECT_TRUE(rb.closed);
+  EXPECT_FALSE(rb.manifold);
+}
+
+TEST(Repair, RepairKeepsUvSeamsByDefault) {
+  Mesh box = make_box({0, 0, 0}, {1, 1, 1});  // 24 vertices: each corner split by its 3 faces
+  Mesh copy = box;
+  repair(copy);
+  EXPECT_EQ(copy.vertex_count(), 24u);
+  RepairOptions o;
+  o.keep_attribute_seams = false;
+  repair(copy, o);
+  EXPECT_EQ(copy.vertex_count(), 8u);
+  EXPECT_TRUE(IsClosedManifold(copy));
+}
+
+TEST(Repair, ConnectedComponentsBecomeElements) {
+  Mesh m = tetrahedron();
+  Mesh far = make_box({5, 5, 5}, {6, 6, 6});  // split-corner box: still one component
+  append(m, far);
+  m.element_ids.clear();
+  m.element_names.clear();
+  EXPECT_EQ(segment_connected_components(m), 2u);
+  EXPECT_EQ(m.element_names[1], "component_1");
+  EXPECT_EQ(m.element_ids.front(), 0u);
+  EXPECT_EQ(m.element_ids.back(), 1u);
+  Mesh tree = make_sample("tree");
+  size_t leaves = 0;
+  for (const auto& n : tree.element_names) leaves += n.rfind("leaf_", 0) == 0;
+  // Leaves are separate quads; trunk and branches are separate closed tubes, except twigs merged
+  // into their branch element but not welded to it.
+  EXPECT_GE(segment_connected_components(tree), leaves + 1);
+}

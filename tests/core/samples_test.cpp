@@ -1,0 +1,63 @@
+#include "formwerk/core/error.h"
+#include "formwerk/core/samples.h"
+#include "test_util.h"
+
+using namespace formwerk;
+using namespace formwerk::test;
+
+TEST(Samples, EverySampleIsConsistentAndNamed) {
+  for (const std::string& name : sample_names()) {
+    Mesh m = make_sample(name);
+    EXPECT_NO_THROW(check_consistent(m)) << name;
+    EXPECT_TRUE(HasNoDegenerateTriangles(m)) << name;
+    EXPECT_GE(m.element_count(), 1u) << name;
+    EXPECT_EQ(m.normals.size(), m.positions.size()) << name;
+  }
+  EXPECT_THROW(make_sample("castle"), Error);
+}
+
+TEST(Samples, PrimitivesAreClosedAndOutwardOriented) {
+  for (const Mesh& m : {make_box({0, 0, 0}, {1, 2, 3}), make_uv_sphere(1, 12, 6), make_torus(1, 0.3f, 12, 8),
+                        make_tube({0, 0, 0}, {0.3f, 1, 0.2f}, 0.2f, 0.1f, 9)}) {
+    Mesh welded = m;
+    RepairOptions o;
+    o.keep_attribute_seams = false;
+    repair(welded, o);
+    EXPECT_TRUE(IsClosedManifold(welded));
+    EXPECT_TRUE(validate(welded).oriented);
+    // Outward: signed volume positive.
+    double vol6 = 0;
+    for (size_t t = 0; t < welded.triangle_count(); ++t) {
+      const float* a = &welded.positions[3 * welded.triangles[3 * t]];
+      const float* b = &welded.positions[3 * welded.triangles[3 * t + 1]];
+      const float* c = &welded.positions[3 * welded.triangles[3 * t + 2]];
+      vol6 += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+    }
+    EXPECT_GT(vol6, 0);
+  }
+}
+
+TEST(Samples, TreeHasWoodAndAlphaTexturedLeaves) {
+  Mesh tree = make_sample("tree");
+  size_t leaves = 0, branches = 0;
+  for (const auto& n : tree.element_names) {
+    leaves += n.rfind("leaf_", 0) == 0;
+    branches += n.rfind("branch_", 0) == 0;
+  }
+  EXPECT_GE(leaves, 300u);
+  EXPECT_GE(branches, 5u);
+  EXPECT_EQ(tree.element_names[0], "trunk");
+  ASSERT_EQ(tree.textures.size(), 1u);
+  EXPECT_TRUE(tree.materials.at(1).alpha_mask);
+}
+
+TEST(Samples, FacadeHasAGridOfWindows) {
+  Mesh f = make_sample("facade");
+  size_t windows = 0;
+  for (const auto& n : f.element_names) windows += n.rfind("window_", 0) == 0;
+  EXPECT_EQ(windows, 24u);
+  Mesh t = make_sample("temple");
+  size_t columns = 0;
+  for (const auto& n : t.element_names) columns += n.rfind("column_", 0) == 0;
+  EXPECT_EQ(columns, 16u);
+}
