@@ -22,7 +22,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # Warnings for Formwerk's own targets (third-party code is compiled without them).
 add_library(formwerk_warnings INTERFACE)
-target_compile_options(formwerk_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+target_compile_options(formwerk_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
   $<$<BOOL:${FORMWERK_WERROR}>:-Werror>)
 
 # ---- Third-party headers -------------------------------------------------------------------------
@@ -47,11 +47,19 @@ if(EMSCRIPTEN)
     endif()
   endforeach()
   target_include_directories(formwerk_thirdparty SYSTEM INTERFACE ${_sysinc})
-  # CGAL needs exceptions; Emscripten's default is to disable catching them.
   target_compile_definitions(formwerk_thirdparty INTERFACE CGAL_ALWAYS_ROUND_TO_NEAREST CGAL_DISABLE_GMP
     CGAL_EIGEN3_ENABLED)
-  add_compile_options(-fexceptions)
-  add_link_options(-fexceptions)
+  # CGAL and TetGen need exceptions; Emscripten disables catching them by default. Native wasm
+  # exceptions are smaller and faster than the JS-based ones (Chrome 95+, Firefox 100+, Safari 15.2+,
+  # Node 17+).
+  option(FORMWERK_WASM_EXCEPTIONS "Use -fwasm-exceptions instead of -fexceptions" ON)
+  if(FORMWERK_WASM_EXCEPTIONS)
+    add_compile_options(-fwasm-exceptions)
+    add_link_options(-fwasm-exceptions)
+  else()
+    add_compile_options(-fexceptions)
+    add_link_options(-fexceptions)
+  endif()
 else()
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   find_package(CGAL REQUIRED)

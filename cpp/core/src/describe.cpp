@@ -38,7 +38,22 @@ std::string mesh_info_json(const Mesh& mesh, int indent) {
   j["degenerate_triangles"] = v.degenerate_triangles;
   Bounds b = bounds(mesh);
   j["bounds"] = {{"min", b.min}, {"max", b.max}, {"diagonal", b.diagonal()}};
-  return j.dump(indent);
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+std::string materials_json(const Mesh& mesh, int indent) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const Material& m : mesh.materials) {
+    nlohmann::ordered_json j;
+    j["name"] = m.name;
+    j["base_color"] = m.base_color;
+    j["texture"] = m.base_color_texture;
+    j["alpha_mask"] = m.alpha_mask;
+    j["alpha_cutoff"] = m.alpha_cutoff;
+    j["double_sided"] = m.double_sided;
+    a.push_back(j);
+  }
+  return a.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string tet_stats_json(const TetMesh& tets, int indent) {
@@ -50,7 +65,7 @@ std::string tet_stats_json(const TetMesh& tets, int indent) {
   j["min_dihedral_deg"] = q.min_dihedral_deg;
   j["max_dihedral_deg"] = q.max_dihedral_deg;
   j["volume"] = q.total_volume;
-  return j.dump(indent);
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace formwerk

@@ -114,7 +114,7 @@ Mesh make_tree() {
   // Leaves: separate double-sided quads along the outer part of every branch and twig.
   tree.textures.push_back(leaf_texture());
   Material wood{"bark"};
-  wood.base_color = {0.42f, 0.30f, 0.20f, 1.f};
+  wood.base_color = {0.20f, 0.12f, 0.07f, 1.f};  // linear RGB
   Material leaf{"leaf"};
   leaf.base_color_texture = 0;
   leaf.alpha_mask = true;

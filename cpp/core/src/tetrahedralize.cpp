@@ -65,7 +65,8 @@ TetMesh tetrahedralize(const Mesh& input, const TetrahedralizeOptions& o) {
                 std::to_string(v.non_manifold_vertices) + " non-manifold vertices); tetrahedralisation needs a watertight surface");
   if (!v.closed)
     throw Error("the mesh is not closed (" + std::to_string(v.boundary_edges) + " boundary edges in " +
-                std::to_string(v.boundary_loops) + " holes); tetrahedralisation needs a watertight surface");
+                std::to_string(v.boundary_loops) + (v.boundary_loops == 1 ? " hole" : " holes") +
+                "); tetrahedralisation needs a watertight surface");
 
   // Oriented copy for CGAL checks and the volume estimate.
   std::vector<Epick::Point_3> pts;

@@ -13,6 +13,10 @@ namespace formwerk {
 // non_manifold_edges, non_manifold_vertices, degenerate_triangles, bounds {min, max, diagonal}.
 std::string mesh_info_json(const Mesh& mesh, int indent = 2);
 
+// JSON array: [{name, base_color [r,g,b,a], texture (index or -1), alpha_mask, alpha_cutoff,
+// double_sided}], one entry per material.
+std::string materials_json(const Mesh& mesh, int indent = -1);
+
 // JSON object: points, tets, boundary_faces, min/max dihedral angle (degrees), volume.
 std::string tet_stats_json(const TetMesh& tets, int indent = 2);
 

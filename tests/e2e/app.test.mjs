@@ -1,0 +1,203 @@
+// Browser end-to-end tests: headless Debian Chromium driven by playwright-core against the real
+// server, wasm module and worker. Screenshots land in build/e2e/ for a person to look at.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn } from 'node:child_process';
+import { mkdirSync, mkdtempSync, rmSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
+const shots = join(root, 'build', 'e2e');
+mkdirSync(shots, { recursive: true });
+let server, baseUrl, context, page, profile;
+const consoleErrors = [];
+
+before(async () => {
+  server = spawn(process.execPath, [join(root, 'scripts', 'server.mjs'), '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  baseUrl = await new Promise((ok, fail) => {
+    let out = '';
+    server.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/http:\/\/localhost:(\d+)\//);
+      if (m) ok(m[0]);
+    });
+    server.on('exit', (code) => fail(new Error(`server exited with ${code}`)));
+  });
+  profile = mkdtempSync(join(tmpdir(), 'formwerk-chromium-'));
+  context = await chromium.launchPersistentContext(profile, {
+    executablePath: '/usr/bin/chromium',
+    headless: true,
+    viewport: { width: 1100, height: 700 },
+    acceptDownloads: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  page = context.pages()[0] || (await context.newPage());
+  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+  page.on('pageerror', (e) => consoleErrors.push(String(e)));
+});
+
+after(async () => {
+  await context?.close();
+  server?.kill();
+  if (profile) rmSync(profile, { recursive: true, force: true });
+});
+
+// Fraction of canvas pixels that differ from the background, and of leaf-green pixels.
+async function canvasStats() {
+  const png = await page.locator('#viewport canvas').screenshot();
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = 'data:image/png;base64,' + b64;
+    await img.decode();
+    const c = new OffscreenCanvas(img.width, img.height);
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, img.width, img.height).data;
+    let model = 0, green = 0;
+    const bg = [0x30, 0x35, 0x3c];
+    for (let i = 0; i < d.length; i += 4) {
+      const diff = Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]);
+      if (diff > 30) model++;
+      if (d[i + 1] > d[i] + 25 && d[i + 1] > d[i + 2] + 25) green++;
+    }
+    const n = d.length / 4;
+    return { model: model / n, green: green / n };
+  }, png.toString('base64'));
+}
+
+async function dropFile(name, text) {
+  await page.evaluate(([fileName, content]) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([content], fileName, { type: 'application/octet-stream' }));
+    const target = document.getElementById('viewport');
+    for (const type of ['dragenter', 'dragover', 'drop']) {
+      target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }
+  }, [name, text]);
+}
+
+const CUBE_OBJ = `# two boxes as groups
+v 0 0 0
+v 1 0 0
+v 1 1 0
+v 0 1 0
+v 0 0 1
+v 1 0 1
+v 1 1 1
+v 0 1 1
+g left_box
+f 1 4 3 2
+f 5 6 7 8
+f 1 2 6 5
+f 2 3 7 6
+f 3 4 8 7
+f 4 1 5 8
+v 2 0 0
+v 3 0 0
+v 3 1 0
+v 2 1 0
+v 2 0 1
+v 3 0 1
+v 3 1 1
+v 2 1 1
+g right_box
+f 9 12 11 10
+f 13 14 15 16
+f 9 10 14 13
+f 10 11 15 14
+f 11 12 16 15
+f 12 9 13 16
+`;
+
+test('the app loads and renders the built-in tree sample', async () => {
+  await page.goto(baseUrl);
+  await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 60000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.model), 'tree');
+  await page.waitForTimeout(800); // a few frames for SwiftShader
+  await page.screenshot({ path: join(shots, 'tree.png') });
+  const s = await canvasStats();
+  assert.ok(s.model > 0.05, `model covers only ${(s.model * 100).toFixed(1)}% of the view`);
+  assert.ok(s.green > 0.01, `leaves (green pixels) cover only ${(s.green * 100).toFixed(2)}%`);
+  const info = await page.locator('#info-list').innerText();
+  assert.match(info, /Elements\s+\d{3}/);
+  assert.equal(await page.locator('#error').isHidden(), true);
+});
+
+test('clicking the model picks and names an element', async () => {
+  const box = await page.locator('#viewport canvas').boundingBox();
+  // Element 0 is the trunk; its centroid lies inside it (a tube), so the click hits it unless a
+  // leaf is in front, which is a valid pick too.
+  const at = await page.evaluate(() => window.formwerkApp.elementScreenPosition(0));
+  assert.ok(at, 'the trunk is not in view');
+  await page.mouse.click(box.x + at.x, box.y + at.y);
+  await page.waitForFunction(() => document.body.dataset.selected, null, { timeout: 5000 });
+  const name = await page.evaluate(() => document.body.dataset.selected);
+  assert.match(name, /^(trunk|branch_\d+|leaf_\d+)$/);
+  assert.match(await page.locator('#selection').innerText(), new RegExp(name));
+  await page.screenshot({ path: join(shots, 'picked.png') });
+  // Clicking the empty background clears the selection.
+  await page.mouse.click(box.x + 10, box.y + 10);
+  await page.waitForFunction(() => document.body.dataset.selected === '', null, { timeout: 5000 });
+});
+
+test('dropping an OBJ file loads it with its groups as elements', async () => {
+  await dropFile('boxes.obj', CUBE_OBJ);
+  await page.waitForFunction(() => document.body.dataset.model === 'boxes.obj', null, { timeout: 20000 });
+  await page.waitForTimeout(500);
+  await page.screenshot({ path: join(shots, 'boxes.png') });
+  const items = await page.locator('#element-list li').allInnerTexts();
+  assert.deepEqual(items, ['left_box (12)', 'right_box (12)']);
+  assert.match(await page.locator('#info-list').innerText(), /Closed\s+yes/);
+  const s = await canvasStats();
+  assert.ok(s.model > 0.03, `boxes cover only ${(s.model * 100).toFixed(1)}%`);
+});
+
+test('a malformed file shows an error and keeps the current model', async () => {
+  await dropFile('broken.obj', 'v 0 0 0\nv 1 0 0\nf 1 2 9\n');
+  await page.waitForSelector('#error:not([hidden])', { timeout: 20000 });
+  const message = await page.locator('#error-text').innerText();
+  assert.match(message, /broken\.obj/);
+  assert.match(message, /out of range/);
+  assert.equal(await page.evaluate(() => document.body.dataset.model), 'boxes.obj');
+  await page.screenshot({ path: join(shots, 'error.png') });
+  const s = await canvasStats();
+  assert.ok(s.model > 0.03, 'the previous model is no longer shown');
+  await dropFile('notes.txt', 'hello');
+  await page.waitForFunction(() => /unsupported file type/.test(document.body.dataset.error), null, { timeout: 5000 });
+  await page.click('#error-close');
+});
+
+test('export downloads a GLB of the current model', async () => {
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-button')]);
+  assert.equal(download.suggestedFilename(), 'boxes.glb');
+  const path = await download.path();
+  const bytes = readFileSync(path);
+  assert.equal(bytes.subarray(0, 4).toString('latin1'), 'glTF');
+});
+
+test('a long computation shows progress and can be cancelled without losing the model', async () => {
+  await page.selectOption('#sample-select', 'torus');
+  await page.waitForFunction(() => document.body.dataset.model === 'torus', null, { timeout: 20000 });
+  await page.fill('#tet-volume', '0.00002'); // ~120k tets: seconds of work in wasm
+  await page.click('#tet-button');
+  await page.waitForSelector('#progress:not([hidden])', { timeout: 5000 });
+  assert.match(await page.locator('#progress-text').innerText(), /tetrahedralising|tetrahedralize/);
+  await page.screenshot({ path: join(shots, 'progress.png') });
+  await page.click('#cancel-button');
+  await page.waitForSelector('#progress', { state: 'hidden', timeout: 5000 });
+  assert.equal(await page.locator('#error').isHidden(), true);
+  // The restarted worker has the model again: a quick tetrahedralisation works.
+  await page.fill('#tet-volume', '0');
+  await page.click('#tet-button');
+  await page.waitForFunction(() => /tets/.test(document.getElementById('tet-result').textContent), null, { timeout: 30000 });
+  assert.match(await page.locator('#tet-result').innerText(), /\d[\d,]* tets/);
+  assert.equal(await page.evaluate(() => document.body.dataset.model), 'torus');
+});
+
+test('no script errors were logged', () => {
+  assert.deepEqual(consoleErrors, []);
+});

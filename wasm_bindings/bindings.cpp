@@ -1,0 +1,178 @@
+// Embind registration of the Formwerk core. Thin by design: raw calls and a mesh handle; the JS
+// wrapper (formwerk.js) adds defaults, copies results out of the heap and owns lifetimes.
+#include <emscripten/bind.h>
+#include <emscripten/val.h>
+
+#include <memory>
+#include <string>
+
+#include "formwerk/core/describe.h"
+#include "formwerk/core/error.h"
+#include "formwerk/core/io.h"
+#include "formwerk/core/repair.h"
+#include "formwerk/core/samples.h"
+#include "formwerk/core/tetrahedralize.h"
+
+using namespace emscripten;
+
+namespace {
+
+// C++ exceptions reach JS as bare pointers; every entry point turns them into a JS Error instead.
+[[noreturn]] void throw_js_error(const std::string& message) {
+  val::global("Error").new_(val(message)).throw_();
+}
+
+template <typename F>
+auto guarded(F&& f) -> decltype(f()) {
+  std::string message;
+  try {
+    return f();
+  } catch (const formwerk::Error& e) {
+    message = e.what();
+  } catch (const std::bad_alloc&) {
+    message = "out of memory (the model is too large for the browser)";
+  } catch (const std::exception& e) {
+    message = std::string("internal error: ") + e.what();
+  }
+  throw_js_error(message);
+}
+
+class MeshHandle {
+ public:
+  explicit MeshHandle(formwerk::Mesh m) : mesh_(std::move(m)) {}
+
+  std::string info() const {
+    return guarded([&] { return formwerk::mesh_info_json(mesh_, -1); });
+  }
+  size_t vertex_count() const { return mesh_.vertex_count(); }
+  size_t triangle_count() const { return mesh_.triangle_count(); }
+
+  // Views into memory owned by this handle; valid until the next call into the module.
+  val positions() const { return val(typed_memory_view(mesh_.positions.size(), mesh_.positions.data())); }
+  val triangles() const { return val(typed_memory_view(mesh_.triangles.size(), mesh_.triangles.data())); }
+  val normals() {
+    if (mesh_.normals.empty()) scratch_normals_ = formwerk::compute_vertex_normals(mesh_);
+    const auto& n = mesh_.normals.empty() ? scratch_normals_ : mesh_.normals;
+    return val(typed_memory_view(n.size(), n.data()));
+  }
+  val uvs() const { return val(typed_memory_view(mesh_.uvs.size(), mesh_.uvs.data())); }
+  val element_ids() {
+    if (mesh_.element_ids.empty()) scratch_ids_.assign(mesh_.triangle_count(), 0);
+    const auto& e = mesh_.element_ids.empty() ? scratch_ids_ : mesh_.element_ids;
+    return val(typed_memory_view(e.size(), e.data()));
+  }
+  val material_ids() {
+    if (mesh_.material_ids.empty()) scratch_mat_.assign(mesh_.triangle_count(), 0);
+    const auto& m = mesh_.material_ids.empty() ? scratch_mat_ : mesh_.material_ids;
+    return val(typed_memory_view(m.size(), m.data()));
+  }
+  size_t element_count() const { return mesh_.element_count(); }
+  std::string element_name(size_t i) const {
+    return i < mesh_.element_names.size() ? mesh_.element_names[i] : (i == 0 ? "mesh" : "");
+  }
+  std::string materials_json() const {
+    return guarded([&] { return formwerk::materials_json(mesh_); });
+  }
+  size_t texture_count() const { return mesh_.textures.size(); }
+  int texture_width(size_t i) const { return i < mesh_.textures.size() ? mesh_.textures[i].width : 0; }
+  int texture_height(size_t i) const { return i < mesh_.textures.size() ? mesh_.textures[i].height : 0; }
+  val texture_rgba(size_t i) const {
+    static const std::vector<uint8_t> none;
+    const auto& t = i < mesh_.textures.size() ? mesh_.textures[i].rgba : none;
+    return val(typed_memory_view(t.size(), t.data()));
+  }
+
+  val to_glb() {
+    guarded([&] {
+      scratch_bytes_ = formwerk::write_mesh(mesh_, formwerk::MeshFormat::glb);
+      return 0;
+    });
+    return val(typed_memory_view(scratch_bytes_.size(), scratch_bytes_.data()));
+  }
+  val to_format(const std::string& filename) {
+    guarded([&] {
+      scratch_bytes_ = formwerk::write_mesh(mesh_, formwerk::format_from_filename(filename));
+      return 0;
+    });
+    return val(typed_memory_view(scratch_bytes_.size(), scratch_bytes_.data()));
+  }
+
+  const formwerk::Mesh& mesh() const { return mesh_; }
+
+ private:
+  formwerk::Mesh mesh_;
+  std::vector<float> scratch_normals_;
+  std::vector<uint32_t> scratch_ids_, scratch_mat_;
+  std::vector<uint8_t> scratch_bytes_;
+};
+
+// Bytes arrive as std::string: Embind copies a Uint8Array or ArrayBuffer straight into it.
+MeshHandle* load_mesh(const std::string& bytes, const std::string& filename) {
+  return guarded([&] {
+    return new MeshHandle(formwerk::read_mesh(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), filename));
+  });
+}
+
+MeshHandle* make_sample(const std::string& name) {
+  return guarded([&] { return new MeshHandle(formwerk::make_sample(name)); });
+}
+
+std::string sample_names() {
+  std::string s;
+  for (const auto& n : formwerk::sample_names()) s += (s.empty() ? "" : ",") + n;
+  return s;
+}
+
+class TetResultHandle {
+ public:
+  TetResultHandle(std::string stats, std::unique_ptr<MeshHandle> boundary)
+      : stats_(std::move(stats)), boundary_(std::move(boundary)) {}
+  std::string stats() const { return stats_; }
+  // Hands the boundary surface to JS (which must delete() it); null after the first call.
+  MeshHandle* take_boundary() { return boundary_.release(); }
+
+ private:
+  std::string stats_;
+  std::unique_ptr<MeshHandle> boundary_;
+};
+
+TetResultHandle* tetrahedralize(const MeshHandle& m, double quality, double max_volume) {
+  return guarded([&] {
+    formwerk::TetrahedralizeOptions o;
+    o.quality = quality;
+    o.max_volume = max_volume;
+    formwerk::TetMesh t = formwerk::tetrahedralize(m.mesh(), o);
+    return new TetResultHandle(formwerk::tet_stats_json(t, -1), std::make_unique<MeshHandle>(formwerk::boundary_mesh(t)));
+  });
+}
+
+}  // namespace
+
+EMSCRIPTEN_BINDINGS(formwerk) {
+  class_<MeshHandle>("Mesh")
+      .function("info", &MeshHandle::info)
+      .function("vertexCount", &MeshHandle::vertex_count)
+      .function("triangleCount", &MeshHandle::triangle_count)
+      .function("positions", &MeshHandle::positions)
+      .function("triangles", &MeshHandle::triangles)
+      .function("normals", &MeshHandle::normals)
+      .function("uvs", &MeshHandle::uvs)
+      .function("elementIds", &MeshHandle::element_ids)
+      .function("materialIds", &MeshHandle::material_ids)
+      .function("elementCount", &MeshHandle::element_count)
+      .function("elementName", &MeshHandle::element_name)
+      .function("materialsJson", &MeshHandle::materials_json)
+      .function("textureCount", &MeshHandle::texture_count)
+      .function("textureWidth", &MeshHandle::texture_width)
+      .function("textureHeight", &MeshHandle::texture_height)
+      .function("textureRgba", &MeshHandle::texture_rgba)
+      .function("toGLB", &MeshHandle::to_glb)
+      .function("toFormat", &MeshHandle::to_format);
+  class_<TetResultHandle>("TetResult")
+      .function("stats", &TetResultHandle::stats)
+      .function("takeBoundary", &TetResultHandle::take_boundary, allow_raw_pointers());
+  function("loadMesh", &load_mesh, allow_raw_pointers());
+  function("makeSample", &make_sample, allow_raw_pointers());
+  function("sampleNames", &sample_names);
+  function("tetrahedralize", &tetrahedralize, allow_raw_pointers());
+}

@@ -1,0 +1,103 @@
+// Formwerk JS API: a small wrapper over the Embind module (formwerk.mjs). It adds defaults,
+// copies every result out of the wasm heap (views detach when memory grows) and turns the module's
+// errors into JS `Error`s. Handles returned by loadMesh/sample/tetrahedralize own wasm memory:
+// call `delete()` when done.
+import createFormwerkModule from './formwerk.mjs';
+
+/**
+ * @param {{wasmBinary?: ArrayBuffer|Uint8Array, locateFile?: (path: string) => string}} [options]
+ * @returns {Promise<Formwerk>}
+ */
+export async function createFormwerk(options = {}) {
+  const module = await createFormwerkModule(options);
+  return new Formwerk(module);
+}
+
+function toBytes(data) {
+  if (data instanceof Uint8Array) return data;
+  if (data instanceof ArrayBuffer) return new Uint8Array(data);
+  if (ArrayBuffer.isView(data)) return new Uint8Array(data.buffer, data.byteOffset, data.byteLength);
+  throw new TypeError('expected a Uint8Array or ArrayBuffer');
+}
+
+export class FormwerkMesh {
+  /** @param {any} handle Embind Mesh handle (owned) */
+  constructor(handle) {
+    this._h = handle;
+  }
+  _handle() {
+    if (!this._h) throw new Error('this mesh has been deleted');
+    return this._h;
+  }
+  get vertexCount() { return this._handle().vertexCount(); }
+  get triangleCount() { return this._handle().triangleCount(); }
+  /** Summary as parsed JSON (same fields as `formwerk info`). */
+  info() { return JSON.parse(this._handle().info()); }
+  /** Element names, indexed by element id. */
+  elementNames() {
+    const h = this._handle();
+    const n = h.elementCount();
+    const names = [];
+    for (let i = 0; i < n; ++i) names.push(h.elementName(i));
+    return names;
+  }
+  /** Flat arrays for rendering; every array is a copy owned by JS. */
+  geometry() {
+    const h = this._handle();
+    const uvs = h.uvs().slice();
+    return {
+      positions: h.positions().slice(),
+      normals: h.normals().slice(),
+      uvs: uvs.length ? uvs : null,
+      indices: h.triangles().slice(),
+      elementIds: h.elementIds().slice(),
+      materialIds: h.materialIds().slice(),
+      elementNames: this.elementNames(),
+      materials: JSON.parse(h.materialsJson()),
+      textures: Array.from({ length: h.textureCount() }, (_, i) => ({
+        width: h.textureWidth(i),
+        height: h.textureHeight(i),
+        rgba: h.textureRgba(i).slice(),
+      })),
+    };
+  }
+  /** GLB bytes (binary glTF 2.0), one node per element. */
+  toGLB() { return this._handle().toGLB().slice(); }
+  /** Bytes in the format given by the file name's extension (.glb .gltf .obj .stl). */
+  export(fileName) { return this._handle().toFormat(String(fileName)).slice(); }
+  delete() {
+    if (this._h) {
+      this._h.delete();
+      this._h = null;
+    }
+  }
+}
+
+export class Formwerk {
+  constructor(module) {
+    this.module = module;
+  }
+  /** Reads OBJ, PLY, STL, OFF, glTF (embedded buffers) or GLB; the format comes from the name. */
+  loadMesh(data, fileName) {
+    return new FormwerkMesh(this.module.loadMesh(toBytes(data), String(fileName)));
+  }
+  /** Built-in sample models. */
+  sampleNames() { return this.module.sampleNames().split(','); }
+  sample(name) { return new FormwerkMesh(this.module.makeSample(String(name))); }
+  /**
+   * Tetrahedralises a closed mesh with TetGen.
+   * @param {FormwerkMesh} mesh
+   * @param {{quality?: number, maxVolume?: number}} [options] quality: radius-edge bound (2, 0 = off);
+   *   maxVolume: largest tet volume in mesh units^3 (0 = unbounded)
+   */
+  tetrahedralize(mesh, options = {}) {
+    const quality = options.quality ?? 2.0;
+    const maxVolume = options.maxVolume ?? 0;
+    const r = this.module.tetrahedralize(mesh._handle(), quality, maxVolume);
+    try {
+      return { stats: JSON.parse(r.stats()), boundary: new FormwerkMesh(r.takeBoundary()) };
+    } finally {
+      r.delete();
+    }
+  }
+}

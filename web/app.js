@@ -1,0 +1,395 @@
+// Formwerk web app: UI thread. Renders with three.js and talks to the wasm worker; never runs
+// geometry work itself.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { WorkerClient } from './worker_client.js';
+
+const $ = (id) => document.getElementById(id);
+const SUPPORTED = ['obj', 'ply', 'stl', 'off', 'gltf', 'glb'];
+
+// ---- worker ---------------------------------------------------------------------------------
+const progressBox = $('progress');
+const client = new WorkerClient(new URL('./worker.js', import.meta.url), {
+  onBusy(stage) {
+    $('progress-text').textContent = stage || 'Working…';
+    progressBox.hidden = false;
+  },
+  onIdle() { progressBox.hidden = true; },
+  onProgress(stage, value) {
+    if (stage) $('progress-text').textContent = stage;
+    const bar = $('progress-bar');
+    if (typeof value === 'number') {
+      bar.classList.remove('indeterminate');
+      bar.style.width = `${Math.round(value * 100)}%`;
+    } else {
+      bar.classList.add('indeterminate');
+      bar.style.width = '30%';
+    }
+  },
+});
+// The model's source bytes are kept so that a cancelled (restarted) worker gets it back.
+let currentSource = null; // {kind: 'sample', name} | {kind: 'file', name, bytes}
+
+$('cancel-button').addEventListener('click', async () => {
+  client.restart();
+  if (currentSource) {
+    try {
+      await restoreSource(currentSource);
+    } catch (e) {
+      showError(e.message);
+    }
+  }
+});
+
+async function restoreSource(src) {
+  if (src.kind === 'sample') await client.call('sample', { name: src.name });
+  else await client.call('load', { bytes: src.bytes.slice(0), name: src.name });
+}
+
+// ---- three.js scene ---------------------------------------------------------------------------
+const viewport = $('viewport');
+const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+renderer.outputColorSpace = THREE.SRGBColorSpace;
+viewport.appendChild(renderer.domElement);
+const scene = new THREE.Scene();
+scene.background = new THREE.Color(0x30353c);
+const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 1000);
+camera.position.set(2, 1.5, 3);
+const controls = new OrbitControls(camera, renderer.domElement);
+controls.enableDamping = true;
+scene.add(new THREE.HemisphereLight(0xf4f1ea, 0x4a4036, 1.1));
+const sun = new THREE.DirectionalLight(0xffffff, 1.7);
+sun.position.set(3, 5, 4);
+scene.add(sun);
+const grid = new THREE.GridHelper(10, 20, 0x555b63, 0x40454c);
+scene.add(grid);
+
+let model = null; // {mesh: THREE.Mesh, faceElement: Uint32Array, geometry, info, name, highlight}
+let wireframe = false;
+
+function resize() {
+  const w = viewport.clientWidth, h = viewport.clientHeight;
+  renderer.setSize(w, h, false);
+  camera.aspect = w / Math.max(1, h);
+  camera.updateProjectionMatrix();
+}
+new ResizeObserver(resize).observe(viewport);
+resize();
+renderer.setAnimationLoop(() => {
+  controls.update();
+  renderer.render(scene, camera);
+});
+
+function makeMaterials(geometry) {
+  const textures = geometry.textures.map((t) => {
+    const tex = new THREE.DataTexture(t.rgba, t.width, t.height, THREE.RGBAFormat);
+    tex.colorSpace = THREE.SRGBColorSpace;
+    tex.wrapS = tex.wrapT = THREE.RepeatWrapping;
+    tex.magFilter = THREE.LinearFilter;
+    tex.minFilter = THREE.LinearMipmapLinearFilter;
+    tex.generateMipmaps = true;
+    tex.needsUpdate = true;
+    return tex;
+  });
+  const defs = geometry.materials.length ? geometry.materials
+    : [{ base_color: [0.8, 0.78, 0.74, 1], texture: -1, alpha_mask: false, alpha_cutoff: 0.5, double_sided: false }];
+  return defs.map((m) => new THREE.MeshStandardMaterial({
+    color: new THREE.Color().setRGB(m.base_color[0], m.base_color[1], m.base_color[2], THREE.LinearSRGBColorSpace),
+    map: m.texture >= 0 && geometry.uvs ? textures[m.texture] : null,
+    alphaTest: m.alpha_mask ? m.alpha_cutoff : 0,
+    // Open meshes (leaf quads, soups) are seen from both sides.
+    side: THREE.DoubleSide,
+    roughness: 0.85,
+    metalness: 0,
+    wireframe,
+  }));
+}
+
+// Triangles are sorted by material so each material is one draw group; faceElement maps the
+// sorted triangle index back to its element for picking.
+function buildModel(result) {
+  const g = result.geometry;
+  const nt = g.indices.length / 3;
+  const order = Array.from({ length: nt }, (_, i) => i);
+  order.sort((a, b) => g.materialIds[a] - g.materialIds[b] || a - b);
+  const index = new Uint32Array(nt * 3);
+  const faceElement = new Uint32Array(nt);
+  const geometry = new THREE.BufferGeometry();
+  let groupStart = 0;
+  for (let k = 0; k < nt; ++k) {
+    const t = order[k];
+    index.set(g.indices.subarray(3 * t, 3 * t + 3), 3 * k);
+    faceElement[k] = g.elementIds[t];
+    const next = k + 1 < nt ? g.materialIds[order[k + 1]] : -1;
+    if (next !== g.materialIds[t]) {
+      geometry.addGroup(3 * groupStart, 3 * (k + 1 - groupStart), g.materialIds[t]);
+      groupStart = k + 1;
+    }
+  }
+  geometry.setAttribute('position', new THREE.BufferAttribute(g.positions, 3));
+  geometry.setAttribute('normal', new THREE.BufferAttribute(g.normals, 3));
+  if (g.uvs) geometry.setAttribute('uv', new THREE.BufferAttribute(g.uvs, 2));
+  geometry.setIndex(new THREE.BufferAttribute(index, 1));
+  geometry.computeBoundingSphere();
+  geometry.computeBoundingBox();
+  const mesh = new THREE.Mesh(geometry, makeMaterials(g));
+  return { mesh, faceElement, index, geometry: g, info: result.info, name: result.name, highlight: null };
+}
+
+function showModel(result) {
+  if (model) {
+    scene.remove(model.mesh);
+    model.mesh.geometry.dispose();
+    for (const m of model.mesh.material) { m.map?.dispose(); m.dispose(); }
+    clearHighlight();
+  }
+  model = buildModel(result);
+  scene.add(model.mesh);
+  fitView();
+  renderInfo();
+  $('model-name').textContent = result.name;
+  document.body.dataset.model = result.name;
+}
+
+function fitView() {
+  if (!model) return;
+  const box = model.mesh.geometry.boundingBox;
+  const sphere = model.mesh.geometry.boundingSphere;
+  const center = sphere.center, r = Math.max(sphere.radius, 1e-6);
+  const dist = r / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2)) * 1.1;
+  const dir = new THREE.Vector3(0.6, 0.45, 1).normalize();
+  camera.position.copy(center).addScaledVector(dir, dist);
+  camera.near = dist / 100;
+  camera.far = dist * 100;
+  camera.updateProjectionMatrix();
+  controls.target.copy(center);
+  controls.update();
+  grid.position.set(center.x, box.min.y, center.z);
+  grid.scale.setScalar(Math.max(r, 1e-6) / 2.5);
+}
+
+// ---- picking and highlight --------------------------------------------------------------------
+const raycaster = new THREE.Raycaster();
+let downAt = null;
+renderer.domElement.addEventListener('pointerdown', (e) => { downAt = [e.clientX, e.clientY]; });
+renderer.domElement.addEventListener('pointerup', (e) => {
+  if (!downAt || Math.hypot(e.clientX - downAt[0], e.clientY - downAt[1]) > 4 || !model) return;
+  const rect = renderer.domElement.getBoundingClientRect();
+  const ndc = new THREE.Vector2(((e.clientX - rect.left) / rect.width) * 2 - 1, -((e.clientY - rect.top) / rect.height) * 2 + 1);
+  raycaster.setFromCamera(ndc, camera);
+  const hit = raycaster.intersectObject(model.mesh, false)[0];
+  if (hit) selectElement(model.faceElement[hit.faceIndex]);
+  else selectElement(-1);
+});
+
+function clearHighlight() {
+  if (model?.highlight) {
+    scene.remove(model.highlight);
+    model.highlight.geometry.dispose();
+    model.highlight.material.dispose();
+    model.highlight = null;
+  }
+}
+
+function selectElement(id) {
+  if (!model) return;
+  clearHighlight();
+  document.querySelectorAll('#element-list li.selected').forEach((li) => li.classList.remove('selected'));
+  if (id < 0) {
+    $('selection').textContent = 'Nothing selected.';
+    document.body.dataset.selected = '';
+    return;
+  }
+  const tris = [];
+  for (let k = 0; k < model.faceElement.length; ++k) if (model.faceElement[k] === id) tris.push(k);
+  const idx = new Uint32Array(tris.length * 3);
+  tris.forEach((k, j) => idx.set(model.index.subarray(3 * k, 3 * k + 3), 3 * j));
+  const geo = new THREE.BufferGeometry();
+  geo.setAttribute('position', model.mesh.geometry.getAttribute('position'));
+  geo.setIndex(new THREE.BufferAttribute(idx, 1));
+  const mat = new THREE.MeshBasicMaterial({ color: 0xe8a33d, transparent: true, opacity: 0.55, side: THREE.DoubleSide,
+    depthTest: true, polygonOffset: true, polygonOffsetFactor: -2, polygonOffsetUnits: -2 });
+  model.highlight = new THREE.Mesh(geo, mat);
+  scene.add(model.highlight);
+  const name = model.geometry.elementNames[id] ?? `element ${id}`;
+  $('selection').textContent = `${name} (id ${id}, ${tris.length} triangles)`;
+  document.body.dataset.selected = name;
+  const li = document.querySelector(`#element-list li[data-id="${id}"]`);
+  if (li) li.classList.add('selected');
+}
+
+// ---- panels -------------------------------------------------------------------------------------
+function renderInfo() {
+  const i = model.info;
+  const fmt = (v) => (Math.abs(v) >= 1000 || Math.abs(v) < 0.01 ? v.toExponential(2) : v.toFixed(3));
+  const rows = [
+    ['Model', model.name],
+    ['Vertices', i.vertices.toLocaleString('en')],
+    ['Triangles', i.triangles.toLocaleString('en')],
+    ['Elements', i.elements.length.toLocaleString('en')],
+    ['Closed', i.closed ? 'yes' : `no (${i.boundary_edges} boundary edges, ${i.boundary_loops} loops)`],
+    ['Manifold', i.manifold ? 'yes' : `no (${i.non_manifold_edges} edges, ${i.non_manifold_vertices} vertices)`],
+    ['Size', i.bounds.max.map((m, k) => fmt(m - i.bounds.min[k])).join(' × ')],
+    ['Materials', i.materials.length ? i.materials.join(', ') : 'none'],
+  ];
+  const dl = $('info-list');
+  dl.replaceChildren(...rows.flatMap(([k, v]) => {
+    const dt = document.createElement('dt'); dt.textContent = k;
+    const dd = document.createElement('dd'); dd.textContent = v;
+    return [dt, dd];
+  }));
+  const list = $('element-list');
+  const shown = i.elements.slice(0, 500);
+  list.replaceChildren(...shown.map((el) => {
+    const li = document.createElement('li');
+    li.textContent = `${el.name} (${el.triangles})`;
+    li.dataset.id = el.id;
+    li.addEventListener('click', () => selectElement(el.id));
+    return li;
+  }));
+  if (i.elements.length > shown.length) {
+    const li = document.createElement('li');
+    li.textContent = `… ${i.elements.length - shown.length} more`;
+    list.appendChild(li);
+  }
+  $('selection').textContent = 'Click the model to pick an element.';
+  $('tet-result').textContent = '';
+}
+
+document.querySelectorAll('.tabs button').forEach((b) => b.addEventListener('click', () => {
+  document.querySelectorAll('.tabs button').forEach((x) => x.setAttribute('aria-selected', String(x === b)));
+  document.querySelectorAll('.tab-panel').forEach((p) => { p.hidden = p.dataset.panel !== b.dataset.tab; });
+}));
+
+// ---- errors ---------------------------------------------------------------------------------
+function showError(message) {
+  $('error-text').textContent = message;
+  $('error').hidden = false;
+  document.body.dataset.error = message;
+}
+$('error-close').addEventListener('click', () => { $('error').hidden = true; });
+
+// ---- loading ----------------------------------------------------------------------------------
+async function loadFile(file) {
+  const ext = file.name.split('.').pop().toLowerCase();
+  if (!SUPPORTED.includes(ext)) {
+    showError(`${file.name}: unsupported file type (supported: ${SUPPORTED.map((e) => '.' + e).join(' ')})`);
+    return;
+  }
+  let bytes;
+  try {
+    bytes = await file.arrayBuffer();
+  } catch (e) {
+    showError(`${file.name}: cannot read the file (${e.message})`);
+    return;
+  }
+  const keep = bytes.slice(0);
+  try {
+    const result = await client.call('load', { bytes, name: file.name }, [bytes]);
+    currentSource = { kind: 'file', name: file.name, bytes: keep };
+    $('error').hidden = true;
+    showModel(result);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+}
+
+async function loadSample(name) {
+  try {
+    const result = await client.call('sample', { name });
+    currentSource = { kind: 'sample', name };
+    showModel(result);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+}
+
+$('open-button').addEventListener('click', () => $('file-input').click());
+$('file-input').addEventListener('change', (e) => {
+  const f = e.target.files[0];
+  if (f) loadFile(f);
+  e.target.value = '';
+});
+$('sample-select').addEventListener('change', (e) => loadSample(e.target.value));
+$('fit-button').addEventListener('click', fitView);
+$('wireframe-toggle').addEventListener('change', (e) => {
+  wireframe = e.target.checked;
+  if (model) for (const m of model.mesh.material) m.wireframe = wireframe;
+});
+$('export-button').addEventListener('click', async () => {
+  if (!model) return;
+  try {
+    const base = model.name.replace(/\.[^.]+$/, '') || 'model';
+    const { bytes, fileName } = await client.call('export', { fileName: `${base}.glb` });
+    const url = URL.createObjectURL(new Blob([bytes], { type: 'model/gltf-binary' }));
+    const a = Object.assign(document.createElement('a'), { href: url, download: fileName });
+    document.body.appendChild(a);
+    a.click();
+    a.remove();
+    setTimeout(() => URL.revokeObjectURL(url), 10000);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});
+$('tet-button').addEventListener('click', async () => {
+  const quality = Number($('tet-quality').value);
+  const maxVolume = Number($('tet-volume').value);
+  $('tet-result').textContent = '';
+  try {
+    const s = await client.call('tetrahedralize', { quality, maxVolume });
+    $('tet-result').textContent = `${s.tets.toLocaleString('en')} tets, ${s.points.toLocaleString('en')} points\n` +
+      `dihedral angles ${s.min_dihedral_deg.toFixed(1)}°–${s.max_dihedral_deg.toFixed(1)}°\nvolume ${s.volume.toPrecision(5)}`;
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});
+
+// Drag and drop anywhere on the page; the viewport shows where it lands.
+for (const type of ['dragenter', 'dragover']) {
+  window.addEventListener(type, (e) => { e.preventDefault(); viewport.classList.add('dragging'); });
+}
+window.addEventListener('dragleave', (e) => { if (e.target === document.documentElement || !e.relatedTarget) viewport.classList.remove('dragging'); });
+window.addEventListener('drop', (e) => {
+  e.preventDefault();
+  viewport.classList.remove('dragging');
+  const f = e.dataTransfer?.files?.[0];
+  if (f) loadFile(f);
+});
+
+// Hooks for automated tests and embedding pages: where an element appears on screen (CSS pixels,
+// relative to the canvas), or null when it is not in the view.
+window.formwerkApp = {
+  elementScreenPosition(id) {
+    if (!model) return null;
+    const pos = model.mesh.geometry.getAttribute('position');
+    const c = new THREE.Vector3(), p = new THREE.Vector3();
+    let n = 0;
+    for (let k = 0; k < model.faceElement.length; ++k) {
+      if (model.faceElement[k] !== id) continue;
+      for (let j = 0; j < 3; ++j) c.add(p.fromBufferAttribute(pos, model.index[3 * k + j]));
+      n += 3;
+    }
+    if (!n) return null;
+    c.divideScalar(n).project(camera);
+    if (Math.abs(c.x) > 1 || Math.abs(c.y) > 1) return null;
+    const rect = renderer.domElement.getBoundingClientRect();
+    return { x: (c.x + 1) / 2 * rect.width, y: (1 - c.y) / 2 * rect.height };
+  },
+};
+
+// ---- start ------------------------------------------------------------------------------------
+(async () => {
+  try {
+    const { samples } = await client.call('init');
+    const select = $('sample-select');
+    select.replaceChildren(...samples.map((s) => Object.assign(document.createElement('option'), { value: s, textContent: s })));
+    const initial = new URLSearchParams(location.search).get('sample') || 'tree';
+    select.value = samples.includes(initial) ? initial : samples[0];
+    await loadSample(select.value);
+  } catch (e) {
+    showError(`Formwerk could not start: ${e.message}`);
+  } finally {
+    document.body.dataset.ready = '1';
+  }
+})();
