@@ -250,6 +250,27 @@ TEST(Io, MalformedPlyGivesErrors) {
   EXPECT_THROW(read_mesh(truncated, "t.ply"), Error);
 }
 
+// Found by fuzz_ply: a float list count of NaN was converted to an integer (undefined behaviour).
+TEST(Io, PlyNanListCountIsRejected) {
+  std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                       "property float z\nelement face 1\nproperty list float int vertex_indices\nend_header\n";
+  std::vector<uint8_t> b(header.begin(), header.end());
+  float v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const uint8_t* vp = reinterpret_cast<const uint8_t*>(v);
+  b.insert(b.end(), vp, vp + sizeof(v));
+  float nan = std::nanf("");
+  const uint8_t* np = reinterpret_cast<const uint8_t*>(&nan);
+  b.insert(b.end(), np, np + 4);
+  b.insert(b.end(), 12, 0);
+  EXPECT_THROW(read_mesh(b, "nan.ply"), Error);
+}
+
+// Found by fuzz_ply: an element with no properties and a count of 9e18 looped for minutes.
+TEST(Io, PlyHugeCountWithoutPropertiesIsQuick) {
+  EXPECT_TRUE(RejectsWithError("ply\nformat ascii 1.0\nelement junk 9000000000000000000\nend_header\n", "a.ply"));
+  EXPECT_TRUE(RejectsWithError("ply\nformat ascii 1.0\nelement junk 555555555555555555555\nend_header\n", "a.ply"));
+}
+
 TEST(Io, MalformedStlOffGltfGiveErrors) {
   EXPECT_TRUE(RejectsWithError("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid\n", "a.stl"));
   EXPECT_TRUE(RejectsWithError(std::string(84, '\0'), "a.stl"));  // binary, zero triangles

@@ -272,7 +272,7 @@ struct Reader {
       idx.resize(ind.count());
       for (size_t i = 0; i < ind.count(); ++i) {
         double v = ind.get(i, 0);
-        if (v < 0 || v >= double(nv)) throw Error(file + ": index " + std::to_string(v) + " is out of range");
+        if (!(v >= 0 && v < double(nv))) throw Error(file + ": index " + std::to_string(v) + " is out of range");
         idx[i] = uint32_t(v);
       }
     } else {

@@ -176,6 +176,8 @@ Mesh read_ply(const uint8_t* data, size_t size, const std::string& filename) {
     }
     if (is_face && iface < 0) throw Error(filename + ": PLY faces lack a vertex_indices list");
 
+    // An element without properties has no data, whatever its count claims.
+    if (e.props.empty()) continue;
     std::vector<double> scalar(e.props.size());
     std::vector<uint32_t> poly;
     for (size_t r = 0; r < e.count; ++r) {
@@ -183,12 +185,12 @@ Mesh read_ply(const uint8_t* data, size_t size, const std::string& filename) {
         const Property& p = e.props[k];
         if (p.is_list) {
           double cnt = format == ascii ? (s.skip_space(), double(s.integer("a list count"))) : bin.read(p.count_type);
-          if (cnt < 0 || cnt > 1e6) throw Error(filename + ": PLY list length " + std::to_string(cnt) + " is invalid");
+          if (!(cnt >= 0 && cnt <= 1e6) || cnt != double(size_t(cnt))) throw Error(filename + ": PLY list length " + std::to_string(cnt) + " is invalid");
           if (is_face && int(k) == iface) poly.clear();
           for (size_t j = 0; j < size_t(cnt); ++j) {
             double x = format == ascii ? (s.skip_space(), s.number("a list item")) : bin.read(p.type);
             if (is_face && int(k) == iface) {
-              if (x < 0 || x >= 4294967295.0 || x != double(uint64_t(x)))
+              if (!(x >= 0 && x < 4294967295.0) || x != double(uint64_t(x)))
                 throw Error(filename + ": PLY face index " + std::to_string(x) + " is invalid");
               poly.push_back(uint32_t(x));
             }

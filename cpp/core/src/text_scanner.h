@@ -1,5 +1,6 @@
 // Internal: a bounds-checked line/token scanner over a byte range, shared by the text readers.
 #pragma once
+#include <cerrno>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
@@ -69,8 +70,10 @@ class TextScanner {
     std::string t = token();
     if (t.empty()) fail(std::string("expected ") + what + " but the line ended");
     char* endp = nullptr;
+    errno = 0;
     long long v = std::strtoll(t.c_str(), &endp, 10);
     if (endp != t.c_str() + t.size()) fail(std::string("expected ") + what + ", found '" + t + "'");
+    if (errno == ERANGE) fail(std::string(what) + " '" + t + "' is out of range");
     return v;
   }
   [[noreturn]] void fail(const std::string& message) const {

@@ -1,0 +1,139 @@
+// CLI tests: run build/native/bin/formwerk as a user would and check JSON, files and exit codes.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, writeFileSync, readFileSync, existsSync, readdirSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
+const bin = join(root, 'build', 'native', 'bin', 'formwerk');
+const dir = mkdtempSync(join(tmpdir(), 'formwerk-cli-'));
+
+function run(...args) {
+  const r = spawnSync(bin, args, { encoding: 'utf8', timeout: 120000 });
+  return { code: r.status, out: r.stdout, err: r.stderr, signal: r.signal };
+}
+function json(...args) {
+  const r = run(...args);
+  assert.equal(r.code, 0, `formwerk ${args.join(' ')} failed: ${r.err}`);
+  return JSON.parse(r.out);
+}
+function file(name, content) {
+  const p = join(dir, name);
+  writeFileSync(p, content);
+  return p;
+}
+
+const OBJ_GROUPS = 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\ng base\nf 1 2 3\nf 1 3 4\ng apex\nf 1 2 5\n';
+
+test('--help lists the subcommands and exits 0', () => {
+  const r = run('--help');
+  assert.equal(r.code, 0);
+  for (const c of ['info', 'convert', 'tetra', 'sample']) assert.match(r.out, new RegExp(`formwerk ${c}`));
+});
+
+test('info reports an OBJ with groups by element name', () => {
+  const j = json('info', file('groups.obj', OBJ_GROUPS));
+  assert.equal(j.vertices, 5);
+  assert.equal(j.triangles, 3);
+  assert.deepEqual(j.elements.map((e) => [e.name, e.triangles]), [['base', 2], ['apex', 1]]);
+  assert.equal(j.closed, false);
+  assert.equal(j.manifold, true);
+  assert.deepEqual(j.bounds.min, [0, 0, 0]);
+  assert.deepEqual(j.bounds.max, [1, 1, 1]);
+});
+
+test('info reads every format; a multi-node GLB reports its nodes as elements', () => {
+  const temple = join(dir, 'temple.glb');
+  assert.equal(run('sample', 'temple', '-o', temple).code, 0);
+  const t = json('info', temple);
+  assert.equal(t.elements.length, 20);
+  assert.ok(t.elements.some((e) => e.name === 'column_7'));
+  assert.ok(t.elements.some((e) => e.name === 'roof'));
+  for (const ext of ['obj', 'stl', 'gltf']) {
+    const out = join(dir, `temple.${ext}`);
+    assert.equal(run('convert', temple, out).code, 0, ext);
+    const j = json('info', out);
+    assert.equal(j.triangles, t.triangles, ext);
+    if (ext !== 'stl') assert.deepEqual(j.elements.map((e) => e.name), t.elements.map((e) => e.name), ext);
+  }
+  const ply = file('tri.ply', 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n' +
+    'element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n');
+  assert.equal(json('info', ply).triangles, 1);
+  const off = file('tri.off', 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n');
+  assert.equal(json('info', off).triangles, 1);
+});
+
+test('convert can repair, segment and normalise', () => {
+  // Two disjoint triangles and a duplicate of the first.
+  const src = file('soup.obj', 'v 0 0 0\nv 4 0 0\nv 0 2 0\nv 10 0 0\nv 11 0 0\nv 10 1 0\nf 1 2 3\nf 4 5 6\nf 3 2 1\n');
+  const out = join(dir, 'soup.glb');
+  assert.equal(run('convert', src, out, '--repair', '--segment', '--normalize').code, 0);
+  const j = json('info', out);
+  assert.equal(j.triangles, 2);
+  assert.deepEqual(j.elements.map((e) => e.name), ['component_0', 'component_1']);
+  assert.ok(Math.abs(j.bounds.max[0] - 1) < 1e-6 && Math.abs(j.bounds.min[0]) < 1e-6);
+});
+
+test('tetra reports points, tets and the minimum dihedral angle, and writes outputs', () => {
+  const torus = join(dir, 'torus.obj');
+  assert.equal(run('sample', 'torus', '-o', torus).code, 0);
+  const j = json('tetra', torus, '--quality', '1.5', '-o', join(dir, 'torus.vtk'));
+  assert.ok(j.tets > 1000);
+  assert.ok(j.points >= 2048);
+  assert.ok(j.min_dihedral_deg > 0 && j.min_dihedral_deg < 70.6);
+  assert.ok(Math.abs(j.volume - 2.4) < 0.05, `volume ${j.volume}`);
+  const vtk = readFileSync(join(dir, 'torus.vtk'), 'utf8');
+  assert.match(vtk, new RegExp(`CELLS ${j.tets} ${5 * j.tets}`));
+  const s = json('tetra', torus, '--max-volume', '0.01', '-o', join(dir, 'torus-boundary.glb'));
+  assert.ok(s.tets >= 240, 'max volume 0.01 needs at least volume / 0.01 tets');
+  assert.equal(json('info', join(dir, 'torus-boundary.glb')).closed, true);
+});
+
+test('bad input exits with code 2 and one line on stderr, never a crash', () => {
+  const cases = [
+    ['info', file('empty.obj', '')],
+    ['info', file('empty.ply', '')],
+    ['info', file('empty.stl', '')],
+    ['info', file('empty.off', '')],
+    ['info', file('empty.gltf', '')],
+    ['info', file('empty.glb', '')],
+    ['info', file('bad.obj', 'v 0 0 0\nf 1 2 3\n')],
+    ['info', file('nan.obj', 'v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n')],
+    ['info', file('bad.ply', 'ply\nformat ascii 1.0\nelement vertex 99999999999\nend_header\n')],
+    ['info', file('bad.stl', 'x'.repeat(300))],
+    ['info', file('bad.off', 'OFF\n1 1 0\n0 0 0\n3 0 0 5\n')],
+    ['info', file('bad.gltf', '{"asset": {"version": "2.0"}, "meshes": [{}]')],
+    ['info', file('bad.glb', 'glTF\u0002\u0000\u0000\u0000garbage')],
+    ['info', join(dir, 'missing.obj')],
+    ['info', file('model.fbx', 'x')],
+    ['info'],
+    ['frobnicate'],
+    ['tetra', file('open.obj', 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n')],
+    ['tetra', join(dir, 'torus.obj'), '--quality', '0.2'],
+    ['tetra', join(dir, 'torus.obj'), '--quality', 'abc'],
+    ['tetra', join(dir, 'torus.obj'), '--max-volume', '1e-15'],
+    ['convert', join(dir, 'torus.obj'), join(dir, 'out.ply')],
+    ['sample', 'castle', '-o', join(dir, 'castle.glb')],
+    ['info', join(dir, 'torus.obj'), '--bogus'],
+  ];
+  for (const args of cases) {
+    const r = run(...args);
+    assert.equal(r.signal, null, `formwerk ${args.join(' ')} was killed by ${r.signal}`);
+    assert.equal(r.code, 2, `formwerk ${args.join(' ')} exited ${r.code}: ${r.err}`);
+    const lines = r.err.trim().split('\n');
+    assert.ok(args.length === 0 || lines.length >= 1);
+    assert.match(lines[0], /^formwerk: /, `formwerk ${args.join(' ')}: ${r.err}`);
+  }
+  assert.equal(existsSync(join(dir, 'castle.glb')), false);
+});
+
+test('outputs are written atomically: a failed write leaves no file behind', () => {
+  const target = join(dir, 'no-such-folder', 'x.glb');
+  const r = run('convert', join(dir, 'torus.obj'), target);
+  assert.equal(r.code, 2);
+  assert.match(r.err, /cannot write/);
+  assert.deepEqual(readdirSync(dir).filter((f) => f.includes('tmp-formwerk')), []);
+});

@@ -1,0 +1,29 @@
+// Compile-only check of the hand-written declarations (tsc --noEmit --strict): every API call a web
+// page makes must type-check, and misuse must not (see the @ts-expect-error lines).
+import { createFormwerk, Formwerk, FormwerkMesh, MeshInfo, MeshGeometry, TetStats } from '../../wasm_bindings/formwerk.js';
+
+async function main(): Promise<void> {
+  const fw: Formwerk = await createFormwerk({ wasmBinary: new Uint8Array(0) });
+  const names: string[] = fw.sampleNames();
+  const mesh: FormwerkMesh = fw.loadMesh(new Uint8Array([1, 2, 3]), 'a.obj');
+  const info: MeshInfo = mesh.info();
+  const closed: boolean = info.closed;
+  const firstName: string = info.elements[0].name;
+  const g: MeshGeometry = mesh.geometry();
+  const positions: Float32Array = g.positions;
+  const uvs: Float32Array | null = g.uvs;
+  const glb: Uint8Array = mesh.toGLB();
+  const obj: Uint8Array = fw.sample(names[0]).export('x.obj');
+  const { stats, boundary } = fw.tetrahedralize(mesh, { quality: 1.5, maxVolume: 0.01 });
+  const tets: number = (stats as TetStats).tets;
+  boundary.delete();
+  mesh.delete();
+  // @ts-expect-error the file name is required
+  fw.loadMesh(new Uint8Array(0));
+  // @ts-expect-error quality is a number
+  fw.tetrahedralize(mesh, { quality: 'high' });
+  // @ts-expect-error handles cannot be constructed directly
+  new FormwerkMesh();
+  void [closed, firstName, positions, uvs, glb, obj, tets];
+}
+void main;

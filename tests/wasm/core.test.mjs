@@ -1,0 +1,107 @@
+// The core through the wasm build under Node: the same readers, repair checks, tetrahedralisation
+// and errors as natively, through the JS wrapper (formwerk.js) that web pages use.
+import { test, before } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { join, resolve } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
+const wasmDir = join(root, 'build', 'wasm');
+let fw;
+
+before(async () => {
+  // The ES-module loader expects CommonJS globals under Node.
+  globalThis.require = createRequire(import.meta.url);
+  globalThis.__dirname = wasmDir;
+  const { createFormwerk } = await import(pathToFileURL(join(wasmDir, 'formwerk.js')).href);
+  fw = await createFormwerk({ wasmBinary: readFileSync(join(wasmDir, 'formwerk.wasm')) });
+});
+
+const enc = (s) => new TextEncoder().encode(s);
+const OBJ = 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\ng a\nf 1 3 2\nf 1 2 4\ng b\nf 1 4 3\nf 2 3 4\n';
+
+test('OBJ groups become elements; a tetrahedron is closed', () => {
+  const m = fw.loadMesh(enc(OBJ), 'tet.obj');
+  const info = m.info();
+  assert.equal(info.triangles, 4);
+  assert.deepEqual(info.elements.map((e) => e.name), ['a', 'b']);
+  assert.equal(info.closed, true);
+  assert.equal(info.oriented, true);
+  m.delete();
+  assert.throws(() => m.info(), /deleted/);
+});
+
+test('every sample converts to GLB and reads back identically', () => {
+  for (const name of fw.sampleNames()) {
+    const s = fw.sample(name);
+    const glb = s.toGLB();
+    assert.equal(new TextDecoder().decode(glb.subarray(0, 4)), 'glTF');
+    const back = fw.loadMesh(glb, `${name}.glb`);
+    assert.deepEqual(back.info(), s.info(), name);
+    back.delete();
+    s.delete();
+  }
+});
+
+test('geometry arrays are JS-owned copies with consistent sizes', () => {
+  const tree = fw.sample('tree');
+  const g = tree.geometry();
+  const nv = g.positions.length / 3, nt = g.indices.length / 3;
+  assert.equal(g.normals.length, 3 * nv);
+  assert.equal(g.uvs.length, 2 * nv);
+  assert.equal(g.elementIds.length, nt);
+  assert.ok(g.indices.every((i) => i < nv));
+  assert.ok(g.elementIds.every((e) => e < g.elementNames.length));
+  assert.equal(g.textures.length, 1);
+  assert.equal(g.textures[0].rgba.length, g.textures[0].width * g.textures[0].height * 4);
+  assert.ok(g.materials.some((m) => m.alpha_mask && m.texture === 0));
+  tree.delete();
+  // Copies survive the handle and later heap growth.
+  const big = fw.sample('torus');
+  for (let i = 0; i < 5; ++i) fw.sample('temple').delete();
+  assert.equal(g.positions.length / 3, nv);
+  big.delete();
+});
+
+test('STL, PLY and OFF read under wasm as natively', () => {
+  const stl = 'solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n';
+  assert.equal(fw.loadMesh(enc(stl), 't.stl').info().triangles, 1);
+  const ply = 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n' +
+    'element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n';
+  assert.equal(fw.loadMesh(enc(ply), 't.ply').info().vertices, 3);
+  assert.equal(fw.loadMesh(enc('OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n'), 't.off').info().triangles, 1);
+  const objBytes = fw.sample('facade').export('facade.obj');
+  const back = fw.loadMesh(objBytes, 'facade.obj');
+  assert.equal(back.info().elements.length, 26);
+});
+
+test('malformed input throws a JS Error with the reader message', () => {
+  const bad = [
+    ['', 'e.obj', /empty/], ['v 0 0 0\nf 1 2 3\n', 'x.obj', /out of range/], ['ply\n', 'x.ply', /header/],
+    ['x'.repeat(200), 'x.stl', /STL/], ['OFF\n3 9 0\n', 'x.off', /OFF/], ['{', 'x.gltf', /glTF/],
+    ['glTFxxxxxxxxxxxx', 'x.glb', /glTF|GLB/], ['abc', 'x.fbx', /unsupported file type/],
+  ];
+  for (const [text, name, re] of bad) {
+    assert.throws(() => fw.loadMesh(enc(text), name), (e) => e instanceof Error && re.test(e.message), name);
+  }
+  assert.throws(() => fw.loadMesh('not bytes', 'x.obj'), TypeError);
+  assert.throws(() => fw.sample('castle'), /unknown sample/);
+});
+
+test('tetrahedralisation in wasm: cube volume, open mesh rejected', () => {
+  const cube = fw.loadMesh(fw.sample('facade').export('f.stl'), 'f.stl');
+  assert.throws(() => fw.tetrahedralize(cube), /intersects itself/); // windows touch the wall
+  const box = fw.loadMesh(enc('v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n' +
+    'f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n'), 'box.obj');
+  const { stats, boundary } = fw.tetrahedralize(box, { quality: 1.414, maxVolume: 0.001 });
+  assert.ok(stats.tets > 1000);
+  assert.ok(Math.abs(stats.volume - 1) < 1e-9);
+  assert.ok(stats.min_dihedral_deg > 0);
+  assert.equal(boundary.info().closed, true);
+  boundary.delete();
+  const open = fw.loadMesh(enc('v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n'), 'open.obj');
+  assert.throws(() => fw.tetrahedralize(open), /not closed/);
+  assert.throws(() => fw.tetrahedralize(box, { quality: 0.3 }), /quality/);
+});
