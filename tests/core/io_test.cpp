@@ -213,6 +213,20 @@ TEST(Io, GltfNodeTransformsAreApplied) {
   }
 }
 
+TEST(Io, FilesWithoutElementsAreSplitIntoConnectedComponents) {
+  // Two separate triangles, no groups: two elements named after the file.
+  const char* obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 0 0\nv 6 0 0\nv 5 1 0\nf 1 2 3\nf 4 5 6\n";
+  Mesh m = read_mesh(bytes(obj), "dir/pair.obj");
+  EXPECT_EQ(m.element_names, (std::vector<std::string>{"pair_0", "pair_1"}));
+  EXPECT_EQ(m.element_ids, (std::vector<uint32_t>{0, 1}));
+  // A single piece keeps the plain file name; STL soups are welded first, so a closed solid is one.
+  Mesh t = read_mesh(write_mesh(tetrahedron(), MeshFormat::stl), "solid.stl");
+  EXPECT_EQ(t.element_names, (std::vector<std::string>{"solid"}));
+  // Named groups are kept as they are, even when a group has several pieces.
+  Mesh g = read_mesh(bytes(std::string("g both\n") + obj), "g.obj");
+  EXPECT_EQ(g.element_names, (std::vector<std::string>{"both"}));
+}
+
 TEST(Io, FormatFromExtension) {
   EXPECT_EQ(format_from_filename("a/B.GLB"), MeshFormat::glb);
   EXPECT_EQ(format_from_filename("x.obj"), MeshFormat::obj);

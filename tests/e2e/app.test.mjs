@@ -171,6 +171,38 @@ test('a malformed file shows an error and keeps the current model', async () => 
   await page.click('#error-close');
 });
 
+test('the Open button reads a file and the wireframe toggle changes the rendering', async () => {
+  const stl = 'solid t\n' + [[0, 0, 0, 1, 0, 0, 0, 1, 0], [0, 0, 0, 0, 1, 0, 0, 0, 1], [0, 0, 0, 0, 0, 1, 1, 0, 0], [1, 0, 0, 0, 0, 1, 0, 1, 0]]
+    .map((f) => `facet normal 0 0 0\nouter loop\n${[0, 3, 6].map((i) => `vertex ${f[i]} ${f[i + 1]} ${f[i + 2]}`).join('\n')}\nendloop\nendfacet\n`).join('') + 'endsolid t\n';
+  await page.setInputFiles('#file-input', { name: 'tet.stl', mimeType: 'model/stl', buffer: Buffer.from(stl) });
+  await page.waitForFunction(() => document.body.dataset.model === 'tet.stl', null, { timeout: 20000 });
+  assert.match(await page.locator('#info-list').innerText(), /Triangles\s+4/);
+  await page.waitForTimeout(300);
+  const solid = await canvasStats();
+  await page.check('#wireframe-toggle');
+  await page.waitForTimeout(300);
+  await page.screenshot({ path: join(shots, 'wireframe.png') });
+  const wire = await canvasStats();
+  assert.ok(wire.model < solid.model * 0.6, `wireframe covers ${wire.model} vs solid ${solid.model}`);
+  await page.uncheck('#wireframe-toggle');
+  // Back to the boxes for the export test.
+  await dropFile('boxes.obj', CUBE_OBJ);
+  await page.waitForFunction(() => document.body.dataset.model === 'boxes.obj', null, { timeout: 20000 });
+});
+
+test('every built-in sample renders', async () => {
+  for (const name of ['facade', 'temple', 'torus']) {
+    await page.selectOption('#sample-select', name);
+    await page.waitForFunction((n) => document.body.dataset.model === n, name, { timeout: 20000 });
+    await page.waitForTimeout(400);
+    await page.screenshot({ path: join(shots, `${name}.png`) });
+    const s = await canvasStats();
+    assert.ok(s.model > 0.05, `${name} covers only ${(s.model * 100).toFixed(1)}% of the view`);
+  }
+  await dropFile('boxes.obj', CUBE_OBJ);
+  await page.waitForFunction(() => document.body.dataset.model === 'boxes.obj', null, { timeout: 20000 });
+});
+
 test('export downloads a GLB of the current model', async () => {
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-button')]);
   assert.equal(download.suggestedFilename(), 'boxes.glb');

@@ -25,25 +25,14 @@
 #include <map>
 
 #include "formwerk/core/io.h"
+#include "formwerk/core/transform.h"
 #include "text_scanner.h"
 
 namespace formwerk {
 
 namespace {
 
-using M4 = std::array<double, 16>;  // column-major
-
-M4 identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
-M4 mul(const M4& a, const M4& b) {
-  M4 r{};
-  for (int c = 0; c < 4; ++c)
-    for (int rr = 0; rr < 4; ++rr) {
-      double s = 0;
-      for (int k = 0; k < 4; ++k) s += a[k * 4 + rr] * b[c * 4 + k];
-      r[c * 4 + rr] = s;
-    }
-  return r;
-}
+using M4 = Mat4;
 
 M4 node_matrix(const tinygltf::Node& n) {
   if (n.matrix.size() == 16) {
@@ -51,7 +40,7 @@ M4 node_matrix(const tinygltf::Node& n) {
     for (int i = 0; i < 16; ++i) m[i] = n.matrix[i];
     return m;
   }
-  M4 t = identity(), r = identity(), s = identity();
+  M4 t = identity_matrix(), r = identity_matrix(), s = identity_matrix();
   if (n.translation.size() == 3)
     for (int k = 0; k < 3; ++k) t[12 + k] = n.translation[k];
   if (n.rotation.size() == 4) {
@@ -67,7 +56,7 @@ M4 node_matrix(const tinygltf::Node& n) {
   }
   if (n.scale.size() == 3)
     for (int k = 0; k < 3; ++k) s[k * 5] = n.scale[k];
-  return mul(t, mul(r, s));
+  return multiply(t, multiply(r, s));
 }
 
 // Bounds-checked access to accessor data as doubles (normalised integers mapped to [0,1] / [-1,1]).
@@ -307,7 +296,7 @@ struct Reader {
     if (on_path[node_index]) throw Error(file + ": the node hierarchy has a cycle");
     on_path[node_index] = true;
     const tinygltf::Node& node = model.nodes[node_index];
-    M4 world = mul(parent, node_matrix(node));
+    M4 world = multiply(parent, node_matrix(node));
     if (node.mesh >= 0) {
       if (node.mesh >= int(model.meshes.size())) throw Error(file + ": a node refers to a missing mesh");
       const tinygltf::Mesh& gm = model.meshes[node.mesh];
@@ -365,7 +354,7 @@ Mesh read_gltf(const uint8_t* data, size_t size, const std::string& filename, bo
     for (size_t i = 0; i < model.nodes.size(); ++i)
       if (!is_child[i]) roots.push_back(int(i));
   }
-  for (int n : roots) r.visit(n, identity(), on_path);
+  for (int n : roots) r.visit(n, identity_matrix(), on_path);
   if (r.mesh.triangles.empty()) throw Error(filename + ": the glTF file contains no triangles");
   // Element names must be unique for the user to tell them apart.
   std::map<std::string, int> seen;

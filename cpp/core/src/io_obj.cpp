@@ -31,6 +31,7 @@ Mesh read_obj(const uint8_t* data, size_t size, const std::string& filename) {
   int64_t current_material = -1;
   std::string pending_name = detail::file_stem(filename);
   bool any_uv_face = false, any_normal_face = false;
+  bool named_any = false;  // any `o` or `g` statement: otherwise elements are connected components
 
   auto element_id = [&]() -> uint32_t {
     if (current_element < 0) {
@@ -122,6 +123,7 @@ Mesh read_obj(const uint8_t* data, size_t size, const std::string& filename) {
     } else if (kw == "o" || kw == "g") {
       std::string name = s.rest_of_line();
       pending_name = name.empty() ? detail::file_stem(filename) : name;
+      named_any = true;
       current_element = -1;
     } else if (kw == "usemtl") {
       std::string name = s.rest_of_line();
@@ -146,6 +148,10 @@ Mesh read_obj(const uint8_t* data, size_t size, const std::string& filename) {
     s.next_line();
   }
   if (mesh.triangles.empty()) throw Error(filename + ": the OBJ file contains no faces");
+  if (!named_any) {
+    mesh.element_ids.clear();
+    mesh.element_names.clear();
+  }
   if (!any_uv_face) mesh.uvs.clear();
   if (!any_normal_face) mesh.normals.clear();
   if (mesh.materials.empty()) mesh.material_ids.clear();
@@ -158,6 +164,7 @@ Mesh read_obj(const uint8_t* data, size_t size, const std::string& filename) {
     }
   }
   check_consistent(mesh);
+  if (!named_any) detail::default_elements(mesh, filename);
   return mesh;
 }
 

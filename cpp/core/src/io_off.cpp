@@ -60,8 +60,7 @@ Mesh read_off(const uint8_t* data, size_t size, const std::string& filename) {
     s.next_line();  // optional face colour
   }
   if (mesh.triangles.empty()) throw Error(filename + ": the OFF file contains no faces");
-  mesh.element_names = {detail::file_stem(filename)};
-  mesh.element_ids.assign(mesh.triangle_count(), 0);
+  detail::default_elements(mesh, filename);
   check_consistent(mesh);
   return mesh;
 }

@@ -210,8 +210,7 @@ Mesh read_ply(const uint8_t* data, size_t size, const std::string& filename) {
     }
   }
   if (mesh.triangles.empty()) throw Error(filename + ": the PLY file contains no faces");
-  mesh.element_names = {detail::file_stem(filename)};
-  mesh.element_ids.assign(mesh.triangle_count(), 0);
+  detail::default_elements(mesh, filename);
   check_consistent(mesh);
   return mesh;
 }

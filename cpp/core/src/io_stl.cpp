@@ -115,8 +115,7 @@ Mesh read_stl(const uint8_t* data, size_t size, const std::string& filename) {
   else throw Error(filename + ": not a valid STL file (binary size does not match its triangle count "
                    "and it does not start with 'solid')");
   if (mesh.triangles.empty()) throw Error(filename + ": the STL file contains no triangles");
-  mesh.element_names = {detail::file_stem(filename)};
-  mesh.element_ids.assign(mesh.triangle_count(), 0);
+  detail::default_elements(mesh, filename);
   check_consistent(mesh);
   return mesh;
 }

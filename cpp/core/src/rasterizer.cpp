@@ -10,23 +10,6 @@
 
 namespace formwerk {
 
-Mat4 multiply(const Mat4& a, const Mat4& b) {
-  Mat4 r{};
-  for (int c = 0; c < 4; ++c)
-    for (int rr = 0; rr < 4; ++rr) {
-      double s = 0;
-      for (int k = 0; k < 4; ++k) s += a[k * 4 + rr] * b[c * 4 + k];
-      r[c * 4 + rr] = s;
-    }
-  return r;
-}
-
-std::array<double, 4> transform(const Mat4& m, const std::array<double, 4>& v) {
-  std::array<double, 4> r{};
-  for (int rr = 0; rr < 4; ++rr) r[rr] = m[rr] * v[0] + m[4 + rr] * v[1] + m[8 + rr] * v[2] + m[12 + rr] * v[3];
-  return r;
-}
-
 namespace {
 Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 Vec3 cross(const Vec3& a, const Vec3& b) {

@@ -6,6 +6,8 @@
 #include <string>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/mesh.h"
+#include "formwerk/core/repair.h"
 
 namespace formwerk::detail {
 
@@ -97,6 +99,13 @@ inline std::string file_stem(const std::string& filename) {
   size_t dot = base.find_last_of('.');
   if (dot != std::string::npos && dot > 0) base = base.substr(0, dot);
   return base.empty() ? "mesh" : base;
+}
+
+// Elements for a file that names none: its connected components, "<stem>_<i>", or just "<stem>"
+// when it is a single piece.
+inline void default_elements(Mesh& mesh, const std::string& filename) {
+  const std::string stem = file_stem(filename);
+  if (segment_connected_components(mesh, stem + "_") == 1) mesh.element_names = {stem};
 }
 
 }  // namespace formwerk::detail

@@ -10,11 +10,9 @@
 #include <vector>
 
 #include "formwerk/core/mesh.h"
+#include "formwerk/core/transform.h"
 
 namespace formwerk {
-
-using Vec3 = std::array<double, 3>;
-using Mat4 = std::array<double, 16>;  // column-major (OpenGL/three.js layout)
 
 struct Camera {
   Mat4 view{};        // world -> eye (camera looks down -z)
@@ -59,9 +57,5 @@ struct RasterResult {
 // Projects and rasterises all triangles. Throws formwerk::Error for non-positive or absurd sizes
 // (more than 16384 per side or 64 samples per axis).
 RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptions& options = {});
-
-// Matrix helpers (column-major).
-Mat4 multiply(const Mat4& a, const Mat4& b);
-std::array<double, 4> transform(const Mat4& m, const std::array<double, 4>& v);
 
 }  // namespace formwerk
