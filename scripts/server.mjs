@@ -1,5 +1,7 @@
 // Static file server for the web app (no dependencies). Serves the repository's web/ folder, the
-// wasm build and three.js; "/" opens the app. Usage: node scripts/server.mjs [--port N] [--host H]
+// wasm build and three.js; "/" opens the app.
+// Usage: node scripts/server.mjs [--port N] [--host H] [--open]   (--open starts the desktop browser)
+import { spawn } from 'node:child_process';
 import { createServer } from 'node:http';
 import { stat, readFile } from 'node:fs/promises';
 import { extname, join, normalize, resolve, sep } from 'node:path';
@@ -57,5 +59,11 @@ server.on('error', (e) => {
 });
 server.listen(port, host, () => {
   const { port: actual } = server.address();
-  console.log(`Formwerk is running at http://localhost:${actual}/`);
+  const url = `http://localhost:${actual}/`;
+  console.log(`Formwerk is running at ${url}  (Ctrl-C stops it)`);
+  if (args.includes('--open') && (process.env.DISPLAY || process.env.WAYLAND_DISPLAY)) {
+    const opener = spawn('xdg-open', [url], { detached: true, stdio: 'ignore' });
+    opener.on('error', () => {});
+    opener.unref();
+  }
 });

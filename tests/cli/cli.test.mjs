@@ -66,6 +66,24 @@ test('info reads every format; a multi-node GLB reports its nodes as elements', 
   assert.equal(json('info', off).triangles, 1);
 });
 
+test('a .gltf with an external buffer file is read from disk', () => {
+  const bin = Buffer.alloc(48);
+  [0, 0, 0, 2, 0, 0, 0, 2, 0].forEach((v, i) => bin.writeFloatLE(v, 4 * i));
+  [0, 1, 2].forEach((v, i) => bin.writeUInt32LE(v, 36 + 4 * i));
+  writeFileSync(join(dir, 'external.bin'), bin);
+  const gltf = file('external.gltf', JSON.stringify({
+    asset: { version: '2.0' }, scene: 0, scenes: [{ nodes: [0] }], nodes: [{ name: 'tri', mesh: 0 }],
+    meshes: [{ primitives: [{ attributes: { POSITION: 0 }, indices: 1 }] }],
+    buffers: [{ byteLength: 48, uri: 'external.bin' }],
+    bufferViews: [{ buffer: 0, byteOffset: 0, byteLength: 36 }, { buffer: 0, byteOffset: 36, byteLength: 12 }],
+    accessors: [{ bufferView: 0, componentType: 5126, count: 3, type: 'VEC3', min: [0, 0, 0], max: [2, 2, 0] },
+      { bufferView: 1, componentType: 5125, count: 3, type: 'SCALAR' }],
+  }));
+  const j = json('info', gltf);
+  assert.deepEqual(j.elements.map((e) => e.name), ['tri']);
+  assert.deepEqual(j.bounds.max, [2, 2, 0]);
+});
+
 test('convert can repair, segment and normalise', () => {
   // Two disjoint triangles and a duplicate of the first.
   const src = file('soup.obj', 'v 0 0 0\nv 4 0 0\nv 0 2 0\nv 10 0 0\nv 11 0 0\nv 10 1 0\nf 1 2 3\nf 4 5 6\nf 3 2 1\n');

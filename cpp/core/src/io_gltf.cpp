@@ -333,7 +333,10 @@ Mesh read_gltf(const uint8_t* data, size_t size, const std::string& filename, bo
     while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
     for (char& c : msg)
       if (c == '\n') c = ' ';
-    throw Error(filename + ": invalid glTF: " + (msg.empty() ? "unknown error" : msg));
+    std::string hint;
+    if (!binary && base_dir.empty() && msg.find("File") != std::string::npos)
+      hint = " (a .gltf that refers to external files cannot be opened on its own: use .glb or embedded buffers)";
+    throw Error(filename + ": invalid glTF: " + (msg.empty() ? "unknown error" : msg) + hint);
   }
   for (const std::string& ext : model.extensionsRequired)
     if (ext != "KHR_materials_unlit" && ext != "KHR_texture_transform")
