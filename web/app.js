@@ -106,35 +106,20 @@ function makeMaterials(geometry) {
   }));
 }
 
-// Triangles are sorted by material so each material is one draw group; faceElement maps the
-// sorted triangle index back to its element for picking.
+// The worker sends triangles grouped by material (one draw group each) and faceElement, the
+// element of each triangle in that order, for picking.
 function buildModel(result) {
   const g = result.geometry;
-  const nt = g.indices.length / 3;
-  const order = Array.from({ length: nt }, (_, i) => i);
-  order.sort((a, b) => g.materialIds[a] - g.materialIds[b] || a - b);
-  const index = new Uint32Array(nt * 3);
-  const faceElement = new Uint32Array(nt);
   const geometry = new THREE.BufferGeometry();
-  let groupStart = 0;
-  for (let k = 0; k < nt; ++k) {
-    const t = order[k];
-    index.set(g.indices.subarray(3 * t, 3 * t + 3), 3 * k);
-    faceElement[k] = g.elementIds[t];
-    const next = k + 1 < nt ? g.materialIds[order[k + 1]] : -1;
-    if (next !== g.materialIds[t]) {
-      geometry.addGroup(3 * groupStart, 3 * (k + 1 - groupStart), g.materialIds[t]);
-      groupStart = k + 1;
-    }
-  }
+  for (const grp of g.groups) geometry.addGroup(grp.start, grp.count, grp.material);
   geometry.setAttribute('position', new THREE.BufferAttribute(g.positions, 3));
   geometry.setAttribute('normal', new THREE.BufferAttribute(g.normals, 3));
   if (g.uvs) geometry.setAttribute('uv', new THREE.BufferAttribute(g.uvs, 2));
-  geometry.setIndex(new THREE.BufferAttribute(index, 1));
+  geometry.setIndex(new THREE.BufferAttribute(g.indices, 1));
   geometry.computeBoundingSphere();
   geometry.computeBoundingBox();
   const mesh = new THREE.Mesh(geometry, makeMaterials(g));
-  return { mesh, faceElement, index, geometry: g, info: result.info, name: result.name, highlight: null };
+  return { mesh, faceElement: g.faceElement, index: g.indices, geometry: g, info: result.info, name: result.name, highlight: null };
 }
 
 function showModel(result) {

@@ -10,11 +10,42 @@ const formwerkReady = createFormwerk();
 let current = null; // FormwerkMesh
 let currentName = '';
 
+// Triangles reordered by material (a counting sort, stable) so the page draws one group per
+// material without sorting on the UI thread; faceElement[k] is the element of sorted triangle k.
+function groupByMaterial(geometry) {
+  const { indices, elementIds, materialIds } = geometry;
+  const nt = elementIds.length;
+  const nm = Math.max(1, geometry.materials.length);
+  const starts = new Uint32Array(nm + 1);
+  for (let t = 0; t < nt; ++t) starts[materialIds[t] + 1]++;
+  for (let m = 0; m < nm; ++m) starts[m + 1] += starts[m];
+  const next = starts.slice(0, nm);
+  const sorted = new Uint32Array(indices.length);
+  const faceElement = new Uint32Array(nt);
+  for (let t = 0; t < nt; ++t) {
+    const k = next[materialIds[t]]++;
+    sorted[3 * k] = indices[3 * t];
+    sorted[3 * k + 1] = indices[3 * t + 1];
+    sorted[3 * k + 2] = indices[3 * t + 2];
+    faceElement[k] = elementIds[t];
+  }
+  const groups = [];
+  for (let m = 0; m < nm; ++m) {
+    if (starts[m + 1] > starts[m]) groups.push({ start: 3 * starts[m], count: 3 * (starts[m + 1] - starts[m]), material: m });
+  }
+  geometry.indices = sorted;
+  geometry.faceElement = faceElement;
+  geometry.groups = groups;
+  delete geometry.elementIds;
+  delete geometry.materialIds;
+}
+
 function geometryMessage(mesh, name) {
   const geometry = mesh.geometry();
   const info = mesh.info();
+  groupByMaterial(geometry);
   const transfer = [geometry.positions.buffer, geometry.normals.buffer, geometry.indices.buffer,
-    geometry.elementIds.buffer, geometry.materialIds.buffer];
+    geometry.faceElement.buffer];
   if (geometry.uvs) transfer.push(geometry.uvs.buffer);
   for (const t of geometry.textures) transfer.push(t.rgba.buffer);
   return { value: { name, info, geometry }, transfer };

@@ -142,6 +142,21 @@ TEST(Io, PlySkipsUnknownElementsAndProperties) {
   EXPECT_EQ(m.triangle_count(), 1u);
 }
 
+TEST(Io, PlyAndOffRoundTripThroughEveryWriter) {
+  const char* off = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  Mesh from_off = read_mesh(bytes(off), "t.off");
+  Mesh from_ply = read_mesh(binary_ply(false), "t.ply");
+  for (const Mesh* m : {&from_off, &from_ply})
+    for (MeshFormat f : {MeshFormat::glb, MeshFormat::gltf, MeshFormat::obj, MeshFormat::stl}) {
+      const std::string name = std::string("back.") + format_name(f);
+      Mesh back = read_mesh(write_mesh(*m, f), name);
+      EXPECT_EQ(back.triangle_count(), 4u) << name;
+      EXPECT_EQ(back.vertex_count(), 4u) << name;
+      EXPECT_TRUE(BoundsNear(bounds(back), bounds(*m), 1e-7)) << name;
+      EXPECT_TRUE(validate(back).oriented) << name;
+    }
+}
+
 TEST(Io, StlAsciiBinaryRoundTripWeldsCorners) {
   Mesh t = tetrahedron();
   std::vector<uint8_t> bin = write_mesh(t, MeshFormat::stl);

@@ -339,7 +339,9 @@ Mesh read_gltf(const uint8_t* data, size_t size, const std::string& filename, bo
     throw Error(filename + ": invalid glTF: " + (msg.empty() ? "unknown error" : msg) + hint);
   }
   for (const std::string& ext : model.extensionsRequired)
-    if (ext != "KHR_materials_unlit" && ext != "KHR_texture_transform")
+    // Quantized attributes are read through normalised integer accessors; the others only add
+    // appearance that Formwerk ignores.
+    if (ext != "KHR_materials_unlit" && ext != "KHR_texture_transform" && ext != "KHR_mesh_quantization")
       throw Error(filename + ": glTF requires extension " + ext + ", which Formwerk does not support");
 
   Reader r{model, filename, {}, {}, {}, 0};
