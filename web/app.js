@@ -98,6 +98,8 @@ function makeMaterials(geometry) {
     color: new THREE.Color().setRGB(m.base_color[0], m.base_color[1], m.base_color[2], THREE.LinearSRGBColorSpace),
     map: m.texture >= 0 && geometry.uvs ? textures[m.texture] : null,
     alphaTest: m.alpha_mask ? m.alpha_cutoff : 0,
+    // Keeps thin alpha-tested detail (needles, leaf tips) visible at a distance under MSAA.
+    alphaToCoverage: m.alpha_mask,
     // Open meshes (leaf quads, soups) are seen from both sides.
     side: THREE.DoubleSide,
     roughness: 0.85,

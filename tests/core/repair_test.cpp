@@ -1,6 +1,7 @@
 #include "formwerk/core/error.h"
 #include "formwerk/core/repair.h"
 #include "formwerk/core/samples.h"
+#include "formwerk/core/tree_generator.h"
 #include "test_util.h"
 
 using namespace formwerk;
@@ -120,10 +121,10 @@ TEST(Repair, ConnectedComponentsBecomeElements) {
   EXPECT_EQ(m.element_names[1], "component_1");
   EXPECT_EQ(m.element_ids.front(), 0u);
   EXPECT_EQ(m.element_ids.back(), 1u);
-  Mesh tree = make_sample("tree");
-  size_t leaves = 0;
-  for (const auto& n : tree.element_names) leaves += n.rfind("leaf_", 0) == 0;
-  // Leaves are separate quads; trunk and branches are separate closed tubes, except twigs merged
-  // into their branch element but not welded to it.
-  EXPECT_GE(segment_connected_components(tree), leaves + 1);
+  // Every leaf quad of a generated tree is its own component; so is every (capped) branch tube.
+  TreeOptions o;
+  o.leaf_count = 250;
+  o.branching_depth = 2;
+  Mesh tree = generate_tree(o);
+  EXPECT_GE(segment_connected_components(tree), 250u + 1u);
 }

@@ -37,18 +37,13 @@ TEST(Samples, PrimitivesAreClosedAndOutwardOriented) {
   }
 }
 
-TEST(Samples, TreeHasWoodAndAlphaTexturedLeaves) {
-  Mesh tree = make_sample("tree");
-  size_t leaves = 0, branches = 0;
-  for (const auto& n : tree.element_names) {
-    leaves += n.rfind("leaf_", 0) == 0;
-    branches += n.rfind("branch_", 0) == 0;
+TEST(Samples, TreesHaveWoodAndAlphaTexturedLeaves) {
+  for (const char* name : {"tree", "conifer"}) {
+    Mesh tree = make_sample(name);
+    EXPECT_EQ(tree.element_names, (std::vector<std::string>{"trunk", "branches", "leaves"})) << name;
+    ASSERT_EQ(tree.textures.size(), 1u);
+    EXPECT_TRUE(tree.materials.at(1).alpha_mask);
   }
-  EXPECT_GE(leaves, 300u);
-  EXPECT_GE(branches, 5u);
-  EXPECT_EQ(tree.element_names[0], "trunk");
-  ASSERT_EQ(tree.textures.size(), 1u);
-  EXPECT_TRUE(tree.materials.at(1).alpha_mask);
 }
 
 TEST(Samples, FacadeHasAGridOfWindows) {

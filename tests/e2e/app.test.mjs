@@ -123,7 +123,7 @@ test('the app loads and renders the built-in tree sample', async () => {
   assert.ok(s.model > 0.05, `model covers only ${(s.model * 100).toFixed(1)}% of the view`);
   assert.ok(s.green > 0.01, `leaves (green pixels) cover only ${(s.green * 100).toFixed(2)}%`);
   const info = await page.locator('#info-list').innerText();
-  assert.match(info, /Elements\s+\d{3}/);
+  assert.match(info, /Elements\s+3\b/);
   assert.equal(await page.locator('#error').isHidden(), true);
 });
 
@@ -136,7 +136,7 @@ test('clicking the model picks and names an element', async () => {
   await page.mouse.click(box.x + at.x, box.y + at.y);
   await page.waitForFunction(() => document.body.dataset.selected, null, { timeout: 5000 });
   const name = await page.evaluate(() => document.body.dataset.selected);
-  assert.match(name, /^(trunk|branch_\d+|leaf_\d+)$/);
+  assert.match(name, /^(trunk|branches|leaves)$/);
   assert.match(await page.locator('#selection').innerText(), new RegExp(name));
   await page.screenshot({ path: join(shots, 'picked.png') });
   // Clicking the empty background clears the selection.
@@ -191,7 +191,7 @@ test('the Open button reads a file and the wireframe toggle changes the renderin
 });
 
 test('every built-in sample renders', async () => {
-  for (const name of ['facade', 'temple', 'torus']) {
+  for (const name of ['conifer', 'facade', 'temple', 'torus']) {
     await page.selectOption('#sample-select', name);
     await page.waitForFunction((n) => document.body.dataset.model === n, name, { timeout: 20000 });
     await page.waitForTimeout(400);

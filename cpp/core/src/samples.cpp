@@ -6,6 +6,7 @@
 
 #include "formwerk/core/error.h"
 #include "formwerk/core/random.h"
+#include "formwerk/core/tree_generator.h"
 
 namespace formwerk {
 
@@ -49,103 +50,6 @@ void add_element(Mesh& mesh, Mesh part, const std::string& name) {
   part.element_names = {name};
   part.element_ids.assign(part.triangle_count(), 0);
   append(mesh, part);
-}
-
-// Merges `part` into the existing element `element` of `mesh`.
-void merge_into(Mesh& mesh, Mesh part, uint32_t element) {
-  const size_t before = mesh.element_names.size();
-  part.element_names = {"tmp"};
-  part.element_ids.assign(part.triangle_count(), 0);
-  append(mesh, part);
-  for (size_t t = 0; t < mesh.triangle_count(); ++t)
-    if (mesh.element_ids[t] == before) mesh.element_ids[t] = element;
-  mesh.element_names.resize(before);
-}
-
-Texture leaf_texture() {
-  // A pointed leaf with a midrib, alpha 0 outside: exercises alpha-tested rendering and baking.
-  Texture t;
-  t.name = "leaf";
-  t.width = t.height = 64;
-  t.rgba.resize(64 * 64 * 4);
-  for (int y = 0; y < 64; ++y)
-    for (int x = 0; x < 64; ++x) {
-      float u = (x + 0.5f) / 64.f, v = (y + 0.5f) / 64.f;   // v = 0 at the top (leaf tip)
-      float half_width = 0.42f * std::sin(kPi * v) * (0.6f + 0.4f * v);
-      bool inside = std::fabs(u - 0.5f) < half_width;
-      float rib = std::fabs(u - 0.5f) < 0.03f ? 0.75f : 1.f;
-      uint8_t* p = &t.rgba[(size_t(y) * 64 + x) * 4];
-      p[0] = uint8_t(60 * rib);
-      p[1] = uint8_t((120 + 60 * v) * rib);
-      p[2] = uint8_t(40 * rib);
-      p[3] = inside ? 255 : 0;
-    }
-  return t;
-}
-
-Mesh make_tree() {
-  Random rng(7);
-  Mesh tree;
-  V3 base{0, 0, 0}, top{0, 1.1f, 0};
-  add_element(tree, make_tube(base, top, 0.07f, 0.035f, 12), "trunk");
-  struct Twig { V3 a, b; float r; };
-  std::vector<Twig> tips;
-  const int branches = 7;
-  for (int i = 0; i < branches; ++i) {
-    float h = 0.45f + 0.6f * float(i) / branches;
-    float ang = 2.3999632f * float(i);  // golden angle phyllotaxis
-    V3 a{0, h, 0};
-    V3 dir = normalize(V3{std::cos(ang), 0.55f + 0.2f * float(rng.uniform()), std::sin(ang)});
-    float len = 0.55f - 0.3f * float(i) / branches;
-    V3 b = add(a, scale(dir, len));
-    float r = 0.03f - 0.015f * float(i) / branches;
-    add_element(tree, make_tube(a, b, r, r * 0.45f, 8), "branch_" + std::to_string(i));
-    // Two side twigs per branch.
-    for (int j = 0; j < 2; ++j) {
-      V3 s = add(a, scale(dir, len * (0.45f + 0.3f * j)));
-      V3 side = normalize(add(cross(dir, V3{0, 1, 0}), scale(V3{0, 1, 0}, 0.4f)));
-      if (j == 1) side = normalize(add(scale(cross(dir, V3{0, 1, 0}), -1.f), scale(V3{0, 1, 0}, 0.4f)));
-      V3 e = add(s, scale(normalize(add(side, dir)), len * 0.35f));
-      merge_into(tree, make_tube(s, e, r * 0.5f, r * 0.25f, 6), uint32_t(tree.element_names.size() - 1));
-      tips.push_back({s, e, r});
-    }
-    tips.push_back({a, b, r});
-  }
-  // Leaves: separate double-sided quads along the outer part of every branch and twig.
-  tree.textures.push_back(leaf_texture());
-  Material wood{"bark"};
-  wood.base_color = {0.20f, 0.12f, 0.07f, 1.f};  // linear RGB
-  Material leaf{"leaf"};
-  leaf.base_color_texture = 0;
-  leaf.alpha_mask = true;
-  leaf.alpha_cutoff = 0.5f;
-  leaf.double_sided = true;
-  tree.materials = {wood, leaf};
-  tree.material_ids.assign(tree.triangle_count(), 0);
-  int leaf_index = 0;
-  for (const Twig& t : tips) {
-    V3 d = sub(t.b, t.a);
-    for (int k = 0; k < 24; ++k) {
-      float s = 0.35f + 0.65f * float(rng.uniform());
-      V3 p = add(t.a, scale(d, s));
-      V3 out = normalize(V3{float(rng.uniform(-1, 1)), float(rng.uniform(-0.3, 1)), float(rng.uniform(-1, 1))});
-      V3 side = normalize(cross(out, V3{float(rng.uniform(-1, 1)), 1.f, float(rng.uniform(-1, 1))}));
-      float size = 0.09f + 0.04f * float(rng.uniform());
-      V3 n = normalize(cross(side, out));
-      V3 c0 = add(p, scale(side, -0.3f * size)), c1 = add(p, scale(side, 0.3f * size));
-      V3 c2 = add(c1, scale(out, size)), c3 = add(c0, scale(out, size));
-      Builder b;
-      uint32_t i0 = b.vertex(c0, n, 0.f, 1.f), i1 = b.vertex(c1, n, 1.f, 1.f);
-      uint32_t i2 = b.vertex(c2, n, 1.f, 0.f), i3 = b.vertex(c3, n, 0.f, 0.f);
-      b.quad(i0, i1, i2, i3);
-      // Geometry only; the triangles are then pointed at the shared leaf material.
-      size_t t0 = tree.triangle_count();
-      append(tree, b.done("leaf_" + std::to_string(leaf_index++)));
-      tree.materials.resize(2);  // append() adds a default material for a part without one
-      for (size_t tt = t0; tt < tree.triangle_count(); ++tt) tree.material_ids[tt] = 1;
-    }
-  }
-  return tree;
 }
 
 Mesh make_facade() {
@@ -317,10 +221,18 @@ Mesh make_tube(const std::array<float, 3>& a, const std::array<float, 3>& c, flo
   return b.done("tube");
 }
 
-std::vector<std::string> sample_names() { return {"tree", "facade", "temple", "torus"}; }
+std::vector<std::string> sample_names() { return {"tree", "conifer", "facade", "temple", "torus"}; }
 
 Mesh make_sample(const std::string& name) {
-  if (name == "tree") return make_tree();
+  if (name == "tree") return generate_tree();
+  if (name == "conifer") {
+    TreeOptions o;
+    o.species = TreeSpecies::conifer;
+    o.branching_depth = 2;
+    o.leaf_count = 5000;
+    o.leaf_size = 0.07f;
+    return generate_tree(o);
+  }
   if (name == "facade") return make_facade();
   if (name == "temple") return make_temple();
   if (name == "torus") {

@@ -8,7 +8,8 @@
 
 namespace formwerk {
 
-// "tree": trunk and branches as closed tubes plus separate alpha-textured leaf quads;
+// "tree": a broadleaf tree from generate_tree() (closed wood tubes, separate alpha-textured leaf
+// quads); "conifer": likewise with needle sprays;
 // "facade": a building block with a grid of window elements;
 // "temple": a stylobate, a row of column elements and a roof;
 // "torus": one closed torus.
