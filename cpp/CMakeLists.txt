@@ -1,3 +1,4 @@
 add_subdirectory(third_party/tetgen)
 add_subdirectory(core)
-# Later issues add: lod, stylize, gestalt, growth (each depends on core only).
+add_subdirectory(lod)
+# Later issues add: stylize, gestalt, growth (each depends on core only).

@@ -20,6 +20,7 @@
 #include "formwerk/core/repair.h"
 #include "formwerk/core/samples.h"
 #include "formwerk/core/tetrahedralize.h"
+#include "formwerk/lod/evaluation.h"
 
 using namespace formwerk;
 
@@ -37,7 +38,15 @@ Usage:
       --quality Q                         radius-edge ratio bound (default 2.0; 0 = off; >= 1.0)
       --max-volume V                      largest tet volume in mesh units^3 (default: unbounded)
       -o OUT                              write the tets (.vtk) or their boundary surface (.glb .gltf .obj .stl)
-  formwerk sample NAME -o OUT             write a built-in sample (tree, facade, temple, torus)
+  formwerk sample NAME -o OUT             write a built-in sample (tree, conifer, facade, temple, torus)
+  formwerk lod-eval FULL SIMPLIFIED       precision/recall/F1 of the simplified model's pixels over view
+                                          directions on the sphere (thesis Sec. 3.4), coverage error, close-up
+      --mode alpha|poly                   leaves alpha-tested (default) or every polygon opaque
+      --resolution N                      pixels per side (default 512)
+      --hemisphere                        views from the upper hemisphere only
+      --views N                           evaluate the first N of the Poisson-disk directions (min. distance
+                                          0.1 rad, about 800 on the sphere; default 100, 0 = all)
+      --json                              full JSON report with per-view values
   formwerk --help | --version
 
 Readers: .obj .ply .stl .off .gltf .glb   Writers: .glb .gltf .obj .stl
@@ -161,6 +170,50 @@ int cmd_sample(int argc, char** argv) {
   return 0;
 }
 
+int cmd_lod_eval(int argc, char** argv) {
+  Args a = parse(argc, argv, 2, {"--mode", "--resolution", "--views"}, {"--hemisphere", "--json"});
+  if (a.positional.size() != 2)
+    throw Error("usage: formwerk lod-eval FULL SIMPLIFIED [--mode alpha|poly] [--resolution N] [--views N] [--hemisphere] [--json]");
+  lod::SilhouetteOptions o;
+  if (a.options.count("--mode")) {
+    const std::string m = a.options["--mode"];
+    if (m == "alpha") o.mode = lod::ReferenceMode::alpha;
+    else if (m == "poly") o.mode = lod::ReferenceMode::polygons;
+    else throw Error("--mode must be alpha or poly, not '" + m + "'");
+  }
+  const double res = number_option(a, "--resolution", o.resolution);
+  if (res != std::floor(res)) throw Error("--resolution must be a whole number of pixels");
+  o.resolution = int(std::max(-1.0, std::min(res, 1e6)));
+  o.upper_hemisphere = a.options.count("--hemisphere") > 0;
+  const double views = number_option(a, "--views", 100);
+  if (views < 0 || views != std::floor(views) || views > 1e6) throw Error("--views must be a whole number >= 0");
+  o.max_views = size_t(views);
+  progress("reading models");
+  Mesh full = read_mesh_file(a.positional[0]);
+  Mesh simplified = read_mesh_file(a.positional[1]);
+  progress("rendering views");
+  lod::SilhouetteReport sphere = lod::evaluate_silhouettes(full, simplified, o);
+  progress("close-up views");
+  lod::SilhouetteReport close = lod::evaluate_close_up(full, simplified, o);
+  if (a.options.count("--json")) {
+    std::cout << "{\n\"mode\": \"" << (o.mode == lod::ReferenceMode::alpha ? "alpha" : "poly") << "\",\n"
+              << "\"full_triangles\": " << full.triangle_count() << ",\n\"simplified_triangles\": "
+              << simplified.triangle_count() << ",\n\"views\": " << lod::report_json(sphere, true, -1)
+              << ",\n\"close_up\": " << lod::report_json(close, true, -1) << "\n}" << std::endl;
+  } else {
+    std::printf("triangles: full %zu, simplified %zu\n", full.triangle_count(), simplified.triangle_count());
+    std::printf("views: %zu (%s, %s)\n", sphere.views.size(), o.upper_hemisphere ? "upper hemisphere" : "sphere",
+                o.mode == lod::ReferenceMode::alpha ? "alpha-tested leaves" : "opaque polygons");
+    std::printf("F1: mean %.4f, worst %.4f, quartiles %.4f / %.4f / %.4f\n", sphere.f1.mean, sphere.f1.min,
+                sphere.f1.q1, sphere.f1.median, sphere.f1.q3);
+    std::printf("precision %.4f, recall %.4f, coverage error %.4f\n", sphere.precision.mean, sphere.recall.mean,
+                sphere.coverage_error.mean);
+    std::printf("close-up (1.5 crown radii, %zu views): F1 mean %.4f, worst %.4f\n", close.views.size(),
+                close.f1.mean, close.f1.min);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -182,6 +235,7 @@ int main(int argc, char** argv) {
     if (cmd == "convert") return cmd_convert(argc, argv);
     if (cmd == "tetra") return cmd_tetra(argc, argv);
     if (cmd == "sample") return cmd_sample(argc, argv);
+    if (cmd == "lod-eval") return cmd_lod_eval(argc, argv);
     throw Error("unknown command '" + cmd + "' (see formwerk --help)");
   } catch (const Error& e) {
     std::cerr << "formwerk: " << e.what() << std::endl;

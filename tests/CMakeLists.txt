@@ -4,8 +4,13 @@ add_executable(core_tests
   core/aabb_tree_test.cpp core/tetrahedralize_test.cpp core/samples_test.cpp core/tree_generator_test.cpp)
 target_include_directories(core_tests PRIVATE .)
 target_link_libraries(core_tests PRIVATE core formwerk_warnings GTest::gtest GTest::gtest_main)
+add_executable(lod_tests lod/evaluation_test.cpp)
+target_include_directories(lod_tests PRIVATE .)
+target_link_libraries(lod_tests PRIVATE lod formwerk_warnings GTest::gtest GTest::gtest_main)
+
 include(GoogleTest)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(lod_tests DISCOVERY_TIMEOUT 60)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

@@ -110,6 +110,28 @@ test('tetra reports points, tets and the minimum dihedral angle, and writes outp
   assert.equal(json('info', join(dir, 'torus-boundary.glb')).closed, true);
 });
 
+test('lod-eval scores a model against itself perfectly and opaque leaf cards lower', () => {
+  const tree = join(dir, 'tree.glb');
+  assert.equal(run('sample', 'tree', '-o', tree).code, 0);
+  const same = json('lod-eval', tree, tree, '--resolution', '64', '--views', '12', '--json');
+  assert.equal(same.views.views, 12);
+  assert.equal(same.views.f1.min, 1);
+  assert.equal(same.views.per_view.length, 12);
+  assert.equal(same.close_up.f1.mean, 1);
+  // The same tree without leaf textures (STL keeps no materials): opaque leaf cards cover too much.
+  const opaque = join(dir, 'tree.stl');
+  assert.equal(run('convert', tree, opaque).code, 0);
+  const j = json('lod-eval', tree, opaque, '--resolution', '96', '--views', '10', '--json');
+  assert.ok(j.views.recall.mean > 0.99);
+  assert.ok(j.views.precision.mean < 0.97);
+  assert.ok(j.views.coverage_error.mean > 0.02);
+  const poly = json('lod-eval', tree, opaque, '--resolution', '96', '--views', '10', '--mode', 'poly', '--json');
+  assert.ok(poly.views.f1.min > 0.999, 'in polygon mode both are the same opaque geometry');
+  const text = run('lod-eval', tree, tree, '--resolution', '32', '--views', '4');
+  assert.equal(text.code, 0);
+  assert.match(text.out, /F1: mean 1\.0000/);
+});
+
 test('bad input exits with code 2 and one line on stderr, never a crash', () => {
   const cases = [
     ['info', file('empty.obj', '')],
@@ -136,6 +158,11 @@ test('bad input exits with code 2 and one line on stderr, never a crash', () => 
     ['convert', join(dir, 'torus.obj'), join(dir, 'out.ply')],
     ['sample', 'castle', '-o', join(dir, 'castle.glb')],
     ['info', join(dir, 'torus.obj'), '--bogus'],
+    ['lod-eval', join(dir, 'torus.obj')],
+    ['lod-eval', join(dir, 'torus.obj'), join(dir, 'torus.obj'), '--mode', 'fancy'],
+    ['lod-eval', join(dir, 'torus.obj'), join(dir, 'torus.obj'), '--resolution', '2'],
+    ['lod-eval', join(dir, 'torus.obj'), join(dir, 'torus.obj'), '--views', '-3'],
+    ['lod-eval', file('empty2.obj', ''), join(dir, 'torus.obj')],
   ];
   for (const args of cases) {
     const r = run(...args);

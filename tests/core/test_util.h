@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "formwerk/core/error.h"
 #include "formwerk/core/io.h"
 #include "formwerk/core/mesh.h"
 #include "formwerk/core/repair.h"

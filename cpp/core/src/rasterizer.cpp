@@ -89,19 +89,20 @@ struct ScreenVertex {
   double u_w, v_w;  // u / w, v / w
 };
 
-void sample_texture(const Texture& t, double u, double v, float out[4]) {
-  // Bilinear, repeat wrap; v = 0 at the image top.
-  double x = (u - std::floor(u)) * t.width - 0.5, y = (v - std::floor(v)) * t.height - 0.5;
-  int x0 = int(std::floor(x)), y0 = int(std::floor(y));
-  double fx = x - x0, fy = y - y0;
-  auto texel = [&](int xi, int yi, int c) {
-    xi = ((xi % t.width) + t.width) % t.width;
-    yi = ((yi % t.height) + t.height) % t.height;
-    return t.rgba[(size_t(yi) * t.width + xi) * 4 + c] / 255.0;
-  };
-  for (int c = 0; c < 4; ++c)
-    out[c] = float((1 - fy) * ((1 - fx) * texel(x0, y0, c) + fx * texel(x0 + 1, y0, c)) +
-                   fy * ((1 - fx) * texel(x0, y0 + 1, c) + fx * texel(x0 + 1, y0 + 1, c)));
+// Bilinear, repeat wrap; v = 0 at the image top. Only channels [first, 4) are filled (alpha alone
+// suffices for the alpha test).
+void sample_texture(const Texture& t, double u, double v, float out[4], int first = 0) {
+  const double x = (u - std::floor(u)) * t.width - 0.5, y = (v - std::floor(v)) * t.height - 0.5;
+  const int xf = int(std::floor(x)), yf = int(std::floor(y));
+  const double fx = x - xf, fy = y - yf;
+  auto wrap = [](int i, int n) { return i < 0 ? i + n : (i >= n ? i - n : i); };
+  const size_t x0 = size_t(wrap(xf, t.width)), x1 = size_t(wrap(xf + 1, t.width));
+  const size_t y0 = size_t(wrap(yf, t.height)), y1 = size_t(wrap(yf + 1, t.height));
+  const uint8_t* r0 = &t.rgba[y0 * size_t(t.width) * 4];
+  const uint8_t* r1 = &t.rgba[y1 * size_t(t.width) * 4];
+  const double w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
+  for (int c = first; c < 4; ++c)
+    out[c] = float((w00 * r0[x0 * 4 + c] + w10 * r0[x1 * 4 + c] + w01 * r1[x0 * 4 + c] + w11 * r1[x1 * 4 + c]) / 255.0);
 }
 
 }  // namespace
@@ -175,32 +176,47 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
       long y0 = std::max(0L, long(std::floor(miny))), y1 = std::min(long(H) - 1, long(std::floor(maxy)));
       if (x0 > x1 || y0 > y1) continue;
       // Edge i is opposite vertex i: from V[(i+1)%3] to V[(i+2)%3].
-      double ex[3], ey[3];
+      // Each edge function is evaluated from the edge's lexicographically smaller end, so the two
+      // triangles sharing an edge compute bitwise-opposite values and a sample on the edge can never
+      // be lost to rounding by both: e(s) = sign * (dx * (s.y - base.y) - dy * (s.x - base.x)).
+      double ex[3], ey[3], bx[3], by[3], sign[3];
       bool owns_tie[3];
       for (int i = 0; i < 3; ++i) {
         const ScreenVertex& a = *V[(i + 1) % 3];
         const ScreenVertex& b = *V[(i + 2) % 3];
-        ex[i] = b.x - a.x;
-        ey[i] = b.y - a.y;
+        const double dx = b.x - a.x, dy = b.y - a.y;
         // Antisymmetric in the edge direction: of two triangles sharing an edge, exactly one owns it.
-        owns_tie[i] = ey[i] > 0 || (ey[i] == 0 && ex[i] < 0);
+        owns_tie[i] = dy > 0 || (dy == 0 && dx < 0);
+        const bool from_a = a.x < b.x || (a.x == b.x && a.y < b.y);
+        ex[i] = from_a ? dx : -dx;
+        ey[i] = from_a ? dy : -dy;
+        bx[i] = from_a ? a.x : b.x;
+        by[i] = from_a ? a.y : b.y;
+        sign[i] = from_a ? 1.0 : -1.0;
       }
       for (long py = y0; py <= y1; ++py)
-        for (long px = x0; px <= x1; ++px)
-          for (int sj = 0; sj < n; ++sj)
+        for (int sj = 0; sj < n; ++sj) {
+          const double sy = double(py) + (sj + 0.5) / n;
+          // Conservative span of this sample row inside all three half-planes; the exact test
+          // below decides every sample, so the span only saves work (thin triangles have large
+          // bounding boxes).
+          double lo = double(x0), hi = double(x1) + 1;
+          for (int i = 0; i < 3; ++i) {
+            const double slope = -sign[i] * ey[i];  // de/dsx
+            const double at0 = sign[i] * (ex[i] * (sy - by[i]) + ey[i] * bx[i]);  // e at sx = 0
+            if (slope > 0) lo = std::max(lo, -at0 / slope);
+            else if (slope < 0) hi = std::min(hi, -at0 / slope);
+            else if (at0 < 0) hi = lo - 1;  // parallel edge with the row outside
+          }
+          if (!(hi >= lo)) continue;
+          const long px0 = std::max(x0, long(std::floor(lo)) - 1), px1 = std::min(x1, long(std::floor(hi)) + 1);
+          for (long px = px0; px <= px1; ++px)
             for (int si = 0; si < n; ++si) {
-              const double sx = double(px) + (si + 0.5) / n, sy = double(py) + (sj + 0.5) / n;
+              const double sx = double(px) + (si + 0.5) / n;
               double b[3];
               bool inside = true;
               for (int i = 0; i < 3 && inside; ++i) {
-                // Evaluated from the edge's lexicographically smaller end, so that the two
-                // triangles sharing an edge compute bitwise-opposite values and a sample on the
-                // edge can never be lost to rounding by both.
-                const ScreenVertex& a = *V[(i + 1) % 3];
-                const ScreenVertex& b2 = *V[(i + 2) % 3];
-                double e;
-                if (a.x < b2.x || (a.x == b2.x && a.y < b2.y)) e = ex[i] * (sy - a.y) - ey[i] * (sx - a.x);
-                else e = -((-ex[i]) * (sy - b2.y) - (-ey[i]) * (sx - b2.x));
+                const double e = sign[i] * (ex[i] * (sy - by[i]) - ey[i] * (sx - bx[i]));
                 if (e < 0 || (e == 0 && !owns_tie[i])) inside = false;
                 b[i] = e;
               }
@@ -217,9 +233,10 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
                 const double iw = l0 * v0.inv_w + l1 * v1.inv_w + l2 * v2.inv_w;
                 const double u = (l0 * v0.u_w + l1 * v1.u_w + l2 * v2.u_w) / iw;
                 const double v = (l0 * v0.v_w + l1 * v1.v_w + l2 * v2.v_w) / iw;
-                float texel[4];
-                sample_texture(*tex, u, v, texel);
-                for (int c = 0; c < 4; ++c) rgba[c] *= texel[c];
+                float texel[4] = {1, 1, 1, 1};
+                const int first = o.shade_color ? 0 : 3;
+                sample_texture(*tex, u, v, texel, first);
+                for (int c = first; c < 4; ++c) rgba[c] *= texel[c];
               }
               if (alpha_test && rgba[3] < mat->alpha_cutoff) continue;
               sdepth[idx] = float(z);
@@ -227,6 +244,7 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
               if (o.shade_color)
                 for (int c = 0; c < 4; ++c) scolor[idx * 4 + c] = c == 3 ? 1.f : rgba[c];
             }
+        }
     }
   }
 
