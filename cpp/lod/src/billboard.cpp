@@ -1,0 +1,327 @@
+// Billboard generators (Kratt et al. 2014 / thesis Sec. 3.2.3: basic 2-cross, plane fit, plane-fit
+// strip) and the quality measure (Sec. 3.3): coverage after Decoret et al. 2003 extended by invalid
+// faces (Eq. 3.1), metaball occlusion after Luft et al. 2008 (Eq. 3.2-3.3), quality (Eq. 3.4).
+#include "formwerk/lod/billboard.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "formwerk/core/error.h"
+
+namespace formwerk::lod {
+
+namespace {
+
+using V3 = Eigen::Vector3d;
+V3 ev(const Point3& p) { return V3(p[0], p[1], p[2]); }
+Point3 pt(const V3& v) { return {v.x(), v.y(), v.z()}; }
+
+std::vector<V3> vertices_of(const Mesh& m, const std::vector<uint32_t>& tris) {
+  std::vector<uint32_t> ids;
+  ids.reserve(tris.size() * 3);
+  for (uint32_t t : tris) {
+    if (3 * size_t(t) + 2 >= m.triangles.size()) throw Error("billboard input refers to a missing triangle");
+    for (int i = 0; i < 3; ++i) ids.push_back(m.triangles[3 * size_t(t) + i]);
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  std::vector<V3> out;
+  out.reserve(ids.size());
+  for (uint32_t v : ids) out.emplace_back(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);
+  if (out.empty()) throw Error("a billboard needs geometry to approximate");
+  return out;
+}
+
+// Principal axes (descending variance) of a point set.
+void principal_axes(const std::vector<V3>& pts, V3& mean, V3 axes[3]) {
+  mean = V3::Zero();
+  for (const V3& p : pts) mean += p;
+  mean /= double(pts.size());
+  Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+  for (const V3& p : pts) c += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(c);
+  for (int i = 0; i < 3; ++i) axes[i] = es.eigenvectors().col(2 - i);
+}
+
+V3 perpendicular(const V3& d) {
+  V3 h = std::fabs(d.y()) < 0.9 ? V3(0, 1, 0) : V3(1, 0, 0);
+  return d.cross(h).normalized();
+}
+
+// The tightest rectangle in the plane (origin o, orthonormal a, b) containing the points' projections.
+Billboard bounding_quad(const std::vector<V3>& pts, const V3& o, const V3& a, const V3& b) {
+  double amin = std::numeric_limits<double>::max(), amax = -amin, bmin = amin, bmax = -amin;
+  for (const V3& p : pts) {
+    const double s = (p - o).dot(a), t = (p - o).dot(b);
+    amin = std::min(amin, s);
+    amax = std::max(amax, s);
+    bmin = std::min(bmin, t);
+    bmax = std::max(bmax, t);
+  }
+  // A degenerate extent (points on a line) still gives a usable, thin quad.
+  const double pad = 1e-9 * std::max({1.0, amax - amin, bmax - bmin});
+  if (amax - amin < pad) amax = amin + pad;
+  if (bmax - bmin < pad) bmax = bmin + pad;
+  Billboard q;
+  q.corner = pt(o + amin * a + bmin * b);
+  q.u = pt((amax - amin) * a);
+  q.v = pt((bmax - bmin) * b);
+  return q;
+}
+
+// Main axis from the connector: the mean of the vectors from the connector to the vertices
+// (thesis Sec. 3.2.3); falls back to the first principal axis when that mean vanishes.
+V3 main_axis(const std::vector<V3>& pts, const V3& connector) {
+  V3 m = V3::Zero();
+  for (const V3& p : pts) m += p - connector;
+  if (m.norm() > 1e-12 * (1 + connector.norm())) return m.normalized();
+  V3 mean, ax[3];
+  principal_axes(pts, mean, ax);
+  return ax[0];
+}
+
+}  // namespace
+
+Point3 Billboard::normal() const { return pt(ev(u).cross(ev(v)).normalized()); }
+double Billboard::area() const { return ev(u).cross(ev(v)).norm(); }
+
+double Billboard::distance(const Point3& p) const {
+  const V3 d = ev(p) - ev(corner), U = ev(u), Vv = ev(v);
+  const double uu = U.squaredNorm(), vv = Vv.squaredNorm();
+  const double s = uu > 0 ? std::clamp(d.dot(U) / uu, 0.0, 1.0) : 0.0;
+  const double t = vv > 0 ? std::clamp(d.dot(Vv) / vv, 0.0, 1.0) : 0.0;
+  return (d - s * U - t * Vv).norm();
+}
+
+const char* generator_name(BillboardGenerator g) {
+  switch (g) {
+    case BillboardGenerator::basic_cross: return "basic_cross";
+    case BillboardGenerator::plane_fit: return "plane_fit";
+    case BillboardGenerator::plane_fit_strip: return "plane_fit_strip";
+  }
+  return "?";
+}
+
+BillboardSet basic_cross(const Mesh& m, const std::vector<uint32_t>& tris, const Point3& connector) {
+  const std::vector<V3> pts = vertices_of(m, tris);
+  const V3 c = ev(connector);
+  const V3 axis = main_axis(pts, c);
+  // The second direction: the principal spread of the vertices across the axis.
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const V3& p : pts) {
+    V3 q = (p - c) - (p - c).dot(axis) * axis;
+    cov += q * q.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  V3 d2 = es.eigenvectors().col(2);
+  d2 = (d2 - d2.dot(axis) * axis);
+  d2 = d2.norm() > 1e-9 ? d2.normalized() : perpendicular(axis);
+  const V3 d3 = axis.cross(d2).normalized();
+  BillboardSet s;
+  s.generator = BillboardGenerator::basic_cross;
+  s.quads = {bounding_quad(pts, c, axis, d2), bounding_quad(pts, c, axis, d3)};
+  return s;
+}
+
+BillboardSet plane_fit(const Mesh& m, const std::vector<uint32_t>& tris) {
+  const std::vector<V3> pts = vertices_of(m, tris);
+  V3 mean, ax[3];
+  principal_axes(pts, mean, ax);
+  BillboardSet s;
+  s.generator = BillboardGenerator::plane_fit;
+  s.quads = {bounding_quad(pts, mean, ax[0], ax[1].normalized())};
+  return s;
+}
+
+namespace {
+
+// One strip for a given width direction w (perpendicular to the axis). Returns the quads and, in
+// `residual`, the sum of squared distances of the vertices to their sections' planes.
+std::vector<Billboard> strip_along(const std::vector<V3>& pts, const V3& c, const V3& axis, const V3& w, int sections,
+                                   double& residual) {
+  double tmin = std::numeric_limits<double>::max(), tmax = -tmin, wmin = tmin, wmax = -tmin;
+  for (const V3& p : pts) {
+    tmin = std::min(tmin, (p - c).dot(axis));
+    tmax = std::max(tmax, (p - c).dot(axis));
+    wmin = std::min(wmin, (p - c).dot(w));
+    wmax = std::max(wmax, (p - c).dot(w));
+  }
+  const double tstart = std::min(0.0, tmin);
+  const double step = (tmax - tstart) / sections;
+  if (!(step > 0)) throw Error("a billboard strip needs geometry that extends along its axis");
+  std::vector<Billboard> quads;
+  residual = 0;
+  // The strip's current end line: points P + x w. Each section's plane contains it; its direction d
+  // (perpendicular to w) is fitted to the section's vertices by least squares in the plane
+  // orthogonal to w, then the quad runs from the line to the section's farthest projection.
+  V3 P = c + tstart * axis + wmin * w;
+  V3 dir = axis;
+  for (int k = 0; k < sections; ++k) {
+    const double lo = tstart + k * step, hi = tstart + (k + 1) * step;
+    std::vector<V3> sec;
+    for (const V3& p : pts) {
+      const double t = (p - c).dot(axis);
+      if (t >= lo && (t < hi || k + 1 == sections)) sec.push_back(p);
+    }
+    if (sec.size() >= 2) {
+      Eigen::Matrix3d sc = Eigen::Matrix3d::Zero();
+      for (const V3& p : sec) {
+        V3 q = (p - P) - (p - P).dot(w) * w;
+        sc += q * q.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> e2(sc);
+      V3 d = e2.eigenvectors().col(2);
+      d = d - d.dot(w) * w;
+      if (d.norm() > 1e-9) {
+        d.normalize();
+        if (d.dot(dir) < 0) d = -d;  // keep growing away from the connector
+        dir = d;
+      }
+    }
+    const V3 n = w.cross(dir).normalized();
+    double reach = 0;
+    for (const V3& p : sec) {
+      reach = std::max(reach, (p - P).dot(dir));
+      residual += std::pow((p - P).dot(n), 2);
+    }
+    if (!(reach > 0)) reach = step;
+    Billboard q;
+    q.corner = pt(P);
+    q.u = pt(std::max(wmax - wmin, 1e-9) * w);
+    q.v = pt(reach * dir);
+    quads.push_back(q);
+    P = P + reach * dir;  // the next section starts at this quad's far edge
+  }
+  return quads;
+}
+
+}  // namespace
+
+BillboardSet plane_fit_strip(const Mesh& m, const std::vector<uint32_t>& tris, const Point3& connector, int sections) {
+  if (sections < 1 || sections > 64) throw Error("a billboard strip needs 1 to 64 sections");
+  const std::vector<V3> pts = vertices_of(m, tris);
+  const V3 c = ev(connector);
+  const V3 axis = main_axis(pts, c);
+  // Width direction candidates: the two principal directions of the spread across the axis. A
+  // straight, wide frond spreads most along its width; a curved one spreads most along its bend.
+  // The candidate whose sections fit their planes better wins.
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const V3& p : pts) {
+    V3 q = (p - c) - (p - c).dot(axis) * axis;
+    cov += q * q.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  BillboardSet s;
+  s.generator = BillboardGenerator::plane_fit_strip;
+  double best = std::numeric_limits<double>::max();
+  for (int col : {2, 1}) {
+    V3 w = es.eigenvectors().col(col);
+    w = w - w.dot(axis) * axis;
+    w = w.norm() > 1e-9 ? w.normalized() : (col == 2 ? perpendicular(axis) : axis.cross(perpendicular(axis)));
+    double residual = 0;
+    std::vector<Billboard> quads = strip_along(pts, c, axis, w, sections, residual);
+    if (residual < best) {
+      best = residual;
+      s.quads = std::move(quads);
+    }
+  }
+  return s;
+}
+
+double coverage(const Mesh& m, const std::vector<uint32_t>& tris, const BillboardSet& b, double epsilon) {
+  if (!(epsilon >= 0) || !std::isfinite(epsilon)) throw Error("epsilon must be a finite number >= 0");
+  if (b.quads.empty()) return 0;
+  double valid = 0, total = 0;
+  for (uint32_t t : tris) {
+    Point3 p[3];
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t v = m.triangles[3 * size_t(t) + i];
+      p[i] = {m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]};
+    }
+    // Nearest quad: the smallest largest-vertex distance.
+    size_t best = 0;
+    double best_d = std::numeric_limits<double>::max();
+    for (size_t q = 0; q < b.quads.size(); ++q) {
+      double d = 0;
+      for (const Point3& x : p) d = std::max(d, b.quads[q].distance(x));
+      if (d < best_d) {
+        best_d = d;
+        best = q;
+      }
+    }
+    const V3 n = ev(b.quads[best].normal());
+    const V3 e1 = ev(p[1]) - ev(p[0]), e2 = ev(p[2]) - ev(p[0]);
+    const double projected = 0.5 * std::fabs(e1.cross(e2).dot(n));
+    total += projected;
+    if (best_d <= epsilon) valid += projected;
+  }
+  return total > 0 ? valid / total : 0;
+}
+
+OcclusionField::OcclusionField(std::vector<Point3> generators, double r) : points_(std::move(generators)), radius_(r) {
+  if (!(r > 0) || !std::isfinite(r)) throw Error("the occlusion influence radius must be a positive number");
+  if (points_.empty()) return;
+  std::array<double, 3> hi{};
+  for (int k = 0; k < 3; ++k) {
+    origin_[k] = hi[k] = points_[0][k];
+    for (const Point3& p : points_) {
+      origin_[k] = std::min(origin_[k], p[k]);
+      hi[k] = std::max(hi[k], p[k]);
+    }
+    dims_[k] = std::max(1, std::min(256, int((hi[k] - origin_[k]) / r) + 1));
+    // At least the radius wide, so the 27 cells around a query hold every generator in reach.
+    cell_size_[k] = std::max(r, (hi[k] - origin_[k]) / dims_[k] * (1 + 1e-12));
+  }
+  cells_.assign(size_t(dims_[0]) * dims_[1] * dims_[2], {});
+  for (uint32_t i = 0; i < points_.size(); ++i)
+    cells_[(size_t(cell_of(points_[i][0], 0)) * dims_[1] + cell_of(points_[i][1], 1)) * dims_[2] + cell_of(points_[i][2], 2)]
+        .push_back(i);
+  for (const Point3& p : points_) d_max_ = std::max(d_max_, density(p));
+}
+
+int OcclusionField::cell_of(double x, int axis) const {
+  int c = int(std::floor((x - origin_[axis]) / cell_size_[axis]));
+  return std::min(dims_[axis] - 1, std::max(0, c));
+}
+
+double OcclusionField::density(const Point3& q) const {
+  if (points_.empty()) return 0;
+  const int cx = cell_of(q[0], 0), cy = cell_of(q[1], 1), cz = cell_of(q[2], 2);
+  const double r2 = radius_ * radius_;
+  double sum = 0;
+  for (int x = std::max(0, cx - 1); x <= std::min(dims_[0] - 1, cx + 1); ++x)
+    for (int y = std::max(0, cy - 1); y <= std::min(dims_[1] - 1, cy + 1); ++y)
+      for (int z = std::max(0, cz - 1); z <= std::min(dims_[2] - 1, cz + 1); ++z)
+        for (uint32_t i : cells_[(size_t(x) * dims_[1] + y) * dims_[2] + z]) {
+          const Point3& p = points_[i];
+          const double d2 = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) + (q[2] - p[2]) * (q[2] - p[2]);
+          if (d2 < r2) {
+            const double f = 1 - d2 / r2;
+            sum += f * f;
+          }
+        }
+  return sum;
+}
+
+double OcclusionField::occlusion(const Point3& q) const {
+  if (d_max_ <= 0) return 0;
+  const double d = density(q);
+  return d <= 0 ? 0 : (d >= d_max_ ? 1 : d / d_max_);
+}
+
+double OcclusionField::mean_occlusion(const Mesh& m, const std::vector<uint32_t>& tris) const {
+  std::vector<V3> pts = vertices_of(m, tris);
+  double s = 0;
+  for (const V3& p : pts) s += occlusion(pt(p));
+  return s / double(pts.size());
+}
+
+double quality(const Mesh& m, const std::vector<uint32_t>& tris, const BillboardSet& b, double epsilon,
+               const OcclusionField* field) {
+  const double c = coverage(m, tris, b, epsilon);
+  return field ? field->mean_occlusion(m, tris) * c : c;
+}
+
+}  // namespace formwerk::lod
