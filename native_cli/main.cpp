@@ -20,7 +20,10 @@
 #include "formwerk/core/repair.h"
 #include "formwerk/core/samples.h"
 #include "formwerk/core/tetrahedralize.h"
+#include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
+
+#include <sys/stat.h>
 
 using namespace formwerk;
 
@@ -39,6 +42,14 @@ Usage:
       --max-volume V                      largest tet volume in mesh units^3 (default: unbounded)
       -o OUT                              write the tets (.vtk) or their boundary surface (.glb .gltf .obj .stl)
   formwerk sample NAME -o OUT             write a built-in sample (tree, conifer, facade, temple, torus)
+  formwerk lod IN -o OUT_DIR [options]    adaptive billboard clouds (thesis chapter 3): OUT_DIR/lod1.glb ...
+                                          lodN.glb (lod1 the finest) and OUT_DIR/report.json
+      --levels E1,E2,...                  epsilon per level, unit-cube units (default 0.01,0.025,0.035)
+      --epsilon E                         a single level with this epsilon
+      --budget TRIANGLES                  a single level within this many triangles (a quad counts 2)
+      --threshold Q                       quality threshold (default 0.7)
+      --no-occlusion                      quality by coverage alone (no metaball occlusion weighting)
+      --atlas-texels N                    billboard texture budget per level (default 1048576)
   formwerk lod-eval FULL SIMPLIFIED       precision/recall/F1 of the simplified model's pixels over view
                                           directions on the sphere (thesis Sec. 3.4), coverage error, close-up
       --mode alpha|poly                   leaves alpha-tested (default) or every polygon opaque
@@ -170,6 +181,67 @@ int cmd_sample(int argc, char** argv) {
   return 0;
 }
 
+int cmd_lod(int argc, char** argv) {
+  Args a = parse(argc, argv, 2, {"-o", "--levels", "--epsilon", "--budget", "--threshold", "--atlas-texels"}, {"--no-occlusion"});
+  if (a.positional.size() != 1 || !a.options.count("-o"))
+    throw Error("usage: formwerk lod IN -o OUT_DIR [--levels E1,E2,..] [--epsilon E] [--budget T] [--no-occlusion] [--atlas-texels N]");
+  const std::string dir = a.options["-o"];
+  lod::LodOptions base;
+  base.occlusion = a.options.count("--no-occlusion") == 0;
+  base.quality_threshold = number_option(a, "--threshold", base.quality_threshold);
+  const double texels = number_option(a, "--atlas-texels", double(base.atlas_texels));
+  if (texels < 1024 || texels > double(size_t(1) << 26) || texels != std::floor(texels))
+    throw Error("--atlas-texels must be a whole number between 1024 and 67108864");
+  base.atlas_texels = size_t(texels);
+  std::vector<lod::LodOptions> levels;
+  if (a.options.count("--budget")) {
+    const double b = number_option(a, "--budget", 0);
+    if (b < 1 || b != std::floor(b) || b > 1e9) throw Error("--budget must be a whole number of triangles >= 1");
+    lod::LodOptions o = base;
+    o.triangle_budget = size_t(b);
+    if (a.options.count("--epsilon")) o.epsilon = number_option(a, "--epsilon", o.epsilon);
+    levels.push_back(o);
+  } else if (a.options.count("--epsilon")) {
+    lod::LodOptions o = base;
+    o.epsilon = number_option(a, "--epsilon", o.epsilon);
+    levels.push_back(o);
+  } else {
+    std::string list = a.options.count("--levels") ? a.options["--levels"] : "0.01,0.025,0.035";
+    std::stringstream ss(list);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      char* end = nullptr;
+      double e = std::strtod(item.c_str(), &end);
+      if (item.empty() || *end != '\0' || !std::isfinite(e)) throw Error("--levels needs numbers separated by commas, got '" + list + "'");
+      lod::LodOptions o = base;
+      o.epsilon = e;
+      levels.push_back(o);
+    }
+    if (levels.empty() || levels.size() > 8) throw Error("--levels needs 1 to 8 epsilon values");
+  }
+  progress("reading " + a.positional[0]);
+  Mesh tree = read_mesh_file(a.positional[0]);
+  struct stat st_dir;
+  if (stat(dir.c_str(), &st_dir) != 0) {
+    if (mkdir(dir.c_str(), 0755) != 0) throw Error("cannot create the output folder '" + dir + "'");
+  } else if (!S_ISDIR(st_dir.st_mode)) {
+    throw Error("'" + dir + "' exists and is not a folder");
+  }
+  std::string report = "{\n\"input\": {\"triangles\": " + std::to_string(tree.triangle_count()) + "},\n\"levels\": [";
+  for (size_t i = 0; i < levels.size(); ++i) {
+    progress("level " + std::to_string(i + 1) + " of " + std::to_string(levels.size()));
+    lod::LodResult r = lod::build_billboard_cloud(tree, levels[i]);
+    const std::string file = dir + "/lod" + std::to_string(i + 1) + ".glb";
+    write_mesh_file(r.mesh, file);
+    report += std::string(i ? "," : "") + "\n{\"file\": \"lod" + std::to_string(i + 1) + ".glb\", \"stats\": " +
+              lod::lod_stats_json(r.stats, -1) + "}";
+  }
+  report += "\n]\n}\n";
+  write_file_atomically(dir + "/report.json", std::vector<uint8_t>(report.begin(), report.end()));
+  std::cout << report;
+  return 0;
+}
+
 int cmd_lod_eval(int argc, char** argv) {
   Args a = parse(argc, argv, 2, {"--mode", "--resolution", "--views"}, {"--hemisphere", "--json"});
   if (a.positional.size() != 2)
@@ -235,6 +307,7 @@ int main(int argc, char** argv) {
     if (cmd == "convert") return cmd_convert(argc, argv);
     if (cmd == "tetra") return cmd_tetra(argc, argv);
     if (cmd == "sample") return cmd_sample(argc, argv);
+    if (cmd == "lod") return cmd_lod(argc, argv);
     if (cmd == "lod-eval") return cmd_lod_eval(argc, argv);
     throw Error("unknown command '" + cmd + "' (see formwerk --help)");
   } catch (const Error& e) {

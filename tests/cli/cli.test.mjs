@@ -132,6 +132,30 @@ test('lod-eval scores a model against itself perfectly and opaque leaf cards low
   assert.match(text.out, /F1: mean 1\.0000/);
 });
 
+test('lod writes one GLB per level and a report; a budget gives one level within it', () => {
+  const tree = join(dir, 'tree.glb');
+  assert.equal(run('sample', 'tree', '-o', tree).code, 0);
+  const out = join(dir, 'lods');
+  const report = json('lod', tree, '-o', out);
+  assert.equal(report.levels.length, 3);
+  const tris = report.levels.map((l) => l.stats.triangles);
+  assert.ok(tris[0] > tris[1] && tris[1] > tris[2], `triangles ${tris}`);
+  assert.ok(tris[2] < report.input.triangles / 2);
+  for (const [i, l] of report.levels.entries()) {
+    assert.equal(l.file, `lod${i + 1}.glb`);
+    const info = json('info', join(out, l.file));
+    assert.equal(info.triangles, l.stats.triangles);
+    assert.ok(l.stats.billboards > 0);
+    assert.ok(l.stats.atlas.width * l.stats.atlas.height <= 1 << 20);
+  }
+  assert.deepEqual(JSON.parse(readFileSync(join(out, 'report.json'), 'utf8')), report);
+  const scored = json('lod-eval', tree, join(out, 'lod3.glb'), '--resolution', '128', '--views', '12', '--json');
+  assert.ok(scored.views.f1.mean > 0.85, `F1 ${scored.views.f1.mean}`);
+  const budget = json('lod', tree, '-o', join(dir, 'budget'), '--budget', '600', '--no-occlusion');
+  assert.equal(budget.levels.length, 1);
+  assert.ok(budget.levels[0].stats.triangles <= 600);
+});
+
 test('bad input exits with code 2 and one line on stderr, never a crash', () => {
   const cases = [
     ['info', file('empty.obj', '')],
@@ -159,6 +183,11 @@ test('bad input exits with code 2 and one line on stderr, never a crash', () => 
     ['sample', 'castle', '-o', join(dir, 'castle.glb')],
     ['info', join(dir, 'torus.obj'), '--bogus'],
     ['lod-eval', join(dir, 'torus.obj')],
+    ['lod', join(dir, 'torus.obj'), '-o', join(dir, 'torus-lod')],
+    ['lod', join(dir, 'tree.glb'), '-o', join(dir, 'x'), '--budget', '1'],
+    ['lod', join(dir, 'tree.glb'), '-o', join(dir, 'x'), '--levels', '0.01,abc'],
+    ['lod', join(dir, 'tree.glb'), '-o', join(dir, 'x'), '--epsilon', '-2'],
+    ['lod', join(dir, 'tree.glb')],
     ['lod-eval', join(dir, 'torus.obj'), join(dir, 'torus.obj'), '--mode', 'fancy'],
     ['lod-eval', join(dir, 'torus.obj'), join(dir, 'torus.obj'), '--resolution', '2'],
     ['lod-eval', join(dir, 'torus.obj'), join(dir, 'torus.obj'), '--views', '-3'],

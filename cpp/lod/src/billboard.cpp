@@ -312,10 +312,15 @@ double OcclusionField::occlusion(const Point3& q) const {
 }
 
 double OcclusionField::mean_occlusion(const Mesh& m, const std::vector<uint32_t>& tris) const {
-  std::vector<V3> pts = vertices_of(m, tris);
+  if (tris.empty()) throw Error("mean occlusion of no geometry");
   double s = 0;
-  for (const V3& p : pts) s += occlusion(pt(p));
-  return s / double(pts.size());
+  for (uint32_t t : tris) {
+    Point3 c{0, 0, 0};
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) c[k] += m.positions[3 * m.triangles[3 * size_t(t) + i] + k] / 3.0;
+    s += occlusion(c);
+  }
+  return s / double(tris.size());
 }
 
 double quality(const Mesh& m, const std::vector<uint32_t>& tris, const BillboardSet& b, double epsilon,

@@ -56,7 +56,7 @@ class OcclusionField {
   double density(const Point3& q) const;    // F(q) = sum_i D_i(q)
   double occlusion(const Point3& q) const;  // sigma(q) in [0, 1]
   double max_density() const { return d_max_; }
-  // Mean occlusion over the vertices of the triangles (sigma-bar in Eq. 3.4).
+  // Mean occlusion at the triangles' centroids (sigma-bar in Eq. 3.4).
   double mean_occlusion(const Mesh& mesh, const std::vector<uint32_t>& triangles) const;
 
  private:

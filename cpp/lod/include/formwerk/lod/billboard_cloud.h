@@ -1,0 +1,57 @@
+// Adaptive billboard clouds for botanical trees (thesis chapter 3): the iterative optimisation that
+// replaces sub-graphs of the tree's skeleton by billboards until each meets the quality threshold,
+// under a maximum error (epsilon) and/or a triangle budget, with textures baked from the original.
+#pragma once
+#include <array>
+#include <cstddef>
+#include <string>
+
+#include "formwerk/core/mesh.h"
+
+namespace formwerk::lod {
+
+struct LodOptions {
+  double epsilon = 0.01;            // epsilon, unit-cube units: faces within it of a billboard are valid
+                                    // (thesis LoD 1/2/3: 0.01, 0.025, 0.035)
+  double quality_threshold = 0.7;   // quality a sub-graph needs to become billboards, (0, 1]: Eq. 3.4
+                                    // divided by the whole tree's mean occlusion (capped at 1), so an
+                                    // averagely occluded sub-graph needs this coverage, a more occluded
+                                    // one less; without occlusion it is the coverage C(B) itself
+  size_t triangle_budget = 0;       // 0 = none; otherwise at most this many triangles (a quad counts 2);
+                                    // epsilon and the threshold are relaxed until it fits
+  bool occlusion = true;            // weight quality by metaball occlusion (Sec. 3.3.1); off = coverage only
+  double influence_radius = 0.01;   // metaball influence radius r, unit-cube units (thesis: 0.01); at
+                                    // least twice the median leaf size is used, so leaves overlap
+  double initial_size = 0.3;        // initial sub-graph bounding-box diagonal, unit-cube units (Sec. 3.2.2)
+  int strip_sections = 3;           // sections of the plane-fit strip generator
+  size_t atlas_texels = 1 << 20;    // texel budget of the billboard atlas (default 1 megapixel)
+  double keep_wood_radius = 0.004;  // wood thicker than this (unit-cube units) stays polygonal; thinner
+                                    // twigs inside billboarded sub-graphs are baked into the billboards
+};
+
+struct LodStats {
+  size_t triangles = 0;              // all triangles of the result (a billboard quad is 2)
+  size_t billboards = 0;             // quads
+  std::array<size_t, 3> by_generator{0, 0, 0};  // sub-graphs per generator: basic cross, plane fit, strip
+  size_t wood_triangles = 0;         // polygonal wood kept
+  size_t leaf_triangles = 0;         // polygonal foliage kept (sub-graphs no billboard set could represent)
+  size_t subgraphs = 0;              // billboarded sub-graphs
+  int atlas_width = 0, atlas_height = 0;
+  double epsilon = 0;                // the epsilon finally used (relaxed under a budget), unit-cube units
+  double quality_threshold = 0;      // likewise
+  double mean_quality = 0;           // over billboarded sub-graphs
+  double seconds = 0;
+};
+
+struct LodResult {
+  Mesh mesh;  // elements "wood", "leaves", "billboards"; billboards use one alpha-masked atlas material
+  LodStats stats;
+};
+
+// Throws formwerk::Error for an empty model, a model without foliage, or absurd options.
+LodResult build_billboard_cloud(const Mesh& tree, const LodOptions& options = {});
+
+// JSON object of the statistics (the per-level entry of the CLI's report.json).
+std::string lod_stats_json(const LodStats& stats, int indent = 2);
+
+}  // namespace formwerk::lod
