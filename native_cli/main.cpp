@@ -43,7 +43,7 @@ Usage:
       -o OUT                              write the tets (.vtk) or their boundary surface (.glb .gltf .obj .stl)
   formwerk sample NAME -o OUT             write a built-in sample (tree, conifer, facade, temple, torus)
   formwerk lod IN -o OUT_DIR [options]    adaptive billboard clouds (thesis chapter 3): OUT_DIR/lod1.glb ...
-                                          lodN.glb (lod1 the finest) and OUT_DIR/report.json
+                                          lodN.glb (lod1 the finest), chain.glb (MSFT_lod) and report.json
       --levels E1,E2,...                  epsilon per level, unit-cube units (default 0.01,0.025,0.035)
       --epsilon E                         a single level with this epsilon
       --budget TRIANGLES                  a single level within this many triangles (a quad counts 2)
@@ -228,15 +228,22 @@ int cmd_lod(int argc, char** argv) {
     throw Error("'" + dir + "' exists and is not a folder");
   }
   std::string report = "{\n\"input\": {\"triangles\": " + std::to_string(tree.triangle_count()) + "},\n\"levels\": [";
+  std::vector<Mesh> chain;
+  std::vector<double> coverage;
   for (size_t i = 0; i < levels.size(); ++i) {
     progress("level " + std::to_string(i + 1) + " of " + std::to_string(levels.size()));
     lod::LodResult r = lod::build_billboard_cloud(tree, levels[i]);
     const std::string file = dir + "/lod" + std::to_string(i + 1) + ".glb";
     write_mesh_file(r.mesh, file);
-    report += std::string(i ? "," : "") + "\n{\"file\": \"lod" + std::to_string(i + 1) + ".glb\", \"stats\": " +
-              lod::lod_stats_json(r.stats, -1) + "}";
+    // Screen-coverage hints: the finest level while the tree covers more than 40% of the screen,
+    // then each coarser level down to a third of the previous share.
+    coverage.push_back(0.4 / std::pow(3.0, double(i)));
+    report += std::string(i ? "," : "") + "\n{\"file\": \"lod" + std::to_string(i + 1) + ".glb\", \"screen_coverage\": " +
+              std::to_string(coverage.back()) + ", \"stats\": " + lod::lod_stats_json(r.stats, -1) + "}";
+    chain.push_back(std::move(r.mesh));
   }
-  report += "\n]\n}\n";
+  write_file_atomically(dir + "/chain.glb", write_glb_lod_chain(chain, coverage));
+  report += "\n],\n\"chain\": \"chain.glb\"\n}\n";
   write_file_atomically(dir + "/report.json", std::vector<uint8_t>(report.begin(), report.end()));
   std::cout << report;
   return 0;

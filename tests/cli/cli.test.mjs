@@ -149,6 +149,10 @@ test('lod writes one GLB per level and a report; a budget gives one level within
     assert.ok(l.stats.atlas.width * l.stats.atlas.height <= 1 << 20);
   }
   assert.deepEqual(JSON.parse(readFileSync(join(out, 'report.json'), 'utf8')), report);
+  assert.equal(report.chain, 'chain.glb');
+  const chain = readFileSync(join(out, 'chain.glb'));
+  assert.ok(chain.includes('"MSFT_lod"') && chain.includes('"MSFT_screencoverage"'));
+  assert.equal(json('info', join(out, 'chain.glb')).triangles, tris[0]);
   const scored = json('lod-eval', tree, join(out, 'lod3.glb'), '--resolution', '128', '--views', '12', '--json');
   assert.ok(scored.views.f1.mean > 0.85, `F1 ${scored.views.f1.mean}`);
   const budget = json('lod', tree, '-o', join(dir, 'budget'), '--budget', '600', '--no-occlusion');

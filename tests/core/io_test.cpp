@@ -211,6 +211,22 @@ TEST(Io, GlbRoundTripKeepsElementsMaterialsAndTextures) {
   EXPECT_EQ(text.element_names, tree.element_names);
 }
 
+TEST(Io, LodChainUsesMsftLodWithScreenCoverage) {
+  Mesh fine = make_sample("torus"), coarse = make_torus(1.f, 0.35f, 8, 4);
+  std::vector<uint8_t> glb = write_glb_lod_chain({fine, coarse}, {0.4, 0.1});
+  uint32_t json_len;
+  std::memcpy(&json_len, glb.data() + 12, 4);
+  const std::string json(reinterpret_cast<const char*>(glb.data()) + 20, json_len);
+  EXPECT_NE(json.find("\"MSFT_lod\""), std::string::npos);
+  EXPECT_NE(json.find("\"MSFT_screencoverage\""), std::string::npos);
+  EXPECT_NE(json.find("\"extensionsUsed\""), std::string::npos);
+  // A reader without the extension sees the finest level.
+  Mesh back = read_mesh(glb, "chain.glb");
+  EXPECT_EQ(back.triangle_count(), fine.triangle_count());
+  EXPECT_THROW(write_glb_lod_chain({fine, coarse}, {0.1, 0.4}), Error);
+  EXPECT_THROW(write_glb_lod_chain({}, {}), Error);
+}
+
 TEST(Io, GltfNodeTransformsAreApplied) {
   Mesh m = read_mesh(bytes(gltf_with_transforms()), "nodes.gltf");
   ASSERT_EQ(m.element_names, (std::vector<std::string>{"moved", "child"}));

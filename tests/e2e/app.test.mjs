@@ -2,7 +2,7 @@
 // server, wasm module and worker. Screenshots land in build/e2e/ for a person to look at.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, rmSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
@@ -228,6 +228,32 @@ test('a long computation shows progress and can be cancelled without losing the 
   await page.waitForFunction(() => /tets/.test(document.getElementById('tet-result').textContent), null, { timeout: 30000 });
   assert.match(await page.locator('#tet-result').innerText(), /\d[\d,]* tets/);
   assert.equal(await page.evaluate(() => document.body.dataset.model), 'torus');
+});
+
+test("three.js's GLTFLoader loads the LoD chain with MSFT_lod", async () => {
+  const out = mkdtempSync(join(tmpdir(), 'formwerk-lod-'));
+  const bin = join(root, 'build', 'native', 'bin', 'formwerk');
+  const tree = join(out, 'tree.glb');
+  assert.equal(spawnSync(bin, ['sample', 'tree', '-o', tree]).status, 0);
+  assert.equal(spawnSync(bin, ['lod', tree, '-o', out, '--levels', '0.02,0.04']).status, 0);
+  const b64 = readFileSync(join(out, 'chain.glb')).toString('base64');
+  const result = await page.evaluate(async (data) => {
+    const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
+    const bytes = Uint8Array.from(atob(data), (c) => c.charCodeAt(0));
+    const gltf = await new GLTFLoader().parseAsync(bytes.buffer, '');
+    let meshes = 0, textured = 0;
+    gltf.scene.traverse((o) => { if (o.isMesh) { meshes++; if (o.material.map) textured++; } });
+    const json = gltf.parser.json;
+    const root = json.nodes[json.scenes[0].nodes[0]];
+    return { meshes, textured, lod: root.extensions?.MSFT_lod?.ids?.length ?? 0,
+      coverage: root.extras?.MSFT_screencoverage ?? [], used: json.extensionsUsed ?? [] };
+  }, b64);
+  rmSync(out, { recursive: true, force: true });
+  assert.ok(result.meshes >= 2, `meshes ${result.meshes}`);
+  assert.ok(result.textured >= 1);
+  assert.equal(result.lod, 1);
+  assert.equal(result.coverage.length, 2);
+  assert.ok(result.used.includes('MSFT_lod'));
 });
 
 test('no script errors were logged', () => {

@@ -371,12 +371,16 @@ Mesh read_gltf(const uint8_t* data, size_t size, const std::string& filename, bo
   return r.mesh;
 }
 
-std::vector<uint8_t> write_gltf(const Mesh& mesh, bool binary) {
-  tinygltf::Model model;
-  model.asset.version = "2.0";
-  model.asset.generator = "Formwerk";
-  model.buffers.emplace_back();
+namespace {
+
+// Adds the mesh to the model (buffer 0): its textures, materials, one mesh and node per element.
+// Returns the element nodes.
+std::vector<int> add_mesh(tinygltf::Model& model, const Mesh& mesh) {
+  if (model.buffers.empty()) model.buffers.emplace_back();
   std::vector<unsigned char>& buf = model.buffers[0].data;
+  const int texture_base = int(model.textures.size());
+  const int material_base = int(model.materials.size());
+  std::vector<int> nodes;
   auto align4 = [&]() {
     while (buf.size() % 4) buf.push_back(0);
   };
@@ -428,7 +432,7 @@ std::vector<uint8_t> write_gltf(const Mesh& mesh, bool binary) {
     gm.pbrMetallicRoughness.baseColorFactor = {m.base_color[0], m.base_color[1], m.base_color[2], m.base_color[3]};
     gm.pbrMetallicRoughness.metallicFactor = 0.0;
     gm.pbrMetallicRoughness.roughnessFactor = 0.8;
-    if (m.base_color_texture >= 0) gm.pbrMetallicRoughness.baseColorTexture.index = m.base_color_texture;
+    if (m.base_color_texture >= 0) gm.pbrMetallicRoughness.baseColorTexture.index = texture_base + m.base_color_texture;
     if (m.alpha_mask) {
       gm.alphaMode = "MASK";
       gm.alphaCutoff = m.alpha_cutoff;
@@ -440,7 +444,6 @@ std::vector<uint8_t> write_gltf(const Mesh& mesh, bool binary) {
   const size_t ne = std::max<size_t>(1, mesh.element_names.size());
   std::vector<std::vector<uint32_t>> tris_of(ne);
   for (size_t t = 0; t < mesh.triangle_count(); ++t) tris_of[mesh.element_of(t)].push_back(uint32_t(t));
-  tinygltf::Scene scene;
   for (size_t e = 0; e < ne; ++e) {
     if (tris_of[e].empty()) continue;
     // Compact vertices of this element.
@@ -489,7 +492,7 @@ std::vector<uint8_t> write_gltf(const Mesh& mesh, bool binary) {
       if (ta >= 0) prim.attributes["TEXCOORD_0"] = ta;
       prim.indices = add_accessor(add_view(idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
                                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, idx.size());
-      prim.material = int(mat);
+      prim.material = material_base + int(mat);
       gm.primitives.push_back(prim);
     }
     model.meshes.push_back(gm);
@@ -497,18 +500,78 @@ std::vector<uint8_t> write_gltf(const Mesh& mesh, bool binary) {
     node.name = gm.name;
     node.mesh = int(model.meshes.size() - 1);
     model.nodes.push_back(node);
-    scene.nodes.push_back(int(model.nodes.size() - 1));
+    nodes.push_back(int(model.nodes.size() - 1));
   }
   align4();
-  model.scenes.push_back(scene);
-  model.defaultScene = 0;
+  return nodes;
+}
 
+std::vector<uint8_t> serialize(tinygltf::Model& model, bool binary) {
   tinygltf::TinyGLTF writer;
   std::ostringstream out;
-  // embedImages/embedBuffers: for .gltf the buffer becomes a base64 data URI.
+  // For .gltf the buffer becomes a base64 data URI.
   if (!writer.WriteGltfSceneToStream(&model, out, !binary, binary)) throw Error("glTF export failed");
   std::string s = out.str();
   return std::vector<uint8_t>(s.begin(), s.end());
+}
+
+tinygltf::Model new_model() {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "Formwerk";
+  return model;
+}
+
+}  // namespace
+
+std::vector<uint8_t> write_gltf(const Mesh& mesh, bool binary) {
+  tinygltf::Model model = new_model();
+  tinygltf::Scene scene;
+  scene.nodes = add_mesh(model, mesh);
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+  return serialize(model, binary);
+}
+
+std::vector<uint8_t> write_glb_lod_chain(const std::vector<Mesh>& levels, const std::vector<double>& coverage) {
+  if (levels.empty()) throw Error("a level-of-detail chain needs at least one level");
+  if (coverage.size() != levels.size()) throw Error("a level-of-detail chain needs one screen coverage per level");
+  for (size_t i = 0; i < coverage.size(); ++i)
+    if (!(coverage[i] >= 0 && coverage[i] <= 1) || (i > 0 && coverage[i] > coverage[i - 1]))
+      throw Error("screen coverages must lie in [0, 1] and decrease from the finest level");
+  tinygltf::Model model = new_model();
+  std::vector<int> level_nodes;
+  for (size_t i = 0; i < levels.size(); ++i) {
+    check_consistent(levels[i]);
+    if (levels[i].triangles.empty()) throw Error("level " + std::to_string(i + 1) + " of the chain is empty");
+    std::vector<int> children = add_mesh(model, levels[i]);
+    tinygltf::Node parent;
+    parent.name = "lod" + std::to_string(i + 1);
+    parent.children = children;
+    model.nodes.push_back(parent);
+    level_nodes.push_back(int(model.nodes.size() - 1));
+  }
+  // MSFT_lod: the finest level's node lists the coarser ones; the screen-coverage hints sit in
+  // its extras (one value per level, finest first).
+  tinygltf::Node& root = model.nodes[size_t(level_nodes[0])];
+  if (level_nodes.size() > 1) {
+    tinygltf::Value::Array ids;
+    for (size_t i = 1; i < level_nodes.size(); ++i) ids.emplace_back(level_nodes[i]);
+    tinygltf::Value::Object ext;
+    ext["ids"] = tinygltf::Value(ids);
+    root.extensions["MSFT_lod"] = tinygltf::Value(ext);
+    model.extensionsUsed.push_back("MSFT_lod");
+  }
+  tinygltf::Value::Array cov;
+  for (double c : coverage) cov.emplace_back(c);
+  tinygltf::Value::Object extras;
+  extras["MSFT_screencoverage"] = tinygltf::Value(cov);
+  root.extras = tinygltf::Value(extras);
+  tinygltf::Scene scene;
+  scene.nodes = {level_nodes[0]};
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+  return serialize(model, true);
 }
 
 }  // namespace formwerk

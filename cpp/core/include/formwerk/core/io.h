@@ -49,4 +49,10 @@ std::vector<uint8_t> write_obj(const Mesh& mesh);
 std::vector<uint8_t> write_stl(const Mesh& mesh);
 std::vector<uint8_t> write_gltf(const Mesh& mesh, bool binary);
 
+// One GLB holding a level-of-detail chain with the MSFT_lod extension: the scene shows the finest
+// level's node, whose MSFT_lod ids list the coarser levels' nodes; extras.MSFT_screencoverage holds
+// one screen-coverage hint per level (finest first, decreasing, in [0, 1]). Readers without the
+// extension see the finest level.
+std::vector<uint8_t> write_glb_lod_chain(const std::vector<Mesh>& levels, const std::vector<double>& screen_coverage);
+
 }  // namespace formwerk
