@@ -12,6 +12,10 @@
 #include "formwerk/core/repair.h"
 #include "formwerk/core/samples.h"
 #include "formwerk/core/tetrahedralize.h"
+#include "formwerk/lod/billboard_cloud.h"
+#include "formwerk/lod/evaluation.h"
+
+#include <nlohmann/json.hpp>
 
 using namespace emscripten;
 
@@ -146,6 +150,79 @@ TetResultHandle* tetrahedralize(const MeshHandle& m, double quality, double max_
   });
 }
 
+// Options arrive as a JSON object string so that the JS wrapper owns defaults and names.
+nlohmann::json parse_options(const std::string& text) {
+  nlohmann::json j = nlohmann::json::parse(text.empty() ? "{}" : text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw formwerk::Error("options must be a JSON object");
+  return j;
+}
+template <typename T>
+T option(const nlohmann::json& j, const char* key, T fallback) {
+  if (!j.contains(key) || j[key].is_null()) return fallback;
+  try {
+    return j[key].get<T>();
+  } catch (const std::exception&) {
+    throw formwerk::Error(std::string("option '") + key + "' has the wrong type");
+  }
+}
+
+class LodResultHandle {
+ public:
+  LodResultHandle(std::string stats, std::unique_ptr<MeshHandle> mesh) : stats_(std::move(stats)), mesh_(std::move(mesh)) {}
+  std::string stats() const { return stats_; }
+  MeshHandle* take_mesh() { return mesh_.release(); }
+
+ private:
+  std::string stats_;
+  std::unique_ptr<MeshHandle> mesh_;
+};
+
+LodResultHandle* build_lod(const MeshHandle& m, const std::string& options_json) {
+  return guarded([&] {
+    const nlohmann::json j = parse_options(options_json);
+    formwerk::lod::LodOptions o;
+    o.epsilon = option(j, "epsilon", o.epsilon);
+    o.quality_threshold = option(j, "threshold", o.quality_threshold);
+    o.triangle_budget = option<size_t>(j, "budget", 0);
+    o.occlusion = option(j, "occlusion", o.occlusion);
+    o.atlas_texels = option<size_t>(j, "atlasTexels", o.atlas_texels);
+    formwerk::lod::LodResult r = formwerk::lod::build_billboard_cloud(m.mesh(), o);
+    return new LodResultHandle(formwerk::lod::lod_stats_json(r.stats, -1), std::make_unique<MeshHandle>(std::move(r.mesh)));
+  });
+}
+
+std::string evaluate_lod(const MeshHandle& reference, const MeshHandle& test, const std::string& options_json) {
+  return guarded([&] {
+    const nlohmann::json j = parse_options(options_json);
+    formwerk::lod::SilhouetteOptions o;
+    const std::string mode = option<std::string>(j, "mode", "alpha");
+    if (mode != "alpha" && mode != "poly") throw formwerk::Error("mode must be 'alpha' or 'poly'");
+    o.mode = mode == "alpha" ? formwerk::lod::ReferenceMode::alpha : formwerk::lod::ReferenceMode::polygons;
+    o.resolution = option(j, "resolution", 256);
+    o.max_views = option<size_t>(j, "views", 40);
+    o.upper_hemisphere = option(j, "hemisphere", false);
+    o.coverage_resolution = option(j, "coverageResolution", 64);
+    return formwerk::lod::report_json(formwerk::lod::evaluate_silhouettes(reference.mesh(), test.mesh(), o), true, -1);
+  });
+}
+
+// The levels as one GLB with MSFT_lod; `levels` is a JS array of Mesh handles (finest first).
+val lod_chain_glb(val levels, const std::string& coverage_json) {
+  static std::vector<uint8_t> bytes;
+  guarded([&] {
+    const unsigned n = levels["length"].as<unsigned>();
+    std::vector<formwerk::Mesh> meshes;
+    for (unsigned i = 0; i < n; ++i) meshes.push_back(levels[i].as<MeshHandle&>().mesh());
+    nlohmann::json c = nlohmann::json::parse(coverage_json, nullptr, false);
+    if (c.is_discarded() || !c.is_array()) throw formwerk::Error("screen coverage must be a JSON array");
+    std::vector<double> coverage;
+    for (const auto& x : c) coverage.push_back(x.get<double>());
+    bytes = formwerk::write_glb_lod_chain(meshes, coverage);
+    return 0;
+  });
+  return val(typed_memory_view(bytes.size(), bytes.data()));
+}
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(formwerk) {
@@ -175,4 +252,10 @@ EMSCRIPTEN_BINDINGS(formwerk) {
   function("makeSample", &make_sample, allow_raw_pointers());
   function("sampleNames", &sample_names);
   function("tetrahedralize", &tetrahedralize, allow_raw_pointers());
+  class_<LodResultHandle>("LodResult")
+      .function("stats", &LodResultHandle::stats)
+      .function("takeMesh", &LodResultHandle::take_mesh, allow_raw_pointers());
+  function("buildLod", &build_lod, allow_raw_pointers());
+  function("evaluateLod", &evaluate_lod);
+  function("lodChainGlb", &lod_chain_glb);
 }

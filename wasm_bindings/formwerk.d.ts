@@ -84,6 +84,54 @@ export interface TetrahedralizeOptions {
   maxVolume?: number;
 }
 
+export interface LodOptions {
+  /** Validity distance epsilon, unit-cube units (default 0.01; thesis levels 0.01, 0.025, 0.035). */
+  epsilon?: number;
+  /** At most this many triangles, a quad counting 2 (default 0 = no budget). */
+  budget?: number;
+  /** Quality threshold in (0, 1] (default 0.7). */
+  threshold?: number;
+  /** Metaball occlusion weighting (default true). */
+  occlusion?: boolean;
+  /** Billboard atlas texel budget (default 1048576). */
+  atlasTexels?: number;
+}
+
+export interface LodStats {
+  triangles: number;
+  triangle_rule: string;
+  billboards: number;
+  subgraphs_by_generator: { basic_cross: number; plane_fit: number; plane_fit_strip: number };
+  wood_triangles: number;
+  polygonal_leaf_triangles: number;
+  atlas: { width: number; height: number };
+  epsilon: number;
+  quality_threshold: number;
+  mean_quality: number;
+  seconds: number;
+}
+
+export interface Distribution { mean: number; min: number; q1: number; median: number; q3: number; max: number }
+
+export interface LodEvaluation {
+  views: number;
+  f1: Distribution;
+  precision: Distribution;
+  recall: Distribution;
+  coverage_error: Distribution;
+  per_view: { direction: [number, number, number]; precision: number; recall: number; f1: number; coverage_error: number }[];
+}
+
+export interface LodEvaluationOptions {
+  /** 'alpha' (default): leaf textures alpha-tested; 'poly': every polygon opaque. */
+  mode?: 'alpha' | 'poly';
+  /** Pixels per side (default 256). */
+  resolution?: number;
+  /** Number of view directions (default 40). */
+  views?: number;
+  hemisphere?: boolean;
+}
+
 export declare class FormwerkMesh {
   private constructor();
   readonly vertexCount: number;
@@ -106,6 +154,11 @@ export declare class Formwerk {
   sample(name: string): FormwerkMesh;
   /** Throws Error for open, non-manifold or self-intersecting meshes. */
   tetrahedralize(mesh: FormwerkMesh, options?: TetrahedralizeOptions): { stats: TetStats; boundary: FormwerkMesh };
+  /** Throws Error for a model without foliage or absurd options. The returned mesh must be deleted. */
+  buildLod(tree: FormwerkMesh, options?: LodOptions): { stats: LodStats; mesh: FormwerkMesh };
+  evaluateLod(reference: FormwerkMesh, simplified: FormwerkMesh, options?: LodEvaluationOptions): LodEvaluation;
+  /** Screen-coverage hints: one per level, finest first, decreasing in [0, 1]. */
+  lodChainGLB(levels: FormwerkMesh[], screenCoverage: number[]): Uint8Array;
 }
 
 export declare function createFormwerk(options?: FormwerkModuleOptions): Promise<Formwerk>;

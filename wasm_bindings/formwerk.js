@@ -100,4 +100,29 @@ export class Formwerk {
       r.delete();
     }
   }
+  /**
+   * Adaptive billboard cloud of a tree (thesis chapter 3).
+   * @param {FormwerkMesh} tree
+   * @param {{epsilon?: number, budget?: number, threshold?: number, occlusion?: boolean, atlasTexels?: number}} [options]
+   *   epsilon in unit-cube units (0.01); budget in triangles (0 = none); atlasTexels (1048576)
+   */
+  buildLod(tree, options = {}) {
+    const r = this.module.buildLod(tree._handle(), JSON.stringify(options));
+    try {
+      return { stats: JSON.parse(r.stats()), mesh: new FormwerkMesh(r.takeMesh()) };
+    } finally {
+      r.delete();
+    }
+  }
+  /**
+   * Precision/recall/F1 of `simplified` against `reference` over Poisson-disk view directions.
+   * @param {{mode?: 'alpha'|'poly', resolution?: number, views?: number, hemisphere?: boolean}} [options]
+   */
+  evaluateLod(reference, simplified, options = {}) {
+    return JSON.parse(this.module.evaluateLod(reference._handle(), simplified._handle(), JSON.stringify(options)));
+  }
+  /** One GLB with the levels (finest first) under MSFT_lod, with screen-coverage hints. */
+  lodChainGLB(levels, screenCoverage) {
+    return this.module.lodChainGlb(levels.map((l) => l._handle()), JSON.stringify(screenCoverage)).slice();
+  }
 }

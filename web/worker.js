@@ -9,6 +9,12 @@ import { createFormwerk } from '/build/wasm/formwerk.js';
 const formwerkReady = createFormwerk();
 let current = null; // FormwerkMesh
 let currentName = '';
+let lodLevels = []; // FormwerkMesh per level of the current model, finest first
+
+function clearLevels() {
+  for (const l of lodLevels) l.delete();
+  lodLevels = [];
+}
 
 // Triangles reordered by material (a counting sort, stable) so the page draws one group per
 // material without sorting on the UI thread; faceElement[k] is the element of sorted triangle k.
@@ -52,6 +58,7 @@ function geometryMessage(mesh, name) {
 }
 
 function replaceCurrent(mesh, name) {
+  clearLevels();
   if (current) current.delete();
   current = mesh;
   currentName = name;
@@ -88,6 +95,49 @@ const ops = {
     if (!current) throw new Error('there is no model to export');
     const bytes = current.export(fileName);
     return { value: { bytes, fileName }, transfer: [bytes.buffer] };
+  },
+  // Levels: one per epsilon, or a single one within a triangle budget.
+  async lod({ levels, budget, occlusion, atlasTexels }, progress) {
+    const fw = await formwerkReady;
+    if (!current) throw new Error('there is no model to simplify');
+    const specs = budget > 0 ? [{ budget }] : levels.map((epsilon) => ({ epsilon }));
+    if (!specs.length) throw new Error('give at least one epsilon or a triangle budget');
+    const built = [];
+    try {
+      for (const [i, spec] of specs.entries()) {
+        progress(`building level ${i + 1} of ${specs.length}`, i / specs.length);
+        built.push(fw.buildLod(current, { ...spec, occlusion, atlasTexels }));
+      }
+    } catch (e) {
+      for (const b of built) b.mesh.delete();
+      throw e;
+    }
+    clearLevels();
+    lodLevels = built.map((b) => b.mesh);
+    const out = [], transfer = [];
+    for (const [i, b] of built.entries()) {
+      const msg = geometryMessage(b.mesh, `lod${i + 1}`);
+      out.push({ stats: b.stats, ...msg.value });
+      transfer.push(...msg.transfer);
+    }
+    return { value: out, transfer };
+  },
+  async lodEvaluate({ views, resolution, mode }, progress) {
+    const fw = await formwerkReady;
+    if (!lodLevels.length) throw new Error('build the levels first');
+    const out = [];
+    for (const [i, level] of lodLevels.entries()) {
+      progress(`evaluating level ${i + 1} of ${lodLevels.length}`, i / lodLevels.length);
+      out.push(fw.evaluateLod(current, level, { views, resolution, mode }));
+    }
+    return { value: out };
+  },
+  async lodChain() {
+    const fw = await formwerkReady;
+    if (!lodLevels.length) throw new Error('build the levels first');
+    const coverage = lodLevels.map((_, i) => 0.4 / 3 ** i);
+    const bytes = fw.lodChainGLB(lodLevels, coverage);
+    return { value: { bytes }, transfer: [bytes.buffer] };
   },
   async tetrahedralize({ quality, maxVolume }, progress) {
     const fw = await formwerkReady;

@@ -230,6 +230,38 @@ test('a long computation shows progress and can be cancelled without losing the 
   assert.equal(await page.evaluate(() => document.body.dataset.model), 'torus');
 });
 
+test('the LoD tab builds, shows, evaluates and downloads billboard-cloud levels', async () => {
+  await page.selectOption('#sample-select', 'tree');
+  await page.waitForFunction(() => document.body.dataset.model === 'tree', null, { timeout: 20000 });
+  await page.click('.tabs button[data-tab="lod"]');
+  await page.fill('#lod-levels', '0.025,0.035');
+  await page.click('#lod-build');
+  await page.waitForFunction(() => document.body.dataset.lods === '2', null, { timeout: 120000 });
+  await page.waitForTimeout(800);
+  await page.screenshot({ path: join(shots, 'lod-levels.png') });
+  const rows = await page.locator('#lod-table tr').allInnerTexts();
+  assert.equal(rows.length, 4);  // header, original, lod1, lod2
+  const tris = rows.slice(1).map((r) => Number(r.split('\t')[1].replace(/,/g, '')));
+  assert.ok(tris[0] > tris[1] && tris[1] > tris[2], `triangles ${tris}`);
+  const s = await canvasStats();
+  assert.ok(s.green > 0.02, 'the levels show foliage');
+  await page.click('#lod-evaluate');
+  await page.waitForFunction(() => document.body.dataset.lodEvaluated === '1', null, { timeout: 120000 });
+  const evaluated = await page.locator('#lod-table tr').allInnerTexts();
+  const f1 = Number(evaluated[3].split('\t')[3]);
+  assert.ok(f1 > 0.85 && f1 <= 1, `F1 of lod2: ${f1}`);
+  assert.equal(await page.locator('#lod-boxplot').isVisible(), true);
+  await page.screenshot({ path: join(shots, 'lod-evaluated.png') });
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#lod-download')]);
+  const bytes = readFileSync(await download.path());
+  assert.equal(bytes.subarray(0, 4).toString('latin1'), 'glTF');
+  assert.ok(bytes.includes('MSFT_lod'));
+  await page.selectOption('#lod-show', 'lod2');
+  await page.waitForTimeout(400);
+  await page.screenshot({ path: join(shots, 'lod2-alone.png') });
+  await page.click('.tabs button[data-tab="info"]');
+});
+
 test("three.js's GLTFLoader loads the LoD chain with MSFT_lod", async () => {
   const out = mkdtempSync(join(tmpdir(), 'formwerk-lod-'));
   const bin = join(root, 'build', 'native', 'bin', 'formwerk');

@@ -1,6 +1,6 @@
 // Compile-only check of the hand-written declarations (tsc --noEmit --strict): every API call a web
 // page makes must type-check, and misuse must not (see the @ts-expect-error lines).
-import { createFormwerk, Formwerk, FormwerkMesh, MeshInfo, MeshGeometry, TetStats } from '../../wasm_bindings/formwerk.js';
+import { createFormwerk, Formwerk, FormwerkMesh, LodStats, MeshInfo, MeshGeometry, TetStats } from '../../wasm_bindings/formwerk.js';
 
 async function main(): Promise<void> {
   const fw: Formwerk = await createFormwerk({ wasmBinary: new Uint8Array(0) });
@@ -17,7 +17,14 @@ async function main(): Promise<void> {
   const { stats, boundary } = fw.tetrahedralize(mesh, { quality: 1.5, maxVolume: 0.01 });
   const tets: number = (stats as TetStats).tets;
   boundary.delete();
+  const lod: { stats: LodStats; mesh: FormwerkMesh } = fw.buildLod(mesh, { epsilon: 0.025, occlusion: false });
+  const f1: number = fw.evaluateLod(mesh, lod.mesh, { mode: 'alpha', views: 10 }).f1.mean;
+  const chain: Uint8Array = fw.lodChainGLB([mesh, lod.mesh], [0.4, 0.1]);
+  // @ts-expect-error mode is 'alpha' or 'poly'
+  fw.evaluateLod(mesh, lod.mesh, { mode: 'opaque' });
+  lod.mesh.delete();
   mesh.delete();
+  void [f1, chain];
   // @ts-expect-error the file name is required
   fw.loadMesh(new Uint8Array(0));
   // @ts-expect-error quality is a number

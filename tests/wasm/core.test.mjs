@@ -105,3 +105,27 @@ test('tetrahedralisation in wasm: cube volume, open mesh rejected', () => {
   assert.throws(() => fw.tetrahedralize(open), /not closed/);
   assert.throws(() => fw.tetrahedralize(box, { quality: 0.3 }), /quality/);
 });
+
+test('billboard clouds and their evaluation through wasm', () => {
+  const tree = fw.sample('tree');
+  const { stats, mesh } = fw.buildLod(tree, { epsilon: 0.035 });
+  assert.ok(stats.triangles < tree.triangleCount / 2);
+  assert.equal(mesh.triangleCount, stats.triangles);
+  assert.ok(stats.billboards > 0);
+  assert.deepEqual(mesh.elementNames(), ['wood', 'leaves', 'billboards']);
+  const report = fw.evaluateLod(tree, mesh, { views: 8, resolution: 96 });
+  assert.equal(report.per_view.length, 8);
+  assert.ok(report.f1.mean > 0.85, `F1 ${report.f1.mean}`);
+  const within = fw.buildLod(tree, { budget: 500, occlusion: false });
+  assert.ok(within.stats.triangles <= 500);
+  const chain = fw.lodChainGLB([mesh, within.mesh], [0.4, 0.1]);
+  assert.equal(new TextDecoder().decode(chain.subarray(0, 4)), 'glTF');
+  assert.ok(new TextDecoder().decode(chain).includes('MSFT_lod'));
+  assert.throws(() => fw.buildLod(fw.sample('torus')), /foliage/);
+  assert.throws(() => fw.buildLod(tree, { epsilon: 'big' }), /wrong type/);
+  assert.throws(() => fw.evaluateLod(tree, mesh, { mode: 'x' }), /mode/);
+  assert.throws(() => fw.lodChainGLB([mesh, within.mesh], [0.1, 0.4]), /decrease/);
+  within.mesh.delete();
+  mesh.delete();
+  tree.delete();
+});
