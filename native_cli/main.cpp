@@ -50,6 +50,8 @@ Usage:
       --threshold Q                       quality threshold (default 0.7)
       --no-occlusion                      quality by coverage alone (no metaball occlusion weighting)
       --atlas-texels N                    billboard texture budget per level (default 1048576)
+      --evaluate                          add F1 (40 views, 256^2, alpha mode), coverage error, close-up F1
+                                          and popping F1 against the previous level to report.json
   formwerk lod-eval FULL SIMPLIFIED       precision/recall/F1 of the simplified model's pixels over view
                                           directions on the sphere (thesis Sec. 3.4), coverage error, close-up
       --mode alpha|poly                   leaves alpha-tested (default) or every polygon opaque
@@ -182,7 +184,8 @@ int cmd_sample(int argc, char** argv) {
 }
 
 int cmd_lod(int argc, char** argv) {
-  Args a = parse(argc, argv, 2, {"-o", "--levels", "--epsilon", "--budget", "--threshold", "--atlas-texels"}, {"--no-occlusion"});
+  Args a = parse(argc, argv, 2, {"-o", "--levels", "--epsilon", "--budget", "--threshold", "--atlas-texels"},
+                 {"--no-occlusion", "--evaluate"});
   if (a.positional.size() != 1 || !a.options.count("-o"))
     throw Error("usage: formwerk lod IN -o OUT_DIR [--levels E1,E2,..] [--epsilon E] [--budget T] [--no-occlusion] [--atlas-texels N]");
   const std::string dir = a.options["-o"];
@@ -238,8 +241,32 @@ int cmd_lod(int argc, char** argv) {
     // Screen-coverage hints: the finest level while the tree covers more than 40% of the screen,
     // then each coarser level down to a third of the previous share.
     coverage.push_back(0.4 / std::pow(3.0, double(i)));
+    std::string evaluation;
+    if (a.options.count("--evaluate")) {
+      // Against the full model (sphere views, alpha mode, coverage error, close-up) and against the
+      // previous level (popping).
+      progress("evaluating level " + std::to_string(i + 1));
+      lod::SilhouetteOptions eo;
+      eo.resolution = 256;
+      eo.max_views = 40;
+      const lod::SilhouetteReport full = lod::evaluate_silhouettes(tree, r.mesh, eo);
+      const lod::SilhouetteReport close = lod::evaluate_close_up(tree, r.mesh, eo);
+      char buf[512];
+      std::snprintf(buf, sizeof buf,
+                    ", \"evaluation\": {\"views\": %zu, \"f1_mean\": %.4f, \"f1_worst\": %.4f, \"f1_q1\": %.4f, "
+                    "\"f1_median\": %.4f, \"f1_q3\": %.4f, \"coverage_error\": %.4f, \"close_up_f1\": %.4f",
+                    full.views.size(), full.f1.mean, full.f1.min, full.f1.q1, full.f1.median, full.f1.q3,
+                    full.coverage_error.mean, close.f1.mean);
+      evaluation = buf;
+      if (!chain.empty()) {
+        const lod::SilhouetteReport pop = lod::evaluate_silhouettes(chain.back(), r.mesh, eo);
+        std::snprintf(buf, sizeof buf, ", \"popping_f1\": %.4f", pop.f1.mean);
+        evaluation += buf;
+      }
+      evaluation += "}";
+    }
     report += std::string(i ? "," : "") + "\n{\"file\": \"lod" + std::to_string(i + 1) + ".glb\", \"screen_coverage\": " +
-              std::to_string(coverage.back()) + ", \"stats\": " + lod::lod_stats_json(r.stats, -1) + "}";
+              std::to_string(coverage.back()) + ", \"stats\": " + lod::lod_stats_json(r.stats, -1) + evaluation + "}";
     chain.push_back(std::move(r.mesh));
   }
   write_file_atomically(dir + "/chain.glb", write_glb_lod_chain(chain, coverage));

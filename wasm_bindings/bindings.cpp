@@ -206,6 +206,22 @@ std::string evaluate_lod(const MeshHandle& reference, const MeshHandle& test, co
   });
 }
 
+// RGBA8 precision/recall picture (resolution x resolution) from the view direction (dx, dy, dz).
+val lod_overlay(const MeshHandle& reference, const MeshHandle& test, double dx, double dy, double dz, int resolution,
+                bool alpha) {
+  static std::vector<uint8_t> image;
+  guarded([&] {
+    formwerk::RasterOptions ro;
+    if (resolution < 8 || resolution > 2048) throw formwerk::Error("overlay resolution must be between 8 and 2048");
+    ro.width = ro.height = resolution;
+    ro.alpha_test = alpha;
+    image = formwerk::lod::precision_recall_image(reference.mesh(), test.mesh(),
+                                                  formwerk::lod::evaluation_camera(reference.mesh(), {dx, dy, dz}), ro);
+    return 0;
+  });
+  return val(typed_memory_view(image.size(), image.data()));
+}
+
 // The levels as one GLB with MSFT_lod; `levels` is a JS array of Mesh handles (finest first).
 val lod_chain_glb(val levels, const std::string& coverage_json) {
   static std::vector<uint8_t> bytes;
@@ -258,4 +274,5 @@ EMSCRIPTEN_BINDINGS(formwerk) {
   function("buildLod", &build_lod, allow_raw_pointers());
   function("evaluateLod", &evaluate_lod);
   function("lodChainGlb", &lod_chain_glb);
+  function("lodOverlay", &lod_overlay);
 }

@@ -157,6 +157,9 @@ export declare class Formwerk {
   /** Throws Error for a model without foliage or absurd options. The returned mesh must be deleted. */
   buildLod(tree: FormwerkMesh, options?: LodOptions): { stats: LodStats; mesh: FormwerkMesh };
   evaluateLod(reference: FormwerkMesh, simplified: FormwerkMesh, options?: LodEvaluationOptions): LodEvaluation;
+  /** RGBA8 resolution x resolution: light grey true positives, grey false negatives, black false positives. */
+  lodOverlay(reference: FormwerkMesh, simplified: FormwerkMesh, towardEye: [number, number, number],
+             resolution?: number, mode?: 'alpha' | 'poly'): Uint8Array;
   /** Screen-coverage hints: one per level, finest first, decreasing in [0, 1]. */
   lodChainGLB(levels: FormwerkMesh[], screenCoverage: number[]): Uint8Array;
 }

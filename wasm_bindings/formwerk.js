@@ -121,6 +121,16 @@ export class Formwerk {
   evaluateLod(reference, simplified, options = {}) {
     return JSON.parse(this.module.evaluateLod(reference._handle(), simplified._handle(), JSON.stringify(options)));
   }
+  /**
+   * Precision/recall picture of one orthographic view (thesis Fig. 3.3): RGBA8, light grey true
+   * positives, grey false negatives, black false positives, transparent elsewhere.
+   * @param {number[]} towardEye unit vector from the model's centre to the eye
+   */
+  lodOverlay(reference, simplified, towardEye, resolution = 256, mode = 'alpha') {
+    if (mode !== 'alpha' && mode !== 'poly') throw new Error("mode must be 'alpha' or 'poly'");
+    const [x, y, z] = towardEye;
+    return this.module.lodOverlay(reference._handle(), simplified._handle(), x, y, z, resolution, mode === 'alpha').slice();
+  }
   /** One GLB with the levels (finest first) under MSFT_lod, with screen-coverage hints. */
   lodChainGLB(levels, screenCoverage) {
     return this.module.lodChainGlb(levels.map((l) => l._handle()), JSON.stringify(screenCoverage)).slice();

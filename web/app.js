@@ -358,7 +358,8 @@ function disposeModel(m) {
 function clearLods() {
   for (const l of lods) disposeModel(l.model);
   lods = [];
-  $('lod-evaluate').disabled = $('lod-download').disabled = true;
+  $('lod-evaluate').disabled = $('lod-download').disabled = $('lod-overlay-button').disabled = true;
+  $('lod-overlay').hidden = true;
   $('lod-table').replaceChildren();
   $('lod-boxplot').hidden = true;
   $('lod-show').replaceChildren(Object.assign(document.createElement('option'), { value: 'all', textContent: 'original and levels side by side' }));
@@ -450,7 +451,7 @@ $('lod-build').addEventListener('click', async () => {
       ...lods.map((_, i) => Object.assign(document.createElement('option'), { value: `lod${i + 1}`, textContent: `lod${i + 1}` })));
     layoutLods();
     renderLodTable();
-    $('lod-evaluate').disabled = $('lod-download').disabled = false;
+    $('lod-evaluate').disabled = $('lod-download').disabled = $('lod-overlay-button').disabled = false;
     document.body.dataset.lods = String(lods.length);
   } catch (e) {
     if (!e.cancelled) showError(e.message);
@@ -464,6 +465,22 @@ $('lod-evaluate').addEventListener('click', async () => {
     renderLodTable();
     drawBoxplot();
     document.body.dataset.lodEvaluated = '1';
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});
+$('lod-overlay-button').addEventListener('click', async () => {
+  const show = $('lod-show').value;
+  const level = show.startsWith('lod') ? Number(show.slice(3)) - 1 : lods.length - 1;
+  // The current view direction, from the model towards the eye.
+  const towardEye = camera.getWorldDirection(new THREE.Vector3()).negate().toArray();
+  try {
+    const { rgba, resolution } = await client.call('lodOverlay', { level, towardEye, resolution: 256 });
+    const canvas = $('lod-overlay');
+    canvas.width = canvas.height = resolution;
+    canvas.getContext('2d').putImageData(new ImageData(new Uint8ClampedArray(rgba.buffer), resolution, resolution), 0, 0);
+    canvas.hidden = false;
+    document.body.dataset.lodOverlay = String(level + 1);
   } catch (e) {
     if (!e.cancelled) showError(e.message);
   }

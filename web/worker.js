@@ -132,6 +132,12 @@ const ops = {
     }
     return { value: out };
   },
+  async lodOverlay({ level, towardEye, resolution }) {
+    const fw = await formwerkReady;
+    if (!lodLevels[level]) throw new Error('build the levels first');
+    const rgba = fw.lodOverlay(current, lodLevels[level], towardEye, resolution, 'alpha');
+    return { value: { rgba, resolution }, transfer: [rgba.buffer] };
+  },
   async lodChain() {
     const fw = await formwerkReady;
     if (!lodLevels.length) throw new Error('build the levels first');

@@ -155,6 +155,13 @@ test('lod writes one GLB per level and a report; a budget gives one level within
   assert.equal(json('info', join(out, 'chain.glb')).triangles, tris[0]);
   const scored = json('lod-eval', tree, join(out, 'lod3.glb'), '--resolution', '128', '--views', '12', '--json');
   assert.ok(scored.views.f1.mean > 0.85, `F1 ${scored.views.f1.mean}`);
+  const evaluated = json('lod', tree, '-o', join(dir, 'evaluated'), '--levels', '0.03,0.05', '--evaluate');
+  const [e1, e2] = evaluated.levels.map((l) => l.evaluation);
+  assert.equal(e1.views, 40);
+  assert.ok(e1.f1_mean > 0.85 && e1.f1_worst <= e1.f1_median && e1.f1_q1 <= e1.f1_q3);
+  assert.ok(e1.coverage_error >= 0 && e1.close_up_f1 > 0.5);
+  assert.equal(e1.popping_f1, undefined);
+  assert.ok(e2.popping_f1 > 0.8, 'consecutive levels look alike');
   const budget = json('lod', tree, '-o', join(dir, 'budget'), '--budget', '600', '--no-occlusion');
   assert.equal(budget.levels.length, 1);
   assert.ok(budget.levels[0].stats.triangles <= 600);

@@ -258,6 +258,19 @@ test('the LoD tab builds, shows, evaluates and downloads billboard-cloud levels'
   assert.ok(bytes.includes('MSFT_lod'));
   await page.selectOption('#lod-show', 'lod2');
   await page.waitForTimeout(400);
+  await page.click('#lod-overlay-button');
+  await page.waitForFunction(() => document.body.dataset.lodOverlay === '2', null, { timeout: 60000 });
+  const classes = await page.evaluate(() => {
+    const d = document.getElementById('lod-overlay').getContext('2d').getImageData(0, 0, 256, 256).data;
+    const n = { tp: 0, fn: 0, fp: 0 };
+    for (let i = 0; i < d.length; i += 4) {
+      if (!d[i + 3]) continue;
+      if (d[i] === 200) n.tp++; else if (d[i] === 128) n.fn++; else if (d[i] === 0) n.fp++;
+    }
+    return n;
+  });
+  assert.ok(classes.tp > 10 * (classes.fn + classes.fp) / 2, JSON.stringify(classes));
+  assert.ok(classes.fn + classes.fp > 0, 'a simplified level differs somewhere');
   await page.screenshot({ path: join(shots, 'lod2-alone.png') });
   await page.click('.tabs button[data-tab="info"]');
 });

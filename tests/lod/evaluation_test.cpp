@@ -57,6 +57,25 @@ TEST(LodEvaluation, KnownPrecisionAndRecall) {
   EXPECT_EQ(none.f1, 0.0);
 }
 
+TEST(LodEvaluation, PrecisionRecallImageColoursTheThreeClasses) {
+  Mesh ref = unit_square(4.f, 2.f, 2.f), shifted = unit_square(4.f, 4.f, 2.f);
+  std::vector<uint8_t> img = precision_recall_image(ref, shifted, top_camera(), px128());
+  size_t tp = 0, fn = 0, fp = 0, none = 0;
+  for (size_t p = 0; p < img.size(); p += 4) {
+    if (img[p + 3] == 0) ++none;
+    else if (img[p] == 200) ++tp;
+    else if (img[p] == 128) ++fn;
+    else if (img[p] == 0) ++fp;
+  }
+  EXPECT_EQ(tp, 16u * 32u);  // the shared 2 x 4 units at 8 pixels per unit
+  EXPECT_EQ(fn, tp);
+  EXPECT_EQ(fp, tp);
+  EXPECT_EQ(none, 128u * 128u - 3 * tp);
+  Camera c = evaluation_camera(ref, {0, 0, 1});
+  EXPECT_FALSE(c.projection.empty());
+  EXPECT_THROW(evaluation_camera(ref, {0, 0, 0}), Error);
+}
+
 TEST(LodEvaluation, AlphaModeUsesLeafTexturesPolygonModeDoesNot) {
   Mesh ref = half_transparent_quad();
   Mesh right_half = unit_square(2.f, 4.f, 2.f);

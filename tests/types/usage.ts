@@ -20,6 +20,8 @@ async function main(): Promise<void> {
   const lod: { stats: LodStats; mesh: FormwerkMesh } = fw.buildLod(mesh, { epsilon: 0.025, occlusion: false });
   const f1: number = fw.evaluateLod(mesh, lod.mesh, { mode: 'alpha', views: 10 }).f1.mean;
   const chain: Uint8Array = fw.lodChainGLB([mesh, lod.mesh], [0.4, 0.1]);
+  const overlay: Uint8Array = fw.lodOverlay(mesh, lod.mesh, [0, 0, 1], 128);
+  void overlay;
   // @ts-expect-error mode is 'alpha' or 'poly'
   fw.evaluateLod(mesh, lod.mesh, { mode: 'opaque' });
   lod.mesh.delete();

@@ -90,6 +90,30 @@ ViewScore score_view(const Mesh& reference, const Mesh& test, const Camera& came
   return s;
 }
 
+Camera evaluation_camera(const Mesh& reference, const std::array<double, 3>& d, double margin) {
+  Bounds b = bounds(reference);
+  if (reference.triangles.empty() || b.empty) throw Error("the reference model is empty");
+  const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (!(n > 0)) throw Error("the view direction must be non-zero");
+  if (!(margin >= 1 && margin <= 10)) throw Error("frame margin must be between 1 and 10");
+  return framed_camera(b.center(), std::max(1e-12, b.diagonal() / 2) * margin, {d[0] / n, d[1] / n, d[2] / n});
+}
+
+std::vector<uint8_t> precision_recall_image(const Mesh& reference, const Mesh& test, const Camera& camera,
+                                            const RasterOptions& raster) {
+  RasterResult a = rasterize(reference, camera, raster);
+  RasterResult b = rasterize(test, camera, raster);
+  std::vector<uint8_t> img(a.coverage.size() * 4, 0);
+  for (size_t p = 0; p < a.coverage.size(); ++p) {
+    const bool in_ref = a.coverage[p] > 0, in_test = b.coverage[p] > 0;
+    if (!in_ref && !in_test) continue;
+    const uint8_t g = in_ref && in_test ? 200 : (in_ref ? 128 : 0);
+    img[4 * p] = img[4 * p + 1] = img[4 * p + 2] = g;
+    img[4 * p + 3] = 255;
+  }
+  return img;
+}
+
 static SilhouetteReport finish(std::vector<ViewScore> views) {
   SilhouetteReport r;
   std::vector<double> f1, p, rc, ce;

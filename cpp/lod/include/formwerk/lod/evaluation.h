@@ -65,6 +65,15 @@ SilhouetteReport evaluate_close_up(const Mesh& reference, const Mesh& test, cons
 
 Distribution summarize(std::vector<double> values);
 
+// The orthographic camera evaluate_silhouettes uses for a view direction (unit vector from the
+// reference's centre to the eye): framed by the reference's bounding sphere x margin.
+Camera evaluation_camera(const Mesh& reference, const std::array<double, 3>& toward_eye, double margin = 1.02);
+
+// The precision/recall picture of one view as in the thesis's Fig. 3.3: RGBA8, light grey (200)
+// true positives, grey (128) false negatives, black false positives, transparent elsewhere.
+std::vector<uint8_t> precision_recall_image(const Mesh& reference, const Mesh& test, const Camera& camera,
+                                            const RasterOptions& raster);
+
 // JSON: {views, f1, precision, recall, coverage_error (each {mean, min, q1, median, q3, max}),
 // per_view: [{direction, precision, recall, f1, coverage_error}] when per_view}.
 std::string report_json(const SilhouetteReport& report, bool per_view, int indent = 2);
