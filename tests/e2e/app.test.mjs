@@ -256,6 +256,22 @@ test('the LoD tab builds, shows, evaluates and downloads billboard-cloud levels'
   const bytes = readFileSync(await download.path());
   assert.equal(bytes.subarray(0, 4).toString('latin1'), 'glTF');
   assert.ok(bytes.includes('MSFT_lod'));
+  // Forest view: 300 instances, near ones at full detail, far ones at coarser levels.
+  await page.click('#lod-forest');
+  await page.waitForFunction(() => document.body.dataset.forest === '1', null, { timeout: 10000 });
+  await page.waitForTimeout(1500);
+  const forest = await page.evaluate(() => window.formwerkApp.forestState());
+  assert.equal(forest.trees, 300);
+  assert.equal(forest.counts.reduce((a, b) => a + b, 0), 300);
+  assert.ok(forest.counts[forest.counts.length - 1] > 0, `far trees use the coarsest level: ${forest.counts}`);
+  assert.ok(forest.triangles < 300 * 13192 / 2, 'the forest costs far less than 300 full trees');
+  assert.match(await page.locator('#forest-stats').innerText(), /300 trees, [\d,]+ triangles/);
+  await page.screenshot({ path: join(shots, 'forest.png') });
+  await page.check('#lod-forest-colour');
+  await page.waitForTimeout(800);
+  await page.screenshot({ path: join(shots, 'forest-colour.png') });
+  await page.click('#lod-forest');
+  await page.waitForFunction(() => document.body.dataset.forest === '', null, { timeout: 10000 });
   await page.selectOption('#lod-show', 'lod2');
   await page.waitForTimeout(400);
   await page.click('#lod-overlay-button');
