@@ -253,6 +253,15 @@ document.querySelectorAll('.tabs button').forEach((b) => b.addEventListener('cli
   document.querySelectorAll('.tab-panel').forEach((p) => { p.hidden = p.dataset.panel !== b.dataset.tab; });
 }));
 
+function downloadBytes(bytes, fileName) {
+  const url = URL.createObjectURL(new Blob([bytes], { type: 'model/gltf-binary' }));
+  const a = Object.assign(document.createElement('a'), { href: url, download: fileName });
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10000);
+}
+
 // ---- errors ---------------------------------------------------------------------------------
 function showError(message) {
   $('error-text').textContent = message;
@@ -313,12 +322,7 @@ $('export-button').addEventListener('click', async () => {
   try {
     const base = model.name.replace(/\.[^.]+$/, '') || 'model';
     const { bytes, fileName } = await client.call('export', { fileName: `${base}.glb` });
-    const url = URL.createObjectURL(new Blob([bytes], { type: 'model/gltf-binary' }));
-    const a = Object.assign(document.createElement('a'), { href: url, download: fileName });
-    document.body.appendChild(a);
-    a.click();
-    a.remove();
-    setTimeout(() => URL.revokeObjectURL(url), 10000);
+    downloadBytes(bytes, fileName);
   } catch (e) {
     if (!e.cancelled) showError(e.message);
   }
@@ -603,12 +607,7 @@ $('lod-download').addEventListener('click', async () => {
   try {
     const { bytes } = await client.call('lodChain');
     const base = model.name.replace(/\.[^.]+$/, '') || 'tree';
-    const url = URL.createObjectURL(new Blob([bytes], { type: 'model/gltf-binary' }));
-    const a = Object.assign(document.createElement('a'), { href: url, download: `${base}-lod-chain.glb` });
-    document.body.appendChild(a);
-    a.click();
-    a.remove();
-    setTimeout(() => URL.revokeObjectURL(url), 10000);
+    downloadBytes(bytes, `${base}-lod-chain.glb`);
   } catch (e) {
     if (!e.cancelled) showError(e.message);
   }

@@ -128,3 +128,18 @@ TEST(Repair, ConnectedComponentsBecomeElements) {
   Mesh tree = generate_tree(o);
   EXPECT_GE(segment_connected_components(tree), 250u + 1u);
 }
+
+TEST(Repair, ConnectedComponentsOfATriangleSubset) {
+  Mesh m = tetrahedron();
+  append(m, make_box({5, 5, 5}, {6, 6, 6}));
+  // Triangles 0-3 are the tetrahedron, 4-15 the box; a mixed, shuffled subset. Only the subset
+  // connects: two box triangles on different faces would be separate components.
+  auto parts = connected_components(m, {14, 2, 15, 0});  // 14 and 15: one face of the box
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_EQ(parts[0], (std::vector<uint32_t>{14, 15}));
+  EXPECT_EQ(parts[1], (std::vector<uint32_t>{2, 0}));
+  Bounds b = bounds(m, parts[1]);
+  EXPECT_DOUBLE_EQ(b.max[0], 1.0);
+  EXPECT_TRUE(bounds(m, {}).empty);
+  EXPECT_THROW(connected_components(m, {99}), Error);
+}

@@ -1,5 +1,6 @@
 #include "formwerk/core/mesh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -37,6 +38,21 @@ Bounds bounds(const Mesh& mesh) {
   } else {
     for (uint32_t v : mesh.triangles) add(v);
   }
+  return b;
+}
+
+Bounds bounds(const Mesh& mesh, const std::vector<uint32_t>& triangles) {
+  Bounds b;
+  for (uint32_t t : triangles)
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t v = mesh.triangles[3 * size_t(t) + i];
+      for (int k = 0; k < 3; ++k) {
+        const double x = mesh.positions[3 * v + k];
+        b.min[k] = b.empty ? x : std::min(b.min[k], x);
+        b.max[k] = b.empty ? x : std::max(b.max[k], x);
+      }
+      b.empty = false;
+    }
   return b;
 }
 

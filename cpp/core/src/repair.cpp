@@ -262,6 +262,24 @@ RepairReport repair(Mesh& mesh, const RepairOptions& options) {
   return report;
 }
 
+std::vector<std::vector<uint32_t>> connected_components(const Mesh& mesh, const std::vector<uint32_t>& triangles) {
+  const std::vector<uint32_t> w = exact_weld_map(mesh);
+  detail::UnionFind uf(mesh.vertex_count());
+  for (uint32_t t : triangles) {
+    if (3 * size_t(t) + 2 >= mesh.triangles.size()) throw Error("a triangle index is out of range");
+    uf.unite(w[mesh.triangles[3 * size_t(t)]], w[mesh.triangles[3 * size_t(t) + 1]]);
+    uf.unite(w[mesh.triangles[3 * size_t(t)]], w[mesh.triangles[3 * size_t(t) + 2]]);
+  }
+  std::unordered_map<uint32_t, size_t> index;
+  std::vector<std::vector<uint32_t>> out;
+  for (uint32_t t : triangles) {
+    auto [it, inserted] = index.emplace(uf.find(w[mesh.triangles[3 * size_t(t)]]), out.size());
+    if (inserted) out.emplace_back();
+    out[it->second].push_back(t);
+  }
+  return out;
+}
+
 size_t segment_connected_components(Mesh& mesh, const std::string& prefix) {
   check_consistent(mesh);
   const std::vector<uint32_t> w = exact_weld_map(mesh);

@@ -82,6 +82,23 @@ V3 main_axis(const std::vector<V3>& pts, const V3& connector) {
   return ax[0];
 }
 
+// Unit directions across the axis, by decreasing spread of the vertices around it: [0] the widest.
+std::array<V3, 2> cross_axis_directions(const std::vector<V3>& pts, const V3& c, const V3& axis) {
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const V3& p : pts) {
+    V3 q = (p - c) - (p - c).dot(axis) * axis;
+    cov += q * q.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  std::array<V3, 2> out;
+  for (int i = 0; i < 2; ++i) {
+    V3 d = es.eigenvectors().col(2 - i);
+    d = d - d.dot(axis) * axis;
+    out[size_t(i)] = d.norm() > 1e-9 ? d.normalized() : (i == 0 ? perpendicular(axis) : axis.cross(perpendicular(axis)));
+  }
+  return out;
+}
+
 }  // namespace
 
 Point3 Billboard::normal() const { return pt(ev(u).cross(ev(v)).normalized()); }
@@ -109,15 +126,7 @@ BillboardSet basic_cross(const Mesh& m, const std::vector<uint32_t>& tris, const
   const V3 c = ev(connector);
   const V3 axis = main_axis(pts, c);
   // The second direction: the principal spread of the vertices across the axis.
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const V3& p : pts) {
-    V3 q = (p - c) - (p - c).dot(axis) * axis;
-    cov += q * q.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-  V3 d2 = es.eigenvectors().col(2);
-  d2 = (d2 - d2.dot(axis) * axis);
-  d2 = d2.norm() > 1e-9 ? d2.normalized() : perpendicular(axis);
+  const V3 d2 = cross_axis_directions(pts, c, axis)[0];
   const V3 d3 = axis.cross(d2).normalized();
   BillboardSet s;
   s.generator = BillboardGenerator::basic_cross;
@@ -207,19 +216,11 @@ BillboardSet plane_fit_strip(const Mesh& m, const std::vector<uint32_t>& tris, c
   // Width direction candidates: the two principal directions of the spread across the axis. A
   // straight, wide frond spreads most along its width; a curved one spreads most along its bend.
   // The candidate whose sections fit their planes better wins.
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const V3& p : pts) {
-    V3 q = (p - c) - (p - c).dot(axis) * axis;
-    cov += q * q.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const std::array<V3, 2> widths = cross_axis_directions(pts, c, axis);
   BillboardSet s;
   s.generator = BillboardGenerator::plane_fit_strip;
   double best = std::numeric_limits<double>::max();
-  for (int col : {2, 1}) {
-    V3 w = es.eigenvectors().col(col);
-    w = w - w.dot(axis) * axis;
-    w = w.norm() > 1e-9 ? w.normalized() : (col == 2 ? perpendicular(axis) : axis.cross(perpendicular(axis)));
+  for (const V3& w : widths) {
     double residual = 0;
     std::vector<Billboard> quads = strip_along(pts, c, axis, w, sections, residual);
     if (residual < best) {

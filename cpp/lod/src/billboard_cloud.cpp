@@ -63,20 +63,7 @@ std::vector<uint32_t> geometry(const Context& c, const Subgraph& g, double keep_
   return tris;
 }
 
-double diagonal_of(const Mesh& m, const std::vector<uint32_t>& tris) {
-  Bounds b;
-  for (uint32_t t : tris)
-    for (int i = 0; i < 3; ++i) {
-      const uint32_t v = m.triangles[3 * t + i];
-      for (int k = 0; k < 3; ++k) {
-        const double x = m.positions[3 * v + k];
-        b.min[k] = b.empty ? x : std::min(b.min[k], x);
-        b.max[k] = b.empty ? x : std::max(b.max[k], x);
-      }
-      b.empty = false;
-    }
-  return b.diagonal();
-}
+double diagonal_of(const Mesh& m, const std::vector<uint32_t>& tris) { return bounds(m, tris).diagonal(); }
 
 Choice best_billboards(const Context& c, const Subgraph& g, const std::vector<uint32_t>& tris, double eps,
                        const OcclusionField* field, int sections) {

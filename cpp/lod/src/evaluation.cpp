@@ -114,6 +114,29 @@ std::vector<uint8_t> precision_recall_image(const Mesh& reference, const Mesh& t
   return img;
 }
 
+static SilhouetteReport finish(std::vector<ViewScore> views);
+
+// Scores every direction with the camera `camera_for(direction)` gives.
+template <typename CameraFor>
+static SilhouetteReport score_views(const Mesh& reference, const Mesh& test, const SilhouetteOptions& o,
+                                    const std::vector<std::array<double, 3>>& dirs, CameraFor camera_for) {
+  RasterOptions px;
+  px.width = px.height = o.resolution;
+  px.alpha_test = o.mode == ReferenceMode::alpha;
+  RasterOptions cov = px;
+  cov.width = cov.height = o.coverage_resolution;
+  cov.samples_per_axis = o.coverage_samples;
+  std::vector<ViewScore> views;
+  for (const auto& d : dirs) {
+    const Camera cam = camera_for(d);
+    ViewScore s = score_view(reference, test, cam, px);
+    s.direction = d;
+    s.coverage_error = coverage_error(rasterize(reference, cam, cov), rasterize(test, cam, cov));
+    views.push_back(s);
+  }
+  return finish(std::move(views));
+}
+
 static SilhouetteReport finish(std::vector<ViewScore> views) {
   SilhouetteReport r;
   std::vector<double> f1, p, rc, ce;
@@ -143,21 +166,7 @@ SilhouetteReport evaluate_silhouettes(const Mesh& reference, const Mesh& test, c
   if (o.max_views > 0 && dirs.size() > o.max_views) dirs.resize(o.max_views);
   const Vec3 center = b.center();
   const double radius = std::max(1e-12, b.diagonal() / 2) * o.frame_margin;
-  RasterOptions px;
-  px.width = px.height = o.resolution;
-  px.alpha_test = o.mode == ReferenceMode::alpha;
-  RasterOptions cov = px;
-  cov.width = cov.height = o.coverage_resolution;
-  cov.samples_per_axis = o.coverage_samples;
-  std::vector<ViewScore> views;
-  for (const auto& d : dirs) {
-    Camera cam = framed_camera(center, radius, d);
-    ViewScore s = score_view(reference, test, cam, px);
-    s.direction = d;
-    s.coverage_error = coverage_error(rasterize(reference, cam, cov), rasterize(test, cam, cov));
-    views.push_back(s);
-  }
-  return finish(std::move(views));
+  return score_views(reference, test, o, dirs, [&](const std::array<double, 3>& d) { return framed_camera(center, radius, d); });
 }
 
 SilhouetteReport evaluate_close_up(const Mesh& reference, const Mesh& test, const SilhouetteOptions& o,
@@ -189,25 +198,14 @@ SilhouetteReport evaluate_close_up(const Mesh& reference, const Mesh& test, cons
   so.upper_hemisphere_only = true;
   std::vector<std::array<double, 3>> dirs = poisson_disk_sphere(so);
   if (o.max_views > 0 && dirs.size() > o.max_views) dirs.resize(o.max_views);
-  RasterOptions px;
-  px.width = px.height = o.resolution;
-  px.alpha_test = o.mode == ReferenceMode::alpha;
-  RasterOptions cov = px;
-  cov.width = cov.height = o.coverage_resolution;
-  cov.samples_per_axis = o.coverage_samples;
-  std::vector<ViewScore> views;
-  for (const auto& d : dirs) {
+  return score_views(reference, test, o, dirs, [&](const std::array<double, 3>& d) {
     const double dist = distance_in_radii * r;
     Vec3 eye{c[0] + dist * d[0], c[1] + dist * d[1], c[2] + dist * d[2]};
     Vec3 up = std::fabs(d[1]) > 0.999 ? Vec3{0, 0, -1} : Vec3{0, 1, 0};
     Camera cam = Camera::look_at(eye, c, up);
     cam.set_perspective(60, 1, dist * 0.01, dist + 3 * r);
-    ViewScore s = score_view(reference, test, cam, px);
-    s.direction = d;
-    s.coverage_error = coverage_error(rasterize(reference, cam, cov), rasterize(test, cam, cov));
-    views.push_back(s);
-  }
-  return finish(std::move(views));
+    return cam;
+  });
 }
 
 namespace {

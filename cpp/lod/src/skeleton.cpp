@@ -167,27 +167,9 @@ TreeSkeleton build_skeleton(const Mesh& m, const TreeParts& parts, const Skeleto
 
   // 1. Wood pieces (connected components of the wood) and their local skeletons.
   std::vector<Piece> pieces;
-  {
-    std::unordered_map<uint32_t, uint32_t> parent;
-    auto find = [&](uint32_t x) {
-      if (!parent.count(x)) parent[x] = x;
-      while (parent[x] != x) x = parent[x] = parent[parent[x]];
-      return x;
-    };
-    for (uint32_t t : parts.wood_triangles) {
-      uint32_t a = find(weld[m.triangles[3 * t]]);
-      for (int i = 1; i < 3; ++i) {
-        uint32_t b = find(weld[m.triangles[3 * t + i]]);
-        if (a != b) parent[b] = a;
-        a = find(a);
-      }
-    }
-    std::map<uint32_t, size_t> index;
-    for (uint32_t t : parts.wood_triangles) {
-      auto [it, inserted] = index.emplace(find(weld[m.triangles[3 * t]]), pieces.size());
-      if (inserted) pieces.emplace_back();
-      pieces[it->second].triangles.push_back(t);
-    }
+  for (auto& tris : connected_components(m, parts.wood_triangles)) {
+    pieces.emplace_back();
+    pieces.back().triangles = std::move(tris);
   }
   for (Piece& p : pieces) {
     bool done = false;

@@ -25,40 +25,6 @@ bool leaf_name(std::string s) {
          s.find("needle") != std::string::npos || s.find("foliage") != std::string::npos;
 }
 
-// Union-find over welded vertices, restricted to the given triangles.
-std::vector<std::vector<uint32_t>> components(const Mesh& m, const std::vector<uint32_t>& tris,
-                                              const std::vector<uint32_t>& weld) {
-  std::unordered_map<uint32_t, uint32_t> parent;
-  auto find = [&](uint32_t x) {
-    auto it = parent.find(x);
-    if (it == parent.end()) return parent[x] = x;
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (uint32_t t : tris) {
-    uint32_t a = find(weld[m.triangles[3 * t]]);
-    for (int i = 1; i < 3; ++i) {
-      uint32_t b = find(weld[m.triangles[3 * t + i]]);
-      if (a != b) parent[b] = a;
-      a = find(a);
-    }
-  }
-  std::map<uint32_t, size_t> index;
-  std::vector<std::vector<uint32_t>> out;
-  for (uint32_t t : tris) {
-    uint32_t r = find(weld[m.triangles[3 * t]]);
-    auto [it, inserted] = index.emplace(r, out.size());
-    if (inserted) out.emplace_back();
-    out[it->second].push_back(t);
-  }
-  return out;
-}
-
-struct Signature {
-  size_t triangles = 0, vertices = 0;
-  std::vector<double> distances;  // sorted pairwise distances (at most 32 vertices), else extents
-};
-
 // Leaves are (nearly) planar, twigs of the same size are tubes. Planarity: the largest eigenvalue
 // of the area-weighted normal tensor sum(a n n^T) / sum(a), 1 for a plane (one- or two-sided),
 // about 1/2 for a tube (however curved), 1/3 for a sphere.
@@ -81,6 +47,11 @@ bool is_flat(const Mesh& m, const std::vector<uint32_t>& tris, double min_planar
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(tensor / total);
   return es.eigenvalues()[2] >= min_planarity;
 }
+
+struct Signature {
+  size_t triangles = 0, vertices = 0;
+  std::vector<double> distances;  // sorted pairwise distances (at most 32 vertices), else radii
+};
 
 Signature signature_of(const Mesh& m, const std::vector<uint32_t>& tris, const std::vector<uint32_t>& weld) {
   std::vector<uint32_t> verts;
@@ -137,21 +108,11 @@ TreeParts split_tree(const Mesh& m, const TreePartsOptions& o) {
   const double diag = bounds(m).diagonal();
   std::vector<std::vector<uint32_t>> leaf_parts;
   if (parts.leaves_from_names) {
-    leaf_parts = components(m, leaf_candidates, weld);
+    leaf_parts = connected_components(m, leaf_candidates);
     parts.wood_triangles = all;
   } else {
-    for (auto& c : components(m, all, weld)) {
-      Bounds b;
-      for (uint32_t t : c)
-        for (int i = 0; i < 3; ++i) {
-          const uint32_t v = m.triangles[3 * t + i];
-          for (int k = 0; k < 3; ++k) {
-            const double x = m.positions[3 * v + k];
-            b.min[k] = b.empty ? x : std::min(b.min[k], x);
-            b.max[k] = b.empty ? x : std::max(b.max[k], x);
-          }
-          b.empty = false;
-        }
+    for (auto& c : connected_components(m, all)) {
+      const Bounds b = bounds(m, c);
       if (c.size() <= o.leaf_max_triangles && b.diagonal() <= o.leaf_max_size * diag && is_flat(m, c, o.leaf_min_planarity))
         leaf_parts.push_back(std::move(c));
       else parts.wood_triangles.insert(parts.wood_triangles.end(), c.begin(), c.end());
@@ -164,7 +125,7 @@ TreeParts split_tree(const Mesh& m, const TreePartsOptions& o) {
   for (auto& tris : leaf_parts) {
     Leaf leaf;
     double cx = 0, cy = 0, cz = 0;
-    Bounds b;
+    const Bounds b = bounds(m, tris);
     for (uint32_t t : tris) {
       const float* p[3];
       for (int i = 0; i < 3; ++i) p[i] = &m.positions[3 * m.triangles[3 * t + i]];
@@ -179,13 +140,6 @@ TreeParts split_tree(const Mesh& m, const TreePartsOptions& o) {
       cx += a * (p[0][0] + p[1][0] + p[2][0]) / 3;
       cy += a * (p[0][1] + p[1][1] + p[2][1]) / 3;
       cz += a * (p[0][2] + p[1][2] + p[2][2]) / 3;
-      for (int i = 0; i < 3; ++i) {
-        for (int k = 0; k < 3; ++k) {
-          b.min[k] = b.empty ? p[i][k] : std::min(b.min[k], double(p[i][k]));
-          b.max[k] = b.empty ? p[i][k] : std::max(b.max[k], double(p[i][k]));
-        }
-        b.empty = false;
-      }
     }
     if (leaf.area > 0) leaf.center = {cx / leaf.area, cy / leaf.area, cz / leaf.area};
     else leaf.center = b.center();

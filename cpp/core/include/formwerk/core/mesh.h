@@ -58,6 +58,8 @@ struct Bounds {
 
 // Axis-aligned bounds of the vertices referenced by triangles (all vertices if there are none).
 Bounds bounds(const Mesh& mesh);
+// Bounds of the given triangles' vertices (empty for no triangles).
+Bounds bounds(const Mesh& mesh, const std::vector<uint32_t>& triangles);
 
 // Throws formwerk::Error when array sizes disagree, an index is out of range or a coordinate is not
 // finite. Every reader calls it, so all other code may assume a consistent mesh.

@@ -50,6 +50,10 @@ RepairReport repair(Mesh& mesh, const RepairOptions& options = {});
 // Returns the number of components.
 size_t segment_connected_components(Mesh& mesh, const std::string& prefix = "component_");
 
+// The given triangles grouped into connected components (sharing a vertex position), each list in
+// the order the triangles were given, components ordered by their first triangle.
+std::vector<std::vector<uint32_t>> connected_components(const Mesh& mesh, const std::vector<uint32_t>& triangles);
+
 // Vertex map that merges vertices with identical positions: result[i] is the smallest index with the
 // same coordinates as vertex i.
 std::vector<uint32_t> exact_weld_map(const Mesh& mesh);
