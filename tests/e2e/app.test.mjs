@@ -288,6 +288,14 @@ test('the LoD tab builds, shows, evaluates and downloads billboard-cloud levels'
   assert.ok(classes.tp > 10 * (classes.fn + classes.fp) / 2, JSON.stringify(classes));
   assert.ok(classes.fn + classes.fp > 0, 'a simplified level differs somewhere');
   await page.screenshot({ path: join(shots, 'lod2-alone.png') });
+  // A model without foliage gives a readable error and stays on screen.
+  await page.selectOption('#sample-select', 'torus');
+  await page.waitForFunction(() => document.body.dataset.model === 'torus', null, { timeout: 20000 });
+  await page.click('#lod-build');
+  await page.waitForSelector('#error:not([hidden])', { timeout: 20000 });
+  assert.match(await page.locator('#error-text').innerText(), /no foliage/);
+  assert.equal(await page.evaluate(() => document.body.dataset.model), 'torus');
+  await page.click('#error-close');
   await page.click('.tabs button[data-tab="info"]');
 });
 
