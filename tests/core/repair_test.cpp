@@ -142,4 +142,10 @@ TEST(Repair, ConnectedComponentsOfATriangleSubset) {
   EXPECT_DOUBLE_EQ(b.max[0], 1.0);
   EXPECT_TRUE(bounds(m, {}).empty);
   EXPECT_THROW(connected_components(m, {99}), Error);
+  // Distinct vertices of the subset: the box's split corners merge only through the weld map.
+  EXPECT_EQ(triangle_vertices(m, {0, 1}), (std::vector<uint32_t>{0, 1, 2, 3}));
+  const std::vector<uint32_t> weld = exact_weld_map(m);
+  EXPECT_EQ(triangle_vertices(m, {4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15}).size(), 24u);
+  EXPECT_EQ(triangle_vertices(m, {4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15}, &weld).size(), 8u);
+  EXPECT_THROW(triangle_vertices(m, {16}), Error);
 }

@@ -262,6 +262,22 @@ RepairReport repair(Mesh& mesh, const RepairOptions& options) {
   return report;
 }
 
+std::vector<uint32_t> triangle_vertices(const Mesh& mesh, const std::vector<uint32_t>& triangles,
+                                        const std::vector<uint32_t>* weld) {
+  std::vector<uint32_t> v;
+  v.reserve(triangles.size() * 3);
+  for (uint32_t t : triangles) {
+    if (3 * size_t(t) + 2 >= mesh.triangles.size()) throw Error("a triangle index is out of range");
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t x = mesh.triangles[3 * size_t(t) + i];
+      v.push_back(weld ? (*weld)[x] : x);
+    }
+  }
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
 std::vector<std::vector<uint32_t>> connected_components(const Mesh& mesh, const std::vector<uint32_t>& triangles) {
   const std::vector<uint32_t> w = exact_weld_map(mesh);
   detail::UnionFind uf(mesh.vertex_count());

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/repair.h"
 
 namespace formwerk::lod {
 
@@ -19,14 +20,7 @@ V3 ev(const Point3& p) { return V3(p[0], p[1], p[2]); }
 Point3 pt(const V3& v) { return {v.x(), v.y(), v.z()}; }
 
 std::vector<V3> vertices_of(const Mesh& m, const std::vector<uint32_t>& tris) {
-  std::vector<uint32_t> ids;
-  ids.reserve(tris.size() * 3);
-  for (uint32_t t : tris) {
-    if (3 * size_t(t) + 2 >= m.triangles.size()) throw Error("billboard input refers to a missing triangle");
-    for (int i = 0; i < 3; ++i) ids.push_back(m.triangles[3 * size_t(t) + i]);
-  }
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  const std::vector<uint32_t> ids = triangle_vertices(m, tris);
   std::vector<V3> out;
   out.reserve(ids.size());
   for (uint32_t v : ids) out.emplace_back(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);

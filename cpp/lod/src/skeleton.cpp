@@ -40,17 +40,8 @@ struct Piece {
   std::vector<uint32_t> triangles;
 };
 
-std::vector<uint32_t> piece_vertices(const Mesh& m, const std::vector<uint32_t>& tris, const std::vector<uint32_t>& weld) {
-  std::vector<uint32_t> v;
-  for (uint32_t t : tris)
-    for (int i = 0; i < 3; ++i) v.push_back(weld[m.triangles[3 * t + i]]);
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
-  return v;
-}
-
 bool contract(const Mesh& m, const std::vector<uint32_t>& weld, Piece& piece) {
-  const std::vector<uint32_t> verts = piece_vertices(m, piece.triangles, weld);
+  const std::vector<uint32_t> verts = triangle_vertices(m, piece.triangles, &weld);
   SurfaceMesh sm;
   std::unordered_map<uint32_t, SurfaceMesh::Vertex_index> vi;
   for (uint32_t v : verts) vi[v] = sm.add_vertex(K::Point_3(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]));
@@ -80,7 +71,7 @@ bool contract(const Mesh& m, const std::vector<uint32_t>& weld, Piece& piece) {
 }
 
 void slice(const Mesh& m, const std::vector<uint32_t>& weld, Piece& piece, int max_slices) {
-  const std::vector<uint32_t> verts = piece_vertices(m, piece.triangles, weld);
+  const std::vector<uint32_t> verts = triangle_vertices(m, piece.triangles, &weld);
   std::vector<float> pts;
   for (uint32_t v : verts) pts.insert(pts.end(), &m.positions[3 * v], &m.positions[3 * v] + 3);
   PcaResult pc = pca(pts);

@@ -54,11 +54,7 @@ struct Signature {
 };
 
 Signature signature_of(const Mesh& m, const std::vector<uint32_t>& tris, const std::vector<uint32_t>& weld) {
-  std::vector<uint32_t> verts;
-  for (uint32_t t : tris)
-    for (int i = 0; i < 3; ++i) verts.push_back(weld[m.triangles[3 * t + i]]);
-  std::sort(verts.begin(), verts.end());
-  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+  const std::vector<uint32_t> verts = triangle_vertices(m, tris, &weld);
   Signature s;
   s.triangles = tris.size();
   s.vertices = verts.size();

@@ -54,6 +54,11 @@ size_t segment_connected_components(Mesh& mesh, const std::string& prefix = "com
 // the order the triangles were given, components ordered by their first triangle.
 std::vector<std::vector<uint32_t>> connected_components(const Mesh& mesh, const std::vector<uint32_t>& triangles);
 
+// The distinct vertices used by the given triangles, sorted; with `weld` (e.g. exact_weld_map) the
+// welded representatives. Throws formwerk::Error for a triangle index out of range.
+std::vector<uint32_t> triangle_vertices(const Mesh& mesh, const std::vector<uint32_t>& triangles,
+                                        const std::vector<uint32_t>* weld = nullptr);
+
 // Vertex map that merges vertices with identical positions: result[i] is the smallest index with the
 // same coordinates as vertex i.
 std::vector<uint32_t> exact_weld_map(const Mesh& mesh);
