@@ -20,6 +20,8 @@
 #include "formwerk/core/repair.h"
 #include "formwerk/core/samples.h"
 #include "formwerk/core/tetrahedralize.h"
+#include "formwerk/core/tree_generator.h"
+#include "formwerk/lod/baselines.h"
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
 
@@ -42,6 +44,8 @@ Usage:
       --max-volume V                      largest tet volume in mesh units^3 (default: unbounded)
       -o OUT                              write the tets (.vtk) or their boundary surface (.glb .gltf .obj .stl)
   formwerk sample NAME -o OUT             write a built-in sample (tree, conifer, facade, temple, torus)
+      --seed N --leaves N --depth N       tree and conifer: generator seed, leaf quads (0..500000), branch
+      --leaf-size F --height H            levels (1..5), leaf length / tree height, height in mesh units
   formwerk lod IN -o OUT_DIR [options]    adaptive billboard clouds (thesis chapter 3): OUT_DIR/lod1.glb ...
                                           lodN.glb (lod1 the finest), chain.glb (MSFT_lod) and report.json
       --levels E1,E2,...                  epsilon per level, unit-cube units (default 0.01,0.025,0.035)
@@ -52,13 +56,19 @@ Usage:
       --atlas-texels N                    billboard texture budget per level (default 1048576)
       --evaluate                          add F1 (40 views, 256^2, alpha mode), coverage error, close-up F1
                                           and popping F1 against the previous level to report.json
-  formwerk lod-eval FULL SIMPLIFIED       precision/recall/F1 of the simplified model's pixels over view
-                                          directions on the sphere (thesis Sec. 3.4), coverage error, close-up
+  formwerk lod-baseline IN -o OUT         the impostors the benchmark compares against, same texture baking:
+      --method cross2|cross3-top|kmeans   2 crossed quads; 3 crossed quads + a top card; k-means billboard
+                                          cloud after Behrendt et al. (one quad per cluster)
+      --budget T --seed S                 kmeans: triangle budget (default 1600), seeding
+  formwerk lod-eval FULL SIMPLIFIED...    precision/recall/F1 of each simplified model's pixels over view
+                                          directions on the sphere (thesis Sec. 3.4), coverage error, close-up;
+                                          several models share the reference renders (JSON: an array)
       --mode alpha|poly                   leaves alpha-tested (default) or every polygon opaque
       --resolution N                      pixels per side (default 512)
       --hemisphere                        views from the upper hemisphere only
       --views N                           evaluate the first N of the Poisson-disk directions (min. distance
                                           0.1 rad, about 800 on the sphere; default 100, 0 = all)
+      --no-close-up                       skip the close-up perspective views
       --json                              full JSON report with per-view values
   formwerk --help | --version
 
@@ -177,9 +187,32 @@ int cmd_tetra(int argc, char** argv) {
 }
 
 int cmd_sample(int argc, char** argv) {
-  Args a = parse(argc, argv, 2, {"-o"}, {});
+  const std::vector<std::string> tree_options = {"--seed", "--leaves", "--depth", "--leaf-size", "--height"};
+  std::vector<std::string> with_value = tree_options;
+  with_value.push_back("-o");
+  Args a = parse(argc, argv, 2, with_value, {});
   if (a.positional.size() != 1 || !a.options.count("-o")) throw Error("usage: formwerk sample NAME -o OUT");
-  write_mesh_file(make_sample(a.positional[0]), a.options["-o"]);
+  const std::string& name = a.positional[0];
+  bool tuned = false;
+  for (const std::string& t : tree_options) tuned = tuned || a.options.count(t);
+  if (!tuned) {
+    write_mesh_file(make_sample(name), a.options["-o"]);
+    return 0;
+  }
+  if (name != "tree" && name != "conifer") throw Error("--seed, --leaves, --depth, --leaf-size and --height apply to the tree and conifer samples only");
+  TreeOptions o = name == "tree" ? tree_sample_options(TreeSpecies::broadleaf) : tree_sample_options(TreeSpecies::conifer);
+  auto whole = [&](const char* opt, double fallback, double lo, double hi) {
+    const double v = number_option(a, opt, fallback);
+    if (v != std::floor(v) || v < lo || v > hi)
+      throw Error(std::string(opt) + " must be a whole number in [" + std::to_string(int64_t(lo)) + ", " + std::to_string(int64_t(hi)) + "]");
+    return v;
+  };
+  o.seed = uint64_t(whole("--seed", double(o.seed), 0, 9007199254740991.0));
+  o.leaf_count = int(whole("--leaves", o.leaf_count, 0, 500000));
+  o.branching_depth = int(whole("--depth", o.branching_depth, 1, 5));
+  o.leaf_size = float(number_option(a, "--leaf-size", o.leaf_size));
+  o.height = float(number_option(a, "--height", o.height));
+  write_mesh_file(generate_tree(o), a.options["-o"]);  // generate_tree checks the ranges of the rest
   return 0;
 }
 
@@ -276,10 +309,51 @@ int cmd_lod(int argc, char** argv) {
   return 0;
 }
 
+int cmd_lod_baseline(int argc, char** argv) {
+  Args a = parse(argc, argv, 2, {"-o", "--method", "--budget", "--atlas-texels", "--seed"}, {});
+  if (a.positional.size() != 1 || !a.options.count("-o") || !a.options.count("--method"))
+    throw Error("usage: formwerk lod-baseline IN -o OUT --method cross2|cross3-top|kmeans [--budget T] [--atlas-texels N] [--seed S]");
+  const std::string method = a.options["--method"];
+  const std::string out = a.options["-o"];
+  format_from_filename(out);
+  const double texels = number_option(a, "--atlas-texels", double(1 << 20));
+  if (texels < 1024 || texels > double(size_t(1) << 26) || texels != std::floor(texels))
+    throw Error("--atlas-texels must be a whole number between 1024 and 67108864");
+  if (method != "cross2" && method != "cross3-top" && method != "kmeans")
+    throw Error("--method must be cross2, cross3-top or kmeans, not '" + method + "'");
+  progress("reading " + a.positional[0]);
+  Mesh tree = read_mesh_file(a.positional[0]);
+  const auto t0 = std::chrono::steady_clock::now();
+  Mesh result;
+  if (method == "kmeans") {
+    lod::KMeansCloudOptions o;
+    const double b = number_option(a, "--budget", double(o.triangle_budget));
+    if (b < 2 || b != std::floor(b) || b > 1e9) throw Error("--budget must be a whole number of triangles >= 2");
+    const double seed = number_option(a, "--seed", 1);
+    if (seed < 0 || seed != std::floor(seed)) throw Error("--seed must be a whole number >= 0");
+    o.triangle_budget = size_t(b);
+    o.seed = uint64_t(seed);
+    o.atlas_texels = size_t(texels);
+    progress("k-means billboard cloud");
+    result = lod::kmeans_billboard_cloud(tree, o);
+  } else {
+    lod::CrossedQuadsOptions o;
+    o.quads = method == "cross2" ? 2 : 3;
+    o.top_card = method == "cross3-top";
+    o.atlas_texels = size_t(texels);
+    progress("crossed quads");
+    result = lod::crossed_quads(tree, o);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_mesh_file(result, out);
+  std::printf("{\"method\": \"%s\", \"triangles\": %zu, \"seconds\": %.3f}\n", method.c_str(), result.triangle_count(), seconds);
+  return 0;
+}
+
 int cmd_lod_eval(int argc, char** argv) {
-  Args a = parse(argc, argv, 2, {"--mode", "--resolution", "--views"}, {"--hemisphere", "--json"});
-  if (a.positional.size() != 2)
-    throw Error("usage: formwerk lod-eval FULL SIMPLIFIED [--mode alpha|poly] [--resolution N] [--views N] [--hemisphere] [--json]");
+  Args a = parse(argc, argv, 2, {"--mode", "--resolution", "--views"}, {"--hemisphere", "--json", "--no-close-up"});
+  if (a.positional.size() < 2)
+    throw Error("usage: formwerk lod-eval FULL SIMPLIFIED [MORE...] [--mode alpha|poly] [--resolution N] [--views N] [--hemisphere] [--no-close-up] [--json]");
   lod::SilhouetteOptions o;
   if (a.options.count("--mode")) {
     const std::string m = a.options["--mode"];
@@ -294,28 +368,47 @@ int cmd_lod_eval(int argc, char** argv) {
   const double views = number_option(a, "--views", 100);
   if (views < 0 || views != std::floor(views) || views > 1e6) throw Error("--views must be a whole number >= 0");
   o.max_views = size_t(views);
+  const bool close_up = a.options.count("--no-close-up") == 0;
   progress("reading models");
   Mesh full = read_mesh_file(a.positional[0]);
-  Mesh simplified = read_mesh_file(a.positional[1]);
+  std::vector<Mesh> simplified;
+  std::vector<const Mesh*> tests;
+  for (size_t i = 1; i < a.positional.size(); ++i) simplified.push_back(read_mesh_file(a.positional[i]));
+  for (const Mesh& m : simplified) tests.push_back(&m);
   progress("rendering views");
-  lod::SilhouetteReport sphere = lod::evaluate_silhouettes(full, simplified, o);
+  const std::vector<lod::SilhouetteReport> sphere = lod::evaluate_silhouettes(full, tests, o);
   progress("close-up views");
-  lod::SilhouetteReport close = lod::evaluate_close_up(full, simplified, o);
+  const std::vector<lod::SilhouetteReport> close =
+      close_up ? lod::evaluate_close_up(full, tests, o) : std::vector<lod::SilhouetteReport>(tests.size());
+  const char* mode = o.mode == lod::ReferenceMode::alpha ? "alpha" : "poly";
   if (a.options.count("--json")) {
-    std::cout << "{\n\"mode\": \"" << (o.mode == lod::ReferenceMode::alpha ? "alpha" : "poly") << "\",\n"
-              << "\"full_triangles\": " << full.triangle_count() << ",\n\"simplified_triangles\": "
-              << simplified.triangle_count() << ",\n\"views\": " << lod::report_json(sphere, true, -1)
-              << ",\n\"close_up\": " << lod::report_json(close, true, -1) << "\n}" << std::endl;
+    // One object per simplified model; a single model prints its object alone.
+    std::string out;
+    for (size_t i = 0; i < tests.size(); ++i) {
+      std::ostringstream j;
+      j << "{\n\"file\": \"" << a.positional[i + 1] << "\",\n\"mode\": \"" << mode << "\",\n\"hemisphere\": "
+        << (o.upper_hemisphere ? "true" : "false") << ",\n\"resolution\": " << o.resolution
+        << ",\n\"full_triangles\": " << full.triangle_count() << ",\n\"simplified_triangles\": "
+        << tests[i]->triangle_count() << ",\n\"views\": " << lod::report_json(sphere[i], true, -1);
+      if (close_up) j << ",\n\"close_up\": " << lod::report_json(close[i], true, -1);
+      j << "\n}";
+      out += (i ? ",\n" : "") + j.str();
+    }
+    std::cout << (tests.size() > 1 ? "[\n" + out + "\n]" : out) << std::endl;
   } else {
-    std::printf("triangles: full %zu, simplified %zu\n", full.triangle_count(), simplified.triangle_count());
-    std::printf("views: %zu (%s, %s)\n", sphere.views.size(), o.upper_hemisphere ? "upper hemisphere" : "sphere",
-                o.mode == lod::ReferenceMode::alpha ? "alpha-tested leaves" : "opaque polygons");
-    std::printf("F1: mean %.4f, worst %.4f, quartiles %.4f / %.4f / %.4f\n", sphere.f1.mean, sphere.f1.min,
-                sphere.f1.q1, sphere.f1.median, sphere.f1.q3);
-    std::printf("precision %.4f, recall %.4f, coverage error %.4f\n", sphere.precision.mean, sphere.recall.mean,
-                sphere.coverage_error.mean);
-    std::printf("close-up (1.5 crown radii, %zu views): F1 mean %.4f, worst %.4f\n", close.views.size(),
-                close.f1.mean, close.f1.min);
+    for (size_t i = 0; i < tests.size(); ++i) {
+      if (tests.size() > 1) std::printf("%s\n", a.positional[i + 1].c_str());
+      std::printf("triangles: full %zu, simplified %zu\n", full.triangle_count(), tests[i]->triangle_count());
+      std::printf("views: %zu (%s, %s)\n", sphere[i].views.size(), o.upper_hemisphere ? "upper hemisphere" : "sphere",
+                  o.mode == lod::ReferenceMode::alpha ? "alpha-tested leaves" : "opaque polygons");
+      std::printf("F1: mean %.4f, worst %.4f, quartiles %.4f / %.4f / %.4f\n", sphere[i].f1.mean, sphere[i].f1.min,
+                  sphere[i].f1.q1, sphere[i].f1.median, sphere[i].f1.q3);
+      std::printf("precision %.4f, recall %.4f, coverage error %.4f\n", sphere[i].precision.mean,
+                  sphere[i].recall.mean, sphere[i].coverage_error.mean);
+      if (close_up)
+        std::printf("close-up (1.5 crown radii, %zu views): F1 mean %.4f, worst %.4f\n", close[i].views.size(),
+                    close[i].f1.mean, close[i].f1.min);
+    }
   }
   return 0;
 }
@@ -341,6 +434,7 @@ int main(int argc, char** argv) {
     if (cmd == "convert") return cmd_convert(argc, argv);
     if (cmd == "tetra") return cmd_tetra(argc, argv);
     if (cmd == "sample") return cmd_sample(argc, argv);
+    if (cmd == "lod-baseline") return cmd_lod_baseline(argc, argv);
     if (cmd == "lod") return cmd_lod(argc, argv);
     if (cmd == "lod-eval") return cmd_lod_eval(argc, argv);
     throw Error("unknown command '" + cmd + "' (see formwerk --help)");

@@ -93,6 +93,11 @@ class MeshHandle {
     });
     return val(typed_memory_view(scratch_bytes_.size(), scratch_bytes_.data()));
   }
+  // A new handle: this mesh's vertices with the given index buffer (a Uint32Array).
+  MeshHandle* with_triangles(const val& indices) const {
+    const std::vector<uint32_t> t = convertJSArrayToNumberVector<uint32_t>(indices);
+    return guarded([&] { return new MeshHandle(formwerk::with_triangles(mesh_, t)); });
+  }
   val to_format(const std::string& filename) {
     guarded([&] {
       scratch_bytes_ = formwerk::write_mesh(mesh_, formwerk::format_from_filename(filename));
@@ -260,7 +265,8 @@ EMSCRIPTEN_BINDINGS(formwerk) {
       .function("textureHeight", &MeshHandle::texture_height)
       .function("textureRgba", &MeshHandle::texture_rgba)
       .function("toGLB", &MeshHandle::to_glb)
-      .function("toFormat", &MeshHandle::to_format);
+      .function("toFormat", &MeshHandle::to_format)
+      .function("withTriangles", &MeshHandle::with_triangles, allow_raw_pointers());
   class_<TetResultHandle>("TetResult")
       .function("stats", &TetResultHandle::stats)
       .function("takeBoundary", &TetResultHandle::take_boundary, allow_raw_pointers());

@@ -139,6 +139,8 @@ export declare class FormwerkMesh {
   info(): MeshInfo;
   elementNames(): string[];
   geometry(): MeshGeometry;
+  /** This mesh's vertices with a new index buffer (3 per triangle); the caller deletes the result. Throws for an index out of range. */
+  withTriangles(indices: Uint32Array | ArrayLike<number>): FormwerkMesh;
   toGLB(): Uint8Array;
   /** Format from the extension: .glb .gltf .obj .stl. Throws Error for others. */
   export(fileName: string): Uint8Array;

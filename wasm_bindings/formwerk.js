@@ -61,6 +61,14 @@ export class FormwerkMesh {
       })),
     };
   }
+  /**
+   * A new mesh over this mesh's vertices with another index buffer (3 indices per triangle), e.g.
+   * what an index-buffer simplifier returned; triangles keep the element and material found at
+   * their first vertex. The caller owns (and deletes) the new mesh.
+   */
+  withTriangles(indices) {
+    return new FormwerkMesh(this._handle().withTriangles(Uint32Array.from(indices)));
+  }
   /** GLB bytes (binary glTF 2.0), one node per element. */
   toGLB() { return this._handle().toGLB().slice(); }
   /** Bytes in the format given by the file name's extension (.glb .gltf .obj .stl). */

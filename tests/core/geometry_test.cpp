@@ -129,3 +129,29 @@ TEST(Mesh, AppendAndExtractElement) {
   bad.triangles.back() = 999;
   EXPECT_THROW(check_consistent(bad), Error);
 }
+
+TEST(Mesh, WithTrianglesKeepsAttributesOfTheFirstVertex) {
+  Mesh a = tetrahedron();
+  a.element_names = {"first"};
+  a.element_ids.assign(4, 0);
+  Mesh b = make_box({2, 0, 0}, {3, 1, 1});
+  b.materials = {Material{"red"}};
+  append(a, b);
+  ASSERT_EQ(a.material_ids.size(), a.triangle_count());
+  // Two triangles of the box (vertices 4.. belong to it) and one of the tetrahedron, reversed.
+  const std::vector<uint32_t> idx = {a.triangles[12], a.triangles[13], a.triangles[14], a.triangles[2], a.triangles[1],
+                                     a.triangles[0], a.triangles[15], a.triangles[16], a.triangles[17]};
+  Mesh s = with_triangles(a, idx);
+  ASSERT_EQ(s.triangle_count(), 3u);
+  EXPECT_EQ(s.element_ids, (std::vector<uint32_t>{1, 0, 1}));
+  EXPECT_EQ(s.material_ids, (std::vector<uint32_t>{a.material_ids[4], a.material_ids[0], a.material_ids[5]}));
+  EXPECT_NE(a.material_ids[4], a.material_ids[0]);
+  EXPECT_EQ(s.element_names, a.element_names);
+  EXPECT_LE(s.vertex_count(), 9u);  // unused vertices dropped
+  check_consistent(s);
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(s.positions[3 * s.triangles[3 + i] + k], a.positions[3 * idx[3 + i] + k]);
+  EXPECT_THROW(with_triangles(a, {0, 1}), Error);
+  EXPECT_THROW(with_triangles(a, {0, 1, 9999}), Error);
+}

@@ -140,6 +140,17 @@ TEST(LodBillboard, MetaballDensityAndOcclusionFollowEquations3_2And3_3) {
     if (d2 < 0.25) brute += std::pow(1 - d2 / 0.25, 2);
   }
   EXPECT_NEAR(wide.density(q), brute, 1e-12);
+  // Above kExactGenerators the occlusion comes from the splatted grid: within 5% of the exact
+  // sigma at the generators and in between.
+  ASSERT_GT(many.size(), OcclusionField::kExactGenerators);
+  double exact_max = 0;
+  for (const Point3& p : many) exact_max = std::max(exact_max, wide.density(p));
+  EXPECT_NEAR(wide.max_density(), exact_max, 0.05 * exact_max);
+  for (int i = 0; i < 50; ++i) {
+    const Point3 p = i % 2 ? many[size_t(i) * 37] : Point3{rng.uniform(1, 9), rng.uniform(1, 9), rng.uniform(1, 9)};
+    EXPECT_NEAR(wide.occlusion(p), std::min(1.0, wide.density(p) / exact_max), 0.05) << i;
+  }
+  EXPECT_DOUBLE_EQ(wide.occlusion({-5, 5, 5}), 0.0);
   EXPECT_THROW(OcclusionField({{0, 0, 0}}, 0), Error);
 }
 
@@ -153,5 +164,5 @@ TEST(LodBillboard, QualityIsMeanOcclusionTimesCoverage) {
   EXPECT_GT(sigma, 0.9);
   EXPECT_LT(sigma, 1.0);
   EXPECT_NEAR(quality(m, tris, b, 1e-4, &field), sigma * coverage(m, tris, b, 1e-4), 1e-12);
-  EXPECT_DOUBLE_EQ(quality(m, tris, b, 1e-4, nullptr), coverage(m, tris, b, 1e-4));
+  EXPECT_DOUBLE_EQ(quality(m, tris, b, 1e-4, static_cast<const OcclusionField*>(nullptr)), coverage(m, tris, b, 1e-4));
 }

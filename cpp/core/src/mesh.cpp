@@ -157,6 +157,21 @@ std::vector<float> compute_vertex_normals(const Mesh& mesh) {
   return out;
 }
 
+namespace {
+// Index of vertex v of `mesh` in `out`, copying it (with its attributes) on first use.
+uint32_t copied_vertex(Mesh& out, const Mesh& mesh, uint32_t v, std::vector<int64_t>& remap) {
+  if (remap[v] < 0) {
+    remap[v] = int64_t(out.vertex_count());
+    for (int k = 0; k < 3; ++k) out.positions.push_back(mesh.positions[3 * v + k]);
+    if (!mesh.normals.empty())
+      for (int k = 0; k < 3; ++k) out.normals.push_back(mesh.normals[3 * v + k]);
+    if (!mesh.uvs.empty())
+      for (int k = 0; k < 2; ++k) out.uvs.push_back(mesh.uvs[2 * v + k]);
+  }
+  return uint32_t(remap[v]);
+}
+}  // namespace
+
 Mesh extract_element(const Mesh& mesh, uint32_t element_id) {
   Mesh out;
   std::vector<int64_t> remap(mesh.vertex_count(), -1);
@@ -167,19 +182,38 @@ Mesh extract_element(const Mesh& mesh, uint32_t element_id) {
     if (mesh.element_of(t) != element_id) continue;
     for (int i = 0; i < 3; ++i) {
       uint32_t v = mesh.triangles[3 * t + i];
-      if (remap[v] < 0) {
-        remap[v] = int64_t(out.vertex_count());
-        for (int k = 0; k < 3; ++k) out.positions.push_back(mesh.positions[3 * v + k]);
-        if (!mesh.normals.empty())
-          for (int k = 0; k < 3; ++k) out.normals.push_back(mesh.normals[3 * v + k]);
-        if (!mesh.uvs.empty())
-          for (int k = 0; k < 2; ++k) out.uvs.push_back(mesh.uvs[2 * v + k]);
-      }
-      out.triangles.push_back(uint32_t(remap[v]));
+      out.triangles.push_back(copied_vertex(out, mesh, v, remap));
     }
     if (!mesh.material_ids.empty()) out.material_ids.push_back(mesh.material_ids[t]);
   }
   if (!out.element_names.empty()) out.element_ids.assign(out.triangle_count(), 0);
+  return out;
+}
+
+Mesh with_triangles(const Mesh& mesh, const std::vector<uint32_t>& tris) {
+  if (tris.size() % 3) throw Error("an index buffer needs 3 indices per triangle");
+  const size_t nv = mesh.vertex_count();
+  for (uint32_t v : tris)
+    if (v >= nv) throw Error("index " + std::to_string(v) + " is out of range (" + std::to_string(nv) + " vertices)");
+  // Original triangle at each vertex (the first one that uses it).
+  std::vector<int64_t> at(nv, -1);
+  for (size_t t = 0; t < mesh.triangle_count(); ++t)
+    for (int i = 0; i < 3; ++i)
+      if (at[mesh.triangles[3 * t + i]] < 0) at[mesh.triangles[3 * t + i]] = int64_t(t);
+  Mesh out;
+  out.element_names = mesh.element_names;
+  out.materials = mesh.materials;
+  out.textures = mesh.textures;
+  std::vector<int64_t> remap(nv, -1);
+  for (size_t t = 0; 3 * t < tris.size(); ++t) {
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t v = tris[3 * t + i];
+      out.triangles.push_back(copied_vertex(out, mesh, v, remap));
+    }
+    const int64_t src = at[tris[3 * t]];
+    if (!mesh.element_ids.empty()) out.element_ids.push_back(src >= 0 ? mesh.element_ids[size_t(src)] : 0);
+    if (!mesh.material_ids.empty()) out.material_ids.push_back(src >= 0 ? mesh.material_ids[size_t(src)] : 0);
+  }
   return out;
 }
 

@@ -134,7 +134,23 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
     return ScreenVertex{(c.x * iw + 1) * 0.5 * double(W), (1 - c.y * iw) * 0.5 * double(H), c.z * iw, iw, c.u * iw, c.v * iw};
   };
 
-  for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+  // Front to back (by the centroid's depth), so that the depth test rejects most hidden samples
+  // before their texture is read. Depth ties still go to the lower triangle index.
+  std::vector<uint32_t> order(mesh.triangle_count());
+  {
+    std::vector<std::pair<double, uint32_t>> keyed(order.size());
+    for (size_t t = 0; t < order.size(); ++t) {
+      double z = 0;
+      for (int i = 0; i < 3; ++i) {
+        const ClipVertex& c = clip[mesh.triangles[3 * t + i]];
+        z += c.w > 1e-12 ? c.z / c.w : -1.0;
+      }
+      keyed[t] = {z, uint32_t(t)};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = keyed[i].second;
+  }
+  for (const uint32_t t : order) {
     const Material* mat = mesh.materials.empty() ? nullptr : &mesh.materials[mesh.material_of(t)];
     const Texture* tex = (mat && mat->base_color_texture >= 0 && !mesh.uvs.empty()) ? &mesh.textures[mat->base_color_texture] : nullptr;
     const bool alpha_test = o.alpha_test && mat && mat->alpha_mask;
@@ -225,7 +241,7 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
               const double z = l0 * v0.z + l1 * v1.z + l2 * v2.z;
               if (z < -1.0 - 1e-12 || z > 1.0) continue;  // outside the near/far range
               const size_t idx = ((py * W + size_t(px)) * S) + size_t(sj) * n + size_t(si);
-              if (!(z < sdepth[idx])) continue;
+              if (!(z < sdepth[idx]) && !(z == sdepth[idx] && t < uint32_t(stri[idx]))) continue;
               float rgba[4] = {1, 1, 1, 1};
               if (mat)
                 for (int c = 0; c < 4; ++c) rgba[c] = mat->base_color[c];

@@ -221,18 +221,22 @@ Mesh make_tube(const std::array<float, 3>& a, const std::array<float, 3>& c, flo
   return b.done("tube");
 }
 
-std::vector<std::string> sample_names() { return {"tree", "conifer", "facade", "temple", "torus"}; }
-
-Mesh make_sample(const std::string& name) {
-  if (name == "tree") return generate_tree();
-  if (name == "conifer") {
-    TreeOptions o;
-    o.species = TreeSpecies::conifer;
+TreeOptions tree_sample_options(TreeSpecies species) {
+  TreeOptions o;
+  o.species = species;
+  if (species == TreeSpecies::conifer) {
     o.branching_depth = 2;
     o.leaf_count = 5000;
     o.leaf_size = 0.07f;
-    return generate_tree(o);
   }
+  return o;
+}
+
+std::vector<std::string> sample_names() { return {"tree", "conifer", "facade", "temple", "torus"}; }
+
+Mesh make_sample(const std::string& name) {
+  if (name == "tree") return generate_tree(tree_sample_options(TreeSpecies::broadleaf));
+  if (name == "conifer") return generate_tree(tree_sample_options(TreeSpecies::conifer));
   if (name == "facade") return make_facade();
   if (name == "temple") return make_temple();
   if (name == "torus") {

@@ -273,7 +273,58 @@ OcclusionField::OcclusionField(std::vector<Point3> generators, double r) : point
   for (uint32_t i = 0; i < points_.size(); ++i)
     cells_[(size_t(cell_of(points_[i][0], 0)) * dims_[1] + cell_of(points_[i][1], 1)) * dims_[2] + cell_of(points_[i][2], 2)]
         .push_back(i);
-  for (const Point3& p : points_) d_max_ = std::max(d_max_, density(p));
+  if (points_.size() > kExactGenerators) {
+    // Splat every generator's kernel onto a grid spanning the generators' bounds plus r.
+    const double step = r / 6;
+    size_t voxels = 1;
+    for (int k = 0; k < 3; ++k) {
+      g_origin_[k] = origin_[k] - r;
+      g_dims_[k] = int(std::ceil((hi[k] - origin_[k] + 2 * r) / step)) + 1;
+      voxels *= size_t(g_dims_[k]);
+    }
+    if (voxels <= (size_t(1) << 22)) {  // 16 MB of floats at most; otherwise stay exact
+      g_step_ = step;
+      grid_.assign(voxels, 0.f);
+      const int reach = 6;
+      const double r2 = r * r;
+      for (const Point3& p : points_) {
+        int c[3];
+        for (int k = 0; k < 3; ++k) c[k] = int(std::lround((p[k] - g_origin_[k]) / step));
+        for (int x = std::max(0, c[0] - reach); x <= std::min(g_dims_[0] - 1, c[0] + reach); ++x)
+          for (int y = std::max(0, c[1] - reach); y <= std::min(g_dims_[1] - 1, c[1] + reach); ++y)
+            for (int z = std::max(0, c[2] - reach); z <= std::min(g_dims_[2] - 1, c[2] + reach); ++z) {
+              const double dx = g_origin_[0] + x * step - p[0], dy = g_origin_[1] + y * step - p[1],
+                           dz = g_origin_[2] + z * step - p[2];
+              const double d2 = dx * dx + dy * dy + dz * dz;
+              if (d2 < r2) {
+                const double f = 1 - d2 / r2;
+                grid_[(size_t(x) * g_dims_[1] + y) * g_dims_[2] + z] += float(f * f);
+              }
+            }
+      }
+    }
+  }
+  for (const Point3& p : points_) d_max_ = std::max(d_max_, field_value(p));
+}
+
+double OcclusionField::field_value(const Point3& q) const {
+  if (grid_.empty()) return density(q);
+  int i[3];
+  double f[3];
+  for (int k = 0; k < 3; ++k) {
+    const double x = (q[k] - g_origin_[k]) / g_step_;
+    if (!(x >= 0) || x >= g_dims_[k] - 1) return 0;  // outside the splatted bounds: no generator in reach
+    i[k] = int(x);
+    f[k] = x - i[k];
+  }
+  double sum = 0;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      for (int c = 0; c < 2; ++c) {
+        const double w = (a ? f[0] : 1 - f[0]) * (b ? f[1] : 1 - f[1]) * (c ? f[2] : 1 - f[2]);
+        sum += w * grid_[(size_t(i[0] + a) * g_dims_[1] + (i[1] + b)) * g_dims_[2] + (i[2] + c)];
+      }
+  return sum;
 }
 
 int OcclusionField::cell_of(double x, int axis) const {
@@ -302,7 +353,7 @@ double OcclusionField::density(const Point3& q) const {
 
 double OcclusionField::occlusion(const Point3& q) const {
   if (d_max_ <= 0) return 0;
-  const double d = density(q);
+  const double d = field_value(q);
   return d <= 0 ? 0 : (d >= d_max_ ? 1 : d / d_max_);
 }
 
@@ -316,6 +367,27 @@ double OcclusionField::mean_occlusion(const Mesh& m, const std::vector<uint32_t>
     s += occlusion(c);
   }
   return s / double(tris.size());
+}
+
+std::vector<double> OcclusionField::triangle_occlusion(const Mesh& m) const {
+  std::vector<double> out(m.triangle_count());
+  for (size_t t = 0; t < out.size(); ++t) {
+    Point3 c{0, 0, 0};
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) c[k] += m.positions[3 * m.triangles[3 * t + i] + k] / 3.0;
+    out[t] = occlusion(c);
+  }
+  return out;
+}
+
+double quality(const Mesh& m, const std::vector<uint32_t>& tris, const BillboardSet& b, double epsilon,
+               const std::vector<double>* sigma) {
+  const double c = coverage(m, tris, b, epsilon);
+  if (!sigma) return c;
+  if (tris.empty()) throw Error("mean occlusion of no geometry");
+  double s = 0;
+  for (uint32_t t : tris) s += (*sigma)[t];
+  return c * s / double(tris.size());
 }
 
 double quality(const Mesh& m, const std::vector<uint32_t>& tris, const BillboardSet& b, double epsilon,

@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "formwerk/core/error.h"
 #include "formwerk/core/rasterizer.h"
 #include "formwerk/lod/billboard.h"
+#include "formwerk/lod/billboard_atlas.h"
 #include "formwerk/lod/skeleton.h"
 #include "formwerk/lod/tree_parts.h"
 
@@ -22,6 +24,7 @@ namespace {
 struct Subgraph {
   uint32_t node = 0;
   bool whole = true;  // the node's whole subtree, or only the node's own leaves and twigs
+  std::vector<uint32_t> nodes;  // when not empty: exactly these nodes (node is their top)
 };
 
 struct Choice {
@@ -56,26 +59,40 @@ std::vector<uint32_t> geometry(const Context& c, const Subgraph& g, double keep_
     for (uint32_t l : c.sk.leaves[n]) tris.insert(tris.end(), c.parts.leaves[l].triangles.begin(), c.parts.leaves[l].triangles.end());
     if (c.sk.nodes[n].radius < keep_radius) tris.insert(tris.end(), c.sk.wood[n].begin(), c.sk.wood[n].end());
   };
-  if (g.whole)
+  if (!g.nodes.empty())
+    for (uint32_t n : g.nodes) add_node(n);
+  else if (g.whole)
     for (uint32_t n : subtree_nodes(c.sk, g.node)) add_node(n);
   else
     add_node(g.node);
   return tris;
 }
 
+double triangle_area(const Mesh& m, size_t t) {
+  const float* a = &m.positions[3 * size_t(m.triangles[3 * t])];
+  const float* b = &m.positions[3 * size_t(m.triangles[3 * t + 1])];
+  const float* d = &m.positions[3 * size_t(m.triangles[3 * t + 2])];
+  const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+  const double v[3] = {double(d[0]) - a[0], double(d[1]) - a[1], double(d[2]) - a[2]};
+  const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
+  return 0.5 * std::sqrt(x * x + y * y + z * z);
+}
+
 double diagonal_of(const Mesh& m, const std::vector<uint32_t>& tris) { return bounds(m, tris).diagonal(); }
 
 Choice best_billboards(const Context& c, const Subgraph& g, const std::vector<uint32_t>& tris, double eps,
-                       const OcclusionField* field, int sections) {
+                       const std::vector<double>* field, int sections) {
   Choice best;
   const Point3 connector = c.sk.nodes[g.node].position;
+  // The occlusion factor of Eq. 3.4 is the same for every candidate of one sub-graph, so the
+  // candidates compete by coverage (ties go to fewer quads); the quality is then Eq. 3.4 divided by
+  // the tree's mean occlusion, capped at 1, so that one threshold means the same for any tree: an
+  // averagely occluded sub-graph needs coverage = threshold, a more occluded one less.
+  double best_coverage = -1;
   auto consider = [&](BillboardSet s) {
-    // Eq. 3.4, divided by the tree's mean occlusion so that one threshold means the same for any
-    // tree: an averagely occluded sub-graph needs coverage = threshold, a more occluded one less.
-    const double q = std::min(1.0, quality(c.mesh, tris, s, eps, field) / c.mean_occlusion);
-    // Ties go to the set with fewer quads.
-    if (q > best.quality + 1e-9 || (std::fabs(q - best.quality) <= 1e-9 && s.quads.size() < best.set.quads.size())) {
-      best.quality = q;
+    const double cov = coverage(c.mesh, tris, s, eps);
+    if (cov > best_coverage + 1e-9 || (std::fabs(cov - best_coverage) <= 1e-9 && s.quads.size() < best.set.quads.size())) {
+      best_coverage = cov;
       best.set = std::move(s);
     }
   };
@@ -86,6 +103,14 @@ Choice best_billboards(const Context& c, const Subgraph& g, const std::vector<ui
   } catch (const Error&) {
     // Geometry without extent (a single degenerate leaf): no billboard for it.
   }
+  if (best_coverage < 0) return best;
+  double sigma = 1;
+  if (field) {
+    sigma = 0;
+    for (uint32_t t : tris) sigma += (*field)[t];
+    sigma /= double(tris.size());
+  }
+  best.quality = std::min(1.0, sigma * std::min(1.0, best_coverage) / c.mean_occlusion);
   return best;
 }
 
@@ -97,7 +122,7 @@ struct Outcome {
 // force: a sub-graph that cannot be split further takes its best billboards even below the
 // threshold, instead of staying polygonal (used when a small triangle budget must be met).
 Outcome optimise(const Context& c, const LodOptions& o, double eps, double threshold, double keep_radius,
-                 double initial_size, const OcclusionField* field, bool force = false) {
+                 double initial_size, const std::vector<double>* field, bool force = false) {
   Outcome out;
   // Initial sub-graphs (Sec. 3.2.2): the largest subtrees whose geometry fits the initial size.
   std::vector<Subgraph> queue;
@@ -106,12 +131,12 @@ Outcome optimise(const Context& c, const LodOptions& o, double eps, double thres
     while (!stack.empty()) {
       uint32_t n = stack.back();
       stack.pop_back();
-      std::vector<uint32_t> tris = geometry(c, {n, true}, keep_radius);
+      std::vector<uint32_t> tris = geometry(c, {n, true, {}}, keep_radius);
       if (tris.empty()) continue;
       if (diagonal_of(c.mesh, tris) <= initial_size || c.sk.nodes[n].children.empty()) {
-        queue.push_back({n, true});
+        queue.push_back({n, true, {}});
       } else {
-        queue.push_back({n, false});
+        queue.push_back({n, false, {}});
         for (uint32_t ch : c.sk.nodes[n].children) stack.push_back(ch);
       }
     }
@@ -126,8 +151,8 @@ Outcome optimise(const Context& c, const LodOptions& o, double eps, double thres
     if (ch.quality >= threshold) {
       out.billboarded.emplace_back(g, std::move(ch));
     } else if (g.whole && !c.sk.nodes[g.node].children.empty() && !force) {
-      queue.push_back({g.node, false});
-      for (uint32_t n : c.sk.nodes[g.node].children) queue.push_back({n, true});
+      queue.push_back({g.node, false, {}});
+      for (uint32_t n : c.sk.nodes[g.node].children) queue.push_back({n, true, {}});
     } else if (force && ch.quality >= 0) {
       out.billboarded.emplace_back(g, std::move(ch));
     } else {
@@ -161,8 +186,8 @@ Outcome optimise(const Context& c, const LodOptions& o, double eps, double thres
         if (owner[n] >= 0 && !seen[size_t(owner[n])]) seen[size_t(owner[n])] = true, ++entries;
       }
       if (!all_billboarded || entries < 2) continue;
-      std::vector<uint32_t> tris = geometry(c, {uint32_t(p), true}, keep_radius);
-      Choice ch = best_billboards(c, {uint32_t(p), true}, tris, eps, field, o.strip_sections);
+      std::vector<uint32_t> tris = geometry(c, {uint32_t(p), true, {}}, keep_radius);
+      Choice ch = best_billboards(c, {uint32_t(p), true, {}}, tris, eps, field, o.strip_sections);
       size_t quads_before = 0;
       for (size_t j = 0; j < seen.size(); ++j)
         if (seen[j]) quads_before += out.billboarded[j].second.set.quads.size();
@@ -170,12 +195,103 @@ Outcome optimise(const Context& c, const LodOptions& o, double eps, double thres
         std::vector<std::pair<Subgraph, Choice>> kept;
         for (size_t j = 0; j < out.billboarded.size(); ++j)
           if (!seen[j]) kept.push_back(std::move(out.billboarded[j]));
-        kept.emplace_back(Subgraph{uint32_t(p), true}, std::move(ch));
+        kept.emplace_back(Subgraph{uint32_t(p), true, {}}, std::move(ch));
         out.billboarded = std::move(kept);
         merged = true;
       }
     }
   }
+  return out;
+}
+
+// Budget mode: the epsilon of a sub-graph's quality is this fraction of its bounding-box diagonal
+// (at least LodOptions::epsilon), and kept wood takes at most this share of the budget.
+constexpr double kRelativeEpsilon = 0.08;
+constexpr double kWoodShare = 0.25;
+
+// Under a triangle budget (top-down refinement): start from the whole tree as one sub-graph and
+// repeatedly split the sub-graph with the largest remaining error into the sub-graphs at its next
+// branching (the chain down to the branching node as one, each child subtree as one), as long as
+// the billboards still fit the budget. Error: the geometry's area x its extent x (1 - quality),
+// with quality (Eq. 3.4) at an epsilon of `relative_eps` x the sub-graph's extent, so every split
+// is judged by how much flatter its parts are, at every scale. Wood thicker than keep_radius stays
+// polygonal and is not counted here.
+Outcome refine_to_budget(const Context& c, const LodOptions& o, size_t quad_budget, double keep_radius,
+                         double min_eps, const std::vector<double>* field, const std::vector<double>& tri_area) {
+  struct Entry {
+    Subgraph g;
+    Choice choice;
+    bool splittable = true;
+    double priority = 0;
+  };
+  auto evaluate = [&](Subgraph g) -> Entry {
+    Entry e;
+    e.g = std::move(g);
+    const std::vector<uint32_t> tris = geometry(c, e.g, keep_radius);
+    if (tris.empty()) {
+      e.choice.quality = -1;
+      return e;
+    }
+    const double diag = diagonal_of(c.mesh, tris);
+    const double eps = std::max(min_eps, kRelativeEpsilon * diag);
+    e.choice = best_billboards(c, e.g, tris, eps, field, o.strip_sections);
+    double area = 0;
+    for (uint32_t t : tris) area += tri_area[t];
+    e.priority = area * diag * (1.05 - std::max(0.0, e.choice.quality));
+    return e;
+  };
+  auto cost = [](const Entry& e) { return e.choice.quality < 0 ? size_t(0) : e.choice.set.quads.size(); };
+  // The sub-graphs one split of `g` yields (empty when it cannot be split).
+  auto split = [&](const Subgraph& g) {
+    std::vector<Subgraph> parts;
+    if (!g.whole) return parts;
+    std::vector<uint32_t> chain{g.node};
+    while (c.sk.nodes[chain.back()].children.size() == 1) chain.push_back(c.sk.nodes[chain.back()].children[0]);
+    const auto& kids = c.sk.nodes[chain.back()].children;
+    if (kids.empty()) {
+      // An unbranched chain: its lower half and the subtree from its middle.
+      if (chain.size() < 2) return parts;
+      const size_t mid = chain.size() / 2;
+      Subgraph lower{chain[0], false, std::vector<uint32_t>(chain.begin(), chain.begin() + long(mid))};
+      parts.push_back(lower);
+      parts.push_back(Subgraph{chain[mid], true, {}});
+      return parts;
+    }
+    parts.push_back(Subgraph{chain[0], false, chain});
+    for (uint32_t k : kids) parts.push_back(Subgraph{k, true, {}});
+    return parts;
+  };
+  std::vector<Entry> final_entries;
+  auto cmp = [](const Entry& a, const Entry& b) { return a.priority < b.priority; };
+  std::vector<Entry> heap;
+  heap.push_back(evaluate(Subgraph{0, true, {}}));
+  size_t used = cost(heap.front());
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), cmp);
+    Entry e = std::move(heap.back());
+    heap.pop_back();
+    std::vector<Entry> children;
+    size_t child_cost = 0;
+    for (Subgraph& p : split(e.g)) {
+      Entry ce = evaluate(std::move(p));
+      if (ce.choice.quality < 0 && geometry(c, ce.g, keep_radius).empty()) continue;  // thick wood only
+      child_cost += cost(ce);
+      children.push_back(std::move(ce));
+    }
+    // Unsplittable, or the split does not fit: the sub-graph stays as it is.
+    if (children.empty() || used - cost(e) + child_cost > quad_budget) {
+      final_entries.push_back(std::move(e));
+      continue;
+    }
+    used = used - cost(e) + child_cost;
+    for (Entry& ce : children) {
+      heap.push_back(std::move(ce));
+      std::push_heap(heap.begin(), heap.end(), cmp);
+    }
+  }
+  Outcome out;
+  for (Entry& e : final_entries)
+    if (e.choice.quality >= 0) out.billboarded.emplace_back(std::move(e.g), std::move(e.choice));
   return out;
 }
 
@@ -212,16 +328,6 @@ void copy_triangles(Mesh& dst, const Mesh& src, const std::vector<uint32_t>& tri
   }
 }
 
-Mesh subset(const Mesh& src, const std::vector<uint32_t>& tris) {
-  Mesh m;
-  m.materials = src.materials;
-  m.textures = src.textures;
-  if (m.materials.empty()) m.materials.push_back(Material{"default"});
-  copy_triangles(m, src, tris, 0, 0);
-  if (src.uvs.empty()) m.uvs.clear();
-  m.element_names = {"part"};
-  return m;
-}
 
 }  // namespace
 
@@ -233,6 +339,7 @@ LodResult build_billboard_cloud(const Mesh& tree, const LodOptions& o) {
   if (!(o.initial_size > 0 && o.initial_size <= 2)) throw Error("the initial sub-graph size must be in (0, 2] unit-cube units");
   if (o.strip_sections < 1 || o.strip_sections > 16) throw Error("strip sections must be between 1 and 16");
   if (o.atlas_texels < 1024 || o.atlas_texels > (size_t(1) << 26)) throw Error("the atlas texel budget must be between 1024 and 64M");
+  if (!(o.bake_view_spread >= 0 && o.bake_view_spread < 80)) throw Error("the baking view spread must be in [0, 80) degrees");
   if (o.triangle_budget > 0 && o.triangle_budget < 4)
     throw Error("a triangle budget below 4 cannot hold a billboard cross (2 quads)");
   check_consistent(tree);
@@ -255,7 +362,8 @@ LodResult build_billboard_cloud(const Mesh& tree, const LodOptions& o) {
   std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
   const double radius = std::max(o.influence_radius * unit, 2 * sizes[sizes.size() / 2]);
   OcclusionField field(centers, radius);
-  const OcclusionField* f = o.occlusion ? &field : nullptr;
+  const std::vector<double> sigma = o.occlusion ? field.triangle_occlusion(tree) : std::vector<double>{};
+  const std::vector<double>* f = o.occlusion ? &sigma : nullptr;
   double mean_sigma = 1;
   if (f) {
     double sum = 0;
@@ -264,45 +372,36 @@ LodResult build_billboard_cloud(const Mesh& tree, const LodOptions& o) {
   }
   Context c{tree, parts, sk, unit, mean_sigma};
 
-  // Under a budget, one relaxation parameter s in [0, 1] moves every knob towards fewer, larger
-  // billboards (larger epsilon, lower threshold, more wood baked, larger initial sub-graphs); the
-  // smallest s that fits is found by bisection, so the budget is used rather than undershot.
   struct Knobs {
-    double eps, threshold, keep, size;
-    bool force;
+    double eps, threshold, keep;
   };
-  // Past the middle of the range, sub-graphs no longer fall back to polygons: at small budgets a
-  // billboard always beats the few leaves the budget could keep. The initial size then sets how
-  // many billboards there are.
-  auto knobs = [&](double s) {
-    if (s < 0.5)
-      return Knobs{o.epsilon * (1 + 18 * s), o.quality_threshold * (1 - 1.6 * s), o.keep_wood_radius * std::pow(50.0, 2 * s),
-                   o.initial_size, false};
-    const double t = 2 * s - 1;
-    return Knobs{o.epsilon * 10, o.quality_threshold * 0.2, o.keep_wood_radius * 50 * std::pow(1000.0, t),
-                 std::min(2.0, o.initial_size * std::pow(2.0 / o.initial_size, t)), true};
-  };
-  auto run = [&](const Knobs& k) { return optimise(c, o, k.eps * unit, k.threshold, k.keep * unit, k.size * unit, f, k.force); };
-  Knobs chosen = knobs(0);
-  Outcome r = run(chosen);
-  if (o.triangle_budget > 0 && count_triangles(c, r, chosen.keep * unit, nullptr, nullptr) > o.triangle_budget) {
-    Knobs hi_k = knobs(1);
-    Outcome hi = run(hi_k);
-    double lo_s = 0, hi_s = 1;
-    for (int step = 0; step < 10; ++step) {
-      const double mid = 0.5 * (lo_s + hi_s);
-      Knobs mk = knobs(mid);
-      Outcome mr = run(mk);
-      if (count_triangles(c, mr, mk.keep * unit, nullptr, nullptr) <= o.triangle_budget) {
-        hi_s = mid;
-        hi = std::move(mr);
-        hi_k = mk;
-      } else {
-        lo_s = mid;
-      }
+  Knobs chosen{o.epsilon, o.quality_threshold, o.keep_wood_radius};
+  Outcome r;
+  if (o.triangle_budget == 0) {
+    r = optimise(c, o, o.epsilon * unit, o.quality_threshold, o.keep_wood_radius * unit, o.initial_size * unit, f);
+  } else {
+    // Wood stays polygonal from the thickest node down while it takes at most a quarter of the
+    // budget; thinner wood is baked into the billboards.
+    std::vector<uint32_t> by_radius(sk.nodes.size());
+    for (size_t n = 0; n < by_radius.size(); ++n) by_radius[n] = uint32_t(n);
+    std::stable_sort(by_radius.begin(), by_radius.end(), [&](uint32_t a, uint32_t b2) { return sk.nodes[a].radius > sk.nodes[b2].radius; });
+    size_t wood_tris = 0;
+    double keep = std::numeric_limits<double>::infinity();  // mesh units
+    for (uint32_t n : by_radius) {
+      if (sk.wood[n].empty()) continue;
+      if (double(wood_tris + sk.wood[n].size()) > o.triangle_budget * kWoodShare) break;
+      wood_tris += sk.wood[n].size();
+      keep = sk.nodes[n].radius;
     }
-    r = std::move(hi);
-    chosen = hi_k;
+    // Every node at least as thick as the last kept one stays (ties included).
+    size_t kept = 0;
+    for (size_t n = 0; n < sk.nodes.size(); ++n)
+      if (sk.nodes[n].radius >= keep) kept += sk.wood[n].size();
+    if (double(kept) > o.triangle_budget * 2 * kWoodShare) keep = std::numeric_limits<double>::infinity(), kept = 0;
+    std::vector<double> area(tree.triangle_count());
+    for (size_t t = 0; t < area.size(); ++t) area[t] = triangle_area(tree, t);
+    r = refine_to_budget(c, o, (o.triangle_budget - kept) / 2, keep, o.epsilon * unit, f, area);
+    chosen.keep = std::isfinite(keep) ? keep / unit : std::numeric_limits<double>::infinity();
   }
   const double eps = chosen.eps, threshold = chosen.threshold, keep = chosen.keep;
   LodStats st;
@@ -325,134 +424,12 @@ LodResult build_billboard_cloud(const Mesh& tree, const LodOptions& o) {
   copy_triangles(m, tree, wood, 0, 0);
   for (const Subgraph& g : r.polygonal) copy_triangles(m, tree, geometry(c, g, keep * unit), 1, 0);
 
-  // Baking: one image per quad, sized by its share of the texel budget, packed in shelves.
-  struct Tile {
-    Billboard q;
-    size_t subgraph;
-    int w = 0, h = 0, x = 0, y = 0;
-  };
-  std::vector<Tile> tiles;
-  double total_area = 0;
-  for (size_t i = 0; i < r.billboarded.size(); ++i)
-    for (const Billboard& q : r.billboarded[i].second.set.quads) {
-      tiles.push_back({q, i, 0, 0, 0, 0});
-      total_area += q.area();
-    }
-  const double usable = 0.85 * double(o.atlas_texels);  // packing loses some space
-  for (Tile& t : tiles) {
-    const double lu = std::sqrt(t.q.u[0] * t.q.u[0] + t.q.u[1] * t.q.u[1] + t.q.u[2] * t.q.u[2]);
-    const double lv = std::sqrt(t.q.v[0] * t.q.v[0] + t.q.v[1] * t.q.v[1] + t.q.v[2] * t.q.v[2]);
-    const double texels = std::max(16.0, usable * t.q.area() / std::max(total_area, 1e-300));
-    t.w = std::clamp(int(std::sqrt(texels * lu / std::max(lv, 1e-300))), 2, 2048);
-    t.h = std::clamp(int(texels / t.w), 2, 2048);
-  }
-  std::vector<size_t> by_height(tiles.size());
-  for (size_t i = 0; i < tiles.size(); ++i) by_height[i] = i;
-  std::sort(by_height.begin(), by_height.end(), [&](size_t a, size_t bb) { return tiles[a].h > tiles[bb].h; });
-  // Square power-of-two atlas within the texel budget; tiles shrink until the shelves fit.
-  int atlas_w = 64;
-  while (size_t(atlas_w) * 2 * size_t(atlas_w) * 2 <= o.atlas_texels) atlas_w *= 2;
-  int atlas_h = atlas_w;
-  for (int attempt = 0; attempt < 40; ++attempt) {
-    int x = 1, y = 1, row_h = 0;
-    for (size_t i : by_height) {
-      Tile& t = tiles[i];
-      t.w = std::min(t.w, atlas_w - 2);
-      if (x + t.w + 1 > atlas_w) {
-        x = 1;
-        y += row_h + 1;
-        row_h = 0;
-      }
-      t.x = x;
-      t.y = y;
-      x += t.w + 1;
-      row_h = std::max(row_h, t.h);
-    }
-    if (y + row_h + 1 <= atlas_h) break;
-    for (Tile& t : tiles) {
-      t.w = std::max(2, int(t.w * 0.92));
-      t.h = std::max(2, int(t.h * 0.92));
-    }
-    std::sort(by_height.begin(), by_height.end(), [&](size_t a, size_t bb) { return tiles[a].h > tiles[bb].h; });
-  }
-  Texture atlas;
-  atlas.name = "billboard_atlas";
-  atlas.width = atlas_w;
-  atlas.height = atlas_h;
-  atlas.rgba.assign(size_t(atlas_w) * atlas_h * 4, 0);
-  std::vector<Mesh> sources(r.billboarded.size());
-  for (size_t i = 0; i < r.billboarded.size(); ++i) sources[i] = subset(tree, geometry(c, r.billboarded[i].first, keep * unit));
-  double mean_rgb[3] = {0, 0, 0}, opaque = 0;
-  for (Tile& t : tiles) {
-    const Mesh& src = sources[t.subgraph];
-    Point3 n = t.q.normal();
-    Vec3 center{t.q.corner[0] + 0.5 * (t.q.u[0] + t.q.v[0]), t.q.corner[1] + 0.5 * (t.q.u[1] + t.q.v[1]),
-                t.q.corner[2] + 0.5 * (t.q.u[2] + t.q.v[2])};
-    const double depth = diagonal_of(src, [&] {
-      std::vector<uint32_t> all(src.triangle_count());
-      for (size_t k = 0; k < all.size(); ++k) all[k] = uint32_t(k);
-      return all;
-    }()) + 1e-9;
-    Vec3 eye{center[0] + n[0] * 2 * depth, center[1] + n[1] * 2 * depth, center[2] + n[2] * 2 * depth};
-    const double lu = std::sqrt(t.q.u[0] * t.q.u[0] + t.q.u[1] * t.q.u[1] + t.q.u[2] * t.q.u[2]);
-    const double lv = std::sqrt(t.q.v[0] * t.q.v[0] + t.q.v[1] * t.q.v[1] + t.q.v[2] * t.q.v[2]);
-    Camera cam = Camera::look_at(eye, center, {t.q.v[0] / lv, t.q.v[1] / lv, t.q.v[2] / lv});
-    cam.set_orthographic(-lu / 2, lu / 2, -lv / 2, lv / 2, 0.5 * depth, 3.5 * depth);
-    RasterOptions ro;
-    ro.width = t.w;
-    ro.height = t.h;
-    ro.samples_per_axis = 2;
-    ro.shade_color = true;
-    RasterResult img = rasterize(src, cam, ro);
-    for (int yy = 0; yy < t.h; ++yy)
-      for (int xx = 0; xx < t.w; ++xx) {
-        const uint8_t* s = &img.color[(size_t(yy) * t.w + xx) * 4];
-        uint8_t* d = &atlas.rgba[(size_t(t.y + yy) * atlas_w + t.x + xx) * 4];
-        const double a = s[3] / 255.0;
-        for (int k = 0; k < 3; ++k) d[k] = a > 0 ? uint8_t(std::min(255.0, s[k] / a)) : 0;
-        d[3] = s[3];
-        if (a > 0.5) {
-          for (int k = 0; k < 3; ++k) mean_rgb[k] += d[k];
-          opaque += 1;
-        }
-      }
-  }
-  // Transparent texels take the mean foliage colour so that mip-mapping does not darken edges.
-  if (opaque > 0)
-    for (size_t p = 0; p < atlas.rgba.size(); p += 4)
-      if (atlas.rgba[p + 3] == 0)
-        for (int k = 0; k < 3; ++k) atlas.rgba[p + k] = uint8_t(mean_rgb[k] / opaque);
-  const uint32_t atlas_material = uint32_t(m.materials.size());
-  Material bm{"billboards"};
-  bm.base_color_texture = int(m.textures.size());
-  bm.alpha_mask = true;
-  bm.alpha_cutoff = 0.5f;
-  bm.double_sided = true;
-  m.materials.push_back(bm);
-  m.textures.push_back(std::move(atlas));
-  for (const Tile& t : tiles) {
-    const Point3 n = t.q.normal();
-    const uint32_t base = uint32_t(m.vertex_count());
-    const Point3 corners[4] = {t.q.corner,
-                               {t.q.corner[0] + t.q.u[0], t.q.corner[1] + t.q.u[1], t.q.corner[2] + t.q.u[2]},
-                               {t.q.corner[0] + t.q.u[0] + t.q.v[0], t.q.corner[1] + t.q.u[1] + t.q.v[1], t.q.corner[2] + t.q.u[2] + t.q.v[2]},
-                               {t.q.corner[0] + t.q.v[0], t.q.corner[1] + t.q.v[1], t.q.corner[2] + t.q.v[2]}};
-    // Image x runs along u, image rows from the v end (top) to the corner (bottom).
-    const float u0 = float(t.x) / atlas_w, u1 = float(t.x + t.w) / atlas_w;
-    const float v_top = float(t.y) / atlas_h, v_bottom = float(t.y + t.h) / atlas_h;
-    const float uv[8] = {u0, v_bottom, u1, v_bottom, u1, v_top, u0, v_top};
-    for (int k = 0; k < 4; ++k) {
-      m.positions.insert(m.positions.end(), {float(corners[k][0]), float(corners[k][1]), float(corners[k][2])});
-      m.normals.insert(m.normals.end(), {float(n[0]), float(n[1]), float(n[2])});
-      m.uvs.insert(m.uvs.end(), {uv[2 * k], uv[2 * k + 1]});
-    }
-    m.triangles.insert(m.triangles.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-    m.element_ids.insert(m.element_ids.end(), {2, 2});
-    m.material_ids.insert(m.material_ids.end(), {atlas_material, atlas_material});
-  }
+  std::vector<BillboardGroup> groups;
+  for (const auto& bb : r.billboarded) groups.push_back({bb.second.set.quads, geometry(c, bb.first, keep * unit)});
+  const AtlasInfo atlas = bake_billboards(tree, groups, o.atlas_texels, m, 2, o.bake_view_spread);
   check_consistent(m);
 
-  st.billboards = tiles.size();
+  st.billboards = atlas.quads;
   st.subgraphs = r.billboarded.size();
   double qsum = 0;
   for (const auto& bb : r.billboarded) {
@@ -460,8 +437,8 @@ LodResult build_billboard_cloud(const Mesh& tree, const LodOptions& o) {
     qsum += bb.second.quality;
   }
   st.mean_quality = r.billboarded.empty() ? 0 : qsum / double(r.billboarded.size());
-  st.atlas_width = atlas_w;
-  st.atlas_height = atlas_h;
+  st.atlas_width = atlas.width;
+  st.atlas_height = atlas.height;
   st.triangles = m.triangle_count();
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.stats = st;

@@ -72,9 +72,8 @@ Distribution summarize(std::vector<double> v) {
   return d;
 }
 
-ViewScore score_view(const Mesh& reference, const Mesh& test, const Camera& camera, const RasterOptions& raster) {
-  RasterResult a = rasterize(reference, camera, raster);
-  RasterResult b = rasterize(test, camera, raster);
+namespace {
+ViewScore compare(const RasterResult& a, const RasterResult& b) {
   size_t tp = 0, fp = 0, fn = 0;
   for (size_t p = 0; p < a.coverage.size(); ++p) {
     const bool in_ref = a.coverage[p] > 0, in_test = b.coverage[p] > 0;
@@ -88,6 +87,11 @@ ViewScore score_view(const Mesh& reference, const Mesh& test, const Camera& came
   s.f1 = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0;
   if (tp + fp + fn == 0) s.precision = s.recall = s.f1 = 1;  // both empty: identical
   return s;
+}
+}  // namespace
+
+ViewScore score_view(const Mesh& reference, const Mesh& test, const Camera& camera, const RasterOptions& raster) {
+  return compare(rasterize(reference, camera, raster), rasterize(test, camera, raster));
 }
 
 Camera evaluation_camera(const Mesh& reference, const std::array<double, 3>& d, double margin) {
@@ -116,25 +120,33 @@ std::vector<uint8_t> precision_recall_image(const Mesh& reference, const Mesh& t
 
 static SilhouetteReport finish(std::vector<ViewScore> views);
 
-// Scores every direction with the camera `camera_for(direction)` gives.
+// Scores every test mesh for every direction with the camera `camera_for(direction)` gives; the
+// reference is rendered once per view.
 template <typename CameraFor>
-static SilhouetteReport score_views(const Mesh& reference, const Mesh& test, const SilhouetteOptions& o,
-                                    const std::vector<std::array<double, 3>>& dirs, CameraFor camera_for) {
+static std::vector<SilhouetteReport> score_views(const Mesh& reference, const std::vector<const Mesh*>& tests,
+                                                 const SilhouetteOptions& o,
+                                                 const std::vector<std::array<double, 3>>& dirs, CameraFor camera_for) {
   RasterOptions px;
   px.width = px.height = o.resolution;
   px.alpha_test = o.mode == ReferenceMode::alpha;
   RasterOptions cov = px;
   cov.width = cov.height = o.coverage_resolution;
   cov.samples_per_axis = o.coverage_samples;
-  std::vector<ViewScore> views;
+  std::vector<std::vector<ViewScore>> views(tests.size());
   for (const auto& d : dirs) {
     const Camera cam = camera_for(d);
-    ViewScore s = score_view(reference, test, cam, px);
-    s.direction = d;
-    s.coverage_error = coverage_error(rasterize(reference, cam, cov), rasterize(test, cam, cov));
-    views.push_back(s);
+    const RasterResult ref = rasterize(reference, cam, px);
+    const RasterResult ref_cov = rasterize(reference, cam, cov);
+    for (size_t i = 0; i < tests.size(); ++i) {
+      ViewScore s = compare(ref, rasterize(*tests[i], cam, px));
+      s.direction = d;
+      s.coverage_error = coverage_error(ref_cov, rasterize(*tests[i], cam, cov));
+      views[i].push_back(s);
+    }
   }
-  return finish(std::move(views));
+  std::vector<SilhouetteReport> out;
+  for (auto& v : views) out.push_back(finish(std::move(v)));
+  return out;
 }
 
 static SilhouetteReport finish(std::vector<ViewScore> views) {
@@ -155,6 +167,16 @@ static SilhouetteReport finish(std::vector<ViewScore> views) {
 }
 
 SilhouetteReport evaluate_silhouettes(const Mesh& reference, const Mesh& test, const SilhouetteOptions& o) {
+  return evaluate_silhouettes(reference, std::vector<const Mesh*>{&test}, o).front();
+}
+
+SilhouetteReport evaluate_close_up(const Mesh& reference, const Mesh& test, const SilhouetteOptions& o,
+                                   double distance_in_radii) {
+  return evaluate_close_up(reference, std::vector<const Mesh*>{&test}, o, distance_in_radii).front();
+}
+
+std::vector<SilhouetteReport> evaluate_silhouettes(const Mesh& reference, const std::vector<const Mesh*>& tests,
+                                                   const SilhouetteOptions& o) {
   check_options(o);
   Bounds b = bounds(reference);
   if (reference.triangles.empty() || b.empty) throw Error("the reference model is empty");
@@ -166,11 +188,11 @@ SilhouetteReport evaluate_silhouettes(const Mesh& reference, const Mesh& test, c
   if (o.max_views > 0 && dirs.size() > o.max_views) dirs.resize(o.max_views);
   const Vec3 center = b.center();
   const double radius = std::max(1e-12, b.diagonal() / 2) * o.frame_margin;
-  return score_views(reference, test, o, dirs, [&](const std::array<double, 3>& d) { return framed_camera(center, radius, d); });
+  return score_views(reference, tests, o, dirs, [&](const std::array<double, 3>& d) { return framed_camera(center, radius, d); });
 }
 
-SilhouetteReport evaluate_close_up(const Mesh& reference, const Mesh& test, const SilhouetteOptions& o,
-                                   double distance_in_radii) {
+std::vector<SilhouetteReport> evaluate_close_up(const Mesh& reference, const std::vector<const Mesh*>& tests,
+                                                const SilhouetteOptions& o, double distance_in_radii) {
   check_options(o);
   if (!(distance_in_radii > 1 && distance_in_radii < 100)) throw Error("close-up distance must be between 1 and 100 crown radii");
   if (reference.triangles.empty()) throw Error("the reference model is empty");
@@ -198,7 +220,7 @@ SilhouetteReport evaluate_close_up(const Mesh& reference, const Mesh& test, cons
   so.upper_hemisphere_only = true;
   std::vector<std::array<double, 3>> dirs = poisson_disk_sphere(so);
   if (o.max_views > 0 && dirs.size() > o.max_views) dirs.resize(o.max_views);
-  return score_views(reference, test, o, dirs, [&](const std::array<double, 3>& d) {
+  return score_views(reference, tests, o, dirs, [&](const std::array<double, 3>& d) {
     const double dist = distance_in_radii * r;
     Vec3 eye{c[0] + dist * d[0], c[1] + dist * d[1], c[2] + dist * d[2]};
     Vec3 up = std::fabs(d[1]) > 0.999 ? Vec3{0, 0, -1} : Vec3{0, 1, 0};

@@ -75,4 +75,10 @@ std::vector<float> compute_vertex_normals(const Mesh& mesh);
 // The triangles of one element as their own mesh (vertices compacted, attributes kept).
 Mesh extract_element(const Mesh& mesh, uint32_t element_id);
 
+// The mesh with a new index buffer over its vertices, as index-buffer simplifiers return one
+// (3 indices per triangle). A new triangle takes the element and material of an original triangle
+// at its first vertex; unused vertices are dropped. Throws formwerk::Error for an index out of range
+// or a count that is not a multiple of 3.
+Mesh with_triangles(const Mesh& mesh, const std::vector<uint32_t>& triangles);
+
 }  // namespace formwerk

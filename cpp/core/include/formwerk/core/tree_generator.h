@@ -28,4 +28,7 @@ struct TreeOptions {
 // texture 0). Throws formwerk::Error for options outside the documented ranges.
 Mesh generate_tree(const TreeOptions& options = {});
 
+// The options of the built-in "tree" and "conifer" samples.
+TreeOptions tree_sample_options(TreeSpecies species);
+
 }  // namespace formwerk

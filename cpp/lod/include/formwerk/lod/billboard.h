@@ -53,11 +53,17 @@ class OcclusionField {
  public:
   // influence_radius in mesh units (the thesis: 0.01 of the unit cube). Throws on radius <= 0.
   OcclusionField(std::vector<Point3> generators, double influence_radius);
-  double density(const Point3& q) const;    // F(q) = sum_i D_i(q)
-  double occlusion(const Point3& q) const;  // sigma(q) in [0, 1]
+  double density(const Point3& q) const;    // F(q) = sum_i D_i(q), exact
+  // sigma(q) in [0, 1]. Exact for up to kExactGenerators generators; above, F is splatted once onto
+  // a grid of spacing r/6 and interpolated trilinearly (within about 5% of the exact peak), since
+  // the exact sum costs as many kernel evaluations per query as there are generators in reach.
+  double occlusion(const Point3& q) const;
+  static constexpr size_t kExactGenerators = 2048;
   double max_density() const { return d_max_; }
   // Mean occlusion at the triangles' centroids (sigma-bar in Eq. 3.4).
   double mean_occlusion(const Mesh& mesh, const std::vector<uint32_t>& triangles) const;
+  // sigma at every triangle's centroid, computed once (the optimiser's quality queries use it).
+  std::vector<double> triangle_occlusion(const Mesh& mesh) const;
 
  private:
   std::vector<Point3> points_;
@@ -68,11 +74,20 @@ class OcclusionField {
   std::array<double, 3> cell_size_{};
   std::array<int, 3> dims_{};
   int cell_of(double x, int axis) const;
+  // Sampled density (empty when exact): dims g_dims_, origin g_origin_, spacing g_step_.
+  std::vector<float> grid_;
+  std::array<double, 3> g_origin_{};
+  std::array<int, 3> g_dims_{};
+  double g_step_ = 0;
+  double field_value(const Point3& q) const;  // grid interpolation or exact density
 };
 
 // quality(B) = sigma-bar(B) * C(B), Eq. 3.4; with occlusion switched off (field == nullptr) the
 // quality is C(B) alone.
 double quality(const Mesh& mesh, const std::vector<uint32_t>& triangles, const BillboardSet& billboards,
                double epsilon, const OcclusionField* field);
+// The same with sigma per triangle precomputed (OcclusionField::triangle_occlusion); nullptr = off.
+double quality(const Mesh& mesh, const std::vector<uint32_t>& triangles, const BillboardSet& billboards,
+               double epsilon, const std::vector<double>* triangle_occlusion);
 
 }  // namespace formwerk::lod

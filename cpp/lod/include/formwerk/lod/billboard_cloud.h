@@ -17,8 +17,9 @@ struct LodOptions {
                                     // divided by the whole tree's mean occlusion (capped at 1), so an
                                     // averagely occluded sub-graph needs this coverage, a more occluded
                                     // one less; without occlusion it is the coverage C(B) itself
-  size_t triangle_budget = 0;       // 0 = none; otherwise at most this many triangles (a quad counts 2);
-                                    // epsilon and the threshold are relaxed until it fits
+  size_t triangle_budget = 0;       // 0 = none; otherwise at most this many triangles (a quad counts 2),
+                                    // filled by top-down refinement of the sub-graphs with the largest
+                                    // error (epsilon and the threshold are not used then)
   bool occlusion = true;            // weight quality by metaball occlusion (Sec. 3.3.1); off = coverage only
   double influence_radius = 0.01;   // metaball influence radius r, unit-cube units (thesis: 0.01); at
                                     // least twice the median leaf size is used, so leaves overlap
@@ -27,6 +28,9 @@ struct LodOptions {
   size_t atlas_texels = 1 << 20;    // texel budget of the billboard atlas (default 1 megapixel)
   double keep_wood_radius = 0.004;  // wood thicker than this (unit-cube units) stays polygonal; thinner
                                     // twigs inside billboarded sub-graphs are baked into the billboards
+                                    // (under a budget: the thickest wood within a quarter of the budget)
+  double bake_view_spread = 45;     // degrees: billboard alpha is the mean coverage over the quad's normal
+                                    // and four views tilted by this much (0 = along the normal only)
 };
 
 struct LodStats {

@@ -54,6 +54,12 @@ struct SilhouetteReport {
 // Throws formwerk::Error for an empty reference or absurd options.
 SilhouetteReport evaluate_silhouettes(const Mesh& reference, const Mesh& test, const SilhouetteOptions& options = {});
 
+// Several test meshes against one reference (rendered once per view); one report per test.
+std::vector<SilhouetteReport> evaluate_silhouettes(const Mesh& reference, const std::vector<const Mesh*>& tests,
+                                                   const SilhouetteOptions& options = {});
+std::vector<SilhouetteReport> evaluate_close_up(const Mesh& reference, const std::vector<const Mesh*>& tests,
+                                                const SilhouetteOptions& options = {}, double distance_in_radii = 1.5);
+
 // One view with a given camera: precision, recall, F1 (coverage_error left 0).
 ViewScore score_view(const Mesh& reference, const Mesh& test, const Camera& camera, const RasterOptions& raster);
 

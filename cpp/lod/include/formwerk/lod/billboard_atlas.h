@@ -1,0 +1,37 @@
+// Billboard texture baking (thesis Sec. 3.2.3): every quad gets the colour and alpha of the
+// geometry it replaces, rendered orthographically onto the quad's plane with the core rasteriser
+// (leaf textures alpha-tested), packed into one power-of-two atlas within a texel budget.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "formwerk/core/mesh.h"
+#include "formwerk/lod/billboard.h"
+
+namespace formwerk::lod {
+
+// Quads and the triangles of the source mesh whose appearance they carry.
+struct BillboardGroup {
+  std::vector<Billboard> quads;
+  std::vector<uint32_t> source_triangles;
+};
+
+struct AtlasInfo {
+  int width = 0, height = 0;  // texels
+  size_t quads = 0;
+};
+
+// Appends every group's quads to `out` as two triangles each, element `element`, with one new
+// double-sided, alpha-masked (cutoff 0.5) material "billboards" whose base-colour texture is the
+// atlas. Texels go to quads in proportion to their area.
+// view_spread_deg > 0: a texel's alpha is the mean coverage seen along the quad's normal and along
+// four directions tilted by this angle (oblique projections onto the quad), since a billboard is
+// seen from a range of directions and a thick cluster covers more of the screen from an oblique
+// view than its projection along the normal; 0 = the projection along the normal only.
+// Throws formwerk::Error for a texel budget outside [1024, 64M], a spread outside [0, 80) or a
+// group without source triangles.
+AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>& groups, size_t atlas_texels,
+                          Mesh& out, uint32_t element, double view_spread_deg = 0);
+
+}  // namespace formwerk::lod

@@ -1,0 +1,235 @@
+// Texture baking for billboards: each quad is rendered from its normal side with an orthographic
+// camera spanning the quad, so the atlas tile holds what the replaced geometry looks like there.
+#include "formwerk/lod/billboard_atlas.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "formwerk/core/error.h"
+#include "formwerk/core/rasterizer.h"
+#include "formwerk/core/transform.h"
+
+namespace formwerk::lod {
+
+namespace {
+
+double length(const Point3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+
+// The given triangles of `src` as a mesh of their own (materials and textures kept).
+Mesh subset(const Mesh& src, const std::vector<uint32_t>& tris) {
+  Mesh m;
+  m.materials = src.materials;
+  m.textures = src.textures;
+  if (m.materials.empty()) m.materials.push_back(Material{"default"});
+  std::vector<int64_t> remap(src.vertex_count(), -1);
+  for (uint32_t t : tris) {
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t v = src.triangles[3 * size_t(t) + i];
+      if (remap[v] < 0) {
+        remap[v] = int64_t(m.vertex_count());
+        m.positions.insert(m.positions.end(), &src.positions[3 * v], &src.positions[3 * v] + 3);
+        if (!src.uvs.empty()) m.uvs.insert(m.uvs.end(), &src.uvs[2 * v], &src.uvs[2 * v] + 2);
+      }
+      m.triangles.push_back(uint32_t(remap[v]));
+    }
+    m.material_ids.push_back(src.material_of(t));
+  }
+  return m;
+}
+
+}  // namespace
+
+AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>& groups, size_t atlas_texels,
+                          Mesh& out, uint32_t element, double view_spread_deg) {
+  if (!(view_spread_deg >= 0 && view_spread_deg < 80)) throw Error("the baking view spread must be in [0, 80) degrees");
+  if (atlas_texels < 1024 || atlas_texels > (size_t(1) << 26)) throw Error("the atlas texel budget must be between 1024 and 64M");
+  for (const BillboardGroup& g : groups)
+    if (g.source_triangles.empty() && !g.quads.empty()) throw Error("a billboard group has no geometry to bake");
+  struct Tile {
+    Billboard q;
+    size_t group;
+    int w = 0, h = 0, x = 0, y = 0;
+  };
+  std::vector<Tile> tiles;
+  double total_area = 0;
+  for (size_t i = 0; i < groups.size(); ++i)
+    for (const Billboard& q : groups[i].quads) {
+      tiles.push_back({q, i});
+      total_area += q.area();
+    }
+  // Tiles sized by their share of the budget (packing loses some space), packed in shelves.
+  const double usable = 0.85 * double(atlas_texels);
+  for (Tile& t : tiles) {
+    const double lu = length(t.q.u), lv = length(t.q.v);
+    const double texels = std::max(16.0, usable * t.q.area() / std::max(total_area, 1e-300));
+    t.w = std::clamp(int(std::sqrt(texels * lu / std::max(lv, 1e-300))), 2, 2048);
+    t.h = std::clamp(int(texels / t.w), 2, 2048);
+  }
+  std::vector<size_t> by_height(tiles.size());
+  for (size_t i = 0; i < tiles.size(); ++i) by_height[i] = i;
+  auto sort_tiles = [&] {
+    std::stable_sort(by_height.begin(), by_height.end(), [&](size_t a, size_t b) { return tiles[a].h > tiles[b].h; });
+  };
+  sort_tiles();
+  // Square power-of-two atlas within the budget; tiles shrink until the shelves fit.
+  int atlas_w = 32;
+  while (size_t(atlas_w) * 2 * size_t(atlas_w) * 2 <= atlas_texels) atlas_w *= 2;
+  const int atlas_h = atlas_w;
+  for (int attempt = 0; attempt < 60; ++attempt) {
+    int x = 1, y = 1, row_h = 0;
+    for (size_t i : by_height) {
+      Tile& t = tiles[i];
+      t.w = std::min(t.w, atlas_w - 2);
+      t.h = std::min(t.h, atlas_h - 2);
+      if (x + t.w + 1 > atlas_w) {
+        x = 1;
+        y += row_h + 1;
+        row_h = 0;
+      }
+      t.x = x;
+      t.y = y;
+      x += t.w + 1;
+      row_h = std::max(row_h, t.h);
+    }
+    if (y + row_h + 1 <= atlas_h) break;
+    if (attempt == 59) throw Error("the billboard atlas cannot hold " + std::to_string(tiles.size()) + " quads; raise the texel budget");
+    for (Tile& t : tiles) {
+      t.w = std::max(2, int(t.w * 0.92));
+      t.h = std::max(2, int(t.h * 0.92));
+    }
+    sort_tiles();
+  }
+  Texture atlas;
+  atlas.name = "billboard_atlas";
+  atlas.width = atlas_w;
+  atlas.height = atlas_h;
+  atlas.rgba.assign(size_t(atlas_w) * atlas_h * 4, 0);
+  std::vector<Mesh> sources(groups.size());
+  std::vector<double> depth(groups.size(), 0);
+  for (size_t i = 0; i < groups.size(); ++i)
+    if (!groups[i].quads.empty()) {
+      sources[i] = subset(source, groups[i].source_triangles);
+      depth[i] = bounds(sources[i]).diagonal() + 1e-9;
+    }
+  double mean_rgb[3] = {0, 0, 0}, opaque = 0;
+  for (const Tile& t : tiles) {
+    const Mesh& src = sources[t.group];
+    const double d = depth[t.group];
+    const Point3 n = t.q.normal();
+    const Vec3 center{t.q.corner[0] + 0.5 * (t.q.u[0] + t.q.v[0]), t.q.corner[1] + 0.5 * (t.q.u[1] + t.q.v[1]),
+                      t.q.corner[2] + 0.5 * (t.q.u[2] + t.q.v[2])};
+    const Vec3 eye{center[0] + n[0] * 2 * d, center[1] + n[1] * 2 * d, center[2] + n[2] * 2 * d};
+    const double lu = length(t.q.u), lv = length(t.q.v);
+    Camera cam = Camera::look_at(eye, center, {t.q.v[0] / lv, t.q.v[1] / lv, t.q.v[2] / lv});
+    cam.set_orthographic(-lu / 2, lu / 2, -lv / 2, lv / 2, 0.5 * d, 3.5 * d);
+    RasterOptions ro;
+    ro.width = t.w;
+    ro.height = t.h;
+    ro.samples_per_axis = 2;
+    ro.shade_color = true;
+    std::vector<RasterResult> imgs;
+    imgs.push_back(rasterize(src, cam, ro));
+    if (view_spread_deg > 0) {
+      // Oblique projections onto the quad's plane (a shear in eye space) from four directions
+      // tilted by the spread towards +-u and +-v.
+      const double k = std::tan(view_spread_deg * M_PI / 180.0);
+      const double z0 = -2 * d;  // the quad's plane in eye space
+      const double shears[4][2] = {{k, 0}, {-k, 0}, {0, k}, {0, -k}};
+      for (const auto& sh : shears) {
+        Mat4 S = identity_matrix();
+        S[8] = sh[0];
+        S[12] = -sh[0] * z0;
+        S[9] = sh[1];
+        S[13] = -sh[1] * z0;
+        Camera tilted = cam;
+        tilted.projection = multiply(cam.projection, S);
+        RasterOptions one = ro;  // averaged over four views anyway: half resolution, one sample
+        one.samples_per_axis = 1;
+        one.width = (ro.width + 1) / 2;
+        one.height = (ro.height + 1) / 2;
+        imgs.push_back(rasterize(src, tilted, one));
+      }
+    }
+    for (int yy = 0; yy < t.h; ++yy)
+      for (int xx = 0; xx < t.w; ++xx) {
+        const size_t px = (size_t(yy) * t.w + xx) * 4;
+        const uint8_t* s = &imgs[0].color[px];
+        uint8_t* dst = &atlas.rgba[(size_t(t.y + yy) * atlas_w + t.x + xx) * 4];
+        double a = s[3] / 255.0;
+        if (imgs.size() > 1) {
+          double amax = a, asum = a;  // the most covering view gives the colour
+          const uint8_t* from = s;
+          const size_t half = (size_t(yy / 2) * size_t(imgs[1].width) + size_t(xx / 2)) * 4;
+          for (size_t i = 1; i < imgs.size(); ++i) {
+            const double ai = imgs[i].color[half + 3] / 255.0;
+            asum += ai;
+            if (ai > amax) amax = ai, from = &imgs[i].color[half];
+          }
+          const double target = asum / double(imgs.size());
+          if (a < 0.5 && target >= 0.5) s = from;  // colour from a view that covers the texel
+          a = target;
+          const double as = s[3] / 255.0;
+          for (int k2 = 0; k2 < 3; ++k2) dst[k2] = as > 0 ? uint8_t(std::min(255.0, s[k2] / as)) : 0;
+          dst[3] = uint8_t(std::lround(a * 255));
+        } else {
+          for (int k2 = 0; k2 < 3; ++k2) dst[k2] = a > 0 ? uint8_t(std::min(255.0, s[k2] / a)) : 0;
+          dst[3] = s[3];
+        }
+        if (a > 0.5) {
+          for (int k2 = 0; k2 < 3; ++k2) mean_rgb[k2] += dst[k2];
+          opaque += 1;
+        }
+      }
+  }
+  // Transparent texels take the mean foliage colour so that mip-mapping does not darken edges.
+  if (opaque > 0)
+    for (size_t p = 0; p < atlas.rgba.size(); p += 4)
+      if (atlas.rgba[p + 3] == 0)
+        for (int k = 0; k < 3; ++k) atlas.rgba[p + k] = uint8_t(mean_rgb[k] / opaque);
+  if (out.materials.empty()) {
+    out.materials.push_back(Material{"default"});
+    out.material_ids.assign(out.triangle_count(), 0);
+  }
+  const uint32_t material = uint32_t(out.materials.size());
+  Material bm{"billboards"};
+  bm.base_color_texture = int(out.textures.size());
+  bm.alpha_mask = true;
+  bm.alpha_cutoff = 0.5f;
+  bm.double_sided = true;
+  out.materials.push_back(bm);
+  out.textures.push_back(std::move(atlas));
+  const bool had_normals = !out.normals.empty() || out.positions.empty();
+  const bool had_uvs = !out.uvs.empty() || out.positions.empty();
+  if (!had_normals) throw Error("bake_billboards needs an output mesh with normals (or an empty one)");
+  if (!had_uvs) out.uvs.assign(out.vertex_count() * 2, 0.f);
+  if (out.element_ids.size() < out.triangle_count()) out.element_ids.resize(out.triangle_count(), 0);
+  while (out.element_names.size() <= element) out.element_names.push_back("billboards");
+  for (const Tile& t : tiles) {
+    const Point3 n = t.q.normal();
+    const uint32_t base = uint32_t(out.vertex_count());
+    const Point3& c = t.q.corner;
+    const Point3 corners[4] = {c,
+                               {c[0] + t.q.u[0], c[1] + t.q.u[1], c[2] + t.q.u[2]},
+                               {c[0] + t.q.u[0] + t.q.v[0], c[1] + t.q.u[1] + t.q.v[1], c[2] + t.q.u[2] + t.q.v[2]},
+                               {c[0] + t.q.v[0], c[1] + t.q.v[1], c[2] + t.q.v[2]}};
+    // Image x runs along u, image rows from the v end (top) to the corner (bottom).
+    const float u0 = float(t.x) / atlas_w, u1 = float(t.x + t.w) / atlas_w;
+    const float v_top = float(t.y) / atlas_h, v_bottom = float(t.y + t.h) / atlas_h;
+    const float uv[8] = {u0, v_bottom, u1, v_bottom, u1, v_top, u0, v_top};
+    for (int k = 0; k < 4; ++k) {
+      out.positions.insert(out.positions.end(), {float(corners[k][0]), float(corners[k][1]), float(corners[k][2])});
+      out.normals.insert(out.normals.end(), {float(n[0]), float(n[1]), float(n[2])});
+      out.uvs.insert(out.uvs.end(), {uv[2 * k], uv[2 * k + 1]});
+    }
+    out.triangles.insert(out.triangles.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    out.element_ids.insert(out.element_ids.end(), {element, element});
+    out.material_ids.insert(out.material_ids.end(), {material, material});
+  }
+  AtlasInfo info;
+  info.width = atlas_w;
+  info.height = atlas_h;
+  info.quads = tiles.size();
+  return info;
+}
+
+}  // namespace formwerk::lod

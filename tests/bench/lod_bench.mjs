@@ -1,0 +1,208 @@
+// Level-of-detail benchmark (issue 3): adaptive billboard clouds against what a web developer uses
+// today, at the same triangle budget, on generated trees of about 100k triangles.
+//   node tests/bench/lod_bench.mjs [--quick] [--views N] [--out FILE]
+// Prints JSON (and a Markdown table on stderr). Needs build/native and build/wasm (scripts/build).
+// Baselines, all with the same evaluation: meshoptimizer's simplify and simplifySloppy (npm package,
+// welded input, largest result within the budget), 2 crossed quads, 3 crossed quads + a top card,
+// and a k-means billboard cloud after Behrendt et al. (formwerk lod-baseline).
+import { execFileSync } from 'node:child_process';
+import { mkdirSync, readFileSync, writeFileSync, renameSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { join, resolve } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { cpus } from 'node:os';
+import { MeshoptSimplifier } from 'meshoptimizer';
+
+const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
+const cli = join(root, 'build', 'native', 'bin', 'formwerk');
+const args = process.argv.slice(2);
+const flag = (name) => args.includes(name);
+const value = (name, fallback) => (args.includes(name) ? args[args.indexOf(name) + 1] : fallback);
+const quick = flag('--quick');
+const views = Number(value('--views', quick ? 12 : 40));
+const outFile = value('--out', join(root, 'build', 'bench', 'lod.json'));
+const work = join(root, 'build', 'bench', 'lod');
+mkdirSync(work, { recursive: true });
+
+// Trees of about 100k triangles: broadleaf (4 branch levels, 45k leaf quads) and conifer (46k).
+const trees = [];
+for (const seed of quick ? [1] : [1, 2, 3]) {
+  trees.push({ name: `broadleaf-${seed}`, sample: 'tree', args: ['--seed', `${seed}`, '--depth', '4', '--leaves', '45000'] });
+  trees.push({ name: `conifer-${seed}`, sample: 'conifer', args: ['--seed', `${seed}`, '--leaves', '46000'] });
+}
+const budgets = [
+  { triangles: 1600, resolution: 512 },
+  { triangles: 80, resolution: 128 },
+];
+
+function run(cmdArgs) {
+  return execFileSync(cli, cmdArgs, { encoding: 'utf8', maxBuffer: 1 << 30, stdio: ['ignore', 'pipe', 'inherit'] });
+}
+function log(s) { process.stderr.write(`lod_bench: ${s}\n`); }
+
+// meshoptimizer on the welded input; the largest result within the budget (target searched, since
+// simplifySloppy can overshoot or return nothing for small targets).
+globalThis.require = createRequire(import.meta.url);
+globalThis.__dirname = join(root, 'build', 'wasm');
+const { createFormwerk } = await import(pathToFileURL(join(root, 'build', 'wasm', 'formwerk.js')).href);
+const fw = await createFormwerk({ wasmBinary: readFileSync(join(root, 'build', 'wasm', 'formwerk.wasm')) });
+await MeshoptSimplifier.ready;
+
+function meshopt(treeFile, budget, sloppy, outPath) {
+  const mesh = fw.loadMesh(readFileSync(treeFile), treeFile);
+  try {
+    const g = mesh.geometry();
+    const remap = MeshoptSimplifier.generatePositionRemap(g.positions, 3);  // vertex -> first at its position
+    const reps = [];
+    const compact = new Int32Array(remap.length).fill(-1);
+    for (let v = 0; v < remap.length; ++v) if (remap[v] === v) { compact[v] = reps.length; reps.push(v); }
+    const pos = new Float32Array(reps.length * 3);
+    reps.forEach((v, i) => pos.set(g.positions.subarray(3 * v, 3 * v + 3), 3 * i));
+    const idx = Uint32Array.from(g.indices, (v) => compact[remap[v]]);
+    let best = null;
+    let target = budget * 3;
+    for (let attempt = 0; attempt < 40; ++attempt) {
+      const [res] = sloppy
+        ? MeshoptSimplifier.simplifySloppy(idx, pos, 3, null, target, 1.0)
+        : MeshoptSimplifier.simplify(idx, pos, 3, target, 1.0, []);
+      const tris = res.length / 3;
+      if (tris <= budget && tris > 0 && (!best || tris > best.length / 3)) best = res;
+      if (tris > budget) target = Math.max(3, Math.floor(target * 0.85 / 3) * 3);
+      else if (tris === 0 || tris < 0.9 * budget) target = Math.floor(target * 1.25 / 3) * 3 + 3;
+      else break;
+    }
+    if (!best) return null;
+    const simplified = mesh.withTriangles(Uint32Array.from(best, (i) => reps[i]));
+    try {
+      writeAtomically(outPath, simplified.toGLB());
+      return best.length / 3;
+    } finally {
+      simplified.delete();
+    }
+  } finally {
+    mesh.delete();
+  }
+}
+
+function writeAtomically(path, data) {
+  writeFileSync(`${path}.tmp`, data);
+  renameSync(`${path}.tmp`, path);
+}
+
+function evaluate(treeFile, files, resolution, mode, hemisphere) {
+  const a = [treeFile, ...files, '--json', '--resolution', `${resolution}`, '--views', `${views}`, '--mode', mode];
+  if (hemisphere) a.push('--hemisphere', '--no-close-up');
+  const r = JSON.parse(run(['lod-eval', ...a]));
+  return Array.isArray(r) ? r : [r];
+}
+
+function wasmBuild(treeFile) {
+  const mesh = fw.loadMesh(readFileSync(treeFile), treeFile);
+  try {
+    const t0 = performance.now();
+    for (const epsilon of [0.01, 0.025, 0.035]) fw.buildLod(mesh, { epsilon }).mesh.delete();
+    return (performance.now() - t0) / 1000;
+  } finally {
+    mesh.delete();
+  }
+}
+
+const results = [];
+for (const tree of trees) {
+  const dir = join(work, tree.name);
+  mkdirSync(dir, { recursive: true });
+  const treeFile = join(dir, 'tree.glb');
+  run(['sample', tree.sample, ...tree.args, '-o', treeFile]);
+  const info = JSON.parse(run(['info', treeFile]));
+  log(`${tree.name}: ${info.triangles} triangles`);
+  const entry = { tree: tree.name, triangles: info.triangles, build: {}, budgets: [], occlusion: [] };
+
+  // Build time of the three default levels, native (the CLI's own timing) and wasm under Node.
+  const levels = JSON.parse(run(['lod', treeFile, '-o', join(dir, 'levels')]));
+  entry.build.native_s = levels.levels.reduce((s, l) => s + l.stats.seconds, 0);
+  entry.build.levels = levels.levels.map((l) => l.stats.triangles);
+  if (!flag('--no-wasm')) entry.build.wasm_s = wasmBuild(treeFile);
+
+  // Occlusion weighting: the same levels without it; triangles and F1 per level.
+  const plain = JSON.parse(run(['lod', treeFile, '-o', join(dir, 'levels-no-occlusion'), '--no-occlusion']));
+  const occFiles = levels.levels.map((l) => join(dir, 'levels', l.file));
+  const plainFiles = plain.levels.map((l) => join(dir, 'levels-no-occlusion', l.file));
+  const occEval = evaluate(treeFile, [...occFiles, ...plainFiles], 256, 'alpha', false);
+  for (let i = 0; i < occFiles.length; ++i) {
+    entry.occlusion.push({
+      level: i + 1,
+      with: { triangles: levels.levels[i].stats.triangles, f1: occEval[i].views.f1.mean },
+      without: { triangles: plain.levels[i].stats.triangles, f1: occEval[i + occFiles.length].views.f1.mean },
+    });
+  }
+
+  for (const b of budgets) {
+    const methods = [];
+    const add = (name, file, triangles, seconds) => methods.push({ name, file, triangles, seconds });
+    const t = b.triangles;
+    const ours = JSON.parse(run(['lod', treeFile, '-o', join(dir, `ours-${t}`), '--budget', `${t}`]));
+    add('billboard cloud (ours)', join(dir, `ours-${t}`, 'lod1.glb'), ours.levels[0].stats.triangles, ours.levels[0].stats.seconds);
+    for (const sloppy of [false, true]) {
+      const file = join(dir, `meshopt-${sloppy ? 'sloppy' : 'simplify'}-${t}.glb`);
+      const t0 = performance.now();
+      const n = meshopt(treeFile, t, sloppy, file);
+      if (n !== null) add(`meshoptimizer ${sloppy ? 'simplifySloppy' : 'simplify'}`, file, n, (performance.now() - t0) / 1000);
+    }
+    for (const [method, name] of [['cross2', '2 crossed quads'], ['cross3-top', '3 crossed quads + top card'], ['kmeans', 'k-means billboard cloud']]) {
+      const file = join(dir, `${method}-${t}.glb`);
+      const r = JSON.parse(run(['lod-baseline', treeFile, '-o', file, '--method', method, '--budget', `${t}`]));
+      add(name, file, r.triangles, r.seconds);
+    }
+    const files = methods.map((m) => m.file);
+    const sphere = evaluate(treeFile, files, b.resolution, 'alpha', false);
+    const hemi = evaluate(treeFile, files, b.resolution, 'alpha', true);
+    const poly = evaluate(treeFile, files, b.resolution, 'poly', false);
+    entry.budgets.push({
+      budget: t, resolution: b.resolution,
+      methods: methods.map((m, i) => ({
+        name: m.name, triangles: m.triangles, seconds: m.seconds,
+        alpha: { f1: sphere[i].views.f1, coverage_error: sphere[i].views.coverage_error.mean, close_up_f1: sphere[i].close_up.f1.mean },
+        hemisphere: { f1: hemi[i].views.f1, coverage_error: hemi[i].views.coverage_error.mean },
+        poly: { f1: poly[i].views.f1, coverage_error: poly[i].views.coverage_error.mean },
+      })),
+    });
+    log(`  budget ${t}: ` + entry.budgets.at(-1).methods.map((m) => `${m.name} ${m.triangles} F1 ${m.alpha.f1.mean.toFixed(3)} cov ${m.alpha.coverage_error.toFixed(3)}`).join('; '));
+  }
+  results.push(entry);
+}
+
+// Summary over all trees: mean per method and budget.
+const mean = (a) => a.reduce((s, x) => s + x, 0) / a.length;
+const summary = [];
+for (const b of budgets) {
+  const names = results[0].budgets.find((x) => x.budget === b.triangles).methods.map((m) => m.name);
+  for (const name of names) {
+    const rows = results.map((r) => r.budgets.find((x) => x.budget === b.triangles).methods.find((m) => m.name === name)).filter(Boolean);
+    summary.push({
+      budget: b.triangles, method: name, trees: rows.length,
+      triangles_max: Math.max(...rows.map((m) => m.triangles)),
+      f1_mean: mean(rows.map((m) => m.alpha.f1.mean)),
+      f1_worst_view: Math.min(...rows.map((m) => m.alpha.f1.min)),
+      f1_mean_min_tree: Math.min(...rows.map((m) => m.alpha.f1.mean)),
+      coverage_error: mean(rows.map((m) => m.alpha.coverage_error)),
+      coverage_error_max_tree: Math.max(...rows.map((m) => m.alpha.coverage_error)),
+      hemisphere_f1: mean(rows.map((m) => m.hemisphere.f1.mean)),
+      poly_f1: mean(rows.map((m) => m.poly.f1.mean)),
+      close_up_f1: mean(rows.map((m) => m.alpha.close_up_f1)),
+    });
+  }
+}
+const occ = results.flatMap((r) => r.occlusion);
+const report = {
+  machine: { cpus: cpus().length, model: cpus()[0]?.model, node: process.version },
+  views, quick, trees: results, summary,
+  occlusion_saving: occ.map((o) => ({ level: o.level, saving: 1 - o.with.triangles / o.without.triangles, f1_delta: o.with.f1 - o.without.f1 })),
+  build_seconds: { native_max: Math.max(...results.map((r) => r.build.native_s)), wasm_max: Math.max(...results.map((r) => r.build.wasm_s ?? 0)) },
+};
+mkdirSync(join(root, 'build', 'bench'), { recursive: true });
+writeAtomically(outFile, JSON.stringify(report, null, 2));
+console.log(JSON.stringify(report, null, 2));
+const f = (x) => x.toFixed(3);
+process.stderr.write('\n| budget | method | triangles (max) | F1 mean | F1 worst view | coverage error | hemisphere F1 | poly F1 | close-up F1 |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n');
+for (const s of summary)
+  process.stderr.write(`| ${s.budget} | ${s.method} | ${s.triangles_max} | ${f(s.f1_mean)} | ${f(s.f1_worst_view)} | ${f(s.coverage_error)} | ${f(s.hemisphere_f1)} | ${f(s.poly_f1)} | ${f(s.close_up_f1)} |\n`);
