@@ -266,9 +266,13 @@ int cmd_lod(int argc, char** argv) {
   std::string report = "{\n\"input\": {\"triangles\": " + std::to_string(tree.triangle_count()) + "},\n\"levels\": [";
   std::vector<Mesh> chain;
   std::vector<double> coverage;
+  progress("analysing the tree");
+  const auto analysis_start = std::chrono::steady_clock::now();
+  lod::BillboardCloudBuilder builder(tree);
+  const double analysis_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - analysis_start).count();
   for (size_t i = 0; i < levels.size(); ++i) {
     progress("level " + std::to_string(i + 1) + " of " + std::to_string(levels.size()));
-    lod::LodResult r = lod::build_billboard_cloud(tree, levels[i]);
+    lod::LodResult r = builder.build(levels[i]);
     const std::string file = dir + "/lod" + std::to_string(i + 1) + ".glb";
     write_mesh_file(r.mesh, file);
     // Screen-coverage hints: the finest level while the tree covers more than 40% of the screen,
@@ -303,7 +307,7 @@ int cmd_lod(int argc, char** argv) {
     chain.push_back(std::move(r.mesh));
   }
   write_file_atomically(dir + "/chain.glb", write_glb_lod_chain(chain, coverage));
-  report += "\n],\n\"chain\": \"chain.glb\"\n}\n";
+  report += "\n],\n\"analysis_seconds\": " + std::to_string(analysis_seconds) + ",\n\"chain\": \"chain.glb\"\n}\n";
   write_file_atomically(dir + "/report.json", std::vector<uint8_t>(report.begin(), report.end()));
   std::cout << report;
   return 0;

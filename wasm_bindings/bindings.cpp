@@ -45,6 +45,13 @@ class MeshHandle {
  public:
   explicit MeshHandle(formwerk::Mesh m) : mesh_(std::move(m)) {}
 
+  // The tree analysis of the LoD module, made on the first buildLod and shared by later levels
+  // (the mesh of a handle never changes).
+  formwerk::lod::BillboardCloudBuilder& lod_builder() {
+    if (!lod_builder_) lod_builder_ = std::make_unique<formwerk::lod::BillboardCloudBuilder>(mesh_);
+    return *lod_builder_;
+  }
+
   std::string info() const {
     return guarded([&] { return formwerk::mesh_info_json(mesh_, -1); });
   }
@@ -110,6 +117,7 @@ class MeshHandle {
 
  private:
   formwerk::Mesh mesh_;
+  std::unique_ptr<formwerk::lod::BillboardCloudBuilder> lod_builder_;
   std::vector<float> scratch_normals_;
   std::vector<uint32_t> scratch_ids_, scratch_mat_;
   std::vector<uint8_t> scratch_bytes_;
@@ -182,7 +190,7 @@ class LodResultHandle {
   std::unique_ptr<MeshHandle> mesh_;
 };
 
-LodResultHandle* build_lod(const MeshHandle& m, const std::string& options_json) {
+LodResultHandle* build_lod(MeshHandle& m, const std::string& options_json) {
   return guarded([&] {
     const nlohmann::json j = parse_options(options_json);
     formwerk::lod::LodOptions o;
@@ -191,7 +199,7 @@ LodResultHandle* build_lod(const MeshHandle& m, const std::string& options_json)
     o.triangle_budget = option<size_t>(j, "budget", 0);
     o.occlusion = option(j, "occlusion", o.occlusion);
     o.atlas_texels = option<size_t>(j, "atlasTexels", o.atlas_texels);
-    formwerk::lod::LodResult r = formwerk::lod::build_billboard_cloud(m.mesh(), o);
+    formwerk::lod::LodResult r = m.lod_builder().build(o);
     return new LodResultHandle(formwerk::lod::lod_stats_json(r.stats, -1), std::make_unique<MeshHandle>(std::move(r.mesh)));
   });
 }

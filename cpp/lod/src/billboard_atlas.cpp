@@ -3,9 +3,11 @@
 #include "formwerk/lod/billboard_atlas.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/parallel.h"
 #include "formwerk/core/rasterizer.h"
 #include "formwerk/core/transform.h"
 
@@ -111,8 +113,12 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
       sources[i] = subset(source, groups[i].source_triangles);
       depth[i] = bounds(sources[i]).diagonal() + 1e-9;
     }
-  double mean_rgb[3] = {0, 0, 0}, opaque = 0;
-  for (const Tile& t : tiles) {
+  // Tiles bake in parallel into disjoint atlas regions; colour sums per tile, added in order.
+  std::vector<std::array<double, 4>> tile_sums(tiles.size(), {0, 0, 0, 0});
+  parallel_for(tiles.size(), [&](size_t ti) {
+    const Tile& t = tiles[ti];
+    double* mean_rgb = tile_sums[ti].data();
+    double& opaque = tile_sums[ti][3];
     const Mesh& src = sources[t.group];
     const double d = depth[t.group];
     const Point3 n = t.q.normal();
@@ -180,6 +186,11 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
           opaque += 1;
         }
       }
+  });
+  double mean_rgb[3] = {0, 0, 0}, opaque = 0;
+  for (const auto& ts : tile_sums) {
+    for (int k = 0; k < 3; ++k) mean_rgb[k] += ts[k];
+    opaque += ts[3];
   }
   // Transparent texels take the mean foliage colour so that mip-mapping does not darken edges.
   if (opaque > 0)

@@ -8,9 +8,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/parallel.h"
 #include "formwerk/core/rasterizer.h"
 #include "formwerk/lod/billboard.h"
 #include "formwerk/lod/billboard_atlas.h"
@@ -85,9 +87,11 @@ Choice best_billboards(const Context& c, const Subgraph& g, const std::vector<ui
   Choice best;
   const Point3 connector = c.sk.nodes[g.node].position;
   // The occlusion factor of Eq. 3.4 is the same for every candidate of one sub-graph, so the
-  // candidates compete by coverage (ties go to fewer quads); the quality is then Eq. 3.4 divided by
-  // the tree's mean occlusion, capped at 1, so that one threshold means the same for any tree: an
-  // averagely occluded sub-graph needs coverage = threshold, a more occluded one less.
+  // candidates compete by coverage (ties go to fewer quads). The quality is then Eq. 3.4 relative to
+  // the tree's mean occlusion, and only ever relaxing: C x max(1, sigma-bar(B) / sigma-bar(tree)),
+  // capped at 1. A sub-graph more occluded than the average needs less coverage; an exposed one
+  // needs the threshold's coverage, as without occlusion weighting (Eq. 3.4 as printed would make
+  // every exposed sub-graph stricter and so cost triangles where they are seen).
   double best_coverage = -1;
   auto consider = [&](BillboardSet s) {
     const double cov = coverage(c.mesh, tris, s, eps);
@@ -110,7 +114,7 @@ Choice best_billboards(const Context& c, const Subgraph& g, const std::vector<ui
     for (uint32_t t : tris) sigma += (*field)[t];
     sigma /= double(tris.size());
   }
-  best.quality = std::min(1.0, sigma * std::min(1.0, best_coverage) / c.mean_occlusion);
+  best.quality = std::min(1.0, std::min(1.0, best_coverage) * std::max(1.0, sigma / c.mean_occlusion));
   return best;
 }
 
@@ -141,25 +145,36 @@ Outcome optimise(const Context& c, const LodOptions& o, double eps, double thres
       }
     }
   }
-  // Keep or split.
+  // Keep or split, in rounds: the sub-graphs of a round are judged in parallel, those that miss
+  // the threshold are split into the next round.
   while (!queue.empty()) {
-    Subgraph g = queue.back();
-    queue.pop_back();
-    std::vector<uint32_t> tris = geometry(c, g, keep_radius);
-    if (tris.empty()) continue;
-    Choice ch = best_billboards(c, g, tris, eps, field, o.strip_sections);
-    if (ch.quality >= threshold) {
-      out.billboarded.emplace_back(g, std::move(ch));
-    } else if (g.whole && !c.sk.nodes[g.node].children.empty() && !force) {
-      queue.push_back({g.node, false, {}});
-      for (uint32_t n : c.sk.nodes[g.node].children) queue.push_back({n, true, {}});
-    } else if (force && ch.quality >= 0) {
-      out.billboarded.emplace_back(g, std::move(ch));
-    } else {
-      out.polygonal.push_back(g);
+    std::vector<Choice> choices(queue.size());
+    std::vector<char> empty(queue.size(), 0);
+    parallel_for(queue.size(), [&](size_t i) {
+      const std::vector<uint32_t> tris = geometry(c, queue[i], keep_radius);
+      if (tris.empty()) empty[i] = 1;
+      else choices[i] = best_billboards(c, queue[i], tris, eps, field, o.strip_sections);
+    });
+    std::vector<Subgraph> next;
+    for (size_t i = 0; i < queue.size(); ++i) {
+      if (empty[i]) continue;
+      const Subgraph& g = queue[i];
+      Choice& ch = choices[i];
+      if (ch.quality >= threshold) {
+        out.billboarded.emplace_back(g, std::move(ch));
+      } else if (g.whole && !c.sk.nodes[g.node].children.empty() && !force) {
+        next.push_back({g.node, false, {}});
+        for (uint32_t n : c.sk.nodes[g.node].children) next.push_back({n, true, {}});
+      } else if (force && ch.quality >= 0) {
+        out.billboarded.emplace_back(g, std::move(ch));
+      } else {
+        out.polygonal.push_back(g);
+      }
     }
+    queue = std::move(next);
   }
   // Merge: where every piece under a node is billboarded, try the node's whole subtree at once.
+  std::map<uint32_t, std::pair<size_t, size_t>> failed_merges;  // parent -> (pieces, quads) at failure
   for (bool merged = true; merged;) {
     merged = false;
     std::vector<int> owner(c.sk.nodes.size(), -1);  // node -> index of the billboarded entry covering it
@@ -186,11 +201,14 @@ Outcome optimise(const Context& c, const LodOptions& o, double eps, double thres
         if (owner[n] >= 0 && !seen[size_t(owner[n])]) seen[size_t(owner[n])] = true, ++entries;
       }
       if (!all_billboarded || entries < 2) continue;
-      std::vector<uint32_t> tris = geometry(c, {uint32_t(p), true, {}}, keep_radius);
-      Choice ch = best_billboards(c, {uint32_t(p), true, {}}, tris, eps, field, o.strip_sections);
       size_t quads_before = 0;
       for (size_t j = 0; j < seen.size(); ++j)
         if (seen[j]) quads_before += out.billboarded[j].second.set.quads.size();
+      // A parent that failed with the same pieces under it fails again.
+      const auto tried = failed_merges.find(uint32_t(p));
+      if (tried != failed_merges.end() && tried->second == std::make_pair(entries, quads_before)) continue;
+      std::vector<uint32_t> tris = geometry(c, {uint32_t(p), true, {}}, keep_radius);
+      Choice ch = best_billboards(c, {uint32_t(p), true, {}}, tris, eps, field, o.strip_sections);
       if (ch.quality >= threshold && ch.set.quads.size() < quads_before) {
         std::vector<std::pair<Subgraph, Choice>> kept;
         for (size_t j = 0; j < out.billboarded.size(); ++j)
@@ -198,6 +216,8 @@ Outcome optimise(const Context& c, const LodOptions& o, double eps, double thres
         kept.emplace_back(Subgraph{uint32_t(p), true, {}}, std::move(ch));
         out.billboarded = std::move(kept);
         merged = true;
+      } else {
+        failed_merges[uint32_t(p)] = {entries, quads_before};
       }
     }
   }
@@ -329,10 +349,7 @@ void copy_triangles(Mesh& dst, const Mesh& src, const std::vector<uint32_t>& tri
 }
 
 
-}  // namespace
-
-LodResult build_billboard_cloud(const Mesh& tree, const LodOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
+void check_lod_options(const LodOptions& o) {
   if (!(o.epsilon > 0 && o.epsilon < 1)) throw Error("epsilon must be in (0, 1) unit-cube units");
   if (!(o.quality_threshold > 0 && o.quality_threshold <= 1)) throw Error("the quality threshold must be in (0, 1]");
   if (!(o.influence_radius > 0 && o.influence_radius < 1)) throw Error("the influence radius must be in (0, 1) unit-cube units");
@@ -342,35 +359,71 @@ LodResult build_billboard_cloud(const Mesh& tree, const LodOptions& o) {
   if (!(o.bake_view_spread >= 0 && o.bake_view_spread < 80)) throw Error("the baking view spread must be in [0, 80) degrees");
   if (o.triangle_budget > 0 && o.triangle_budget < 4)
     throw Error("a triangle budget below 4 cannot hold a billboard cross (2 quads)");
+}
+
+}  // namespace
+
+struct BillboardCloudBuilder::Analysis {
+  const Mesh& tree;
+  double unit = 1;  // mesh units per unit-cube unit
+  TreeParts parts;
+  TreeSkeleton sk;
+  std::vector<Point3> centers;
+  double median_leaf = 0;
+  // Occlusion for the last influence radius asked for.
+  double sigma_radius = -1;
+  std::vector<double> sigma;
+  double mean_sigma = 1;
+  explicit Analysis(const Mesh& t) : tree(t) {}
+};
+
+BillboardCloudBuilder::BillboardCloudBuilder(const Mesh& tree) : a_(std::make_unique<Analysis>(tree)) {
   check_consistent(tree);
   if (tree.triangles.empty()) throw Error("the tree model is empty");
   Bounds b = bounds(tree);
   const auto ext = b.extent();
-  const double unit = std::max({ext[0], ext[1], ext[2]});  // mesh units per unit-cube unit
-  if (!(unit > 0)) throw Error("the tree model has no extent");
+  a_->unit = std::max({ext[0], ext[1], ext[2]});
+  if (!(a_->unit > 0)) throw Error("the tree model has no extent");
+  a_->parts = split_tree(tree);
+  if (a_->parts.leaves.empty()) throw Error("the model has no foliage (no leaf elements and no small flat parts): nothing to turn into billboards");
+  a_->sk = build_skeleton(tree, a_->parts);
+  std::vector<double> sizes;
+  for (const Leaf& l : a_->parts.leaves) {
+    a_->centers.push_back(l.center);
+    sizes.push_back(l.size);
+  }
+  std::nth_element(sizes.begin(), sizes.begin() + long(sizes.size() / 2), sizes.end());
+  a_->median_leaf = sizes[sizes.size() / 2];
+}
 
-  const TreeParts parts = split_tree(tree);
-  if (parts.leaves.empty()) throw Error("the model has no foliage (no leaf elements and no small flat parts): nothing to turn into billboards");
-  const TreeSkeleton sk = build_skeleton(tree, parts);
-  std::vector<Point3> centers;
-  for (const Leaf& l : parts.leaves) centers.push_back(l.center);
+BillboardCloudBuilder::~BillboardCloudBuilder() = default;
+
+LodResult build_billboard_cloud(const Mesh& tree, const LodOptions& o) {
+  check_lod_options(o);
+  return BillboardCloudBuilder(tree).build(o);
+}
+
+LodResult BillboardCloudBuilder::build(const LodOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_lod_options(o);
+  const Mesh& tree = a_->tree;
+  const double unit = a_->unit;
+  const TreeParts& parts = a_->parts;
+  const TreeSkeleton& sk = a_->sk;
   // The thesis's radius (0.01 of the unit cube) assumes leaves smaller than that; with larger
   // leaves every generator would be an isolated spike, so the radius is at least twice the median
   // leaf size.
-  std::vector<double> sizes;
-  for (const Leaf& l : parts.leaves) sizes.push_back(l.size);
-  std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
-  const double radius = std::max(o.influence_radius * unit, 2 * sizes[sizes.size() / 2]);
-  OcclusionField field(centers, radius);
-  const std::vector<double> sigma = o.occlusion ? field.triangle_occlusion(tree) : std::vector<double>{};
-  const std::vector<double>* f = o.occlusion ? &sigma : nullptr;
-  double mean_sigma = 1;
-  if (f) {
+  const double radius = std::max(o.influence_radius * unit, 2 * a_->median_leaf);
+  if (o.occlusion && radius != a_->sigma_radius) {
+    OcclusionField field(a_->centers, radius);
+    a_->sigma = field.triangle_occlusion(tree);
     double sum = 0;
-    for (const Point3& p : centers) sum += field.occlusion(p);
-    mean_sigma = std::max(1e-6, sum / double(centers.size()));
+    for (const Point3& p : a_->centers) sum += field.occlusion(p);
+    a_->mean_sigma = std::max(1e-6, sum / double(a_->centers.size()));
+    a_->sigma_radius = radius;
   }
-  Context c{tree, parts, sk, unit, mean_sigma};
+  const std::vector<double>* f = o.occlusion ? &a_->sigma : nullptr;
+  Context c{tree, parts, sk, unit, o.occlusion ? a_->mean_sigma : 1.0};
 
   struct Knobs {
     double eps, threshold, keep;

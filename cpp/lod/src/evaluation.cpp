@@ -8,6 +8,7 @@
 #include <string>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/parallel.h"
 #include "formwerk/core/sphere_sampling.h"
 
 #include <nlohmann/json.hpp>
@@ -132,18 +133,18 @@ static std::vector<SilhouetteReport> score_views(const Mesh& reference, const st
   RasterOptions cov = px;
   cov.width = cov.height = o.coverage_resolution;
   cov.samples_per_axis = o.coverage_samples;
-  std::vector<std::vector<ViewScore>> views(tests.size());
-  for (const auto& d : dirs) {
-    const Camera cam = camera_for(d);
+  std::vector<std::vector<ViewScore>> views(tests.size(), std::vector<ViewScore>(dirs.size()));
+  parallel_for(dirs.size(), [&](size_t k) {
+    const Camera cam = camera_for(dirs[k]);
     const RasterResult ref = rasterize(reference, cam, px);
     const RasterResult ref_cov = rasterize(reference, cam, cov);
     for (size_t i = 0; i < tests.size(); ++i) {
       ViewScore s = compare(ref, rasterize(*tests[i], cam, px));
-      s.direction = d;
+      s.direction = dirs[k];
       s.coverage_error = coverage_error(ref_cov, rasterize(*tests[i], cam, cov));
-      views[i].push_back(s);
+      views[i][k] = s;
     }
-  }
+  });
   std::vector<SilhouetteReport> out;
   for (auto& v : views) out.push_back(finish(std::move(v)));
   return out;

@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <string>
 
 #include "formwerk/core/mesh.h"
@@ -54,6 +55,22 @@ struct LodResult {
 
 // Throws formwerk::Error for an empty model, a model without foliage, or absurd options.
 LodResult build_billboard_cloud(const Mesh& tree, const LodOptions& options = {});
+
+// The same for several levels of one tree: the analysis (wood/leaf split, skeleton graph, leaf
+// occlusion) is done once, in the constructor, and shared by every build(). The tree must outlive
+// the builder. The constructor throws formwerk::Error for an empty model or one without foliage.
+class BillboardCloudBuilder {
+ public:
+  explicit BillboardCloudBuilder(const Mesh& tree);
+  ~BillboardCloudBuilder();
+  BillboardCloudBuilder(const BillboardCloudBuilder&) = delete;
+  BillboardCloudBuilder& operator=(const BillboardCloudBuilder&) = delete;
+  LodResult build(const LodOptions& options);  // throws formwerk::Error for absurd options
+
+ private:
+  struct Analysis;
+  std::unique_ptr<Analysis> a_;
+};
 
 // JSON object of the statistics (the per-level entry of the CLI's report.json).
 std::string lod_stats_json(const LodStats& stats, int indent = 2);
