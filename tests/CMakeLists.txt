@@ -4,7 +4,7 @@ add_executable(core_tests
   core/aabb_tree_test.cpp core/tetrahedralize_test.cpp core/samples_test.cpp core/tree_generator_test.cpp)
 target_include_directories(core_tests PRIVATE .)
 target_link_libraries(core_tests PRIVATE core formwerk_warnings GTest::gtest GTest::gtest_main)
-add_executable(lod_tests lod/evaluation_test.cpp lod/tree_parts_test.cpp lod/billboard_test.cpp lod/skeleton_test.cpp lod/billboard_cloud_test.cpp)
+add_executable(lod_tests lod/evaluation_test.cpp lod/tree_parts_test.cpp lod/billboard_test.cpp lod/skeleton_test.cpp lod/billboard_cloud_test.cpp lod/baselines_test.cpp)
 target_include_directories(lod_tests PRIVATE .)
 target_link_libraries(lod_tests PRIVATE lod formwerk_warnings GTest::gtest GTest::gtest_main)
 

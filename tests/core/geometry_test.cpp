@@ -2,6 +2,7 @@
 
 #include "formwerk/core/error.h"
 #include "formwerk/core/normalize.h"
+#include "formwerk/core/parallel.h"
 #include "formwerk/core/pca.h"
 #include "formwerk/core/random.h"
 #include "formwerk/core/samples.h"
@@ -154,4 +155,15 @@ TEST(Mesh, WithTrianglesKeepsAttributesOfTheFirstVertex) {
       EXPECT_EQ(s.positions[3 * s.triangles[3 + i] + k], a.positions[3 * idx[3 + i] + k]);
   EXPECT_THROW(with_triangles(a, {0, 1}), Error);
   EXPECT_THROW(with_triangles(a, {0, 1, 9999}), Error);
+}
+
+TEST(Parallel, EveryItemRunsOnceAndErrorsReachTheCaller) {
+  std::vector<int> hits(1000, 0);
+  parallel_for(hits.size(), [&](size_t i) { hits[i] += int(i % 7) + 1; });
+  for (size_t i = 0; i < hits.size(); ++i) EXPECT_EQ(hits[i], int(i % 7) + 1) << i;
+  parallel_for(0, [&](size_t) { FAIL() << "no items"; });
+  EXPECT_THROW(parallel_for(50, [](size_t i) { if (i == 17) throw Error("item 17"); }, 2), Error);
+  size_t serial = 0;
+  parallel_for(10, [&](size_t i) { serial += i; }, 1);  // one thread: plain loop
+  EXPECT_EQ(serial, 45u);
 }

@@ -3,6 +3,7 @@
 #include "core/test_util.h"
 #include "formwerk/core/error.h"
 #include "formwerk/core/tree_generator.h"
+#include "lod/lod_test_util.h"
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
 
@@ -11,11 +12,6 @@ using namespace formwerk::lod;
 using namespace formwerk::test;
 
 namespace {
-Mesh small_tree() {
-  TreeOptions o;
-  o.leaf_count = 1500;
-  return generate_tree(o);
-}
 SilhouetteOptions quick_eval() {
   SilhouetteOptions o;
   o.resolution = 128;
@@ -108,4 +104,35 @@ TEST(LodBillboardCloud, BadInputGivesClearErrorsOrSensibleResults) {
   LodOptions bad;
   bad.epsilon = -1;
   EXPECT_THROW(build_billboard_cloud(small_tree(), bad), Error);
+}
+
+TEST(LodBillboardCloud, SmallBudgetsAreFilledWithSeveralSubgraphs) {
+  const Mesh tree = small_tree();
+  LodOptions o;
+  o.triangle_budget = 80;
+  LodResult r = build_billboard_cloud(tree, o);
+  EXPECT_LE(r.stats.triangles, 80u);
+  EXPECT_GE(r.stats.triangles, 60u);  // refinement uses the budget instead of stopping at one cross
+  EXPECT_GE(r.stats.subgraphs, 8u);
+  SilhouetteReport e = evaluate_silhouettes(tree, r.mesh, quick_eval());
+  EXPECT_GT(e.f1.mean, 0.8);
+}
+
+TEST(LodBillboardCloud, BuilderSharesTheAnalysisAndGivesTheSameLevels) {
+  const Mesh tree = small_tree();
+  BillboardCloudBuilder builder(tree);
+  LodOptions a, b;
+  a.epsilon = 0.025;
+  b.triangle_budget = 300;
+  const LodResult ra = builder.build(a), rb = builder.build(b);
+  const LodResult sa = build_billboard_cloud(tree, a), sb = build_billboard_cloud(tree, b);
+  EXPECT_EQ(ra.mesh.positions, sa.mesh.positions);
+  EXPECT_EQ(rb.mesh.positions, sb.mesh.positions);
+  EXPECT_EQ(rb.mesh.textures.back().rgba, sb.mesh.textures.back().rgba);
+  LodOptions bad;
+  bad.bake_view_spread = 90;
+  EXPECT_THROW(builder.build(bad), Error);
+  TreeOptions bare;
+  bare.leaf_count = 0;
+  EXPECT_THROW(BillboardCloudBuilder{generate_tree(bare)}, Error);
 }

@@ -129,6 +129,24 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
   std::vector<int32_t> stri(W * H * S, -1);
   std::vector<float> scolor(o.shade_color ? W * H * S * 4 : 0, 0.f);
 
+  // Coarse depth per 8x8-pixel block: once every sample of a block is covered, the largest depth
+  // in it bounds what a later fragment must beat there; a triangle whose nearest depth is farther
+  // than that bound in every block it touches cannot change any sample and is skipped (exact).
+  constexpr size_t kBlock = 8;
+  const size_t BW = (W + kBlock - 1) / kBlock, BH = (H + kBlock - 1) / kBlock;
+  std::vector<uint32_t> block_covered(BW * BH, 0);
+  std::vector<float> block_max(BW * BH, inf);
+  auto block_samples = [&](size_t bx, size_t by) {
+    return uint32_t((std::min(W, (bx + 1) * kBlock) - bx * kBlock) * (std::min(H, (by + 1) * kBlock) - by * kBlock) * S);
+  };
+  auto block_depth_max = [&](size_t bx, size_t by) {
+    float m = -inf;
+    for (size_t y = by * kBlock; y < std::min(H, (by + 1) * kBlock); ++y)
+      for (size_t x = bx * kBlock; x < std::min(W, (bx + 1) * kBlock); ++x)
+        for (size_t k = 0; k < S; ++k) m = std::max(m, sdepth[(y * W + x) * S + k]);
+    return m;
+  };
+
   auto to_screen = [&](const ClipVertex& c) {
     double iw = 1.0 / c.w;
     return ScreenVertex{(c.x * iw + 1) * 0.5 * double(W), (1 - c.y * iw) * 0.5 * double(H), c.z * iw, iw, c.u * iw, c.v * iw};
@@ -191,6 +209,14 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
       long x0 = std::max(0L, long(std::floor(minx))), x1 = std::min(long(W) - 1, long(std::floor(maxx)));
       long y0 = std::max(0L, long(std::floor(miny))), y1 = std::min(long(H) - 1, long(std::floor(maxy)));
       if (x0 > x1 || y0 > y1) continue;
+      {
+        const double zmin = std::min({v0.z, v1.z, v2.z});
+        bool hidden = true;
+        for (size_t by = size_t(y0) / kBlock; hidden && by <= size_t(y1) / kBlock; ++by)
+          for (size_t bx = size_t(x0) / kBlock; hidden && bx <= size_t(x1) / kBlock; ++bx)
+            hidden = double(block_max[by * BW + bx]) < zmin;
+        if (hidden) continue;
+      }
       // Edge i is opposite vertex i: from V[(i+1)%3] to V[(i+2)%3].
       // Each edge function is evaluated from the edge's lexicographically smaller end, so the two
       // triangles sharing an edge compute bitwise-opposite values and a sample on the edge can never
@@ -255,6 +281,11 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
                 for (int c = first; c < 4; ++c) rgba[c] *= texel[c];
               }
               if (alpha_test && rgba[3] < mat->alpha_cutoff) continue;
+              if (sdepth[idx] == inf) {
+                const size_t qx = size_t(px) / kBlock, qy = size_t(py) / kBlock;
+                sdepth[idx] = float(z);
+                if (++block_covered[qy * BW + qx] == block_samples(qx, qy)) block_max[qy * BW + qx] = block_depth_max(qx, qy);
+              }
               sdepth[idx] = float(z);
               stri[idx] = int32_t(t);
               if (o.shade_color)

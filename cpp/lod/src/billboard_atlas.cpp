@@ -149,10 +149,8 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
         S[13] = -sh[1] * z0;
         Camera tilted = cam;
         tilted.projection = multiply(cam.projection, S);
-        RasterOptions one = ro;  // averaged over four views anyway: half resolution, one sample
+        RasterOptions one = ro;  // one sample per texel: four views are averaged anyway
         one.samples_per_axis = 1;
-        one.width = (ro.width + 1) / 2;
-        one.height = (ro.height + 1) / 2;
         imgs.push_back(rasterize(src, tilted, one));
       }
     }
@@ -165,13 +163,12 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
         if (imgs.size() > 1) {
           double amax = a, asum = a;  // the most covering view gives the colour
           const uint8_t* from = s;
-          const size_t half = (size_t(yy / 2) * size_t(imgs[1].width) + size_t(xx / 2)) * 4;
           for (size_t i = 1; i < imgs.size(); ++i) {
-            const double ai = imgs[i].color[half + 3] / 255.0;
+            const double ai = imgs[i].color[px + 3] / 255.0;
             asum += ai;
-            if (ai > amax) amax = ai, from = &imgs[i].color[half];
+            if (ai > amax) amax = ai, from = &imgs[i].color[px];
           }
-          const double target = asum / double(imgs.size());
+          const double target = std::max(a, asum / double(imgs.size()));
           if (a < 0.5 && target >= 0.5) s = from;  // colour from a view that covers the texel
           a = target;
           const double as = s[3] / 255.0;

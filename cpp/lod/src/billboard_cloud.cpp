@@ -226,22 +226,21 @@ Outcome optimise(const Context& c, const LodOptions& o, double eps, double thres
 
 // Budget mode: the epsilon of a sub-graph's quality is this fraction of its bounding-box diagonal
 // (at least LodOptions::epsilon), and kept wood takes at most this share of the budget.
-constexpr double kRelativeEpsilon = 0.08;
-constexpr double kWoodShare = 0.25;
+constexpr double kRelativeEpsilon = 0.12;
+constexpr double kWoodShare = 0.1;
 
 // Under a triangle budget (top-down refinement): start from the whole tree as one sub-graph and
-// repeatedly split the sub-graph with the largest remaining error into the sub-graphs at its next
-// branching (the chain down to the branching node as one, each child subtree as one), as long as
-// the billboards still fit the budget. Error: the geometry's area x its extent x (1 - quality),
-// with quality (Eq. 3.4) at an epsilon of `relative_eps` x the sub-graph's extent, so every split
-// is judged by how much flatter its parts are, at every scale. Wood thicker than keep_radius stays
-// polygonal and is not counted here.
+// repeatedly split the sub-graph with the largest remaining error in two at the skeleton edge that
+// divides its geometry most evenly, as long as the billboards still fit the budget. Error: the
+// geometry's area x its extent x (1.05 - quality), with the quality (Eq. 3.4, relative to the
+// tree's occlusion) at an epsilon of kRelativeEpsilon x the sub-graph's extent, so that every
+// split is judged by how much flatter its parts are, at every scale. Wood thicker than
+// keep_radius stays polygonal and is not counted here.
 Outcome refine_to_budget(const Context& c, const LodOptions& o, size_t quad_budget, double keep_radius,
                          double min_eps, const std::vector<double>* field, const std::vector<double>& tri_area) {
   struct Entry {
     Subgraph g;
     Choice choice;
-    bool splittable = true;
     double priority = 0;
   };
   auto evaluate = [&](Subgraph g) -> Entry {
@@ -261,24 +260,52 @@ Outcome refine_to_budget(const Context& c, const LodOptions& o, size_t quad_budg
     return e;
   };
   auto cost = [](const Entry& e) { return e.choice.quality < 0 ? size_t(0) : e.choice.set.quads.size(); };
-  // The sub-graphs one split of `g` yields (empty when it cannot be split).
+  // Geometry area per skeleton node (its leaves and its baked wood).
+  std::vector<double> node_area(c.sk.nodes.size(), 0);
+  for (size_t n = 0; n < c.sk.nodes.size(); ++n) {
+    for (uint32_t l : c.sk.leaves[n])
+      for (uint32_t t : c.parts.leaves[l].triangles) node_area[n] += tri_area[t];
+    if (c.sk.nodes[n].radius < keep_radius)
+      for (uint32_t t : c.sk.wood[n]) node_area[n] += tri_area[t];
+  }
+  // One split of a sub-graph (a connected set of skeleton nodes, in pre-order from its top): cut
+  // the edge of the skeleton tree that divides its geometry area most evenly, giving the part below
+  // the cut and the rest. Empty when no cut leaves area on both sides.
+  std::vector<double> below(c.sk.nodes.size(), 0);
+  std::vector<char> inside(c.sk.nodes.size(), 0);
   auto split = [&](const Subgraph& g) {
     std::vector<Subgraph> parts;
-    if (!g.whole) return parts;
-    std::vector<uint32_t> chain{g.node};
-    while (c.sk.nodes[chain.back()].children.size() == 1) chain.push_back(c.sk.nodes[chain.back()].children[0]);
-    const auto& kids = c.sk.nodes[chain.back()].children;
-    if (kids.empty()) {
-      // An unbranched chain: its lower half and the subtree from its middle.
-      if (chain.size() < 2) return parts;
-      const size_t mid = chain.size() / 2;
-      Subgraph lower{chain[0], false, std::vector<uint32_t>(chain.begin(), chain.begin() + long(mid))};
-      parts.push_back(lower);
-      parts.push_back(Subgraph{chain[mid], true, {}});
-      return parts;
+    const std::vector<uint32_t> nodes = g.nodes.empty() ? subtree_nodes(c.sk, g.node) : g.nodes;
+    if (nodes.size() < 2) return parts;
+    for (uint32_t n : nodes) inside[n] = 1, below[n] = node_area[n];
+    for (size_t k = nodes.size(); k-- > 1;) {
+      const int p = c.sk.nodes[nodes[k]].parent;
+      if (p >= 0 && inside[size_t(p)]) below[size_t(p)] += below[nodes[k]];
     }
-    parts.push_back(Subgraph{chain[0], false, chain});
-    for (uint32_t k : kids) parts.push_back(Subgraph{k, true, {}});
+    const double total = below[nodes[0]];
+    uint32_t cut = nodes[0];
+    double best = 0;
+    for (size_t k = 1; k < nodes.size(); ++k) {
+      const double balance = std::min(below[nodes[k]], total - below[nodes[k]]);
+      if (balance > best) best = balance, cut = nodes[k];
+    }
+    if (cut != nodes[0]) {
+      std::vector<uint32_t> lower, rest;
+      std::vector<uint32_t> stack{cut};
+      while (!stack.empty()) {  // the cut's subtree within the sub-graph, in pre-order
+        const uint32_t u = stack.back();
+        stack.pop_back();
+        lower.push_back(u);
+        inside[u] = 2;
+        for (auto it = c.sk.nodes[u].children.rbegin(); it != c.sk.nodes[u].children.rend(); ++it)
+          if (inside[*it]) stack.push_back(*it);
+      }
+      for (uint32_t n : nodes)
+        if (inside[n] == 1) rest.push_back(n);
+      parts.push_back(Subgraph{nodes[0], false, rest});
+      parts.push_back(Subgraph{cut, false, lower});
+    }
+    for (uint32_t n : nodes) inside[n] = 0;
     return parts;
   };
   std::vector<Entry> final_entries;
@@ -433,7 +460,7 @@ LodResult BillboardCloudBuilder::build(const LodOptions& o) {
   if (o.triangle_budget == 0) {
     r = optimise(c, o, o.epsilon * unit, o.quality_threshold, o.keep_wood_radius * unit, o.initial_size * unit, f);
   } else {
-    // Wood stays polygonal from the thickest node down while it takes at most a quarter of the
+    // Wood stays polygonal from the thickest node down while it takes at most kWoodShare of the
     // budget; thinner wood is baked into the billboards.
     std::vector<uint32_t> by_radius(sk.nodes.size());
     for (size_t n = 0; n < by_radius.size(); ++n) by_radius[n] = uint32_t(n);

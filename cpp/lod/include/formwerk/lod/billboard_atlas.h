@@ -25,10 +25,11 @@ struct AtlasInfo {
 // Appends every group's quads to `out` as two triangles each, element `element`, with one new
 // double-sided, alpha-masked (cutoff 0.5) material "billboards" whose base-colour texture is the
 // atlas. Texels go to quads in proportion to their area.
-// view_spread_deg > 0: a texel's alpha is the mean coverage seen along the quad's normal and along
-// four directions tilted by this angle (oblique projections onto the quad), since a billboard is
-// seen from a range of directions and a thick cluster covers more of the screen from an oblique
-// view than its projection along the normal; 0 = the projection along the normal only.
+// view_spread_deg > 0: a texel's alpha is the larger of its coverage along the quad's normal and
+// the mean coverage over that view and four directions tilted by this angle (oblique projections
+// onto the quad, one sample per texel). A billboard is seen from a range of directions, and a thick
+// cluster covers more of the screen from an oblique view than along the normal: gaps that most
+// views see covered close; nothing the normal view covers is lost. 0 = along the normal only.
 // Throws formwerk::Error for a texel budget outside [1024, 64M], a spread outside [0, 80) or a
 // group without source triangles.
 AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>& groups, size_t atlas_texels,

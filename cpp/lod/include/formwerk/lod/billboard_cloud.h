@@ -29,9 +29,10 @@ struct LodOptions {
   size_t atlas_texels = 1 << 20;    // texel budget of the billboard atlas (default 1 megapixel)
   double keep_wood_radius = 0.004;  // wood thicker than this (unit-cube units) stays polygonal; thinner
                                     // twigs inside billboarded sub-graphs are baked into the billboards
-                                    // (under a budget: the thickest wood within a quarter of the budget)
-  double bake_view_spread = 45;     // degrees: billboard alpha is the mean coverage over the quad's normal
-                                    // and four views tilted by this much (0 = along the normal only)
+                                    // (under a budget: the thickest wood within a tenth of the budget)
+  double bake_view_spread = 45;     // degrees: billboard alpha is at least the mean coverage over the
+                                    // quad's normal and four views tilted by this much, so gaps that
+                                    // most views see covered close (0 = along the normal only)
 };
 
 struct LodStats {
