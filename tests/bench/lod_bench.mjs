@@ -119,7 +119,7 @@ for (const tree of trees) {
 
   // Build time of the three default levels, native (the CLI's own timing) and wasm under Node.
   const levels = JSON.parse(run(['lod', treeFile, '-o', join(dir, 'levels')]));
-  entry.build.native_s = levels.levels.reduce((s, l) => s + l.stats.seconds, 0);
+  entry.build.native_s = levels.analysis_seconds + levels.levels.reduce((s, l) => s + l.stats.seconds, 0);
   entry.build.levels = levels.levels.map((l) => l.stats.triangles);
   if (!flag('--no-wasm')) entry.build.wasm_s = wasmBuild(treeFile);
 

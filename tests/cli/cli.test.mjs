@@ -167,6 +167,39 @@ test('lod writes one GLB per level and a report; a budget gives one level within
   assert.ok(budget.levels[0].stats.triangles <= 600);
 });
 
+test('tree samples take generator options; baselines and several models in one lod-eval', () => {
+  const a = join(dir, 'seeded-a.glb'), b = join(dir, 'seeded-b.glb'), c = join(dir, 'seeded-c.glb');
+  run('sample', 'tree', '--seed', '7', '--leaves', '600', '-o', a);
+  run('sample', 'tree', '--seed', '7', '--leaves', '600', '-o', b);
+  run('sample', 'conifer', '--seed', '8', '--leaves', '600', '--depth', '2', '-o', c);
+  assert.deepEqual(readFileSync(a), readFileSync(b));
+  const info = json('info', a);
+  assert.ok(info.triangles > 1200 && info.triangles < 20000, `${info.triangles}`);
+  assert.notDeepEqual(json('info', c).bounds, info.bounds);
+  const cross = json('lod-baseline', a, '-o', join(dir, 'cross.glb'), '--method', 'cross3-top');
+  assert.equal(cross.triangles, 8);
+  const km = json('lod-baseline', a, '-o', join(dir, 'km.glb'), '--method', 'kmeans', '--budget', '40');
+  assert.ok(km.triangles <= 40 && km.triangles >= 20, `${km.triangles}`);
+  const both = json('lod-eval', a, join(dir, 'cross.glb'), join(dir, 'km.glb'), '--resolution', '64', '--views', '6',
+    '--no-close-up', '--json');
+  assert.equal(both.length, 2);
+  assert.equal(both[1].simplified_triangles, km.triangles);
+  assert.equal(both[0].views.per_view.length, 6);
+  assert.equal(both[0].close_up, undefined);
+  const single = json('lod-eval', a, join(dir, 'km.glb'), '--resolution', '64', '--views', '6', '--no-close-up', '--json');
+  assert.equal(single.views.f1.mean, both[1].views.f1.mean);  // the shared reference renders change nothing
+  for (const args of [['lod-baseline', a, '-o', join(dir, 'x.glb'), '--method', 'voxels'],
+    ['lod-baseline', a, '-o', join(dir, 'x.glb'), '--method', 'kmeans', '--budget', '1'],
+    ['sample', 'torus', '--seed', '3', '-o', join(dir, 'x.glb')],
+    ['sample', 'tree', '--leaves', '-5', '-o', join(dir, 'x.glb')],
+    ['sample', 'tree', '--depth', '9', '-o', join(dir, 'x.glb')]]) {
+    const r = run(...args);
+    assert.equal(r.code, 2, `formwerk ${args.join(' ')} exited ${r.code}: ${r.err}`);
+    assert.match(r.err, /^formwerk: /);
+  }
+  assert.equal(existsSync(join(dir, 'x.glb')), false);
+});
+
 test('bad input exits with code 2 and one line on stderr, never a crash', () => {
   const cases = [
     ['info', file('empty.obj', '')],

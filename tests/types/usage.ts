@@ -13,6 +13,10 @@ async function main(): Promise<void> {
   const positions: Float32Array = g.positions;
   const uvs: Float32Array | null = g.uvs;
   const glb: Uint8Array = mesh.toGLB();
+  const part: FormwerkMesh = mesh.withTriangles(g.indices.subarray(0, 3));
+  part.delete();
+  // @ts-expect-error indices are numbers
+  mesh.withTriangles(["0", "1", "2"]);
   const obj: Uint8Array = fw.sample(names[0]).export('x.obj');
   const { stats, boundary } = fw.tetrahedralize(mesh, { quality: 1.5, maxVolume: 0.01 });
   const tets: number = (stats as TetStats).tets;

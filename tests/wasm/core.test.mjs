@@ -106,6 +106,23 @@ test('tetrahedralisation in wasm: cube volume, open mesh rejected', () => {
   assert.throws(() => fw.tetrahedralize(box, { quality: 0.3 }), /quality/);
 });
 
+test('withTriangles applies an index buffer from an outside simplifier', () => {
+  const tree = fw.sample('tree');
+  const g = tree.geometry();
+  const half = g.indices.subarray(0, 3 * Math.floor(g.indices.length / 6));
+  const part = tree.withTriangles(half);
+  assert.equal(part.triangleCount, half.length / 3);
+  assert.ok(part.vertexCount <= tree.vertexCount);
+  const pg = part.geometry();
+  assert.deepEqual(Array.from(pg.positions.subarray(0, 3)), Array.from(g.positions.subarray(3 * half[0], 3 * half[0] + 3)));
+  assert.equal(pg.materialIds[0], g.materialIds[0]);
+  assert.deepEqual(pg.elementNames, g.elementNames);
+  assert.throws(() => tree.withTriangles([0, 1]), /3 indices/);
+  assert.throws(() => tree.withTriangles([0, 1, 1e9]), /out of range/);
+  part.delete();
+  tree.delete();
+});
+
 test('billboard clouds and their evaluation through wasm', () => {
   const tree = fw.sample('tree');
   const { stats, mesh } = fw.buildLod(tree, { epsilon: 0.035 });
