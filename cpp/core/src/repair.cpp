@@ -273,6 +273,19 @@ std::vector<uint32_t> triangle_vertices(const Mesh& mesh, const std::vector<uint
       v.push_back(weld ? (*weld)[x] : x);
     }
   }
+  if (v.empty()) return v;
+  // Sorted and unique: by marking when the index range is small against a sort's cost.
+  const auto [lo_it, hi_it] = std::minmax_element(v.begin(), v.end());
+  const uint32_t lo = *lo_it, hi = *hi_it;
+  const double n = double(v.size());
+  if (double(hi - lo) < n * std::log2(n + 1)) {
+    std::vector<uint8_t> mark(size_t(hi - lo) + 1, 0);
+    for (uint32_t x : v) mark[x - lo] = 1;
+    v.clear();
+    for (size_t i = 0; i < mark.size(); ++i)
+      if (mark[i]) v.push_back(uint32_t(lo + i));
+    return v;
+  }
   std::sort(v.begin(), v.end());
   v.erase(std::unique(v.begin(), v.end()), v.end());
   return v;

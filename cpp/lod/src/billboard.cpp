@@ -115,8 +115,8 @@ const char* generator_name(BillboardGenerator g) {
   return "?";
 }
 
-BillboardSet basic_cross(const Mesh& m, const std::vector<uint32_t>& tris, const Point3& connector) {
-  const std::vector<V3> pts = vertices_of(m, tris);
+namespace {
+BillboardSet basic_cross_of(const std::vector<V3>& pts, const Point3& connector) {
   const V3 c = ev(connector);
   const V3 axis = main_axis(pts, c);
   // The second direction: the principal spread of the vertices across the axis.
@@ -127,9 +127,14 @@ BillboardSet basic_cross(const Mesh& m, const std::vector<uint32_t>& tris, const
   s.quads = {bounding_quad(pts, c, axis, d2), bounding_quad(pts, c, axis, d3)};
   return s;
 }
+}  // namespace
 
-BillboardSet plane_fit(const Mesh& m, const std::vector<uint32_t>& tris) {
-  const std::vector<V3> pts = vertices_of(m, tris);
+BillboardSet basic_cross(const Mesh& m, const std::vector<uint32_t>& tris, const Point3& connector) {
+  return basic_cross_of(vertices_of(m, tris), connector);
+}
+
+namespace {
+BillboardSet plane_fit_of(const std::vector<V3>& pts) {
   V3 mean, ax[3];
   principal_axes(pts, mean, ax);
   BillboardSet s;
@@ -137,6 +142,9 @@ BillboardSet plane_fit(const Mesh& m, const std::vector<uint32_t>& tris) {
   s.quads = {bounding_quad(pts, mean, ax[0], ax[1].normalized())};
   return s;
 }
+}  // namespace
+
+BillboardSet plane_fit(const Mesh& m, const std::vector<uint32_t>& tris) { return plane_fit_of(vertices_of(m, tris)); }
 
 namespace {
 
@@ -202,9 +210,9 @@ std::vector<Billboard> strip_along(const std::vector<V3>& pts, const V3& c, cons
 
 }  // namespace
 
-BillboardSet plane_fit_strip(const Mesh& m, const std::vector<uint32_t>& tris, const Point3& connector, int sections) {
+namespace {
+BillboardSet plane_fit_strip_of(const std::vector<V3>& pts, const Point3& connector, int sections) {
   if (sections < 1 || sections > 64) throw Error("a billboard strip needs 1 to 64 sections");
-  const std::vector<V3> pts = vertices_of(m, tris);
   const V3 c = ev(connector);
   const V3 axis = main_axis(pts, c);
   // Width direction candidates: the two principal directions of the spread across the axis. A
@@ -224,31 +232,59 @@ BillboardSet plane_fit_strip(const Mesh& m, const std::vector<uint32_t>& tris, c
   }
   return s;
 }
+}  // namespace
+
+BillboardSet plane_fit_strip(const Mesh& m, const std::vector<uint32_t>& tris, const Point3& connector, int sections) {
+  if (sections < 1 || sections > 64) throw Error("a billboard strip needs 1 to 64 sections");
+  return plane_fit_strip_of(vertices_of(m, tris), connector, sections);
+}
+
+std::array<BillboardSet, 3> all_generators(const Mesh& m, const std::vector<uint32_t>& tris, const Point3& connector,
+                                           int sections) {
+  if (sections < 1 || sections > 64) throw Error("a billboard strip needs 1 to 64 sections");
+  const std::vector<V3> pts = vertices_of(m, tris);
+  return {plane_fit_of(pts), basic_cross_of(pts, connector), plane_fit_strip_of(pts, connector, sections)};
+}
 
 double coverage(const Mesh& m, const std::vector<uint32_t>& tris, const BillboardSet& b, double epsilon) {
   if (!(epsilon >= 0) || !std::isfinite(epsilon)) throw Error("epsilon must be a finite number >= 0");
   if (b.quads.empty()) return 0;
+  // Per quad, what Billboard::distance and normal() compute, once.
+  struct Prepared {
+    V3 corner, u, v, n;
+    double uu, vv;
+  };
+  std::vector<Prepared> qs;
+  for (const Billboard& q : b.quads) {
+    const V3 U = ev(q.u), Vv = ev(q.v);
+    qs.push_back({ev(q.corner), U, Vv, ev(q.normal()), U.squaredNorm(), Vv.squaredNorm()});
+  }
+  auto distance = [](const Prepared& q, const V3& x) {
+    const V3 d = x - q.corner;
+    const double s = q.uu > 0 ? std::clamp(d.dot(q.u) / q.uu, 0.0, 1.0) : 0.0;
+    const double t = q.vv > 0 ? std::clamp(d.dot(q.v) / q.vv, 0.0, 1.0) : 0.0;
+    return (d - s * q.u - t * q.v).norm();
+  };
   double valid = 0, total = 0;
   for (uint32_t t : tris) {
-    Point3 p[3];
+    V3 p[3];
     for (int i = 0; i < 3; ++i) {
       const uint32_t v = m.triangles[3 * size_t(t) + i];
-      p[i] = {m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]};
+      p[i] = V3(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);
     }
     // Nearest quad: the smallest largest-vertex distance.
     size_t best = 0;
     double best_d = std::numeric_limits<double>::max();
-    for (size_t q = 0; q < b.quads.size(); ++q) {
+    for (size_t q = 0; q < qs.size(); ++q) {
       double d = 0;
-      for (const Point3& x : p) d = std::max(d, b.quads[q].distance(x));
+      for (const V3& x : p) d = std::max(d, distance(qs[q], x));
       if (d < best_d) {
         best_d = d;
         best = q;
       }
     }
-    const V3 n = ev(b.quads[best].normal());
-    const V3 e1 = ev(p[1]) - ev(p[0]), e2 = ev(p[2]) - ev(p[0]);
-    const double projected = 0.5 * std::fabs(e1.cross(e2).dot(n));
+    const V3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+    const double projected = 0.5 * std::fabs(e1.cross(e2).dot(qs[best].n));
     total += projected;
     if (best_d <= epsilon) valid += projected;
   }

@@ -101,9 +101,7 @@ Choice best_billboards(const Context& c, const Subgraph& g, const std::vector<ui
     }
   };
   try {
-    consider(plane_fit(c.mesh, tris));
-    consider(basic_cross(c.mesh, tris, connector));
-    consider(plane_fit_strip(c.mesh, tris, connector, sections));
+    for (BillboardSet& set : all_generators(c.mesh, tris, connector, sections)) consider(std::move(set));
   } catch (const Error&) {
     // Geometry without extent (a single degenerate leaf): no billboard for it.
   }
@@ -175,6 +173,9 @@ Outcome optimise(const Context& c, const LodOptions& o, double eps, double thres
   }
   // Merge: where every piece under a node is billboarded, try the node's whole subtree at once.
   std::map<uint32_t, std::pair<size_t, size_t>> failed_merges;  // parent -> (pieces, quads) at failure
+  // In passes: every parent whose subtree is all billboards (from at least two entries) is tried in
+  // parallel; successful merges apply deepest first, skipping any that overlaps one applied in the
+  // same pass (it is tried again, with the merged piece, in the next pass).
   for (bool merged = true; merged;) {
     merged = false;
     std::vector<int> owner(c.sk.nodes.size(), -1);  // node -> index of the billboarded entry covering it
@@ -188,37 +189,59 @@ Outcome optimise(const Context& c, const LodOptions& o, double eps, double thres
     std::vector<bool> poly(c.sk.nodes.size(), false);
     for (const Subgraph& g : out.polygonal)
       for (uint32_t n : g.whole ? subtree_nodes(c.sk, g.node) : std::vector<uint32_t>{g.node}) poly[n] = true;
-    for (size_t i = 0; i < out.billboarded.size() && !merged; ++i) {
-      const Subgraph& g = out.billboarded[i].first;
-      const int p = c.sk.nodes[g.node].parent;
-      if (p < 0) continue;
+    struct Candidate {
+      uint32_t parent;
+      size_t subtree_size;
+      std::vector<size_t> pieces;  // indices into out.billboarded
+      size_t quads_before = 0;
+      Choice choice;
+    };
+    std::vector<Candidate> cands;
+    std::vector<bool> tried_parent(c.sk.nodes.size(), false);
+    for (size_t i = 0; i < out.billboarded.size(); ++i) {
+      const int p = c.sk.nodes[out.billboarded[i].first.node].parent;
+      if (p < 0 || tried_parent[size_t(p)]) continue;
+      tried_parent[size_t(p)] = true;
       const std::vector<uint32_t> nodes = subtree_nodes(c.sk, uint32_t(p));
       bool all_billboarded = true;
-      size_t entries = 0;
       std::vector<bool> seen(out.billboarded.size(), false);
+      Candidate cd{uint32_t(p), nodes.size(), {}, 0, {}};
       for (uint32_t n : nodes) {
         if (poly[n]) all_billboarded = false;
-        if (owner[n] >= 0 && !seen[size_t(owner[n])]) seen[size_t(owner[n])] = true, ++entries;
+        if (owner[n] >= 0 && !seen[size_t(owner[n])]) seen[size_t(owner[n])] = true, cd.pieces.push_back(size_t(owner[n]));
       }
-      if (!all_billboarded || entries < 2) continue;
-      size_t quads_before = 0;
-      for (size_t j = 0; j < seen.size(); ++j)
-        if (seen[j]) quads_before += out.billboarded[j].second.set.quads.size();
+      if (!all_billboarded || cd.pieces.size() < 2) continue;
+      for (size_t j : cd.pieces) cd.quads_before += out.billboarded[j].second.set.quads.size();
       // A parent that failed with the same pieces under it fails again.
       const auto tried = failed_merges.find(uint32_t(p));
-      if (tried != failed_merges.end() && tried->second == std::make_pair(entries, quads_before)) continue;
-      std::vector<uint32_t> tris = geometry(c, {uint32_t(p), true, {}}, keep_radius);
-      Choice ch = best_billboards(c, {uint32_t(p), true, {}}, tris, eps, field, o.strip_sections);
-      if (ch.quality >= threshold && ch.set.quads.size() < quads_before) {
-        std::vector<std::pair<Subgraph, Choice>> kept;
-        for (size_t j = 0; j < out.billboarded.size(); ++j)
-          if (!seen[j]) kept.push_back(std::move(out.billboarded[j]));
-        kept.emplace_back(Subgraph{uint32_t(p), true, {}}, std::move(ch));
-        out.billboarded = std::move(kept);
-        merged = true;
-      } else {
-        failed_merges[uint32_t(p)] = {entries, quads_before};
+      if (tried != failed_merges.end() && tried->second == std::make_pair(cd.pieces.size(), cd.quads_before)) continue;
+      cands.push_back(std::move(cd));
+    }
+    parallel_for(cands.size(), [&](size_t k) {
+      const Subgraph whole{cands[k].parent, true, {}};
+      cands[k].choice = best_billboards(c, whole, geometry(c, whole, keep_radius), eps, field, o.strip_sections);
+    });
+    std::stable_sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.subtree_size < b.subtree_size; });
+    std::vector<bool> consumed(out.billboarded.size(), false);
+    std::vector<std::pair<Subgraph, Choice>> added;
+    for (Candidate& cd : cands) {
+      if (!(cd.choice.quality >= threshold && cd.choice.set.quads.size() < cd.quads_before)) {
+        failed_merges[cd.parent] = {cd.pieces.size(), cd.quads_before};
+        continue;
       }
+      bool overlaps = false;
+      for (size_t j : cd.pieces) overlaps = overlaps || consumed[j];
+      if (overlaps) continue;
+      for (size_t j : cd.pieces) consumed[j] = true;
+      added.emplace_back(Subgraph{cd.parent, true, {}}, std::move(cd.choice));
+      merged = true;
+    }
+    if (merged) {
+      std::vector<std::pair<Subgraph, Choice>> kept;
+      for (size_t j = 0; j < out.billboarded.size(); ++j)
+        if (!consumed[j]) kept.push_back(std::move(out.billboarded[j]));
+      for (auto& a : added) kept.push_back(std::move(a));
+      out.billboarded = std::move(kept);
     }
   }
   return out;

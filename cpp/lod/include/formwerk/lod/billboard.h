@@ -40,6 +40,9 @@ BillboardSet basic_cross(const Mesh& mesh, const std::vector<uint32_t>& triangle
 BillboardSet plane_fit(const Mesh& mesh, const std::vector<uint32_t>& triangles);
 BillboardSet plane_fit_strip(const Mesh& mesh, const std::vector<uint32_t>& triangles, const Point3& connector,
                              int sections = 3);
+// The three at once (plane fit, basic cross, strip), gathering the vertices once.
+std::array<BillboardSet, 3> all_generators(const Mesh& mesh, const std::vector<uint32_t>& triangles,
+                                           const Point3& connector, int sections = 3);
 
 // Coverage C(B), Eq. 3.1: a face is valid when all its vertices lie within epsilon of one quad;
 // every face counts with its area projected onto its nearest quad's plane; C = valid / all, in [0, 1].
