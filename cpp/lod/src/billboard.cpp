@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/parallel.h"
 #include "formwerk/core/repair.h"
 
 namespace formwerk::lod {
@@ -407,12 +408,15 @@ double OcclusionField::mean_occlusion(const Mesh& m, const std::vector<uint32_t>
 
 std::vector<double> OcclusionField::triangle_occlusion(const Mesh& m) const {
   std::vector<double> out(m.triangle_count());
-  for (size_t t = 0; t < out.size(); ++t) {
-    Point3 c{0, 0, 0};
-    for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) c[k] += m.positions[3 * m.triangles[3 * t + i] + k] / 3.0;
-    out[t] = occlusion(c);
-  }
+  constexpr size_t kChunk = 4096;
+  parallel_for((out.size() + kChunk - 1) / kChunk, [&](size_t chunk) {
+    for (size_t t = chunk * kChunk; t < std::min(out.size(), (chunk + 1) * kChunk); ++t) {
+      Point3 c{0, 0, 0};
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) c[k] += m.positions[3 * m.triangles[3 * t + i] + k] / 3.0;
+      out[t] = occlusion(c);
+    }
+  });
   return out;
 }
 

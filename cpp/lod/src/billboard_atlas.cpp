@@ -108,11 +108,12 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
   atlas.rgba.assign(size_t(atlas_w) * atlas_h * 4, 0);
   std::vector<Mesh> sources(groups.size());
   std::vector<double> depth(groups.size(), 0);
-  for (size_t i = 0; i < groups.size(); ++i)
+  parallel_for(groups.size(), [&](size_t i) {
     if (!groups[i].quads.empty()) {
       sources[i] = subset(source, groups[i].source_triangles);
       depth[i] = bounds(sources[i]).diagonal() + 1e-9;
     }
+  });
   // Tiles bake in parallel into disjoint atlas regions; colour sums per tile, added in order.
   std::vector<std::array<double, 4>> tile_sums(tiles.size(), {0, 0, 0, 0});
   parallel_for(tiles.size(), [&](size_t ti) {
