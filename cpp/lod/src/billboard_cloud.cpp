@@ -121,10 +121,10 @@ struct Outcome {
   std::vector<Subgraph> polygonal;
 };
 
-// force: a sub-graph that cannot be split further takes its best billboards even below the
-// threshold, instead of staying polygonal (used when a small triangle budget must be met).
+// The thesis's optimisation under a maximum error: sub-graphs that miss the threshold are split,
+// those that cannot be split stay polygonal, and siblings merge where their parent passes.
 Outcome optimise(const Context& c, const LodOptions& o, double eps, double threshold, double keep_radius,
-                 double initial_size, const std::vector<double>* field, bool force = false) {
+                 double initial_size, const std::vector<double>* field) {
   Outcome out;
   // Initial sub-graphs (Sec. 3.2.2): the largest subtrees whose geometry fits the initial size.
   std::vector<Subgraph> queue;
@@ -160,11 +160,9 @@ Outcome optimise(const Context& c, const LodOptions& o, double eps, double thres
       Choice& ch = choices[i];
       if (ch.quality >= threshold) {
         out.billboarded.emplace_back(g, std::move(ch));
-      } else if (g.whole && !c.sk.nodes[g.node].children.empty() && !force) {
+      } else if (g.whole && !c.sk.nodes[g.node].children.empty()) {
         next.push_back({g.node, false, {}});
         for (uint32_t n : c.sk.nodes[g.node].children) next.push_back({n, true, {}});
-      } else if (force && ch.quality >= 0) {
-        out.billboarded.emplace_back(g, std::move(ch));
       } else {
         out.polygonal.push_back(g);
       }
@@ -475,10 +473,9 @@ LodResult BillboardCloudBuilder::build(const LodOptions& o) {
   const std::vector<double>* f = o.occlusion ? &a_->sigma : nullptr;
   Context c{tree, parts, sk, unit, o.occlusion ? a_->mean_sigma : 1.0};
 
-  struct Knobs {
-    double eps, threshold, keep;
-  };
-  Knobs chosen{o.epsilon, o.quality_threshold, o.keep_wood_radius};
+  // What the statistics report: epsilon and threshold as used (under a budget the epsilon is the
+  // floor of the relative one and no threshold applies), and the kept-wood radius.
+  double eps = o.epsilon, threshold = o.quality_threshold, keep = o.keep_wood_radius;
   Outcome r;
   if (o.triangle_budget == 0) {
     r = optimise(c, o, o.epsilon * unit, o.quality_threshold, o.keep_wood_radius * unit, o.initial_size * unit, f);
@@ -489,24 +486,25 @@ LodResult BillboardCloudBuilder::build(const LodOptions& o) {
     for (size_t n = 0; n < by_radius.size(); ++n) by_radius[n] = uint32_t(n);
     std::stable_sort(by_radius.begin(), by_radius.end(), [&](uint32_t a, uint32_t b2) { return sk.nodes[a].radius > sk.nodes[b2].radius; });
     size_t wood_tris = 0;
-    double keep = std::numeric_limits<double>::infinity();  // mesh units
+    double keep_wood = std::numeric_limits<double>::infinity();  // mesh units
     for (uint32_t n : by_radius) {
       if (sk.wood[n].empty()) continue;
       if (double(wood_tris + sk.wood[n].size()) > o.triangle_budget * kWoodShare) break;
       wood_tris += sk.wood[n].size();
-      keep = sk.nodes[n].radius;
+      keep_wood = sk.nodes[n].radius;
     }
     // Every node at least as thick as the last kept one stays (ties included).
     size_t kept = 0;
     for (size_t n = 0; n < sk.nodes.size(); ++n)
-      if (sk.nodes[n].radius >= keep) kept += sk.wood[n].size();
-    if (double(kept) > o.triangle_budget * 2 * kWoodShare) keep = std::numeric_limits<double>::infinity(), kept = 0;
+      if (sk.nodes[n].radius >= keep_wood) kept += sk.wood[n].size();
+    if (double(kept) > o.triangle_budget * 2 * kWoodShare) keep_wood = std::numeric_limits<double>::infinity(), kept = 0;
     std::vector<double> area(tree.triangle_count());
     for (size_t t = 0; t < area.size(); ++t) area[t] = triangle_area(tree, t);
-    r = refine_to_budget(c, o, (o.triangle_budget - kept) / 2, keep, o.epsilon * unit, f, area);
-    chosen.keep = std::isfinite(keep) ? keep / unit : std::numeric_limits<double>::infinity();
+    r = refine_to_budget(c, o, (o.triangle_budget - kept) / 2, keep_wood, o.epsilon * unit, f, area);
+    keep_wood = std::isfinite(keep_wood) ? keep_wood / unit : std::numeric_limits<double>::infinity();
+    keep = keep_wood;
+    threshold = 0;
   }
-  const double eps = chosen.eps, threshold = chosen.threshold, keep = chosen.keep;
   LodStats st;
   st.epsilon = eps;
   st.quality_threshold = threshold;

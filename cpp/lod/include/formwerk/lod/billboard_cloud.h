@@ -43,8 +43,9 @@ struct LodStats {
   size_t leaf_triangles = 0;         // polygonal foliage kept (sub-graphs no billboard set could represent)
   size_t subgraphs = 0;              // billboarded sub-graphs
   int atlas_width = 0, atlas_height = 0;
-  double epsilon = 0;                // the epsilon finally used (relaxed under a budget), unit-cube units
-  double quality_threshold = 0;      // likewise
+  double epsilon = 0;                // epsilon used, unit-cube units (under a budget: the floor of the
+                                     // per-sub-graph epsilon, 0.12 x its extent)
+  double quality_threshold = 0;      // threshold used (0 under a budget, where none applies)
   double mean_quality = 0;           // over billboarded sub-graphs
   double seconds = 0;
 };
