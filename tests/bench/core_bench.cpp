@@ -43,6 +43,18 @@ static void BM_RasterizeTree(benchmark::State& state) {
 }
 BENCHMARK(BM_RasterizeTree)->Arg(128)->Arg(512)->Unit(benchmark::kMillisecond);
 
+// Texture baking's workload: 2x2 samples per pixel, colour, alpha-tested leaves, deep overdraw.
+static void BM_RasterizeTreeSupersampled(benchmark::State& state) {
+  Mesh tree = make_sample("tree");
+  Camera c = Camera::orthographic_fit(bounds(tree), {0.3, 0.4, 0.8});
+  RasterOptions o;
+  o.width = o.height = int(state.range(0));
+  o.samples_per_axis = 2;
+  o.shade_color = true;
+  for (auto _ : state) benchmark::DoNotOptimize(rasterize(tree, c, o));
+}
+BENCHMARK(BM_RasterizeTreeSupersampled)->Arg(512)->Unit(benchmark::kMillisecond);
+
 static void BM_AabbInsideTorus(benchmark::State& state) {
   AabbTree tree(make_torus(1, 0.35f, 128, 64));
   Random rng(1);

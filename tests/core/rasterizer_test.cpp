@@ -1,3 +1,4 @@
+#include <array>
 #include <cmath>
 
 #include "formwerk/core/error.h"
@@ -60,6 +61,48 @@ TEST(Rasterizer, SharedEdgeThroughPixelCentresIsCoveredOnce) {
   EXPECT_EQ(only_a + only_b, both);  // no centre on the diagonal is covered twice or lost
   EXPECT_EQ(both, 64u);  // 9 x 9 centres on the closed square; each edge pair owns one side
   EXPECT_EQ(only_a, 36u);  // 8 per row along the diagonal split: 8 + 7 + ... + 1
+}
+
+TEST(Rasterizer, SliverFanCoversEverySampleOfItsPolygonOnce) {
+  // A convex polygon split into a fan of slivers, including long nearly horizontal and nearly
+  // vertical edges: the per-row spans must not drop samples that the exact edge test accepts.
+  // Reference: each sample position tested against the polygon directly (vertices are off the
+  // sample grid, so no sample lies on the boundary up to rounding).
+  const int n = 4;  // samples per axis
+  const double cx = 4.93, cy = 5.17;
+  std::vector<std::array<double, 2>> ring;
+  for (int k = 0; k < 97; ++k) {
+    const double a = 2 * M_PI * (k + 0.37 * std::sin(k * 1.7)) / 97.0;
+    ring.push_back({cx + 3.9 * std::cos(a), cy + 1.3 * std::sin(a) + 0.0003 * k});  // flat ellipse
+  }
+  Mesh m;
+  m.positions = {float(cx), float(cy), 0.f};
+  for (const auto& p : ring) m.positions.insert(m.positions.end(), {float(p[0]), float(p[1]), 0.f});
+  for (uint32_t k = 0; k < ring.size(); ++k) m.triangles.insert(m.triangles.end(), {0u, 1 + k, 1 + (k + 1) % uint32_t(ring.size())});
+  RasterResult r = rasterize(m, top_camera(), size100(n));
+  // The polygon as the rasteriser sees it (float vertices), in window coordinates (10 px per unit,
+  // y down from the top).
+  std::vector<std::array<double, 2>> poly;
+  for (size_t v = 1; v < m.vertex_count(); ++v) poly.push_back({m.positions[3 * v] * 10.0, 100.0 - m.positions[3 * v + 1] * 10.0});
+  auto inside = [&](double x, double y) {
+    for (size_t i = 0; i < poly.size(); ++i) {
+      const auto& a = poly[i];
+      const auto& b = poly[(i + 1) % poly.size()];
+      if ((b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]) > 0) return false;  // clockwise in y-down
+    }
+    return true;
+  };
+  size_t mismatched = 0, expected_total = 0;
+  for (int py = 0; py < 100; ++py)
+    for (int px = 0; px < 100; ++px) {
+      int expected = 0;
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) expected += inside(px + (i + 0.5) / n, py + (j + 0.5) / n);
+      expected_total += size_t(expected);
+      if (std::lround(r.coverage[size_t(py) * 100 + px] * n * n) != expected) ++mismatched;
+    }
+  EXPECT_GT(expected_total, 10000u);
+  EXPECT_EQ(mismatched, 0u);
 }
 
 TEST(Rasterizer, PerspectiveSquareSize) {

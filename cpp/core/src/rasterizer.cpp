@@ -154,6 +154,9 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
 
   // Front to back (by the centroid's depth), so that the depth test rejects most hidden samples
   // before their texture is read. Depth ties still go to the lower triangle index.
+  std::vector<double> sample_offset(static_cast<size_t>(n));  // sample positions within a pixel, per axis
+  for (int i = 0; i < n; ++i) sample_offset[size_t(i)] = (i + 0.5) / n;
+
   std::vector<uint32_t> order(mesh.triangle_count());
   {
     std::vector<std::pair<double, uint32_t>> keyed(order.size());
@@ -236,34 +239,43 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
         by[i] = from_a ? a.y : b.y;
         sign[i] = from_a ? 1.0 : -1.0;
       }
+      const double inv_area = 1.0 / area;
       for (long py = y0; py <= y1; ++py)
         for (int sj = 0; sj < n; ++sj) {
-          const double sy = double(py) + (sj + 0.5) / n;
-          // Conservative span of this sample row inside all three half-planes; the exact test
-          // below decides every sample, so the span only saves work (thin triangles have large
-          // bounding boxes).
+          const double sy = double(py) + sample_offset[size_t(sj)];
+          // Span of this sample row inside all three half-planes, widened by far more than the
+          // rounding of either formula (a margin relative to the terms' magnitude); edges nearly
+          // parallel to the row do not narrow it. The exact test below decides every sample, so
+          // the span only saves work (thin triangles have large bounding boxes).
           double lo = double(x0), hi = double(x1) + 1;
           for (int i = 0; i < 3; ++i) {
             const double slope = -sign[i] * ey[i];  // de/dsx
             const double at0 = sign[i] * (ex[i] * (sy - by[i]) + ey[i] * bx[i]);  // e at sx = 0
-            if (slope > 0) lo = std::max(lo, -at0 / slope);
-            else if (slope < 0) hi = std::min(hi, -at0 / slope);
-            else if (at0 < 0) hi = lo - 1;  // parallel edge with the row outside
+            const double scale = std::fabs(ex[i] * (sy - by[i])) + std::fabs(ey[i]) * (std::fabs(bx[i]) + 2.0 * double(W) + 2.0);
+            if (std::fabs(slope) > 1e-6) {
+              const double cross_at = -at0 / slope, margin = 1e-9 * scale / std::fabs(slope) + 1e-9;
+              if (slope > 0) lo = std::max(lo, cross_at - margin);
+              else hi = std::min(hi, cross_at + margin);
+            } else if (slope == 0 && at0 < -1e-9 * scale) {
+              hi = lo - 1;  // parallel edge with the row outside
+            }
           }
           if (!(hi >= lo)) continue;
-          const long px0 = std::max(x0, long(std::floor(lo)) - 1), px1 = std::min(x1, long(std::floor(hi)) + 1);
-          for (long px = px0; px <= px1; ++px)
-            for (int si = 0; si < n; ++si) {
-              const double sx = double(px) + (si + 0.5) / n;
-              double b[3];
-              bool inside = true;
-              for (int i = 0; i < 3 && inside; ++i) {
-                const double e = sign[i] * (ex[i] * (sy - by[i]) - ey[i] * (sx - bx[i]));
-                if (e < 0 || (e == 0 && !owns_tie[i])) inside = false;
-                b[i] = e;
-              }
-              if (!inside) continue;
-              const double l0 = b[0] / area, l1 = b[1] / area, l2 = 1.0 - l0 - l1;
+          // Sample columns c (at x = (c + 0.5) / n) within [lo, hi].
+          const long c_first = long(x0) * n, c_last = (long(x1) + 1) * n - 1;
+          const long c0 = std::max(c_first, long(std::ceil(lo * n - 0.5))), c1 = std::min(c_last, long(std::floor(hi * n - 0.5)));
+          if (c0 > c1) continue;
+          // The row's part of each edge function, hoisted: e = sign * (row - ey * (sx - bx)).
+          const double row[3] = {ex[0] * (sy - by[0]), ex[1] * (sy - by[1]), ex[2] * (sy - by[2])};
+          long px = c0 / n;
+          int si = int(c0 - px * n);
+          for (long col = c0; col <= c1; ++col, (++si == n ? (si = 0, ++px) : 0)) {
+              const double sx = double(px) + sample_offset[size_t(si)];
+              const double b[3] = {sign[0] * (row[0] - ey[0] * (sx - bx[0])), sign[1] * (row[1] - ey[1] * (sx - bx[1])),
+                                   sign[2] * (row[2] - ey[2] * (sx - bx[2]))};
+              if (b[0] < 0 || b[1] < 0 || b[2] < 0) continue;
+              if ((b[0] == 0 && !owns_tie[0]) || (b[1] == 0 && !owns_tie[1]) || (b[2] == 0 && !owns_tie[2])) continue;
+              const double l0 = b[0] * inv_area, l1 = b[1] * inv_area, l2 = 1.0 - l0 - l1;
               const double z = l0 * v0.z + l1 * v1.z + l2 * v2.z;
               if (z < -1.0 - 1e-12 || z > 1.0) continue;  // outside the near/far range
               const size_t idx = ((py * W + size_t(px)) * S) + size_t(sj) * n + size_t(si);

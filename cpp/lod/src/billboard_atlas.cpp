@@ -15,6 +15,9 @@ namespace formwerk::lod {
 
 namespace {
 
+// Oblique views are rendered at 1 / kObliqueStep of the tile's resolution per axis.
+constexpr int kObliqueStep = 2;
+
 double length(const Point3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 
 // The given triangles of `src` as a mesh of their own (materials and textures kept).
@@ -115,6 +118,7 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
     }
   });
   // Tiles bake in parallel into disjoint atlas regions; colour sums per tile, added in order.
+  std::vector<uint8_t> uncoloured(size_t(atlas_w) * atlas_h, 1);  // no front-view colour for the texel
   std::vector<std::array<double, 4>> tile_sums(tiles.size(), {0, 0, 0, 0});
   parallel_for(tiles.size(), [&](size_t ti) {
     const Tile& t = tiles[ti];
@@ -134,14 +138,23 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
     ro.height = t.h;
     ro.samples_per_axis = 2;
     ro.shade_color = true;
-    std::vector<RasterResult> imgs;
-    imgs.push_back(rasterize(src, cam, ro));
+    const RasterResult front = rasterize(src, cam, ro);
+    // What the oblique views cover beyond the front view, measured at 1 / kObliqueStep of the
+    // tile's resolution against a front view sampled at the same points (so a flat cluster, which
+    // every tilt sees alike, gains nothing), without colour.
+    std::vector<float> gain;  // per tile texel: mean oblique coverage minus the front's, >= 0
     if (view_spread_deg > 0) {
       // Oblique projections onto the quad's plane (a shear in eye space) from four directions
       // tilted by the spread towards +-u and +-v.
       const double k = std::tan(view_spread_deg * M_PI / 180.0);
       const double z0 = -2 * d;  // the quad's plane in eye space
       const double shears[4][2] = {{k, 0}, {-k, 0}, {0, k}, {0, -k}};
+      RasterOptions low;
+      low.width = std::max(1, (t.w + kObliqueStep - 1) / kObliqueStep);
+      low.height = std::max(1, (t.h + kObliqueStep - 1) / kObliqueStep);
+      low.samples_per_axis = 1;
+      const RasterResult front_low = rasterize(src, cam, low);
+      std::vector<double> mean(size_t(low.width) * low.height, 0.0);
       for (const auto& sh : shears) {
         Mat4 S = identity_matrix();
         S[8] = sh[0];
@@ -150,36 +163,61 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
         S[13] = -sh[1] * z0;
         Camera tilted = cam;
         tilted.projection = multiply(cam.projection, S);
-        RasterOptions one = ro;  // one sample per texel: four views are averaged anyway
-        one.samples_per_axis = 1;
-        imgs.push_back(rasterize(src, tilted, one));
+        const RasterResult img = rasterize(src, tilted, low);
+        for (size_t p = 0; p < mean.size(); ++p) mean[p] += 0.25 * img.coverage[p];
+      }
+      for (size_t p = 0; p < mean.size(); ++p) mean[p] = std::max(0.0, mean[p] - front_low.coverage[p]);
+      // Bilinear upsampling to the tile (texel centres aligned).
+      gain.assign(size_t(t.w) * t.h, 0.f);
+      const double sx = double(low.width) / t.w, sy = double(low.height) / t.h;
+      const auto g = [&](int x, int y) { return mean[size_t(y) * low.width + x]; };
+      for (int yy = 0; yy < t.h; ++yy) {
+        const double fy = std::clamp((yy + 0.5) * sy - 0.5, 0.0, double(low.height - 1));
+        const int y0 = int(fy), y1 = std::min(y0 + 1, low.height - 1);
+        const double wy = fy - y0;
+        for (int xx = 0; xx < t.w; ++xx) {
+          const double fx = std::clamp((xx + 0.5) * sx - 0.5, 0.0, double(low.width - 1));
+          const int x0 = int(fx), x1 = std::min(x0 + 1, low.width - 1);
+          const double wx = fx - x0;
+          gain[size_t(yy) * t.w + xx] =
+              float((1 - wy) * ((1 - wx) * g(x0, y0) + wx * g(x1, y0)) + wy * ((1 - wx) * g(x0, y1) + wx * g(x1, y1)));
+        }
       }
     }
+    // Colour: the front view's where it covers the texel; texels that only the oblique views close
+    // take the colour of the nearest covered front texel (breadth-first dilation).
+    const size_t tn = size_t(t.w) * t.h;
+    std::vector<int32_t> source_texel(tn, -1);
+    std::vector<size_t> queue;
+    for (size_t p = 0; p < tn; ++p)
+      if (front.color[p * 4 + 3] > 0) source_texel[p] = int32_t(p), queue.push_back(p);
+    if (!gain.empty())
+      for (size_t qi = 0; qi < queue.size(); ++qi) {
+        const size_t p = queue[qi];
+        const int x = int(p % size_t(t.w)), y = int(p / size_t(t.w));
+        const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+        for (const auto& q : nb) {
+          if (q[0] < 0 || q[1] < 0 || q[0] >= t.w || q[1] >= t.h) continue;
+          const size_t np = size_t(q[1]) * t.w + q[0];
+          if (source_texel[np] < 0) source_texel[np] = source_texel[p], queue.push_back(np);
+        }
+      }
     for (int yy = 0; yy < t.h; ++yy)
       for (int xx = 0; xx < t.w; ++xx) {
-        const size_t px = (size_t(yy) * t.w + xx) * 4;
-        const uint8_t* s = &imgs[0].color[px];
+        const size_t p = size_t(yy) * t.w + xx;
         uint8_t* dst = &atlas.rgba[(size_t(t.y + yy) * atlas_w + t.x + xx) * 4];
-        double a = s[3] / 255.0;
-        if (imgs.size() > 1) {
-          double amax = a, asum = a;  // the most covering view gives the colour
-          const uint8_t* from = s;
-          for (size_t i = 1; i < imgs.size(); ++i) {
-            const double ai = imgs[i].color[px + 3] / 255.0;
-            asum += ai;
-            if (ai > amax) amax = ai, from = &imgs[i].color[px];
-          }
-          const double target = std::max(a, asum / double(imgs.size()));
-          if (a < 0.5 && target >= 0.5) s = from;  // colour from a view that covers the texel
-          a = target;
+        double a = front.color[p * 4 + 3] / 255.0;
+        // 1 front view and 4 oblique ones: alpha is at least the mean over the five, with the
+        // oblique coverage estimated as the front's plus the measured gain.
+        if (!gain.empty()) a = std::min(1.0, a + 0.8 * gain[p]);
+        if (source_texel[p] >= 0) {
+          const uint8_t* s = &front.color[size_t(source_texel[p]) * 4];
           const double as = s[3] / 255.0;
-          for (int k2 = 0; k2 < 3; ++k2) dst[k2] = as > 0 ? uint8_t(std::min(255.0, s[k2] / as)) : 0;
-          dst[3] = uint8_t(std::lround(a * 255));
-        } else {
-          for (int k2 = 0; k2 < 3; ++k2) dst[k2] = a > 0 ? uint8_t(std::min(255.0, s[k2] / a)) : 0;
-          dst[3] = s[3];
+          for (int k2 = 0; k2 < 3; ++k2) dst[k2] = uint8_t(std::min(255.0, s[k2] / as));
+          uncoloured[size_t(t.y + yy) * atlas_w + t.x + xx] = 0;
         }
-        if (a > 0.5) {
+        dst[3] = uint8_t(std::lround(a * 255));
+        if (a > 0.5 && source_texel[p] >= 0) {
           for (int k2 = 0; k2 < 3; ++k2) mean_rgb[k2] += dst[k2];
           opaque += 1;
         }
@@ -190,10 +228,11 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
     for (int k = 0; k < 3; ++k) mean_rgb[k] += ts[k];
     opaque += ts[3];
   }
-  // Transparent texels take the mean foliage colour so that mip-mapping does not darken edges.
+  // Texels without a colour of their own (empty space; a tile no front texel covers) take the mean
+  // foliage colour, so that mip-mapping does not darken edges.
   if (opaque > 0)
     for (size_t p = 0; p < atlas.rgba.size(); p += 4)
-      if (atlas.rgba[p + 3] == 0)
+      if (uncoloured[p / 4])
         for (int k = 0; k < 3; ++k) atlas.rgba[p + k] = uint8_t(mean_rgb[k] / opaque);
   if (out.materials.empty()) {
     out.materials.push_back(Material{"default"});

@@ -527,7 +527,9 @@ LodResult BillboardCloudBuilder::build(const LodOptions& o) {
 
   std::vector<BillboardGroup> groups;
   for (const auto& bb : r.billboarded) groups.push_back({bb.second.set.quads, geometry(c, bb.first, keep * unit)});
+  const auto bake_start = std::chrono::steady_clock::now();
   const AtlasInfo atlas = bake_billboards(tree, groups, o.atlas_texels, m, 2, o.bake_view_spread);
+  st.bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - bake_start).count();
   check_consistent(m);
 
   st.billboards = atlas.quads;
@@ -560,6 +562,7 @@ std::string lod_stats_json(const LodStats& s, int indent) {
   j["quality_threshold"] = s.quality_threshold;
   j["mean_quality"] = s.mean_quality;
   j["seconds"] = s.seconds;
+  j["bake_seconds"] = s.bake_seconds;
   return j.dump(indent);
 }
 

@@ -47,7 +47,8 @@ struct LodStats {
                                      // per-sub-graph epsilon, 0.12 x its extent)
   double quality_threshold = 0;      // threshold used (0 under a budget, where none applies)
   double mean_quality = 0;           // over billboarded sub-graphs
-  double seconds = 0;
+  double seconds = 0;                // whole build of this level
+  double bake_seconds = 0;           // of which texture baking
 };
 
 struct LodResult {
