@@ -23,8 +23,11 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <memory>
+#include <mutex>
 
 #include "formwerk/core/io.h"
+#include "formwerk/core/parallel.h"
 #include "formwerk/core/transform.h"
 #include "text_scanner.h"
 
@@ -375,6 +378,42 @@ namespace {
 
 // Adds the mesh to the model (buffer 0): its textures, materials, one mesh and node per element.
 // Returns the element nodes.
+// PNG encoding of a texture, with a small cache of the most recent encodings keyed by the pixels'
+// content (two independent 64-bit hashes, dimensions and name), so that the same texture written
+// into several files is encoded once. Thread-safe.
+std::shared_ptr<const std::vector<unsigned char>> png_of(const Texture& t) {
+  struct Entry {
+    uint64_t h1, h2;
+    int w, h;
+    std::string name;
+    std::shared_ptr<const std::vector<unsigned char>> png;
+  };
+  static std::mutex lock;
+  static std::vector<Entry> cache;  // most recent last
+  constexpr size_t kEntries = 16;
+  uint64_t h1 = 1469598103934665603ull, h2 = 0x9e3779b97f4a7c15ull;
+  for (const uint8_t b : t.rgba) {
+    h1 = (h1 ^ b) * 1099511628211ull;                 // FNV-1a
+    h2 = (h2 ^ b) * 0xff51afd7ed558ccdull + (h2 >> 29);  // a multiply-xorshift mix
+  }
+  {
+    std::lock_guard<std::mutex> g(lock);
+    for (const Entry& e : cache)
+      if (e.h1 == h1 && e.h2 == h2 && e.w == t.width && e.h == t.height && e.name == t.name) return e.png;
+  }
+  auto png = std::make_shared<std::vector<unsigned char>>();
+  stbi_write_png_to_func(
+      [](void* ctx, void* d, int n) {
+        auto* v = static_cast<std::vector<unsigned char>*>(ctx);
+        v->insert(v->end(), static_cast<unsigned char*>(d), static_cast<unsigned char*>(d) + n);
+      },
+      png.get(), t.width, t.height, 4, t.rgba.data(), t.width * 4);
+  std::lock_guard<std::mutex> g(lock);
+  cache.push_back({h1, h2, t.width, t.height, t.name, png});
+  if (cache.size() > kEntries) cache.erase(cache.begin());
+  return png;
+}
+
 std::vector<int> add_mesh(tinygltf::Model& model, const Mesh& mesh) {
   if (model.buffers.empty()) model.buffers.emplace_back();
   std::vector<unsigned char>& buf = model.buffers[0].data;
@@ -406,19 +445,16 @@ std::vector<int> add_mesh(tinygltf::Model& model, const Mesh& mesh) {
     return int(model.accessors.size() - 1);
   };
 
-  // Textures as embedded PNG images.
-  for (const Texture& t : mesh.textures) {
-    std::vector<unsigned char> png;
-    stbi_write_png_to_func(
-        [](void* ctx, void* d, int n) {
-          auto* v = static_cast<std::vector<unsigned char>*>(ctx);
-          v->insert(v->end(), static_cast<unsigned char*>(d), static_cast<unsigned char*>(d) + n);
-        },
-        &png, t.width, t.height, 4, t.rgba.data(), t.width * 4);
+  // Textures as embedded PNG images (encoded in parallel; a texture already encoded for a recent
+  // file, e.g. a LoD level that is also part of a chain, is not encoded again).
+  std::vector<std::shared_ptr<const std::vector<unsigned char>>> pngs(mesh.textures.size());
+  parallel_for(mesh.textures.size(), [&](size_t i) { pngs[i] = png_of(mesh.textures[i]); });
+  for (size_t i = 0; i < mesh.textures.size(); ++i) {
+    const Texture& t = mesh.textures[i];
     tinygltf::Image img;
     img.name = t.name;
     img.mimeType = "image/png";
-    img.bufferView = add_view(png.data(), png.size(), 0);
+    img.bufferView = add_view(pngs[i]->data(), pngs[i]->size(), 0);
     model.images.push_back(img);
     tinygltf::Texture tex;
     tex.source = int(model.images.size() - 1);

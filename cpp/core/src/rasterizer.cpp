@@ -240,6 +240,9 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
         sign[i] = from_a ? 1.0 : -1.0;
       }
       const double inv_area = 1.0 / area;
+      const double sey[3] = {sign[0] * ey[0], sign[1] * ey[1], sign[2] * ey[2]};
+      const double dz02 = v0.z - v2.z, dz12 = v1.z - v2.z;
+      const double zdx = -(sey[0] * dz02 + sey[1] * dz12) * inv_area;
       for (long py = y0; py <= y1; ++py)
         for (int sj = 0; sj < n; ++sj) {
           const double sy = double(py) + sample_offset[size_t(sj)];
@@ -266,20 +269,22 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
           const long c0 = std::max(c_first, long(std::ceil(lo * n - 0.5))), c1 = std::min(c_last, long(std::floor(hi * n - 0.5)));
           if (c0 > c1) continue;
           // The row's part of each edge function, hoisted: e = sign * (row - ey * (sx - bx)).
-          const double row[3] = {ex[0] * (sy - by[0]), ex[1] * (sy - by[1]), ex[2] * (sy - by[2])};
+          // sign * (r - ey * (sx - bx)) == (sign * r) - (sign * ey) * (sx - bx) exactly (sign is +-1).
+          const double row[3] = {sign[0] * (ex[0] * (sy - by[0])), sign[1] * (ex[1] * (sy - by[1])), sign[2] * (ex[2] * (sy - by[2]))};
+          // Depth along the row as a linear function of sx (the barycentric interpolation, expanded).
+          const double zrow = v2.z + ((row[0] + sey[0] * bx[0]) * dz02 + (row[1] + sey[1] * bx[1]) * dz12) * inv_area;
           long px = c0 / n;
           int si = int(c0 - px * n);
           for (long col = c0; col <= c1; ++col, (++si == n ? (si = 0, ++px) : 0)) {
               const double sx = double(px) + sample_offset[size_t(si)];
-              const double b[3] = {sign[0] * (row[0] - ey[0] * (sx - bx[0])), sign[1] * (row[1] - ey[1] * (sx - bx[1])),
-                                   sign[2] * (row[2] - ey[2] * (sx - bx[2]))};
+              const double b[3] = {row[0] - sey[0] * (sx - bx[0]), row[1] - sey[1] * (sx - bx[1]), row[2] - sey[2] * (sx - bx[2])};
               if (b[0] < 0 || b[1] < 0 || b[2] < 0) continue;
               if ((b[0] == 0 && !owns_tie[0]) || (b[1] == 0 && !owns_tie[1]) || (b[2] == 0 && !owns_tie[2])) continue;
-              const double l0 = b[0] * inv_area, l1 = b[1] * inv_area, l2 = 1.0 - l0 - l1;
-              const double z = l0 * v0.z + l1 * v1.z + l2 * v2.z;
+              const double z = zrow + zdx * sx;
               if (z < -1.0 - 1e-12 || z > 1.0) continue;  // outside the near/far range
               const size_t idx = ((py * W + size_t(px)) * S) + size_t(sj) * n + size_t(si);
               if (!(z < sdepth[idx]) && !(z == sdepth[idx] && t < uint32_t(stri[idx]))) continue;
+              const double l0 = b[0] * inv_area, l1 = b[1] * inv_area, l2 = 1.0 - l0 - l1;
               float rgba[4] = {1, 1, 1, 1};
               if (mat)
                 for (int c = 0; c < 4; ++c) rgba[c] = mat->base_color[c];

@@ -248,48 +248,82 @@ std::array<BillboardSet, 3> all_generators(const Mesh& m, const std::vector<uint
 }
 
 double coverage(const Mesh& m, const std::vector<uint32_t>& tris, const BillboardSet& b, double epsilon) {
+  return coverage(m, tris, std::vector<const BillboardSet*>{&b}, epsilon)[0];
+}
+
+std::vector<double> coverage(const Mesh& m, const std::vector<uint32_t>& tris, const std::vector<const BillboardSet*>& sets,
+                             double epsilon) {
   if (!(epsilon >= 0) || !std::isfinite(epsilon)) throw Error("epsilon must be a finite number >= 0");
-  if (b.quads.empty()) return 0;
+  // Distinct vertices (a vertex's distance to a quad is computed once however many faces share
+  // it), each face's corners as indices into them, and each face's area vector (area x normal).
+  const std::vector<uint32_t> ids = triangle_vertices(m, tris);
+  std::vector<V3> verts;
+  verts.reserve(ids.size());
+  for (uint32_t v : ids) verts.emplace_back(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);
+  std::vector<std::array<uint32_t, 3>> corners(tris.size());
+  std::vector<V3> area_vector(tris.size());
+  // Mesh vertex -> index into `ids`: a table over the id range when that is compact, else a search.
+  const uint32_t lo = ids.empty() ? 0 : ids.front();
+  const size_t range = ids.empty() ? 0 : size_t(ids.back() - lo) + 1;
+  std::vector<uint32_t> table;
+  if (range <= std::max<size_t>(4096, 16 * ids.size())) {
+    table.assign(range, 0);
+    for (size_t i = 0; i < ids.size(); ++i) table[ids[i] - lo] = uint32_t(i);
+  }
+  auto local = [&](uint32_t v) {
+    return table.empty() ? uint32_t(std::lower_bound(ids.begin(), ids.end(), v) - ids.begin()) : table[v - lo];
+  };
+  for (size_t i = 0; i < tris.size(); ++i) {
+    for (int k = 0; k < 3; ++k) corners[i][k] = local(m.triangles[3 * size_t(tris[i]) + k]);
+    const V3 &p0 = verts[corners[i][0]], &p1 = verts[corners[i][1]], &p2 = verts[corners[i][2]];
+    area_vector[i] = 0.5 * (p1 - p0).cross(p2 - p0);
+  }
   // Per quad, what Billboard::distance and normal() compute, once.
   struct Prepared {
     V3 corner, u, v, n;
     double uu, vv;
   };
-  std::vector<Prepared> qs;
-  for (const Billboard& q : b.quads) {
-    const V3 U = ev(q.u), Vv = ev(q.v);
-    qs.push_back({ev(q.corner), U, Vv, ev(q.normal()), U.squaredNorm(), Vv.squaredNorm()});
-  }
   auto distance = [](const Prepared& q, const V3& x) {
     const V3 d = x - q.corner;
     const double s = q.uu > 0 ? std::clamp(d.dot(q.u) / q.uu, 0.0, 1.0) : 0.0;
     const double t = q.vv > 0 ? std::clamp(d.dot(q.v) / q.vv, 0.0, 1.0) : 0.0;
     return (d - s * q.u - t * q.v).norm();
   };
-  double valid = 0, total = 0;
-  for (uint32_t t : tris) {
-    V3 p[3];
-    for (int i = 0; i < 3; ++i) {
-      const uint32_t v = m.triangles[3 * size_t(t) + i];
-      p[i] = V3(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);
+  std::vector<double> out;
+  std::vector<double> dist;  // vertex x quad
+  for (const BillboardSet* b : sets) {
+    if (b->quads.empty()) {
+      out.push_back(0);
+      continue;
     }
-    // Nearest quad: the smallest largest-vertex distance.
-    size_t best = 0;
-    double best_d = std::numeric_limits<double>::max();
-    for (size_t q = 0; q < qs.size(); ++q) {
-      double d = 0;
-      for (const V3& x : p) d = std::max(d, distance(qs[q], x));
-      if (d < best_d) {
-        best_d = d;
-        best = q;
+    std::vector<Prepared> qs;
+    for (const Billboard& q : b->quads) {
+      const V3 U = ev(q.u), Vv = ev(q.v);
+      qs.push_back({ev(q.corner), U, Vv, ev(q.normal()), U.squaredNorm(), Vv.squaredNorm()});
+    }
+    const size_t nq = qs.size();
+    dist.resize(verts.size() * nq);
+    for (size_t v = 0; v < verts.size(); ++v)
+      for (size_t q = 0; q < nq; ++q) dist[v * nq + q] = distance(qs[q], verts[v]);
+    double valid = 0, total = 0;
+    for (size_t i = 0; i < tris.size(); ++i) {
+      // Nearest quad: the smallest largest-vertex distance.
+      size_t best = 0;
+      double best_d = std::numeric_limits<double>::max();
+      for (size_t q = 0; q < nq; ++q) {
+        const double d = std::max({dist[corners[i][0] * nq + q], dist[corners[i][1] * nq + q], dist[corners[i][2] * nq + q]});
+        if (d < best_d) {
+          best_d = d;
+          best = q;
+        }
       }
+      const double projected = std::fabs(area_vector[i].dot(qs[best].n));
+      total += projected;
+      if (best_d <= epsilon) valid += projected;
     }
-    const V3 e1 = p[1] - p[0], e2 = p[2] - p[0];
-    const double projected = 0.5 * std::fabs(e1.cross(e2).dot(qs[best].n));
-    total += projected;
-    if (best_d <= epsilon) valid += projected;
+    out.push_back(total > 0 ? valid / total : 0);
   }
-  return total > 0 ? valid / total : 0;
+  return out;
 }
 
 OcclusionField::OcclusionField(std::vector<Point3> generators, double r) : points_(std::move(generators)), radius_(r) {

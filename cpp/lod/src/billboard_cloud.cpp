@@ -93,15 +93,15 @@ Choice best_billboards(const Context& c, const Subgraph& g, const std::vector<ui
   // needs the threshold's coverage, as without occlusion weighting (Eq. 3.4 as printed would make
   // every exposed sub-graph stricter and so cost triangles where they are seen).
   double best_coverage = -1;
-  auto consider = [&](BillboardSet s) {
-    const double cov = coverage(c.mesh, tris, s, eps);
-    if (cov > best_coverage + 1e-9 || (std::fabs(cov - best_coverage) <= 1e-9 && s.quads.size() < best.set.quads.size())) {
-      best_coverage = cov;
-      best.set = std::move(s);
-    }
-  };
   try {
-    for (BillboardSet& set : all_generators(c.mesh, tris, connector, sections)) consider(std::move(set));
+    std::array<BillboardSet, 3> sets = all_generators(c.mesh, tris, connector, sections);
+    const std::vector<double> cov = coverage(c.mesh, tris, {&sets[0], &sets[1], &sets[2]}, eps);
+    for (size_t i = 0; i < sets.size(); ++i)
+      if (cov[i] > best_coverage + 1e-9 ||
+          (std::fabs(cov[i] - best_coverage) <= 1e-9 && sets[i].quads.size() < best.set.quads.size())) {
+        best_coverage = cov[i];
+        best.set = std::move(sets[i]);
+      }
   } catch (const Error&) {
     // Geometry without extent (a single degenerate leaf): no billboard for it.
   }

@@ -49,6 +49,9 @@ std::array<BillboardSet, 3> all_generators(const Mesh& mesh, const std::vector<u
 // epsilon in mesh units.
 double coverage(const Mesh& mesh, const std::vector<uint32_t>& triangles, const BillboardSet& billboards,
                 double epsilon);
+// The same for several candidate sets over one triangle set (the geometry is gathered once).
+std::vector<double> coverage(const Mesh& mesh, const std::vector<uint32_t>& triangles,
+                             const std::vector<const BillboardSet*>& candidates, double epsilon);
 
 // Metaball density field over generator points (leaf centres), Eq. 3.2, and its normalised
 // occlusion sigma, Eq. 3.3 (d_max = the field's maximum, taken over the generator points).
