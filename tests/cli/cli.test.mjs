@@ -146,6 +146,9 @@ test('lod writes one GLB per level and a report; a budget gives one level within
     const info = json('info', join(out, l.file));
     assert.equal(info.triangles, l.stats.triangles);
     assert.ok(l.stats.billboards > 0);
+    // The sample's leaves are copies of a few leaf cards, each shape treated once.
+    assert.ok(l.stats.leaves > 100 && l.stats.leaf_prototypes >= 1 && l.stats.leaf_prototypes < l.stats.leaves / 5,
+      `${l.stats.leaf_prototypes} prototypes of ${l.stats.leaves} leaves`);
     assert.ok(l.stats.atlas.width * l.stats.atlas.height <= 1 << 20);
   }
   assert.deepEqual(JSON.parse(readFileSync(join(out, 'report.json'), 'utf8')), report);

@@ -75,6 +75,14 @@ TEST(LodTreeParts, CopiesOfOneShapeUnderRigidMotionAreOnePrototype) {
   EXPECT_EQ(p.prototypes.size(), 2u);
   EXPECT_EQ(p.leaves[0].prototype, p.leaves[39].prototype);
   EXPECT_NE(p.leaves[0].prototype, p.leaves[40].prototype);
+  // A copy is treated once: it takes its prototype's area and size; its centre is its own.
+  EXPECT_NEAR(p.leaves[0].area, 0.09, 1e-6);
+  EXPECT_EQ(p.leaves[39].area, p.leaves[0].area);
+  EXPECT_EQ(p.leaves[39].size, p.leaves[0].size);
+  EXPECT_EQ(p.leaves[64].area, p.leaves[40].area);
+  EXPECT_NEAR(p.leaves[40].area, 0.05, 1e-6);  // the kite: two triangles of 0.025
+  const Bounds b39 = bounds(leaves, p.leaves[39].triangles);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(p.leaves[39].center[k], b39.center()[k], 1e-5);  // a square's centre
   EXPECT_EQ(p.wood_triangles.size(), make_tube({0, 0, 0}, {0, 10, 0}, 0.5f, 0.3f, 12).triangle_count());
 }
 

@@ -130,6 +130,16 @@ void append(Mesh& mesh, const Mesh& other) {
   }
 }
 
+double triangle_area(const Mesh& m, size_t t) {
+  const float* a = &m.positions[3 * size_t(m.triangles[3 * t])];
+  const float* b = &m.positions[3 * size_t(m.triangles[3 * t + 1])];
+  const float* d = &m.positions[3 * size_t(m.triangles[3 * t + 2])];
+  const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+  const double v[3] = {double(d[0]) - a[0], double(d[1]) - a[1], double(d[2]) - a[2]};
+  const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
+  return 0.5 * std::sqrt(x * x + y * y + z * z);
+}
+
 std::vector<float> compute_vertex_normals(const Mesh& mesh) {
   std::vector<double> acc(mesh.positions.size(), 0.0);
   for (size_t t = 0; t < mesh.triangle_count(); ++t) {

@@ -70,15 +70,6 @@ std::vector<uint32_t> geometry(const Context& c, const Subgraph& g, double keep_
   return tris;
 }
 
-double triangle_area(const Mesh& m, size_t t) {
-  const float* a = &m.positions[3 * size_t(m.triangles[3 * t])];
-  const float* b = &m.positions[3 * size_t(m.triangles[3 * t + 1])];
-  const float* d = &m.positions[3 * size_t(m.triangles[3 * t + 2])];
-  const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
-  const double v[3] = {double(d[0]) - a[0], double(d[1]) - a[1], double(d[2]) - a[2]};
-  const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
-  return 0.5 * std::sqrt(x * x + y * y + z * z);
-}
 
 double diagonal_of(const Mesh& m, const std::vector<uint32_t>& tris) { return bounds(m, tris).diagonal(); }
 
@@ -533,6 +524,8 @@ LodResult BillboardCloudBuilder::build(const LodOptions& o) {
   check_consistent(m);
 
   st.billboards = atlas.quads;
+  st.leaves = parts.leaves.size();
+  st.leaf_prototypes = parts.prototypes.size();
   st.subgraphs = r.billboarded.size();
   double qsum = 0;
   for (const auto& bb : r.billboarded) {
@@ -555,6 +548,8 @@ std::string lod_stats_json(const LodStats& s, int indent) {
   j["billboards"] = s.billboards;
   j["subgraphs_by_generator"] = {{"basic_cross", s.by_generator[0]}, {"plane_fit", s.by_generator[1]},
                                  {"plane_fit_strip", s.by_generator[2]}};
+  j["leaves"] = s.leaves;
+  j["leaf_prototypes"] = s.leaf_prototypes;
   j["wood_triangles"] = s.wood_triangles;
   j["polygonal_leaf_triangles"] = s.leaf_triangles;
   j["atlas"] = {{"width", s.atlas_width}, {"height", s.atlas_height}};

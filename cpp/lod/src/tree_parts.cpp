@@ -102,65 +102,62 @@ TreeParts split_tree(const Mesh& m, const TreePartsOptions& o) {
     (named ? leaf_candidates : all).push_back(uint32_t(t));
   }
   const double diag = bounds(m).diagonal();
-  std::vector<std::vector<uint32_t>> leaf_parts;
-  if (parts.leaves_from_names) {
-    leaf_parts = connected_components(m, leaf_candidates);
-    parts.wood_triangles = all;
-  } else {
-    for (auto& c : connected_components(m, all)) {
-      const Bounds b = bounds(m, c);
-      if (c.size() <= o.leaf_max_triangles && b.diagonal() <= o.leaf_max_size * diag && is_flat(m, c, o.leaf_min_planarity))
-        leaf_parts.push_back(std::move(c));
-      else parts.wood_triangles.insert(parts.wood_triangles.end(), c.begin(), c.end());
-    }
-    std::sort(parts.wood_triangles.begin(), parts.wood_triangles.end());
-  }
+  std::vector<std::vector<uint32_t>> components = connected_components(m, parts.leaves_from_names ? leaf_candidates : all);
+  if (parts.leaves_from_names) parts.wood_triangles = all;
 
-  // Leaves, their centroids and shape prototypes.
+  // Each component's rigid-invariant signature is matched against the leaf shapes seen so far. A
+  // copy of a known leaf is a leaf with that leaf's area and size (treated once); only a new shape
+  // is tested against the leaf criteria and measured.
   std::map<std::pair<size_t, size_t>, std::vector<std::pair<uint32_t, Signature>>> buckets;
-  for (auto& tris : leaf_parts) {
-    Leaf leaf;
-    double cx = 0, cy = 0, cz = 0;
-    const Bounds b = bounds(m, tris);
-    for (uint32_t t : tris) {
-      const float* p[3];
-      for (int i = 0; i < 3; ++i) p[i] = &m.positions[3 * m.triangles[3 * t + i]];
-      double u[3], v[3];
-      for (int k = 0; k < 3; ++k) {
-        u[k] = p[1][k] - p[0][k];
-        v[k] = p[2][k] - p[0][k];
-      }
-      double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-      double a = 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      leaf.area += a;
-      cx += a * (p[0][0] + p[1][0] + p[2][0]) / 3;
-      cy += a * (p[0][1] + p[1][1] + p[2][1]) / 3;
-      cz += a * (p[0][2] + p[1][2] + p[2][2]) / 3;
-    }
-    if (leaf.area > 0) leaf.center = {cx / leaf.area, cy / leaf.area, cz / leaf.area};
-    else leaf.center = b.center();
-    leaf.size = b.diagonal();
+  for (auto& tris : components) {
     Signature sig = signature_of(m, tris, weld);
+    const double scale = sig.distances.empty() ? 0.0 : sig.distances.back();  // diameter (or largest radius)
     auto& bucket = buckets[{sig.triangles, sig.vertices}];
-    bool found = false;
-    for (const auto& [proto, psig] : bucket) {
+    int64_t proto = -1;
+    for (const auto& [candidate, psig] : bucket) {
       if (psig.distances.size() != sig.distances.size()) continue;
       double worst = 0;
-      for (size_t i = 0; i < sig.distances.size(); ++i) worst = std::max(worst, std::fabs(psig.distances[i] - sig.distances[i]));
-      if (worst <= o.shape_tolerance * std::max(leaf.size, 1e-30)) {
-        leaf.prototype = proto;
-        found = true;
+      for (size_t i = 0; i < sig.distances.size() && worst <= o.shape_tolerance * std::max(scale, 1e-30); ++i)
+        worst = std::max(worst, std::fabs(psig.distances[i] - sig.distances[i]));
+      if (worst <= o.shape_tolerance * std::max(scale, 1e-30)) {
+        proto = candidate;
         break;
       }
     }
-    if (!found) {
+    Leaf leaf;
+    if (proto >= 0) {
+      const Leaf& first = parts.leaves[parts.prototypes[size_t(proto)]];
+      leaf.area = first.area;
+      leaf.size = first.size;
+      leaf.prototype = uint32_t(proto);
+    } else {
+      const Bounds b = bounds(m, tris);
+      if (!parts.leaves_from_names &&
+          !(tris.size() <= o.leaf_max_triangles && b.diagonal() <= o.leaf_max_size * diag && is_flat(m, tris, o.leaf_min_planarity))) {
+        parts.wood_triangles.insert(parts.wood_triangles.end(), tris.begin(), tris.end());
+        continue;
+      }
+      leaf.area = 0;
+      for (uint32_t t : tris) leaf.area += triangle_area(m, t);
+      leaf.size = b.diagonal();
       leaf.prototype = uint32_t(parts.prototypes.size());
       parts.prototypes.push_back(uint32_t(parts.leaves.size()));
       bucket.emplace_back(leaf.prototype, std::move(sig));
     }
+    // The area centroid, per instance.
+    double c[3] = {0, 0, 0}, total = 0;
+    for (uint32_t t : tris) {
+      const double a = triangle_area(m, t);
+      total += a;
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) c[k] += a * m.positions[3 * m.triangles[3 * size_t(t) + i] + k] / 3.0;
+    }
+    if (total > 0) leaf.center = {c[0] / total, c[1] / total, c[2] / total};
+    else leaf.center = bounds(m, tris).center();
     leaf.triangles = std::move(tris);
     parts.leaves.push_back(std::move(leaf));
   }
+  std::sort(parts.wood_triangles.begin(), parts.wood_triangles.end());
   return parts;
 }
 

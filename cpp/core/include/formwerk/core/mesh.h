@@ -69,6 +69,9 @@ void check_consistent(const Mesh& mesh);
 // existing ones. Attributes present in only one of the two are filled with zeros.
 void append(Mesh& mesh, const Mesh& other);
 
+// Area of triangle t (no range check), in mesh units squared, computed in double precision.
+double triangle_area(const Mesh& mesh, size_t t);
+
 // Per-vertex normals as the area-weighted mean of incident face normals (3 floats per vertex).
 std::vector<float> compute_vertex_normals(const Mesh& mesh);
 

@@ -42,6 +42,8 @@ struct LodStats {
   size_t wood_triangles = 0;         // polygonal wood kept
   size_t leaf_triangles = 0;         // polygonal foliage kept (sub-graphs no billboard set could represent)
   size_t subgraphs = 0;              // billboarded sub-graphs
+  size_t leaves = 0;                 // leaves of the input (disconnected leaf geometry)
+  size_t leaf_prototypes = 0;        // distinct leaf shapes among them (the rest are rigid copies)
   int atlas_width = 0, atlas_height = 0;
   double epsilon = 0;                // epsilon used, unit-cube units (under a budget: the floor of the
                                      // per-sub-graph epsilon, 0.12 x its extent)
