@@ -52,6 +52,13 @@ if(EMSCRIPTEN)
   # CGAL and TetGen need exceptions; Emscripten disables catching them by default. Native wasm
   # exceptions are smaller and faster than the JS-based ones (Chrome 95+, Firefox 100+, Safari 15.2+,
   # Node 17+).
+  # 128-bit SIMD (Chrome 91+, Firefox 89+, Safari 16.4+, Node 16.4+): Eigen and the compiler's
+  # auto-vectoriser use it.
+  option(FORMWERK_WASM_SIMD "Compile with -msimd128" ON)
+  if(FORMWERK_WASM_SIMD)
+    add_compile_options(-msimd128)
+    add_link_options(-msimd128)
+  endif()
   option(FORMWERK_WASM_EXCEPTIONS "Use -fwasm-exceptions instead of -fexceptions" ON)
   if(FORMWERK_WASM_EXCEPTIONS)
     add_compile_options(-fwasm-exceptions)
