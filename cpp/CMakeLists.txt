@@ -1,4 +1,5 @@
 add_subdirectory(third_party/tetgen)
 add_subdirectory(core)
 add_subdirectory(lod)
-# Later issues add: stylize, gestalt, growth (each depends on core only).
+add_subdirectory(gestalt)
+# Later issues add: stylize, growth (each depends on core only).
