@@ -55,32 +55,49 @@ PcaResult pca(const std::vector<float>& points, const std::vector<float>& weight
   return from_moments(mean, cov / wsum);
 }
 
-PcaResult surface_pca(const Mesh& mesh, int element) {
+namespace {
+template <class Each>
+PcaResult surface_moments(const Mesh& mesh, Each each_triangle) {
   // Exact second moments of uniformly distributed points on each triangle:
   // E[x x^T] over a triangle = (sum_i p_i p_i^T + (sum p)(sum p)^T) / 12.
   double area_sum = 0;
   Eigen::Vector3d first = Eigen::Vector3d::Zero();
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
-  for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-    if (element >= 0 && mesh.element_of(t) != uint32_t(element)) continue;
+  each_triangle([&](size_t t) {
     Eigen::Vector3d p[3];
     for (int i = 0; i < 3; ++i) {
       uint32_t v = mesh.triangles[3 * t + i];
       p[i] = Eigen::Vector3d(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2]);
     }
     double area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
-    if (area <= 0) continue;
+    if (area <= 0) return;
     Eigen::Vector3d s = p[0] + p[1] + p[2];
     first += area * s / 3.0;
     Eigen::Matrix3d m = s * s.transpose();
     for (int i = 0; i < 3; ++i) m += p[i] * p[i].transpose();
     second += area * m / 12.0;
     area_sum += area;
-  }
+  });
   if (!(area_sum > 0)) throw Error("surface PCA needs triangles with non-zero area");
   Eigen::Vector3d mean = first / area_sum;
   Eigen::Matrix3d cov = second / area_sum - mean * mean.transpose();
   return from_moments(mean, cov);
+}
+}  // namespace
+
+PcaResult surface_pca(const Mesh& mesh, int element) {
+  return surface_moments(mesh, [&](auto&& visit) {
+    for (size_t t = 0; t < mesh.triangle_count(); ++t)
+      if (element < 0 || mesh.element_of(t) == uint32_t(element)) visit(t);
+  });
+}
+
+PcaResult surface_pca(const Mesh& mesh, const std::vector<uint32_t>& triangles) {
+  for (uint32_t t : triangles)
+    if (t >= mesh.triangle_count()) throw Error("a triangle index is out of range");
+  return surface_moments(mesh, [&](auto&& visit) {
+    for (uint32_t t : triangles) visit(t);
+  });
 }
 
 }  // namespace formwerk

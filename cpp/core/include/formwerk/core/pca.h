@@ -1,6 +1,7 @@
 // Principal component analysis of a (weighted) point set.
 #pragma once
 #include <array>
+#include <cstdint>
 #include <vector>
 
 namespace formwerk {
@@ -21,5 +22,7 @@ struct Mesh;
 // within-triangle covariance, so the result does not depend on tessellation density.
 // element: -1 for the whole mesh, else only that element's triangles.
 PcaResult surface_pca(const Mesh& mesh, int element = -1);
+// The same over the given triangles.
+PcaResult surface_pca(const Mesh& mesh, const std::vector<uint32_t>& triangles);
 
 }  // namespace formwerk

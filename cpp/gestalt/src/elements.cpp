@@ -1,0 +1,177 @@
+#include "formwerk/gestalt/elements.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include "formwerk/core/error.h"
+#include "formwerk/core/pca.h"
+#include "formwerk/core/random.h"
+#include "formwerk/core/repair.h"
+#include "formwerk/core/surface_sampling.h"
+
+namespace formwerk::gestalt {
+
+namespace {
+
+constexpr size_t kQuantiles = 64;
+
+double dist2(const Point3& a, const Point3& b) {
+  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+  return x * x + y * y + z * z;
+}
+
+// Every edge (welded endpoints) used by exactly two of the element's triangles.
+bool is_closed(const Mesh& m, const std::vector<uint32_t>& tris, const std::vector<uint32_t>& weld) {
+  std::map<std::pair<uint32_t, uint32_t>, int> uses;
+  for (uint32_t t : tris)
+    for (int i = 0; i < 3; ++i) {
+      uint32_t a = weld[m.triangles[3 * size_t(t) + i]], b = weld[m.triangles[3 * size_t(t) + (i + 1) % 3]];
+      if (a > b) std::swap(a, b);
+      ++uses[{a, b}];
+    }
+  for (const auto& [edge, n] : uses)
+    if (n != 2) return false;
+  return !uses.empty();
+}
+
+double enclosed_volume(const Mesh& m, const std::vector<uint32_t>& tris) {
+  double v = 0;
+  for (uint32_t t : tris) {
+    const float* a = &m.positions[3 * size_t(m.triangles[3 * size_t(t)])];
+    const float* b = &m.positions[3 * size_t(m.triangles[3 * size_t(t) + 1])];
+    const float* c = &m.positions[3 * size_t(m.triangles[3 * size_t(t) + 2])];
+    v += double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) - double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
+         double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0]);
+  }
+  return std::fabs(v) / 6.0;
+}
+
+}  // namespace
+
+std::vector<Element> scene_elements(const Mesh& scene, const ElementOptions& o) {
+  check_consistent(scene);
+  if (scene.triangles.empty()) throw Error("the scene is empty");
+  if (o.samples < 1 || o.samples > 100000) throw Error("samples per element must be between 1 and 100000");
+  if (o.d2_samples < 2 || o.d2_samples > 100000) throw Error("D2 samples must be between 2 and 100000");
+  if (o.d2_pairs < kQuantiles || o.d2_pairs > 10000000) throw Error("D2 pairs must be between 64 and 10M");
+  if (!(o.thickness >= 0) || !(o.thickness < 1)) throw Error("the open-element thickness must be in [0, 1) of the scene size");
+  std::vector<uint32_t> with_area;
+  for (size_t t = 0; t < scene.triangle_count(); ++t)
+    if (triangle_area(scene, t) > 0) with_area.push_back(uint32_t(t));
+  if (with_area.empty()) throw Error("the scene has no triangle with area");
+
+  // Named elements, else connected components.
+  std::vector<std::vector<uint32_t>> groups;
+  std::vector<std::string> names;
+  size_t used_elements = 0;
+  {
+    std::vector<uint8_t> seen(std::max<size_t>(1, scene.element_names.size()), 0);
+    for (uint32_t t : with_area) {
+      const uint32_t e = scene.element_of(t);
+      if (e < seen.size() && !seen[e]) seen[e] = 1, ++used_elements;
+    }
+  }
+  if (used_elements > 1) {
+    std::map<uint32_t, size_t> index;
+    for (uint32_t t : with_area) {
+      const uint32_t e = scene.element_of(t);
+      auto [it, inserted] = index.emplace(e, groups.size());
+      if (inserted) {
+        groups.emplace_back();
+        names.push_back(e < scene.element_names.size() ? scene.element_names[e] : "element_" + std::to_string(e));
+      }
+      groups[it->second].push_back(t);
+    }
+  } else {
+    groups = connected_components(scene, with_area);
+    for (size_t i = 0; i < groups.size(); ++i) names.push_back("component_" + std::to_string(i));
+  }
+
+  const std::vector<uint32_t> weld = exact_weld_map(scene);
+  const double diag = bounds(scene).diagonal();
+  std::vector<Element> out;
+  out.reserve(groups.size());
+  for (size_t g = 0; g < groups.size(); ++g) {
+    Element e;
+    e.id = uint32_t(out.size());
+    e.name = names[g];
+    e.triangles = std::move(groups[g]);
+    e.bounds = bounds(scene, e.triangles);
+    for (uint32_t t : e.triangles) e.area += triangle_area(scene, t);
+    const PcaResult p = surface_pca(scene, e.triangles);
+    e.centroid = p.mean;
+    e.axes = p.axes;
+    // Vertex extents along the axes.
+    std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (uint32_t v : triangle_vertices(scene, e.triangles))
+      for (int k = 0; k < 3; ++k) {
+        double s = 0;
+        for (int c = 0; c < 3; ++c) s += (scene.positions[3 * size_t(v) + c] - p.mean[c]) * p.axes[k][c];
+        lo[k] = std::min(lo[k], s);
+        hi[k] = std::max(hi[k], s);
+      }
+    for (int k = 0; k < 3; ++k) e.extents[k] = hi[k] - lo[k];
+    e.closed = is_closed(scene, e.triangles, weld);
+    e.volume = e.closed ? enclosed_volume(scene, e.triangles) : e.area * o.thickness * diag;
+    // Samples: each element draws from its own stream, so adding an element elsewhere does not
+    // change this one's descriptors.
+    Random local(o.seed * 0x9e3779b97f4a7c15ull + e.id + 1);
+    e.samples = sample_surface(scene, e.triangles, o.samples, local);
+    const std::vector<Point3> d2s = sample_surface(scene, e.triangles, o.d2_samples, local);
+    std::vector<double> d(o.d2_pairs);
+    for (double& x : d) {
+      const size_t i = size_t(local.below(d2s.size())), j = size_t(local.below(d2s.size()));
+      x = std::sqrt(dist2(d2s[i], d2s[j]));
+    }
+    std::sort(d.begin(), d.end());
+    e.d2.resize(kQuantiles);
+    for (size_t q = 0; q < kQuantiles; ++q) e.d2[q] = d[std::min(d.size() - 1, size_t((q + 0.5) / kQuantiles * double(d.size())))];
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+double shape_distance(const Element& a, const Element& b) {
+  double ext = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double m = std::max({a.extents[k], b.extents[k], 1e-12 * std::max(a.extents[0], b.extents[0]), 1e-300});
+    ext = std::max(ext, std::fabs(a.extents[k] - b.extents[k]) / m);
+  }
+  double w = 0, ma = 0, mb = 0;
+  const size_t n = std::min(a.d2.size(), b.d2.size());
+  for (size_t q = 0; q < n; ++q) {
+    w += std::fabs(a.d2[q] - b.d2[q]);
+    ma += a.d2[q];
+    mb += b.d2[q];
+  }
+  const double mean = 0.5 * (ma + mb);
+  const double d2 = mean > 0 ? w / mean : 0.0;
+  return std::min(1.0, std::max(ext, d2));
+}
+
+double hausdorff_distance(const Element& a, const Element& b) {
+  auto directed = [](const std::vector<Point3>& from, const std::vector<Point3>& to) {
+    double worst = 0;
+    for (const Point3& p : from) {
+      double best = 1e300;
+      for (const Point3& q : to) {
+        best = std::min(best, dist2(p, q));
+        if (best <= worst) break;  // cannot raise the maximum
+      }
+      worst = std::max(worst, best);
+    }
+    return worst;
+  };
+  return std::sqrt(std::max(directed(a.samples, b.samples), directed(b.samples, a.samples)));
+}
+
+double sample_gap(const Element& a, const Element& b) {
+  double best = 1e300;
+  for (const Point3& p : a.samples)
+    for (const Point3& q : b.samples) best = std::min(best, dist2(p, q));
+  return std::sqrt(best);
+}
+
+}  // namespace formwerk::gestalt
