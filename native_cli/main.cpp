@@ -21,6 +21,7 @@
 #include "formwerk/core/samples.h"
 #include "formwerk/core/tetrahedralize.h"
 #include "formwerk/core/tree_generator.h"
+#include "formwerk/gestalt/grouping.h"
 #include "formwerk/lod/baselines.h"
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
@@ -70,6 +71,13 @@ Usage:
                                           0.1 rad, about 800 on the sphere; default 100, 0 = all)
       --no-close-up                       skip the close-up perspective views
       --json                              full JSON report with per-view values
+  formwerk gestalt IN [options]           Gestalt grouping (thesis chapter 5): elements (the file's, else
+                                          connected components), proximity graph, proximity/similarity/
+                                          regularity candidates, conjoined by alpha-expansion with label costs
+      --groups-json G.json                write elements, candidates, groups and energy there (default: stdout)
+      --neighbours K                      proximity graph neighbours per element (default 6)
+      --restarts N                        threshold variations tried (default 3)
+      --similarity T                      shape-distance threshold ts (default 0.06)
   formwerk --help | --version
 
 Readers: .obj .ply .stl .off .gltf .glb   Writers: .glb .gltf .obj .stl
@@ -417,6 +425,35 @@ int cmd_lod_eval(int argc, char** argv) {
   return 0;
 }
 
+int cmd_gestalt(int argc, char** argv) {
+  Args a = parse(argc, argv, 2, {"--groups-json", "--neighbours", "--restarts", "--similarity"}, {});
+  if (a.positional.size() != 1)
+    throw Error("usage: formwerk gestalt IN [--groups-json G.json] [--neighbours K] [--restarts N] [--similarity T]");
+  progress("reading " + a.positional[0]);
+  const Mesh scene = read_mesh_file(a.positional[0]);
+  gestalt::GroupingOptions o;
+  const double k = number_option(a, "--neighbours", o.proximity.neighbours);
+  if (!(k >= 1 && k <= 64) || k != std::floor(k)) throw Error("--neighbours must be a whole number between 1 and 64");
+  o.proximity.neighbours = int(k);
+  const double restarts = number_option(a, "--restarts", o.restarts);
+  if (!(restarts >= 1 && restarts <= 20) || restarts != std::floor(restarts)) throw Error("--restarts must be a whole number between 1 and 20");
+  o.restarts = int(restarts);
+  o.candidates.similarity_threshold = number_option(a, "--similarity", o.candidates.similarity_threshold);
+  progress("grouping");
+  const gestalt::GroupingResult r = gestalt::group_elements(scene, o);
+  const std::string json = gestalt::grouping_json(r, 1);
+  if (a.options.count("--groups-json")) {
+    write_file_atomically(a.options["--groups-json"], std::vector<uint8_t>(json.begin(), json.end()));
+    size_t grouped = 0;
+    for (const auto& g : r.groups) grouped += g.candidate >= 0 ? g.members.size() : 0;
+    std::printf("{\"elements\": %zu, \"candidates\": %zu, \"groups\": %zu, \"grouped_elements\": %zu, \"energy\": %.6g, \"seconds\": %.3f}\n",
+                r.elements.size(), r.candidates.size(), r.groups.size(), grouped, r.energy, r.seconds);
+  } else {
+    std::cout << json << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -441,6 +478,7 @@ int main(int argc, char** argv) {
     if (cmd == "lod-baseline") return cmd_lod_baseline(argc, argv);
     if (cmd == "lod") return cmd_lod(argc, argv);
     if (cmd == "lod-eval") return cmd_lod_eval(argc, argv);
+    if (cmd == "gestalt") return cmd_gestalt(argc, argv);
     throw Error("unknown command '" + cmd + "' (see formwerk --help)");
   } catch (const Error& e) {
     std::cerr << "formwerk: " << e.what() << std::endl;

@@ -35,7 +35,7 @@ size_t opaque_texels(const Mesh& m) {
   for (size_t p = 3; p < m.textures.at(0).rgba.size(); p += 4) n += m.textures[0].rgba[p] >= 128;
   return n;
 }
-Mesh bake_front_quad(const Mesh& src, double spread) {
+Mesh bake_front_quad(const Mesh& src, double spread, int oblique_step = 1) {
   BillboardGroup g;
   for (size_t t = 0; t < src.triangle_count(); ++t) g.source_triangles.push_back(uint32_t(t));
   Billboard q;
@@ -44,7 +44,7 @@ Mesh bake_front_quad(const Mesh& src, double spread) {
   q.v = {0, 2.2, 0};
   g.quads = {q};
   Mesh out;
-  bake_billboards(src, {g}, 64 * 64, out, 0, spread);
+  bake_billboards(src, {g}, 64 * 64, out, 0, spread, oblique_step);
   return out;
 }
 }  // namespace
@@ -110,6 +110,12 @@ TEST(LodBaking, ViewSpreadKeepsFlatClustersAndWidensDenseThickOnes) {
   EXPECT_GT(dense45, 1.05 * dense0);
   const double sparse0 = double(opaque_texels(bake_front_quad(sparse, 0))), sparse45 = double(opaque_texels(bake_front_quad(sparse, 45)));
   EXPECT_GE(sparse45, sparse0);
+  // The same with the oblique views at half resolution (as LoD chains bake them).
+  const double flat45h = double(opaque_texels(bake_front_quad(flat, 45, 2)));
+  EXPECT_GE(flat45h, flat0);
+  EXPECT_LE(flat45h, 1.03 * flat0);
+  EXPECT_GT(double(opaque_texels(bake_front_quad(dense, 45, 2))), 1.05 * dense0);
+  EXPECT_THROW(bake_front_quad(flat, 45, 0), Error);
   EXPECT_THROW(bake_front_quad(flat, 80), Error);
   Mesh out;
   EXPECT_THROW(bake_billboards(flat, {BillboardGroup{{Billboard{}}, {}}}, 4096, out, 0), Error);  // nothing to bake

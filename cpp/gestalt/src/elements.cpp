@@ -11,6 +11,9 @@
 #include "formwerk/core/repair.h"
 #include "formwerk/core/surface_sampling.h"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/convex_hull_3.h>
+
 namespace formwerk::gestalt {
 
 namespace {
@@ -113,11 +116,26 @@ std::vector<Element> scene_elements(const Mesh& scene, const ElementOptions& o) 
         hi[k] = std::max(hi[k], s);
       }
     for (int k = 0; k < 3; ++k) e.extents[k] = hi[k] - lo[k];
+    {
+      using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+      std::vector<K::Point_3> pts, extreme;
+      for (uint32_t v : triangle_vertices(scene, e.triangles, &weld))
+        pts.emplace_back(scene.positions[3 * size_t(v)], scene.positions[3 * size_t(v) + 1], scene.positions[3 * size_t(v) + 2]);
+      try {
+        if (pts.size() > 8) CGAL::extreme_points_3(pts, std::back_inserter(extreme));
+      } catch (...) {
+        extreme.clear();  // degenerate (flat) point sets: keep them all
+      }
+      if (extreme.size() < 4) extreme = pts;
+      for (const K::Point_3& q : extreme) e.hull_points.push_back({q.x(), q.y(), q.z()});
+      std::sort(e.hull_points.begin(), e.hull_points.end());  // an order independent of CGAL's
+    }
     e.closed = is_closed(scene, e.triangles, weld);
     e.volume = e.closed ? enclosed_volume(scene, e.triangles) : e.area * o.thickness * diag;
-    // Samples: each element draws from its own stream, so adding an element elsewhere does not
-    // change this one's descriptors.
-    Random local(o.seed * 0x9e3779b97f4a7c15ull + e.id + 1);
+    // Samples: every element draws from the same fresh stream, so an element's descriptors do not
+    // depend on the others, and rigid or mirrored copies with the same tessellation get the same
+    // samples in their own frame (their D2 distributions agree exactly).
+    Random local(o.seed);
     e.samples = sample_surface(scene, e.triangles, o.samples, local);
     const std::vector<Point3> d2s = sample_surface(scene, e.triangles, o.d2_samples, local);
     std::vector<double> d(o.d2_pairs);

@@ -15,9 +15,6 @@ namespace formwerk::lod {
 
 namespace {
 
-// Oblique views are rendered at 1 / kObliqueStep of the tile's resolution per axis.
-constexpr int kObliqueStep = 2;
-
 double length(const Point3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 
 // The given triangles of `src` as a mesh of their own (materials and textures kept).
@@ -45,7 +42,8 @@ Mesh subset(const Mesh& src, const std::vector<uint32_t>& tris) {
 }  // namespace
 
 AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>& groups, size_t atlas_texels,
-                          Mesh& out, uint32_t element, double view_spread_deg) {
+                          Mesh& out, uint32_t element, double view_spread_deg, int oblique_step) {
+  if (oblique_step < 1 || oblique_step > 4) throw Error("the oblique view step must be between 1 and 4");
   if (!(view_spread_deg >= 0 && view_spread_deg < 80)) throw Error("the baking view spread must be in [0, 80) degrees");
   if (atlas_texels < 1024 || atlas_texels > (size_t(1) << 26)) throw Error("the atlas texel budget must be between 1024 and 64M");
   for (const BillboardGroup& g : groups)
@@ -139,7 +137,7 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
     ro.samples_per_axis = 2;
     ro.shade_color = true;
     const RasterResult front = rasterize(src, cam, ro);
-    // What the oblique views cover beyond the front view, measured at 1 / kObliqueStep of the
+    // What the oblique views cover beyond the front view, measured at 1 / oblique_step of the
     // tile's resolution against a front view sampled at the same points (so a flat cluster, which
     // every tilt sees alike, gains nothing), without colour.
     std::vector<float> gain;  // per tile texel: mean oblique coverage minus the front's, >= 0
@@ -150,8 +148,8 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
       const double z0 = -2 * d;  // the quad's plane in eye space
       const double shears[4][2] = {{k, 0}, {-k, 0}, {0, k}, {0, -k}};
       RasterOptions low;
-      low.width = std::max(1, (t.w + kObliqueStep - 1) / kObliqueStep);
-      low.height = std::max(1, (t.h + kObliqueStep - 1) / kObliqueStep);
+      low.width = std::max(1, (t.w + oblique_step - 1) / oblique_step);
+      low.height = std::max(1, (t.h + oblique_step - 1) / oblique_step);
       low.samples_per_axis = 1;
       const RasterResult front_low = rasterize(src, cam, low);
       std::vector<double> mean(size_t(low.width) * low.height, 0.0);

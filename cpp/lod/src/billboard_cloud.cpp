@@ -519,7 +519,9 @@ LodResult BillboardCloudBuilder::build(const LodOptions& o) {
   std::vector<BillboardGroup> groups;
   for (const auto& bb : r.billboarded) groups.push_back({bb.second.set.quads, geometry(c, bb.first, keep * unit)});
   const auto bake_start = std::chrono::steady_clock::now();
-  const AtlasInfo atlas = bake_billboards(tree, groups, o.atlas_texels, m, 2, o.bake_view_spread);
+  // Levels of a chain (epsilon mode) bake the oblique views at half resolution, for speed; a level
+  // under a budget, usually the one impostor of a tree, at full resolution.
+  const AtlasInfo atlas = bake_billboards(tree, groups, o.atlas_texels, m, 2, o.bake_view_spread, o.triangle_budget > 0 ? 1 : 2);
   st.bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - bake_start).count();
   check_consistent(m);
 

@@ -31,6 +31,7 @@ struct Element {
   double area = 0;                      // mesh units^2
   double volume = 0;                    // enclosed (closed elements) or area x thickness, mesh units^3
   bool closed = false;                  // every edge shared by exactly two of its triangles
+  std::vector<Point3> hull_points;      // the vertices of its convex hull (all its vertices when flat)
   std::vector<Point3> samples;          // surface samples
   std::vector<double> d2;               // 64 quantiles of the D2 distance distribution, mesh units
 };

@@ -30,9 +30,13 @@ struct AtlasInfo {
 // onto the quad, one sample per texel). A billboard is seen from a range of directions, and a thick
 // cluster covers more of the screen from an oblique view than along the normal: gaps that most
 // views see covered close; nothing the normal view covers is lost. 0 = along the normal only.
+// The oblique views are rendered without colour at 1 / oblique_step of the tile's resolution per
+// axis and count by what they cover beyond a front view sampled at the same points (so a flat
+// cluster, which every tilt sees alike, gains nothing); texels they close take the colour of the
+// nearest covered front texel. oblique_step 2 takes about a quarter of the time of 1.
 // Throws formwerk::Error for a texel budget outside [1024, 64M], a spread outside [0, 80) or a
 // group without source triangles.
 AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>& groups, size_t atlas_texels,
-                          Mesh& out, uint32_t element, double view_spread_deg = 0);
+                          Mesh& out, uint32_t element, double view_spread_deg = 0, int oblique_step = 1);
 
 }  // namespace formwerk::lod

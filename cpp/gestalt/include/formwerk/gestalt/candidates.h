@@ -1,0 +1,57 @@
+// Candidate Gestalt groups (thesis Sec. 5.3.1): proximity, similarity and regularity groups found
+// on the proximity graph, each with its label cost (Sec. 5.3.2). Candidates overlap; the
+// conjoining step (grouping.h) picks one group per element.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "formwerk/gestalt/elements.h"
+#include "formwerk/gestalt/proximity_graph.h"
+
+namespace formwerk::gestalt {
+
+enum class GroupType { proximity, similarity, regularity };
+const char* group_type_name(GroupType t);
+
+struct CandidateOptions {
+  // tp: proximity groups are connected under edges whose Hausdorff distance is at most this times
+  // the graph's median edge distance.
+  double proximity_threshold = 1.0;
+  // ts: elements are similar when their shape distance (elements.h) is below this.
+  double similarity_threshold = 0.06;
+  // tl: along a regular path every step length is within this fraction of the path's mean step.
+  double length_tolerance = 0.1;
+  // ta: every turning angle is within this of the path's mean turning angle (radians; 5 degrees),
+  // and the angle between consecutive elements' main axes within this of its mean.
+  double angle_tolerance = 0.0873;
+  size_t min_regular = 3;  // elements of a regularity group, at least
+  size_t min_group = 2;    // elements of a proximity or similarity group, at least
+};
+
+struct Candidate {
+  GroupType type = GroupType::proximity;
+  std::vector<uint32_t> members;  // element ids, ascending
+  // Regularity groups: members in path order, the perfectly regular positions (mean step and mean
+  // turn from the first element) and the path's statistics.
+  std::vector<uint32_t> path;
+  std::vector<Point3> ideal;
+  double mean_step = 0;           // mesh units
+  double mean_turn = 0;           // radians
+  double label_cost = 0;          // h_l of Sec. 5.3.2 (normalised, see candidates.cpp)
+  double dominance = 0;           // average group dominance tau-bar, Eq. 5.10 (0 until measured)
+};
+
+// Deterministic; candidates with the same type and members are reported once, and a regularity
+// path contained in a longer one of the same direction is dropped. Throws formwerk::Error for
+// absurd thresholds or a graph that does not match the elements.
+std::vector<Candidate> candidate_groups(const std::vector<Element>& elements, const ProximityGraph& graph,
+                                        const CandidateOptions& options = {});
+
+// Throws formwerk::Error for thresholds out of range.
+void check_candidate_options(const CandidateOptions& options);
+
+// Volume of the convex hull of the members (their hull points), mesh units^3, through CGAL; 0 for
+// coplanar or fewer than four points.
+double hull_volume(const std::vector<Element>& elements, const std::vector<uint32_t>& members);
+
+}  // namespace formwerk::gestalt

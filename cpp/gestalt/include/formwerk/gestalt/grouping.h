@@ -1,0 +1,61 @@
+// Conjoining Gestalt groups (thesis Sec. 5.3.2, Eq. 5.4-5.7 and 5.12): one label per candidate
+// group plus "ungrouped", data, smoothness and label costs, minimised by alpha-expansion with label
+// costs; restarts with slightly varied thresholds keep the lowest energy.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "formwerk/core/mesh.h"
+#include "formwerk/gestalt/candidates.h"
+#include "formwerk/gestalt/elements.h"
+#include "formwerk/gestalt/label_costs.h"
+#include "formwerk/gestalt/proximity_graph.h"
+
+namespace formwerk::gestalt {
+
+struct GroupingOptions {
+  ElementOptions elements;
+  ProximityOptions proximity;
+  CandidateOptions candidates;
+  // Data costs are dimensionless: a proximity member's nearest Hausdorff distance in the group over
+  // the graph's median edge distance, a similarity member's mean shape distance over ts, a
+  // regularity member's distance to its ideal position over the mean step.
+  double ungrouped_cost = 1.5;    // data cost of an element left alone
+  double smoothness_weight = 0.5; // times the normalised inverse Hausdorff distance (Eq. 5.5)
+  double label_weight = 1.0;      // times (base_label_cost + h_l), Eq. 5.4
+  double base_label_cost = 1.0;   // every group label costs at least this (fewer, larger groups)
+  int restarts = 3;               // threshold sets tried: 1, then x0.9 and x1.1 alternately
+  int max_cycles = 30;            // alpha-expansion sweeps
+};
+
+struct Group {
+  GroupType type = GroupType::proximity;  // singletons report proximity
+  std::vector<uint32_t> members;          // element ids, ascending
+  int32_t candidate = -1;                 // index into GroupingResult::candidates; -1 = ungrouped
+};
+
+struct GroupingResult {
+  std::vector<Element> elements;
+  ProximityGraph graph;
+  std::vector<Candidate> candidates;      // of the winning restart
+  std::vector<int32_t> label;             // per element: candidate index, -1 = ungrouped
+  std::vector<Group> groups;              // every element in exactly one group, singletons included
+  double energy = 0;
+  int restart = 0;                        // which threshold set won
+  double seconds = 0;                     // wall time of the whole grouping
+};
+
+// Elements, proximity graph, candidates and their conjoining. Throws formwerk::Error for an empty
+// scene or absurd options.
+GroupingResult group_elements(const Mesh& scene, const GroupingOptions& options = {});
+
+// The labeling problem for given elements, graph and candidates (label i < candidates.size() is
+// candidate i, the last label is "ungrouped"); exposed for tests and for reweighting by sketches.
+LabelingProblem grouping_problem(const std::vector<Element>& elements, const ProximityGraph& graph,
+                                 const std::vector<Candidate>& candidates, const GroupingOptions& options);
+
+// The gestalt JSON of the CLI: elements, candidates, final groups and energy.
+std::string grouping_json(const GroupingResult& result, int indent = -1);
+
+}  // namespace formwerk::gestalt

@@ -1,0 +1,287 @@
+// Candidate groups. Label costs (Sec. 5.3.2), each made dimensionless:
+// - proximity: the inverse density, (vol(CH) - sum vol(p)) / sum vol(p): empty space per unit of
+//   matter (the thesis's vol(CH) - vol(union), relative to the matter so scenes of any scale compare);
+// - similarity: the variance of the members' pairwise shape distances over ts^2;
+// - regularity: inverse density x var(step) / (tl mean step)^2 x var(turn) / ta^2 / |members|.
+#include "formwerk/gestalt/candidates.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <set>
+
+#include "formwerk/core/error.h"
+
+namespace formwerk::gestalt {
+
+namespace {
+
+Point3 sub(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot(const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double norm(const Point3& a) { return std::sqrt(dot(a, a)); }
+double angle(const Point3& a, const Point3& b) {
+  const double d = norm(a) * norm(b);
+  return d > 0 ? std::acos(std::clamp(dot(a, b) / d, -1.0, 1.0)) : 0.0;
+}
+// Angle between two undirected axes, in [0, pi/2].
+double axis_angle(const Point3& a, const Point3& b) { return std::acos(std::clamp(std::fabs(dot(a, b)), 0.0, 1.0)); }
+
+struct Dsu {
+  std::vector<uint32_t> parent;
+  explicit Dsu(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  uint32_t find(uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(uint32_t a, uint32_t b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+double variance(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  double m = 0, s = 0;
+  for (double x : v) m += x;
+  m /= double(v.size());
+  for (double x : v) s += (x - m) * (x - m);
+  return s / double(v.size());
+}
+
+double inverse_density(const std::vector<Element>& el, const std::vector<uint32_t>& members) {
+  const double hull = hull_volume(el, members);
+  double vol = 0;
+  for (uint32_t m : members) vol += el[m].volume;
+  if (!(hull > 0) || !(vol > 0)) return 0;
+  return std::max(0.0, (hull - vol) / vol);
+}
+
+// Elements with a well-defined main axis (not a cube or sphere).
+bool has_main_axis(const Element& e) { return e.extents[0] > 1.2 * e.extents[1]; }
+
+}  // namespace
+
+const char* group_type_name(GroupType t) {
+  switch (t) {
+    case GroupType::proximity: return "proximity";
+    case GroupType::similarity: return "similarity";
+    case GroupType::regularity: return "regularity";
+  }
+  return "?";
+}
+
+double hull_volume(const std::vector<Element>& el, const std::vector<uint32_t>& members) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  std::vector<K::Point_3> pts;
+  for (uint32_t m : members)
+    for (const Point3& p : el[m].hull_points) pts.emplace_back(p[0], p[1], p[2]);
+  if (pts.size() < 4) return 0;
+  try {
+    CGAL::Surface_mesh<K::Point_3> hull;
+    CGAL::convex_hull_3(pts.begin(), pts.end(), hull);
+    if (!CGAL::is_closed(hull) || hull.number_of_faces() < 4) return 0;  // coplanar points
+    return std::fabs(CGAL::Polygon_mesh_processing::volume(hull));
+  } catch (...) {
+    return 0;
+  }
+}
+
+void check_candidate_options(const CandidateOptions& o) {
+  if (!(o.proximity_threshold > 0) || !(o.similarity_threshold > 0 && o.similarity_threshold <= 1) ||
+      !(o.length_tolerance > 0 && o.length_tolerance < 1) || !(o.angle_tolerance > 0 && o.angle_tolerance < 1.6))
+    throw Error("grouping thresholds out of range (tp > 0, 0 < ts <= 1, 0 < tl < 1, 0 < ta < pi/2)");
+  if (o.min_regular < 3 || o.min_group < 2) throw Error("groups need at least 2 (regular: 3) elements");
+}
+
+std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const ProximityGraph& g, const CandidateOptions& o) {
+  check_candidate_options(o);
+  const size_t n = el.size();
+  if (g.incident.size() != n) throw Error("the proximity graph does not match the elements");
+  std::vector<Candidate> out;
+  std::set<std::pair<int, std::vector<uint32_t>>> seen;
+  auto add = [&](Candidate c) {
+    std::sort(c.members.begin(), c.members.end());
+    if (seen.insert({int(c.type), c.members}).second) out.push_back(std::move(c));
+  };
+
+  // Proximity: connected under edges within tp x the median edge distance.
+  std::vector<double> weights;
+  for (const ProximityEdge& e : g.edges) weights.push_back(e.hausdorff);
+  if (!weights.empty()) {
+    std::nth_element(weights.begin(), weights.begin() + long(weights.size() / 2), weights.end());
+    const double limit = o.proximity_threshold * weights[weights.size() / 2];
+    Dsu dsu(n);
+    for (const ProximityEdge& e : g.edges)
+      if (e.hausdorff <= limit) dsu.unite(e.a, e.b);
+    std::vector<std::vector<uint32_t>> comp(n);
+    for (uint32_t i = 0; i < n; ++i) comp[dsu.find(i)].push_back(i);
+    for (auto& c : comp)
+      if (c.size() >= o.min_group && c.size() < n) {
+        Candidate cand;
+        cand.type = GroupType::proximity;
+        cand.members = c;
+        cand.label_cost = inverse_density(el, c);
+        add(std::move(cand));
+      }
+  }
+
+  // Similarity: complete linkage under ts (every pair similar), by leader clustering in id order
+  // within the components of the similarity relation.
+  std::vector<std::vector<uint32_t>> similar(n);
+  for (uint32_t i = 0; i < n; ++i)
+    for (uint32_t j = i + 1; j < n; ++j)
+      if (shape_distance(el[i], el[j]) < o.similarity_threshold) similar[i].push_back(j), similar[j].push_back(i);
+  auto is_similar = [&](uint32_t a, uint32_t b) { return std::binary_search(similar[a].begin(), similar[a].end(), b); };
+  for (auto& s : similar) std::sort(s.begin(), s.end());
+  {
+    std::vector<int32_t> cluster_of(n, -1);
+    std::vector<std::vector<uint32_t>> clusters;
+    for (uint32_t i = 0; i < n; ++i) {
+      if (similar[i].empty()) continue;
+      bool placed = false;
+      for (size_t c = 0; c < clusters.size() && !placed; ++c) {
+        bool all = true;
+        for (uint32_t m : clusters[c])
+          if (!is_similar(i, m)) {
+            all = false;
+            break;
+          }
+        if (all) clusters[c].push_back(i), placed = true;
+      }
+      if (!placed) clusters.push_back({i});
+    }
+    for (auto& c : clusters)
+      if (c.size() >= o.min_group) {
+        Candidate cand;
+        cand.type = GroupType::similarity;
+        cand.members = c;
+        std::vector<double> d;
+        for (size_t a = 0; a < c.size() && d.size() < 20000; ++a)
+          for (size_t b = a + 1; b < c.size() && d.size() < 20000; ++b) d.push_back(shape_distance(el[c[a]], el[c[b]]));
+        cand.label_cost = variance(d) / (o.similarity_threshold * o.similarity_threshold);
+        add(std::move(cand));
+      }
+  }
+
+  // Regularity: paths in G with near-constant step length and turning angle, similar elements
+  // and near-constant rotation between consecutive main axes (Eq. 5.2-5.3). Started from every
+  // directed edge and extended greedily by the neighbour that deviates least.
+  std::vector<std::vector<uint32_t>> nbr(n);
+  for (const ProximityEdge& e : g.edges) nbr[e.a].push_back(e.b), nbr[e.b].push_back(e.a);
+  std::vector<Candidate> paths;
+  const double max_turn = 0.8;  // radians: sharper turns (grid corners) are not one pattern
+  for (uint32_t start = 0; start < n; ++start)
+    for (uint32_t second : nbr[start]) {
+      if (!is_similar(start, second)) continue;
+      std::vector<uint32_t> path{start, second};
+      std::vector<double> steps{norm(sub(el[second].centroid, el[start].centroid))};
+      std::vector<double> turns, rotations;
+      std::vector<uint8_t> in_path(n, 0);
+      in_path[start] = in_path[second] = 1;
+      while (true) {
+        const uint32_t u = path[path.size() - 2], v = path.back();
+        const Point3 ev = sub(el[v].centroid, el[u].centroid);
+        const double mean_step = std::accumulate(steps.begin(), steps.end(), 0.0) / double(steps.size());
+        int64_t best = -1;
+        double best_score = 1e300, best_turn = 0, best_rot = 0, best_len = 0;
+        for (uint32_t w : nbr[v]) {
+          if (in_path[w] || !is_similar(v, w)) continue;
+          const Point3 ew = sub(el[w].centroid, el[v].centroid);
+          const double len = norm(ew);
+          if (std::fabs(len - mean_step) > o.length_tolerance * mean_step) continue;
+          const double turn = angle(ev, ew);
+          if (turn > max_turn) continue;
+          double score = std::fabs(len - mean_step) / (o.length_tolerance * mean_step);
+          if (!turns.empty()) {
+            const double mean_turn = std::accumulate(turns.begin(), turns.end(), 0.0) / double(turns.size());
+            if (std::fabs(turn - mean_turn) > o.angle_tolerance) continue;
+            score += std::fabs(turn - mean_turn) / o.angle_tolerance;
+            // A consistent spiral keeps the angle over two steps too (a zig-zag does not).
+            if (path.size() >= 3) {
+              const Point3 eu = sub(el[u].centroid, el[path[path.size() - 3]].centroid);
+              const double two = angle(eu, ew), mean_two = 2 * mean_turn;
+              if (mean_turn > o.angle_tolerance && std::fabs(two - mean_two) > 2 * o.angle_tolerance) continue;
+            }
+          }
+          double rot = 0;
+          if (has_main_axis(el[v]) && has_main_axis(el[w])) {
+            rot = axis_angle(el[v].axes[0], el[w].axes[0]);
+            if (!rotations.empty()) {
+              const double mean_rot = std::accumulate(rotations.begin(), rotations.end(), 0.0) / double(rotations.size());
+              if (std::fabs(rot - mean_rot) > o.angle_tolerance) continue;
+            }
+          }
+          if (score < best_score) best = w, best_score = score, best_turn = turn, best_rot = rot, best_len = len;
+        }
+        if (best < 0) break;
+        path.push_back(uint32_t(best));
+        in_path[size_t(best)] = 1;
+        steps.push_back(best_len);
+        turns.push_back(best_turn);
+        if (has_main_axis(el[v]) && has_main_axis(el[size_t(best)])) rotations.push_back(best_rot);
+      }
+      if (path.size() < o.min_regular) continue;
+      Candidate c;
+      c.type = GroupType::regularity;
+      c.path = path;
+      c.members = path;
+      c.mean_step = std::accumulate(steps.begin(), steps.end(), 0.0) / double(steps.size());
+      c.mean_turn = turns.empty() ? 0.0 : std::accumulate(turns.begin(), turns.end(), 0.0) / double(turns.size());
+      // Ideal positions: a straight row is the least-squares line over the path index; a turning
+      // path puts each element one mean step from its predecessor along the actual direction.
+      const size_t m = path.size();
+      c.ideal.resize(m);
+      if (c.mean_turn <= o.angle_tolerance) {
+        double si = 0, sii = 0;
+        Point3 sp{0, 0, 0}, sip{0, 0, 0};
+        for (size_t i = 0; i < m; ++i)
+          for (int k = 0; k < 3; ++k) sp[k] += el[path[i]].centroid[k], sip[k] += double(i) * el[path[i]].centroid[k];
+        for (size_t i = 0; i < m; ++i) si += double(i), sii += double(i) * double(i);
+        const double den = double(m) * sii - si * si;
+        for (int k = 0; k < 3; ++k) {
+          const double b = (double(m) * sip[k] - si * sp[k]) / den, a = (sp[k] - b * si) / double(m);
+          for (size_t i = 0; i < m; ++i) c.ideal[i][k] = a + b * double(i);
+        }
+      } else {
+        c.ideal[0] = el[path[0]].centroid;
+        for (size_t i = 1; i < m; ++i) {
+          const Point3 d = sub(el[path[i]].centroid, el[path[i - 1]].centroid);
+          const double l = norm(d);
+          for (int k = 0; k < 3; ++k) c.ideal[i][k] = el[path[i - 1]].centroid[k] + (l > 0 ? d[k] / l * c.mean_step : 0.0);
+        }
+      }
+      const double step_var = variance(steps) / std::pow(o.length_tolerance * c.mean_step, 2);
+      const double turn_var = variance(turns) / (o.angle_tolerance * o.angle_tolerance);
+      c.label_cost = inverse_density(el, path) * step_var * turn_var / double(m);
+      paths.push_back(std::move(c));
+    }
+  // Keep maximal paths: drop one whose members all lie in a longer (or equal, earlier) path.
+  std::vector<std::vector<uint32_t>> sorted(paths.size());
+  for (size_t i = 0; i < paths.size(); ++i) {
+    sorted[i] = paths[i].members;
+    std::sort(sorted[i].begin(), sorted[i].end());
+  }
+  std::vector<size_t> order(paths.size());
+  std::iota(order.begin(), order.end(), size_t(0));
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return sorted[a].size() > sorted[b].size(); });
+  std::vector<size_t> kept;
+  for (size_t i : order) {
+    bool contained = false;
+    for (size_t k : kept)
+      if (std::includes(sorted[k].begin(), sorted[k].end(), sorted[i].begin(), sorted[i].end())) {
+        contained = true;
+        break;
+      }
+    if (!contained) kept.push_back(i);
+  }
+  std::sort(kept.begin(), kept.end());
+  for (size_t i : kept) add(std::move(paths[i]));
+  return out;
+}
+
+}  // namespace formwerk::gestalt

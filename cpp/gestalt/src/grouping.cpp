@@ -1,0 +1,165 @@
+#include "formwerk/gestalt/grouping.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "formwerk/core/error.h"
+
+namespace formwerk::gestalt {
+
+namespace {
+
+double median_hausdorff(const ProximityGraph& g) {
+  std::vector<double> w;
+  for (const ProximityEdge& e : g.edges) w.push_back(e.hausdorff);
+  if (w.empty()) return 1;
+  std::nth_element(w.begin(), w.begin() + long(w.size() / 2), w.end());
+  return std::max(w[w.size() / 2], 1e-12);
+}
+
+void check_options(const GroupingOptions& o) {
+  if (!(o.ungrouped_cost > 0) || !std::isfinite(o.ungrouped_cost)) throw Error("the ungrouped cost must be a positive number");
+  if (!(o.smoothness_weight >= 0) || !std::isfinite(o.smoothness_weight)) throw Error("the smoothness weight must be >= 0");
+  if (!(o.label_weight >= 0) || !std::isfinite(o.label_weight)) throw Error("the label weight must be >= 0");
+  if (!(o.base_label_cost >= 0) || !std::isfinite(o.base_label_cost)) throw Error("the base label cost must be >= 0");
+  if (o.restarts < 1 || o.restarts > 20) throw Error("restarts must be between 1 and 20");
+  check_candidate_options(o.candidates);
+}
+
+}  // namespace
+
+LabelingProblem grouping_problem(const std::vector<Element>& el, const ProximityGraph& g, const std::vector<Candidate>& cands,
+                                 const GroupingOptions& o) {
+  check_options(o);
+  const size_t n = el.size(), L = cands.size() + 1;
+  LabelingProblem pr;
+  pr.sites = n;
+  pr.labels = L;
+  pr.data.assign(n * L, LabelingProblem::kForbidden);
+  pr.label_cost.assign(L, 0);
+  const double median = median_hausdorff(g);
+  const double ts = o.candidates.similarity_threshold;
+  // Hausdorff distance between graph neighbours, for the proximity data cost.
+  std::map<std::pair<uint32_t, uint32_t>, double> edge;
+  for (const ProximityEdge& e : g.edges) edge[{e.a, e.b}] = e.hausdorff;
+  for (size_t c = 0; c < cands.size(); ++c) {
+    const Candidate& k = cands[c];
+    std::vector<uint8_t> member(n, 0);
+    for (uint32_t m : k.members) member[m] = 1;
+    for (size_t i = 0; i < k.members.size(); ++i) {
+      const uint32_t p = k.members[i];
+      double d = 0;
+      if (k.type == GroupType::proximity) {
+        // Eq. 5.6, proximity: the closest distance to another member (through the graph).
+        double best = 1e300;
+        for (uint32_t ei : g.incident[p]) {
+          const ProximityEdge& e = g.edges[ei];
+          const uint32_t q = e.a == p ? e.b : e.a;
+          if (member[q]) best = std::min(best, e.hausdorff);
+        }
+        d = best < 1e300 ? best / median : o.ungrouped_cost * 2;
+      } else if (k.type == GroupType::similarity) {
+        // Mean shape distance to the other members (at most 256 of them, evenly spread).
+        const size_t m = k.members.size(), stride = std::max<size_t>(1, (m - 1) / 256);
+        double s = 0;
+        size_t count = 0;
+        for (size_t j = 0; j < m; j += stride)
+          if (k.members[j] != p) s += shape_distance(el[p], el[k.members[j]]), ++count;
+        d = count ? s / double(count) / ts : 0.0;
+      } else {
+        // Distance to the ideal, perfectly regular position.
+        size_t at = 0;
+        while (at < k.path.size() && k.path[at] != p) ++at;
+        const Point3& q = k.ideal[at];
+        double s = 0;
+        for (int x = 0; x < 3; ++x) s += (el[p].centroid[x] - q[x]) * (el[p].centroid[x] - q[x]);
+        d = std::sqrt(s) / std::max(k.mean_step, 1e-12);
+      }
+      pr.cost(p, c) = d;
+    }
+    pr.label_cost[c] = o.label_weight * (o.base_label_cost + k.label_cost) * (1 - std::clamp(k.dominance, 0.0, 1.0));
+  }
+  for (size_t p = 0; p < n; ++p) pr.cost(p, L - 1) = o.ungrouped_cost;
+  // Smoothness, Eq. 5.5: inverse Hausdorff distances normalised to [0, 1] over the graph.
+  double dmin = 1e300, dmax = 0;
+  for (const ProximityEdge& e : g.edges) dmin = std::min(dmin, e.hausdorff), dmax = std::max(dmax, e.hausdorff);
+  for (const ProximityEdge& e : g.edges) {
+    double w = 1;
+    if (dmax > dmin && dmin > 0) w = (1 / std::max(e.hausdorff, 1e-300) - 1 / dmax) / (1 / dmin - 1 / dmax);
+    pr.pairs.push_back({e.a, e.b, o.smoothness_weight * std::clamp(w, 0.0, 1.0)});
+  }
+  return pr;
+}
+
+GroupingResult group_elements(const Mesh& scene, const GroupingOptions& o) {
+  check_options(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  GroupingResult r;
+  r.elements = scene_elements(scene, o.elements);
+  r.graph = proximity_graph(r.elements, o.proximity);
+  const size_t n = r.elements.size();
+  double best = std::numeric_limits<double>::infinity();
+  for (int attempt = 0; attempt < o.restarts; ++attempt) {
+    // 1, 0.9, 1.1, 0.8, 1.2, ...
+    const double s = attempt == 0 ? 1.0 : 1.0 + (attempt % 2 ? -1.0 : 1.0) * 0.1 * double((attempt + 1) / 2);
+    CandidateOptions co = o.candidates;
+    co.proximity_threshold *= s;
+    co.similarity_threshold = std::min(1.0, co.similarity_threshold * s);
+    co.length_tolerance = std::min(0.99, co.length_tolerance * s);
+    co.angle_tolerance = std::min(1.5, co.angle_tolerance * s);
+    std::vector<Candidate> cands = candidate_groups(r.elements, r.graph, co);
+    const LabelingProblem pr = grouping_problem(r.elements, r.graph, cands, o);
+    ExpansionOptions eo;
+    eo.max_cycles = o.max_cycles;
+    const Labeling lab = expand_labels(pr, eo);
+    if (lab.energy < best - 1e-12) {
+      best = lab.energy;
+      r.candidates = std::move(cands);
+      r.label.assign(n, -1);
+      for (size_t p = 0; p < n; ++p)
+        if (lab.label[p] + 1 < pr.labels) r.label[p] = int32_t(lab.label[p]);
+      r.energy = lab.energy;
+      r.restart = attempt;
+    }
+  }
+  std::map<int32_t, std::vector<uint32_t>> by_label;
+  for (uint32_t p = 0; p < n; ++p) {
+    if (r.label[p] < 0) r.groups.push_back({GroupType::proximity, {p}, -1});
+    else by_label[r.label[p]].push_back(p);
+  }
+  for (auto& [c, members] : by_label) r.groups.push_back({r.candidates[size_t(c)].type, members, c});
+  std::sort(r.groups.begin(), r.groups.end(), [](const Group& a, const Group& b) { return a.members[0] < b.members[0]; });
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+std::string grouping_json(const GroupingResult& r, int indent) {
+  nlohmann::ordered_json j;
+  j["elements"] = nlohmann::ordered_json::array();
+  for (const Element& e : r.elements)
+    j["elements"].push_back({{"id", e.id}, {"name", e.name}, {"triangles", e.triangles.size()}});
+  j["candidates"] = nlohmann::ordered_json::array();
+  for (size_t c = 0; c < r.candidates.size(); ++c) {
+    const Candidate& k = r.candidates[c];
+    j["candidates"].push_back({{"id", c},
+                               {"type", group_type_name(k.type)},
+                               {"members", k.members},
+                               {"label_cost", k.label_cost},
+                               {"dominance", k.dominance}});
+  }
+  j["groups"] = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < r.groups.size(); ++i) {
+    const Group& g = r.groups[i];
+    nlohmann::ordered_json gj = {{"id", i}, {"type", g.candidate < 0 ? "ungrouped" : group_type_name(g.type)}, {"members", g.members}};
+    if (g.candidate >= 0) gj["candidate"] = g.candidate;
+    j["groups"].push_back(gj);
+  }
+  j["energy"] = r.energy;
+  j["seconds"] = r.seconds;
+  return j.dump(indent);
+}
+
+}  // namespace formwerk::gestalt
