@@ -203,6 +203,32 @@ test('tree samples take generator options; baselines and several models in one l
   assert.equal(existsSync(join(dir, 'x.glb')), false);
 });
 
+test('gestalt groups the facade sample: the windows together, wall and cornice alone', () => {
+  const facade = join(dir, 'facade.glb');
+  assert.equal(run('sample', 'facade', '-o', facade).code, 0);
+  const out = join(dir, 'facade-groups.json');
+  const summary = json('gestalt', facade, '--groups-json', out);
+  const g = JSON.parse(readFileSync(out, 'utf8'));
+  assert.equal(summary.elements, g.elements.length);
+  assert.equal(summary.groups, g.groups.length);
+  const names = g.elements.map((e) => e.name);
+  // Every element in exactly one group; ids follow the input's element order.
+  const count = new Array(names.length).fill(0);
+  for (const grp of g.groups) for (const m of grp.members) count[m] += 1;
+  assert.deepEqual(count, new Array(names.length).fill(1));
+  g.elements.forEach((e, i) => assert.equal(e.id, i));
+  const windows = names.flatMap((n, i) => (n.startsWith('window') ? [i] : []));
+  assert.ok(windows.length >= 12);
+  const groupOf = (id) => g.groups.find((grp) => grp.members.includes(id));
+  for (const w of windows) assert.ok(!groupOf(w).members.some((m) => !names[m].startsWith('window')), 'windows only with windows');
+  assert.equal(groupOf(names.indexOf('wall')).members.length, 1);
+  for (const type of ['proximity', 'similarity', 'regularity']) assert.ok(g.candidates.some((c) => c.type === type), type);
+  assert.ok(Number.isFinite(g.energy));
+  // To stdout without --groups-json, and the same result.
+  const again = json('gestalt', facade);
+  assert.deepEqual(again.groups, g.groups);
+});
+
 test('bad input exits with code 2 and one line on stderr, never a crash', () => {
   const cases = [
     ['info', file('empty.obj', '')],
@@ -239,6 +265,11 @@ test('bad input exits with code 2 and one line on stderr, never a crash', () => 
     ['lod-eval', join(dir, 'torus.obj'), join(dir, 'torus.obj'), '--resolution', '2'],
     ['lod-eval', join(dir, 'torus.obj'), join(dir, 'torus.obj'), '--views', '-3'],
     ['lod-eval', file('empty2.obj', ''), join(dir, 'torus.obj')],
+    ['gestalt'],
+    ['gestalt', file('empty3.obj', '')],
+    ['gestalt', join(dir, 'torus.obj'), '--neighbours', '0'],
+    ['gestalt', join(dir, 'torus.obj'), '--similarity', '5'],
+    ['gestalt', join(dir, 'torus.obj'), '--restarts', 'x'],
   ];
   for (const args of cases) {
     const r = run(...args);
