@@ -91,7 +91,7 @@ TEST(GestaltGrouping, FacadeConjoinsIntoWindowAndDoorGroups) {
       EXPECT_EQ(g.members.size(), 1u);
     }
   }
-  EXPECT_DOUBLE_EQ(r.energy, labeling_energy(grouping_problem(r.elements, r.graph, r.candidates, GroupingOptions{}), [&] {
+  EXPECT_DOUBLE_EQ(r.energy, labeling_energy(grouping_problem(r.elements, r.graph, r.candidates, GroupingOptions{}, r.element_visibility), [&] {
     std::vector<uint32_t> f(16);
     for (size_t p = 0; p < 16; ++p) f[p] = r.label[p] < 0 ? uint32_t(r.candidates.size()) : uint32_t(r.label[p]);
     return f;
@@ -119,4 +119,60 @@ TEST(GestaltGrouping, DeterministicAndRejectsAbsurdOptions) {
   bad.restarts = 0;
   EXPECT_THROW(group_elements(s, bad), Error);
   EXPECT_THROW(group_elements(Mesh{}), Error);
+}
+
+namespace {
+// Fig. 5.7: a 4 x 4 x 4 grid of cubes (pitch 2) enclosed by thin walls on every side but the front
+// (+z). Elements 0-63 are the cubes, index = (i * 4 + j) * 4 + k with k along z; 64-68 the walls.
+Mesh enclosed_grid() {
+  Mesh s;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) append(s, make_box({float(2 * i), float(2 * j), float(2 * k)}, {float(2 * i + 1), float(2 * j + 1), float(2 * k + 1)}));
+  append(s, make_box({-1.2f, -1.2f, -1.2f}, {-1, 8.2f, 8}));    // x min
+  append(s, make_box({8, -1.2f, -1.2f}, {8.2f, 8.2f, 8}));       // x max
+  append(s, make_box({-1.2f, -1.2f, -1.2f}, {8.2f, -1, 8}));    // y min
+  append(s, make_box({-1.2f, 8, -1.2f}, {8.2f, 8.2f, 8}));       // y max
+  append(s, make_box({-1.2f, -1.2f, -1.2f}, {8.2f, 8.2f, -1}));  // back (z min)
+  return s;
+}
+Candidate layer(int k) {
+  Candidate c;
+  c.type = GroupType::proximity;
+  for (uint32_t i = 0; i < 4; ++i)
+    for (uint32_t j = 0; j < 4; ++j) c.members.push_back((i * 4 + j) * 4 + uint32_t(k));
+  return c;
+}
+}  // namespace
+
+TEST(GestaltVisibility, TheOpenFaceOfAnEnclosedGridDominates) {
+  const Mesh s = enclosed_grid();
+  const std::vector<Element> el = scene_elements(s);
+  ASSERT_EQ(el.size(), 69u);
+  const std::vector<Candidate> layers{layer(3), layer(1)};  // the open front layer, an inner one
+  const Visibility v = measure_visibility(s, el, layers);
+  ASSERT_EQ(v.element.size(), 69u);
+  ASSERT_EQ(v.dominance.size(), 2u);
+  EXPECT_GT(v.dominance[0], 2 * v.dominance[1]) << v.dominance[0] << " vs " << v.dominance[1];
+  EXPECT_GT(v.dominance[0], 0.05);
+  // A front cube in the middle is seen from the open side; a cube inside hardly at all.
+  const uint32_t front = (1 * 4 + 1) * 4 + 3, inner = (1 * 4 + 1) * 4 + 1;
+  EXPECT_GT(v.element[front], v.element[inner] + 0.1);
+  for (double a : v.element) {
+    EXPECT_GE(a, 0.0);
+    EXPECT_LE(a, 1.0);
+  }
+  // An isolated element is fully visible (nothing else occludes it), and a lone group dominates.
+  Mesh one;
+  append(one, make_box({0, 0, 0}, {1, 1, 1}));
+  append(one, make_box({3, 0, 0}, {4, 1, 1}));
+  const std::vector<Element> two = scene_elements(one);
+  Candidate both;
+  both.members = {0, 1};
+  const Visibility w = measure_visibility(one, two, {both});
+  EXPECT_GT(w.element[0], 0.9);
+  EXPECT_GT(w.dominance[0], 0.8);
+  VisibilityOptions bad;
+  bad.views = 0;
+  EXPECT_THROW(measure_visibility(one, two, {both}, bad), Error);
 }

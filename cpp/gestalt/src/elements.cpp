@@ -106,6 +106,7 @@ std::vector<Element> scene_elements(const Mesh& scene, const ElementOptions& o) 
     const PcaResult p = surface_pca(scene, e.triangles);
     e.centroid = p.mean;
     e.axes = p.axes;
+    for (int k = 0; k < 3; ++k) e.spread[k] = std::sqrt(std::max(0.0, p.eigenvalues[k]));
     // Vertex extents along the axes.
     std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
     for (uint32_t v : triangle_vertices(scene, e.triangles))
@@ -154,8 +155,8 @@ std::vector<Element> scene_elements(const Mesh& scene, const ElementOptions& o) 
 double shape_distance(const Element& a, const Element& b) {
   double ext = 0;
   for (int k = 0; k < 3; ++k) {
-    const double m = std::max({a.extents[k], b.extents[k], 1e-12 * std::max(a.extents[0], b.extents[0]), 1e-300});
-    ext = std::max(ext, std::fabs(a.extents[k] - b.extents[k]) / m);
+    const double m = std::max({a.spread[k], b.spread[k], 1e-12 * std::max(a.spread[0], b.spread[0]), 1e-300});
+    ext = std::max(ext, std::fabs(a.spread[k] - b.spread[k]) / m);
   }
   double w = 0, ma = 0, mb = 0;
   const size_t n = std::min(a.d2.size(), b.d2.size());

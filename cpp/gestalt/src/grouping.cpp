@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "formwerk/core/error.h"
@@ -32,8 +33,9 @@ void check_options(const GroupingOptions& o) {
 }  // namespace
 
 LabelingProblem grouping_problem(const std::vector<Element>& el, const ProximityGraph& g, const std::vector<Candidate>& cands,
-                                 const GroupingOptions& o) {
+                                 const GroupingOptions& o, const std::vector<double>& vis) {
   check_options(o);
+  if (!vis.empty() && vis.size() != el.size()) throw Error("element visibility needs one value per element");
   const size_t n = el.size(), L = cands.size() + 1;
   LabelingProblem pr;
   pr.sites = n;
@@ -83,6 +85,13 @@ LabelingProblem grouping_problem(const std::vector<Element>& el, const Proximity
     pr.label_cost[c] = o.label_weight * (o.base_label_cost + k.label_cost) * (1 - std::clamp(k.dominance, 0.0, 1.0));
   }
   for (size_t p = 0; p < n; ++p) pr.cost(p, L - 1) = o.ungrouped_cost;
+  // Eq. 5.12: an element's data costs weigh less the more visible it is.
+  if (!vis.empty())
+    for (size_t p = 0; p < n; ++p) {
+      const double w = 1 - std::clamp(vis[p], 0.0, 1.0);
+      for (size_t l = 0; l < L; ++l)
+        if (std::isfinite(pr.cost(p, l))) pr.cost(p, l) *= w;
+    }
   // Smoothness, Eq. 5.5: inverse Hausdorff distances normalised to [0, 1] over the graph.
   double dmin = 1e300, dmax = 0;
   for (const ProximityEdge& e : g.edges) dmin = std::min(dmin, e.hausdorff), dmax = std::max(dmax, e.hausdorff);
@@ -101,6 +110,13 @@ GroupingResult group_elements(const Mesh& scene, const GroupingOptions& o) {
   r.elements = scene_elements(scene, o.elements);
   r.graph = proximity_graph(r.elements, o.proximity);
   const size_t n = r.elements.size();
+  std::vector<double> vis;
+  std::unique_ptr<VisibilityMeter> meter;
+  std::map<std::vector<uint32_t>, double> dominance_of;  // candidates recur across restarts
+  if (o.use_visibility) {
+    meter = std::make_unique<VisibilityMeter>(scene, r.elements, o.visibility);
+    vis = meter->element_visibility();
+  }
   double best = std::numeric_limits<double>::infinity();
   for (int attempt = 0; attempt < o.restarts; ++attempt) {
     // 1, 0.9, 1.1, 0.8, 1.2, ...
@@ -111,7 +127,18 @@ GroupingResult group_elements(const Mesh& scene, const GroupingOptions& o) {
     co.length_tolerance = std::min(0.99, co.length_tolerance * s);
     co.angle_tolerance = std::min(1.5, co.angle_tolerance * s);
     std::vector<Candidate> cands = candidate_groups(r.elements, r.graph, co);
-    const LabelingProblem pr = grouping_problem(r.elements, r.graph, cands, o);
+    if (meter) {
+      std::vector<Candidate> fresh;
+      std::vector<size_t> where;
+      for (size_t c = 0; c < cands.size(); ++c) {
+        auto it = dominance_of.find(cands[c].members);
+        if (it != dominance_of.end()) cands[c].dominance = it->second;
+        else fresh.push_back(cands[c]), where.push_back(c);
+      }
+      const std::vector<double> d = meter->dominance(fresh);
+      for (size_t i = 0; i < fresh.size(); ++i) cands[where[i]].dominance = dominance_of[fresh[i].members] = d[i];
+    }
+    const LabelingProblem pr = grouping_problem(r.elements, r.graph, cands, o, vis);
     ExpansionOptions eo;
     eo.max_cycles = o.max_cycles;
     const Labeling lab = expand_labels(pr, eo);
@@ -125,6 +152,7 @@ GroupingResult group_elements(const Mesh& scene, const GroupingOptions& o) {
       r.restart = attempt;
     }
   }
+  r.element_visibility = vis.empty() ? std::vector<double>(n, 0.0) : vis;
   std::map<int32_t, std::vector<uint32_t>> by_label;
   for (uint32_t p = 0; p < n; ++p) {
     if (r.label[p] < 0) r.groups.push_back({GroupType::proximity, {p}, -1});

@@ -28,6 +28,8 @@ struct Element {
   Point3 centroid{};                    // area-weighted, mesh units
   std::array<Point3, 3> axes{};         // area-weighted PCA axes, by descending variance
   std::array<double, 3> extents{};      // vertex extent along each axis (full length, mesh units)
+  std::array<double, 3> spread{};       // standard deviation of the surface along each axis (sqrt of
+                                        // the PCA eigenvalues; stable where axes are degenerate)
   double area = 0;                      // mesh units^2
   double volume = 0;                    // enclosed (closed elements) or area x thickness, mesh units^3
   bool closed = false;                  // every edge shared by exactly two of its triangles
@@ -42,8 +44,9 @@ struct Element {
 std::vector<Element> scene_elements(const Mesh& scene, const ElementOptions& options = {});
 
 // Shape distance in [0, 1], 0 for equal shapes: the larger of the relative difference of the PCA
-// extents (max_i |e_i - e'_i| / max(e_i, e'_i)) and the 1-D Wasserstein distance between the D2
-// distributions relative to their mean distance. Ignores position, rotation and mirroring; keeps
+// spreads (max_i |s_i - s'_i| / max(s_i, s'_i); the spreads, unlike vertex extents along the axes,
+// do not depend on how degenerate axes are chosen) and the 1-D Wasserstein distance between the
+// D2 distributions relative to their mean distance. Ignores position, rotation and mirroring; keeps
 // scale.
 double shape_distance(const Element& a, const Element& b);
 

@@ -11,6 +11,7 @@
 #include "formwerk/gestalt/elements.h"
 #include "formwerk/gestalt/label_costs.h"
 #include "formwerk/gestalt/proximity_graph.h"
+#include "formwerk/gestalt/visibility.h"
 
 namespace formwerk::gestalt {
 
@@ -25,6 +26,9 @@ struct GroupingOptions {
   double smoothness_weight = 0.5; // times the normalised inverse Hausdorff distance (Eq. 5.5)
   double label_weight = 1.0;      // times (base_label_cost + h_l), Eq. 5.4
   double base_label_cost = 1.0;   // every group label costs at least this (fewer, larger groups)
+  // Visibility (Eq. 5.12): data costs x (1 - A(p)), label costs x (1 - tau-bar). Off: both factors 1.
+  bool use_visibility = true;
+  VisibilityOptions visibility;
   int restarts = 3;               // threshold sets tried: 1, then x0.9 and x1.1 alternately
   int max_cycles = 30;            // alpha-expansion sweeps
 };
@@ -38,7 +42,8 @@ struct Group {
 struct GroupingResult {
   std::vector<Element> elements;
   ProximityGraph graph;
-  std::vector<Candidate> candidates;      // of the winning restart
+  std::vector<Candidate> candidates;      // of the winning restart (with their dominance)
+  std::vector<double> element_visibility; // A(p) per element (all 0 without visibility)
   std::vector<int32_t> label;             // per element: candidate index, -1 = ungrouped
   std::vector<Group> groups;              // every element in exactly one group, singletons included
   double energy = 0;
@@ -52,8 +57,11 @@ GroupingResult group_elements(const Mesh& scene, const GroupingOptions& options 
 
 // The labeling problem for given elements, graph and candidates (label i < candidates.size() is
 // candidate i, the last label is "ungrouped"); exposed for tests and for reweighting by sketches.
+// element_visibility: A(p) per element (Eq. 5.12), or empty for none; candidates' dominance is used
+// as stored.
 LabelingProblem grouping_problem(const std::vector<Element>& elements, const ProximityGraph& graph,
-                                 const std::vector<Candidate>& candidates, const GroupingOptions& options);
+                                 const std::vector<Candidate>& candidates, const GroupingOptions& options,
+                                 const std::vector<double>& element_visibility = {});
 
 // The gestalt JSON of the CLI: elements, candidates, final groups and energy.
 std::string grouping_json(const GroupingResult& result, int indent = -1);

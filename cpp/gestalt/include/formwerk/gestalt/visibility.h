@@ -1,0 +1,57 @@
+// Visibility of groups and elements (thesis Sec. 5.4): group dominance (Eq. 5.8-5.10) from
+// Poisson-disk view directions, element visibility (Eq. 5.11), both measured with the core
+// rasteriser's triangle-id buffers.
+#pragma once
+#include <array>
+#include <vector>
+
+#include "formwerk/core/mesh.h"
+#include "formwerk/gestalt/candidates.h"
+#include "formwerk/gestalt/elements.h"
+
+namespace formwerk::gestalt {
+
+struct VisibilityOptions {
+  int views = 48;         // the first N Poisson-disk directions (min. geodesic distance 0.1) on the sphere
+  int resolution = 256;   // pixels per side of a view framing the scene's bounding sphere
+};
+
+struct Visibility {
+  // A(p) in [0, 1], Eq. 5.11: over the view directions, the fraction of the element's projected area
+  // that other elements leave visible (self-occlusion does not count).
+  std::vector<double> element;
+  // tau-bar in [0, 1] per candidate, Eq. 5.10: the mean over views of rho x sigma, where rho (Eq. 5.8)
+  // is the group's projected area over the sum of its elements' projected areas and sigma (Eq. 5.9)
+  // the part of the group's projected area the rest of the scene leaves visible.
+  std::vector<double> dominance;
+};
+
+// The scene's renders, done once: what each element shows per view. Dominance of any number of
+// candidate sets is then measured against them (a sketch or a restart brings new candidates).
+class VisibilityMeter {
+ public:
+  // Throws formwerk::Error for absurd options or elements that do not belong to the scene. The
+  // scene and elements must outlive the meter.
+  VisibilityMeter(const Mesh& scene, const std::vector<Element>& elements, const VisibilityOptions& options = {});
+  const std::vector<double>& element_visibility() const { return element_; }
+  std::vector<double> dominance(const std::vector<Candidate>& candidates) const;
+
+ private:
+  const Mesh& scene_;
+  const std::vector<Element>& elements_;
+  VisibilityOptions options_;
+  std::vector<std::array<double, 3>> directions_;
+  std::vector<double> visible_, alone_;  // views x elements, pixels
+  std::vector<double> element_;
+  double radius_ = 1, pixel_ = 1;
+  Bounds bounds_;
+};
+
+// Elements' projected areas come from their faces (half the sum of |area x normal . view| for a
+// closed element, the full sum for an open one); the group's from a render of the group alone,
+// cropped to it at the same pixel size; what is visible from one render of the whole scene per view.
+// Throws formwerk::Error for absurd options or elements that do not belong to the scene.
+Visibility measure_visibility(const Mesh& scene, const std::vector<Element>& elements,
+                              const std::vector<Candidate>& candidates, const VisibilityOptions& options = {});
+
+}  // namespace formwerk::gestalt

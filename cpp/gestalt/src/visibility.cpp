@@ -1,0 +1,140 @@
+#include "formwerk/gestalt/visibility.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "formwerk/core/error.h"
+#include "formwerk/core/parallel.h"
+#include "formwerk/core/rasterizer.h"
+#include "formwerk/core/sphere_sampling.h"
+#include "formwerk/core/transform.h"
+
+namespace formwerk::gestalt {
+
+VisibilityMeter::VisibilityMeter(const Mesh& scene, const std::vector<Element>& el, const VisibilityOptions& o)
+    : scene_(scene), elements_(el), options_(o) {
+  if (o.views < 1 || o.views > 2000) throw Error("visibility views must be between 1 and 2000");
+  if (o.resolution < 16 || o.resolution > 2048) throw Error("visibility resolution must be between 16 and 2048 pixels");
+  const size_t n = el.size(), nt = scene.triangle_count();
+  std::vector<int32_t> tri_elem(nt, -1);
+  for (const Element& e : el)
+    for (uint32_t t : e.triangles) {
+      if (t >= nt || e.id >= n) throw Error("an element refers to a triangle outside the scene");
+      tri_elem[t] = int32_t(e.id);
+    }
+  // Per element: its faces' area vectors (area x unit normal).
+  std::vector<std::vector<Point3>> area_vectors(n);
+  for (const Element& e : el)
+    for (uint32_t t : e.triangles) {
+      const float* a = &scene.positions[3 * size_t(scene.triangles[3 * size_t(t)])];
+      const float* b = &scene.positions[3 * size_t(scene.triangles[3 * size_t(t) + 1])];
+      const float* c = &scene.positions[3 * size_t(scene.triangles[3 * size_t(t) + 2])];
+      const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+      const double v[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
+      area_vectors[e.id].push_back({0.5 * (u[1] * v[2] - u[2] * v[1]), 0.5 * (u[2] * v[0] - u[0] * v[2]), 0.5 * (u[0] * v[1] - u[1] * v[0])});
+    }
+  directions_ = poisson_disk_sphere(SphereSamplingOptions{});
+  if (directions_.size() > size_t(o.views)) directions_.resize(size_t(o.views));
+  const size_t V = directions_.size();
+  bounds_ = bounds(scene);
+  radius_ = std::max(bounds_.diagonal() / 2, 1e-12);
+  pixel_ = 2 * radius_ / o.resolution;  // orthographic_fit frames [-r, r] on both axes
+  visible_.assign(V * n, 0);
+  alone_.assign(V * n, 0);
+  std::vector<double> frac(V * n, -1.0);
+  parallel_for(V, [&](size_t vi) {
+    const std::array<double, 3>& d = directions_[vi];
+    RasterOptions ro;
+    ro.width = ro.height = o.resolution;
+    ro.alpha_test = false;
+    const RasterResult full = rasterize(scene, Camera::orthographic_fit(bounds_, d), ro);
+    double* visible = &visible_[vi * n];
+    double* alone = &alone_[vi * n];
+    for (int32_t t : full.triangle_id)
+      if (t >= 0 && tri_elem[size_t(t)] >= 0) visible[tri_elem[size_t(t)]] += 1;
+    for (size_t e = 0; e < n; ++e) {
+      double s = 0;
+      for (const Point3& a : area_vectors[e]) s += std::fabs(a[0] * d[0] + a[1] * d[1] + a[2] * d[2]);
+      alone[e] = (el[e].closed ? 0.5 : 1.0) * s / (pixel_ * pixel_);
+      if (alone[e] >= 0.5) frac[vi * n + e] = std::min(1.0, visible[e] / alone[e]);
+    }
+  });
+  element_.assign(n, 1.0);
+  for (size_t e = 0; e < n; ++e) {
+    double s = 0;
+    size_t count = 0;
+    for (size_t vi = 0; vi < V; ++vi)
+      if (frac[vi * n + e] >= 0) s += frac[vi * n + e], ++count;
+    if (count) element_[e] = s / double(count);
+  }
+}
+
+std::vector<double> VisibilityMeter::dominance(const std::vector<Candidate>& cands) const {
+  const std::vector<Element>& el = elements_;
+  const size_t n = el.size(), V = directions_.size();
+  for (const Candidate& c : cands)
+    for (uint32_t m : c.members)
+      if (m >= n) throw Error("a candidate refers to an element that does not exist");
+  // Each candidate's geometry on its own, and its bounds.
+  std::vector<Mesh> group_mesh(cands.size());
+  std::vector<Bounds> group_bounds(cands.size());
+  parallel_for(cands.size(), [&](size_t c) {
+    std::vector<uint32_t> idx;
+    for (uint32_t m : cands[c].members)
+      for (uint32_t t : el[m].triangles)
+        for (int k = 0; k < 3; ++k) idx.push_back(scene_.triangles[3 * size_t(t) + k]);
+    group_mesh[c] = with_triangles(scene_, idx);
+    group_bounds[c] = bounds(group_mesh[c]);
+  });
+  const double r = radius_, ps = pixel_;
+  const int R = options_.resolution;
+  std::vector<double> tau(V * cands.size(), 0.0);
+  parallel_for(V, [&](size_t vi) {
+    const Camera cam = Camera::orthographic_fit(bounds_, directions_[vi]);
+    const double* visible = &visible_[vi * n];
+    const double* alone = &alone_[vi * n];
+    for (size_t c = 0; c < cands.size(); ++c) {
+      const Candidate& k = cands[c];
+      const Bounds& gb = group_bounds[c];
+      if (gb.empty) continue;
+      // The group's pixel rectangle in this view (its bounds' corners in eye space): the group is
+      // rendered alone into that window at the scene render's pixel size.
+      double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+      for (int corner = 0; corner < 8; ++corner) {
+        const std::array<double, 4> p{corner & 1 ? gb.max[0] : gb.min[0], corner & 2 ? gb.max[1] : gb.min[1],
+                                      corner & 4 ? gb.max[2] : gb.min[2], 1.0};
+        const std::array<double, 4> e = transform(cam.view, p);
+        xmin = std::min(xmin, e[0]), xmax = std::max(xmax, e[0]), ymin = std::min(ymin, e[1]), ymax = std::max(ymax, e[1]);
+      }
+      const int x0 = std::clamp(int(std::floor((xmin + r) / ps)), 0, R - 1), x1 = std::clamp(int(std::floor((xmax + r) / ps)), 0, R - 1);
+      const int y0 = std::clamp(int(std::floor((r - ymax) / ps)), 0, R - 1), y1 = std::clamp(int(std::floor((r - ymin) / ps)), 0, R - 1);
+      Camera crop = cam;
+      crop.set_orthographic(-r + x0 * ps, -r + (x1 + 1) * ps, r - (y1 + 1) * ps, r - y0 * ps, r * 0.5, r * 3.5);
+      RasterOptions co;
+      co.width = x1 - x0 + 1;
+      co.height = y1 - y0 + 1;
+      co.alpha_test = false;
+      const double area = double(rasterize(group_mesh[c], crop, co).covered_pixels());
+      double sum_alone = 0, shown = 0;
+      for (uint32_t m : k.members) sum_alone += alone[m], shown += visible[m];
+      const double rho = sum_alone > 0 ? std::min(1.0, area / sum_alone) : 0.0;   // Eq. 5.8
+      const double sigma = area > 0 ? std::min(1.0, shown / area) : 0.0;        // Eq. 5.9
+      tau[vi * cands.size() + c] = rho * sigma;
+    }
+  });
+  std::vector<double> out(cands.size(), 0.0);
+  for (size_t c = 0; c < cands.size(); ++c) {
+    double s = 0;
+    for (size_t vi = 0; vi < V; ++vi) s += tau[vi * cands.size() + c];
+    out[c] = s / double(V);  // Eq. 5.10
+  }
+  return out;
+}
+
+Visibility measure_visibility(const Mesh& scene, const std::vector<Element>& el, const std::vector<Candidate>& cands,
+                              const VisibilityOptions& o) {
+  const VisibilityMeter meter(scene, el, o);
+  return {meter.element_visibility(), meter.dominance(cands)};
+}
+
+}  // namespace formwerk::gestalt
