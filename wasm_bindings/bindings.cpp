@@ -12,6 +12,7 @@
 #include "formwerk/core/repair.h"
 #include "formwerk/core/samples.h"
 #include "formwerk/core/tetrahedralize.h"
+#include "formwerk/gestalt/grouping.h"
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
 
@@ -219,6 +220,21 @@ std::string evaluate_lod(const MeshHandle& reference, const MeshHandle& test, co
   });
 }
 
+// Gestalt grouping of a mesh's elements: the JSON of `formwerk gestalt`.
+std::string group_elements(const MeshHandle& m, const std::string& options_json) {
+  return guarded([&] {
+    const nlohmann::json j = parse_options(options_json);
+    formwerk::gestalt::GroupingOptions o;
+    o.proximity.neighbours = option(j, "neighbours", o.proximity.neighbours);
+    o.restarts = option(j, "restarts", o.restarts);
+    o.candidates.similarity_threshold = option(j, "similarity", o.candidates.similarity_threshold);
+    o.use_visibility = option(j, "visibility", o.use_visibility);
+    o.visibility.views = option(j, "views", o.visibility.views);
+    if (o.proximity.neighbours < 1 || o.proximity.neighbours > 64) throw formwerk::Error("neighbours must be between 1 and 64");
+    return formwerk::gestalt::grouping_json(formwerk::gestalt::group_elements(m.mesh(), o), -1);
+  });
+}
+
 // RGBA8 precision/recall picture (resolution x resolution) from the view direction (dx, dy, dz).
 val lod_overlay(const MeshHandle& reference, const MeshHandle& test, double dx, double dy, double dz, int resolution,
                 bool alpha) {
@@ -289,4 +305,5 @@ EMSCRIPTEN_BINDINGS(formwerk) {
   function("evaluateLod", &evaluate_lod);
   function("lodChainGlb", &lod_chain_glb);
   function("lodOverlay", &lod_overlay);
+  function("groupElements", &group_elements);
 }

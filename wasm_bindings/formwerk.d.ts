@@ -132,6 +132,30 @@ export interface LodEvaluationOptions {
   hemisphere?: boolean;
 }
 
+export interface GroupingOptions {
+  /** Proximity-graph neighbours per element (default 6, 1..64). */
+  neighbours?: number;
+  /** Threshold variations tried (default 3, 1..20). */
+  restarts?: number;
+  /** Shape-distance threshold ts of similarity groups (default 0.06, in (0, 1]). */
+  similarity?: number;
+  /** Weight data and label costs by element visibility and group dominance (default true). */
+  visibility?: boolean;
+  /** View directions for visibility (default 48). */
+  views?: number;
+}
+
+export type GroupType = 'proximity' | 'similarity' | 'regularity';
+
+export interface Grouping {
+  elements: { id: number; name: string; triangles: number }[];
+  candidates: { id: number; type: GroupType; members: number[]; label_cost: number; dominance: number }[];
+  /** Every element in exactly one group; singletons are 'ungrouped'. */
+  groups: { id: number; type: GroupType | 'ungrouped'; members: number[]; candidate?: number }[];
+  energy: number;
+  seconds: number;
+}
+
 export declare class FormwerkMesh {
   private constructor();
   readonly vertexCount: number;
@@ -162,6 +186,8 @@ export declare class Formwerk {
   /** RGBA8 resolution x resolution: light grey true positives, grey false negatives, black false positives. */
   lodOverlay(reference: FormwerkMesh, simplified: FormwerkMesh, towardEye: [number, number, number],
              resolution?: number, mode?: 'alpha' | 'poly'): Uint8Array;
+  /** Gestalt grouping of the mesh's elements (thesis chapter 5). Throws Error for an empty mesh or absurd options. */
+  groupElements(mesh: FormwerkMesh, options?: GroupingOptions): Grouping;
   /** Screen-coverage hints: one per level, finest first, decreasing in [0, 1]. */
   lodChainGLB(levels: FormwerkMesh[], screenCoverage: number[]): Uint8Array;
 }

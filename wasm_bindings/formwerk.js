@@ -130,6 +130,15 @@ export class Formwerk {
     return JSON.parse(this.module.evaluateLod(reference._handle(), simplified._handle(), JSON.stringify(options)));
   }
   /**
+   * Gestalt grouping (thesis chapter 5) of the mesh's elements (its named elements, else connected
+   * components): elements, candidate groups, the conjoined groups (every element in exactly one)
+   * and the energy, as `formwerk gestalt` writes them.
+   * @param {{neighbours?: number, restarts?: number, similarity?: number, visibility?: boolean, views?: number}} options
+   */
+  groupElements(mesh, options = {}) {
+    return JSON.parse(this.module.groupElements(mesh._handle(), JSON.stringify(options)));
+  }
+  /**
    * Precision/recall picture of one orthographic view (thesis Fig. 3.3): RGBA8, light grey true
    * positives, grey false negatives, black false positives, transparent elsewhere.
    * @param {number[]} towardEye unit vector from the model's centre to the eye

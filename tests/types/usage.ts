@@ -1,6 +1,6 @@
 // Compile-only check of the hand-written declarations (tsc --noEmit --strict): every API call a web
 // page makes must type-check, and misuse must not (see the @ts-expect-error lines).
-import { createFormwerk, Formwerk, FormwerkMesh, LodStats, MeshInfo, MeshGeometry, TetStats } from '../../wasm_bindings/formwerk.js';
+import { createFormwerk, Formwerk, FormwerkMesh, Grouping, LodStats, MeshInfo, MeshGeometry, TetStats } from '../../wasm_bindings/formwerk.js';
 
 async function main(): Promise<void> {
   const fw: Formwerk = await createFormwerk({ wasmBinary: new Uint8Array(0) });
@@ -28,9 +28,13 @@ async function main(): Promise<void> {
   void overlay;
   // @ts-expect-error mode is 'alpha' or 'poly'
   fw.evaluateLod(mesh, lod.mesh, { mode: 'opaque' });
+  const grouping: Grouping = fw.groupElements(mesh, { neighbours: 4, visibility: false });
+  const firstGroup: number[] = grouping.groups[0].members;
+  // @ts-expect-error visibility is a boolean
+  fw.groupElements(mesh, { visibility: 'yes' });
   lod.mesh.delete();
   mesh.delete();
-  void [f1, chain];
+  void [f1, chain, firstGroup];
   // @ts-expect-error the file name is required
   fw.loadMesh(new Uint8Array(0));
   // @ts-expect-error quality is a number

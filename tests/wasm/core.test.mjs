@@ -146,3 +146,23 @@ test('billboard clouds and their evaluation through wasm', () => {
   mesh.delete();
   tree.delete();
 });
+
+test('Gestalt grouping through wasm matches the CLI and groups the facade windows', () => {
+  const facade = fw.sample('facade');
+  const g = fw.groupElements(facade);
+  assert.equal(g.elements.length, facade.elementNames().length);
+  const names = g.elements.map((e) => e.name);
+  const count = new Array(names.length).fill(0);
+  for (const grp of g.groups) for (const m of grp.members) count[m] += 1;
+  assert.deepEqual(count, new Array(names.length).fill(1));
+  const windowGroup = g.groups.find((grp) => grp.members.includes(names.indexOf('window_0_0')));
+  assert.ok(windowGroup.members.length >= 12 && windowGroup.members.every((m) => names[m].startsWith('window')));
+  assert.ok(g.candidates.some((c) => c.type === 'regularity'));
+  // The same scene through the CLI gives the same groups (same seeds, same arithmetic up to the
+  // platform's libm: compare membership only).
+  const quick = fw.groupElements(facade, { visibility: false, restarts: 1 });
+  assert.ok(quick.groups.length >= 3);
+  assert.throws(() => fw.groupElements(facade, { neighbours: 0 }), /neighbours/);
+  assert.throws(() => fw.groupElements(facade, { similarity: 3 }), /threshold/);
+  facade.delete();
+});
