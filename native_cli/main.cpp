@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "formwerk/core/describe.h"
 #include "formwerk/core/error.h"
 #include "formwerk/core/io.h"
@@ -21,7 +23,9 @@
 #include "formwerk/core/samples.h"
 #include "formwerk/core/tetrahedralize.h"
 #include "formwerk/core/tree_generator.h"
+#include "formwerk/gestalt/evaluation.h"
 #include "formwerk/gestalt/grouping.h"
+#include "formwerk/gestalt/scenes.h"
 #include "formwerk/lod/baselines.h"
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
@@ -78,6 +82,12 @@ Usage:
       --neighbours K                      proximity graph neighbours per element (default 6)
       --restarts N                        threshold variations tried (default 3)
       --similarity T                      shape-distance threshold ts (default 0.06)
+      --no-visibility                     no element visibility / group dominance weighting
+      --truth T.json                      score the groups against {"groups": [{"name", "members"}]}:
+                                          volume-weighted F1 (Eq. 5.14), groups matched one-to-one
+  formwerk gestalt-scene NAME -o OUT.glb  a built-in scene with ground truth: facade, temple, spiral_stair, city
+      --truth T.json                      write its ground-truth groups
+      --jitter F --drop F --seed S        move repeated elements by up to F x pitch, drop a fraction of them
   formwerk --help | --version
 
 Readers: .obj .ply .stl .off .gltf .glb   Writers: .glb .gltf .obj .stl
@@ -426,7 +436,7 @@ int cmd_lod_eval(int argc, char** argv) {
 }
 
 int cmd_gestalt(int argc, char** argv) {
-  Args a = parse(argc, argv, 2, {"--groups-json", "--neighbours", "--restarts", "--similarity"}, {});
+  Args a = parse(argc, argv, 2, {"--groups-json", "--neighbours", "--restarts", "--similarity", "--truth"}, {"--no-visibility"});
   if (a.positional.size() != 1)
     throw Error("usage: formwerk gestalt IN [--groups-json G.json] [--neighbours K] [--restarts N] [--similarity T]");
   progress("reading " + a.positional[0]);
@@ -439,18 +449,73 @@ int cmd_gestalt(int argc, char** argv) {
   if (!(restarts >= 1 && restarts <= 20) || restarts != std::floor(restarts)) throw Error("--restarts must be a whole number between 1 and 20");
   o.restarts = int(restarts);
   o.candidates.similarity_threshold = number_option(a, "--similarity", o.candidates.similarity_threshold);
+  o.use_visibility = !a.options.count("--no-visibility");
+  // Ground truth (read before the work, so a bad file fails fast).
+  std::vector<std::vector<uint32_t>> truth;
+  if (a.options.count("--truth")) {
+    const std::vector<uint8_t> bytes = read_file_bytes(a.options["--truth"]);
+    nlohmann::json t;
+    try {
+      t = nlohmann::json::parse(bytes.begin(), bytes.end());
+      for (const auto& g : t.at("groups")) truth.push_back(g.at("members").get<std::vector<uint32_t>>());
+    } catch (const nlohmann::json::exception& e) {
+      throw Error("bad ground-truth file " + a.options["--truth"] + ": " + e.what());
+    }
+  }
   progress("grouping");
   const gestalt::GroupingResult r = gestalt::group_elements(scene, o);
-  const std::string json = gestalt::grouping_json(r, 1);
+  std::string json = gestalt::grouping_json(r, 1);
+  std::string accuracy;
+  if (!truth.empty()) {
+    for (const auto& g : truth)
+      for (uint32_t e : g)
+        if (e >= r.elements.size()) throw Error("the ground truth refers to element " + std::to_string(e) + " of " + std::to_string(r.elements.size()));
+    std::vector<std::vector<uint32_t>> predicted;
+    for (const auto& g : r.groups) predicted.push_back(g.members);
+    std::vector<double> volume;
+    for (const auto& e : r.elements) volume.push_back(e.volume);
+    const gestalt::GroupAccuracy acc = gestalt::group_accuracy(truth, predicted, volume);
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "{\"truth_f1\": %.4f, \"predicted_f1\": %.4f, \"truth_f1_members\": %.4f}", acc.truth_f1,
+                  acc.predicted_f1, acc.truth_f1_members);
+    accuracy = buf;
+    json.insert(json.size() - 1, ",\n \"accuracy\": " + accuracy);
+  }
   if (a.options.count("--groups-json")) {
     write_file_atomically(a.options["--groups-json"], std::vector<uint8_t>(json.begin(), json.end()));
     size_t grouped = 0;
     for (const auto& g : r.groups) grouped += g.candidate >= 0 ? g.members.size() : 0;
-    std::printf("{\"elements\": %zu, \"candidates\": %zu, \"groups\": %zu, \"grouped_elements\": %zu, \"energy\": %.6g, \"seconds\": %.3f}\n",
-                r.elements.size(), r.candidates.size(), r.groups.size(), grouped, r.energy, r.seconds);
+    std::printf("{\"elements\": %zu, \"candidates\": %zu, \"groups\": %zu, \"grouped_elements\": %zu, \"energy\": %.6g, \"seconds\": %.3f%s%s}\n",
+                r.elements.size(), r.candidates.size(), r.groups.size(), grouped, r.energy, r.seconds,
+                accuracy.empty() ? "" : ", \"accuracy\": ", accuracy.c_str());
   } else {
     std::cout << json << "\n";
   }
+  return 0;
+}
+
+int cmd_gestalt_scene(int argc, char** argv) {
+  Args a = parse(argc, argv, 2, {"-o", "--truth", "--jitter", "--drop", "--seed"}, {});
+  if (a.positional.size() != 1 || !a.options.count("-o"))
+    throw Error("usage: formwerk gestalt-scene NAME -o OUT.glb [--truth T.json] [--jitter F] [--drop F] [--seed S]");
+  gestalt::SceneOptions so;
+  so.jitter = number_option(a, "--jitter", 0);
+  so.drop = number_option(a, "--drop", 0);
+  const double seed = number_option(a, "--seed", 1);
+  if (!(seed >= 0 && seed < 9e15) || seed != std::floor(seed)) throw Error("--seed must be a whole number >= 0");
+  so.seed = uint64_t(seed);
+  const gestalt::GestaltScene s = gestalt::gestalt_scene(a.positional[0], so);
+  write_mesh_file(s.mesh, a.options["-o"]);
+  if (a.options.count("--truth")) {
+    nlohmann::ordered_json t;
+    t["scene"] = a.positional[0];
+    t["groups"] = nlohmann::ordered_json::array();
+    for (size_t g = 0; g < s.truth.size(); ++g) t["groups"].push_back({{"name", s.truth_names[g]}, {"members", s.truth[g]}});
+    const std::string text = t.dump(1);
+    write_file_atomically(a.options["--truth"], std::vector<uint8_t>(text.begin(), text.end()));
+  }
+  std::printf("{\"scene\": \"%s\", \"elements\": %zu, \"truth_groups\": %zu, \"triangles\": %zu}\n", a.positional[0].c_str(),
+              s.mesh.element_names.size(), s.truth.size(), s.mesh.triangle_count());
   return 0;
 }
 
@@ -479,6 +544,7 @@ int main(int argc, char** argv) {
     if (cmd == "lod") return cmd_lod(argc, argv);
     if (cmd == "lod-eval") return cmd_lod_eval(argc, argv);
     if (cmd == "gestalt") return cmd_gestalt(argc, argv);
+    if (cmd == "gestalt-scene") return cmd_gestalt_scene(argc, argv);
     throw Error("unknown command '" + cmd + "' (see formwerk --help)");
   } catch (const Error& e) {
     std::cerr << "formwerk: " << e.what() << std::endl;

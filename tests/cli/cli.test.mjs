@@ -229,6 +229,20 @@ test('gestalt groups the facade sample: the windows together, wall and cornice a
   assert.deepEqual(again.groups, g.groups);
 });
 
+test('gestalt-scene writes a scene with ground truth that gestalt --truth scores', () => {
+  const scene = join(dir, 'stair.glb');
+  const truth = join(dir, 'stair-truth.json');
+  const made = json('gestalt-scene', 'spiral_stair', '-o', scene, '--truth', truth, '--jitter', '0.05', '--drop', '0.1');
+  const t = JSON.parse(readFileSync(truth, 'utf8'));
+  assert.equal(t.groups.length, made.truth_groups);
+  assert.deepEqual(t.groups.map((g) => g.name), ['post', 'steps', 'balusters']);
+  const r = json('gestalt', scene, '--truth', truth, '--groups-json', join(dir, 'stair-groups.json'));
+  assert.ok(r.accuracy.truth_f1 >= 0.8, JSON.stringify(r.accuracy));
+  assert.equal(r.elements, made.elements);
+  const written = JSON.parse(readFileSync(join(dir, 'stair-groups.json'), 'utf8'));
+  assert.deepEqual(written.accuracy, r.accuracy);
+});
+
 test('bad input exits with code 2 and one line on stderr, never a crash', () => {
   const cases = [
     ['info', file('empty.obj', '')],
@@ -270,6 +284,10 @@ test('bad input exits with code 2 and one line on stderr, never a crash', () => 
     ['gestalt', join(dir, 'torus.obj'), '--neighbours', '0'],
     ['gestalt', join(dir, 'torus.obj'), '--similarity', '5'],
     ['gestalt', join(dir, 'torus.obj'), '--restarts', 'x'],
+    ['gestalt', join(dir, 'torus.obj'), '--truth', file('truth.json', '{"groups": [{"members": [5]}]}')],
+    ['gestalt', join(dir, 'torus.obj'), '--truth', file('truth2.json', '{"groups": 3')],
+    ['gestalt-scene', 'castle', '-o', join(dir, 'castle2.glb')],
+    ['gestalt-scene', 'facade', '-o', join(dir, 'f.glb'), '--jitter', '2'],
   ];
   for (const args of cases) {
     const r = run(...args);

@@ -23,7 +23,7 @@ struct GroupingOptions {
   // the graph's median edge distance, a similarity member's mean shape distance over ts, a
   // regularity member's distance to its ideal position over the mean step.
   double ungrouped_cost = 1.5;    // data cost of an element left alone
-  double smoothness_weight = 0.5; // times the normalised inverse Hausdorff distance (Eq. 5.5)
+  double smoothness_weight = 0.1; // times the normalised inverse Hausdorff distance (Eq. 5.5)
   double label_weight = 1.0;      // times (base_label_cost + h_l), Eq. 5.4
   double base_label_cost = 1.0;   // every group label costs at least this (fewer, larger groups)
   // Visibility (Eq. 5.12): data costs x (1 - A(p)), label costs x (1 - tau-bar). Off: both factors 1.
