@@ -1,0 +1,59 @@
+#!/usr/bin/env node
+// Gestalt grouping benchmark: accuracy against each built-in scene's ground truth (volume-weighted
+// F1 of Eq. 5.14, also member-weighted), clean and disturbed (repeated elements jittered by 5% of
+// their pitch and 10% dropped, three seeds), and the grouping time natively (the CLI) and in wasm
+// under Node. Prints JSON.
+//   node tests/bench/gestalt_bench.mjs [--out FILE]
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, writeFileSync, renameSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
+const cli = join(root, 'build', 'native', 'bin', 'formwerk');
+const work = mkdtempSync(join(tmpdir(), 'formwerk-gestalt-bench-'));
+const args = process.argv.slice(2);
+const outIndex = args.indexOf('--out');
+const run = (a) => JSON.parse(execFileSync(cli, a, { encoding: 'utf8', maxBuffer: 1 << 28 }));
+
+globalThis.require = createRequire(import.meta.url);
+globalThis.__dirname = join(root, 'build', 'wasm');
+const { createFormwerk } = await import(pathToFileURL(join(root, 'build', 'wasm', 'formwerk.js')).href);
+const fw = await createFormwerk({ wasmBinary: readFileSync(join(root, 'build', 'wasm', 'formwerk.wasm')) });
+
+const scenes = ['facade', 'temple', 'spiral_stair', 'city'];
+const results = [];
+for (const scene of scenes) {
+  const entry = { scene };
+  for (const [label, extra] of [['clean', [['--seed', '1']]], ['disturbed', [1, 2, 3].map((s) => ['--jitter', '0.05', '--drop', '0.1', '--seed', `${s}`])]]) {
+    const scores = [];
+    for (const e of label === 'clean' ? [[]] : extra) {
+      const glb = join(work, `${scene}.glb`), truth = join(work, `${scene}.json`);
+      const made = run(['gestalt-scene', scene, '-o', glb, '--truth', truth, ...e]);
+      const r = run(['gestalt', glb, '--truth', truth, '--groups-json', join(work, `${scene}-groups.json`)]);
+      scores.push({ elements: made.elements, truth_f1: r.accuracy.truth_f1, predicted_f1: r.accuracy.predicted_f1,
+        member_f1: r.accuracy.truth_f1_members, native_s: r.seconds });
+      if (label === 'clean') {
+        const mesh = fw.loadMesh(readFileSync(glb), glb);
+        const times = [];
+        for (let i = 0; i < 2; ++i) times.push(fw.groupElements(mesh).seconds);
+        entry.wasm_s = Math.min(...times);
+        mesh.delete();
+      }
+    }
+    const mean = (k) => scores.reduce((s, x) => s + x[k], 0) / scores.length;
+    entry[label] = { elements: scores[0].elements, truth_f1: mean('truth_f1'), worst_truth_f1: Math.min(...scores.map((x) => x.truth_f1)),
+      predicted_f1: mean('predicted_f1'), member_f1: mean('member_f1'), native_s: mean('native_s') };
+  }
+  results.push(entry);
+  process.stderr.write(`gestalt_bench: ${scene} clean F1 ${entry.clean.truth_f1.toFixed(3)} disturbed ${entry.disturbed.truth_f1.toFixed(3)}` +
+    ` native ${entry.clean.native_s.toFixed(3)} s wasm ${entry.wasm_s.toFixed(3)} s\n`);
+}
+const text = JSON.stringify({ scenes: results }, null, 2);
+if (outIndex >= 0) {
+  writeFileSync(`${args[outIndex + 1]}.tmp`, text);
+  renameSync(`${args[outIndex + 1]}.tmp`, args[outIndex + 1]);
+}
+console.log(text);
