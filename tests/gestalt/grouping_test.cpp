@@ -119,6 +119,9 @@ TEST(GestaltGrouping, DeterministicAndRejectsAbsurdOptions) {
   bad.restarts = 0;
   EXPECT_THROW(group_elements(s, bad), Error);
   EXPECT_THROW(group_elements(Mesh{}), Error);
+  bad = {};
+  bad.max_elements = 10;  // the facade has 16
+  EXPECT_THROW(group_elements(s, bad), Error);
 }
 
 namespace {

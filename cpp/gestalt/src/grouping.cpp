@@ -108,6 +108,9 @@ GroupingResult group_elements(const Mesh& scene, const GroupingOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   GroupingResult r;
   r.elements = scene_elements(scene, o.elements);
+  if (r.elements.size() > o.max_elements)
+    throw Error("the scene has " + std::to_string(r.elements.size()) + " elements; grouping handles at most " +
+                std::to_string(o.max_elements));
   r.graph = proximity_graph(r.elements, o.proximity);
   const size_t n = r.elements.size();
   std::vector<double> vis;

@@ -31,6 +31,9 @@ struct GroupingOptions {
   VisibilityOptions visibility;
   int restarts = 3;               // threshold sets tried: 1, then x0.9 and x1.1 alternately
   int max_cycles = 30;            // alpha-expansion sweeps
+  // Scenes with more elements are refused (the similarity and neighbour searches are quadratic):
+  // a clear error instead of minutes of work.
+  size_t max_elements = 5000;
 };
 
 struct Group {
@@ -52,7 +55,7 @@ struct GroupingResult {
 };
 
 // Elements, proximity graph, candidates and their conjoining. Throws formwerk::Error for an empty
-// scene or absurd options.
+// scene, one with more than max_elements elements, or absurd options.
 GroupingResult group_elements(const Mesh& scene, const GroupingOptions& options = {});
 
 // The labeling problem for given elements, graph and candidates (label i < candidates.size() is
