@@ -16,6 +16,7 @@
 #include <set>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/parallel.h"
 
 namespace formwerk::gestalt {
 
@@ -53,8 +54,11 @@ double variance(const std::vector<double>& v) {
   return s / double(v.size());
 }
 
-double inverse_density(const std::vector<Element>& el, const std::vector<uint32_t>& members) {
-  const double hull = hull_volume(el, members);
+double inverse_density(const std::vector<Element>& el, const std::vector<uint32_t>& members, CandidateCache& cache) {
+  std::vector<uint32_t> key = members;
+  std::sort(key.begin(), key.end());
+  auto it = cache.hull_volume.find(key);
+  const double hull = it != cache.hull_volume.end() ? it->second : (cache.hull_volume[key] = hull_volume(el, key));
   double vol = 0;
   for (uint32_t m : members) vol += el[m].volume;
   if (!(hull > 0) || !(vol > 0)) return 0;
@@ -77,9 +81,26 @@ const char* group_type_name(GroupType t) {
 
 double hull_volume(const std::vector<Element>& el, const std::vector<uint32_t>& members) {
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-  std::vector<K::Point_3> pts;
+  // Architectural parts are full of coplanar points, where the hull's filtered predicates fall back
+  // to exact arithmetic (slow, above all in wasm without GMP). A deterministic perturbation far
+  // below any modelling precision (1e-9 of the group's size) removes the degeneracies; the volume
+  // changes by a relative 1e-9 at most.
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   for (uint32_t m : members)
-    for (const Point3& p : el[m].hull_points) pts.emplace_back(p[0], p[1], p[2]);
+    for (const Point3& p : el[m].hull_points)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  const double size = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-300});
+  std::vector<K::Point_3> pts;
+  uint64_t h = 0x9e3779b97f4a7c15ull;
+  auto noise = [&] {
+    h ^= h >> 12, h ^= h << 25, h ^= h >> 27;  // xorshift
+    return (double((h * 0x2545f4914f6cdd1dull) >> 11) / 9007199254740992.0 - 0.5) * 1e-9 * size;
+  };
+  for (uint32_t m : members)
+    for (const Point3& p : el[m].hull_points) {
+      const double x = p[0] + noise(), y = p[1] + noise(), z = p[2] + noise();
+      pts.emplace_back(x, y, z);
+    }
   if (pts.size() < 4) return 0;
   try {
     CGAL::Surface_mesh<K::Point_3> hull;
@@ -98,8 +119,11 @@ void check_candidate_options(const CandidateOptions& o) {
   if (o.min_regular < 3 || o.min_group < 2) throw Error("groups need at least 2 (regular: 3) elements");
 }
 
-std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const ProximityGraph& g, const CandidateOptions& o) {
+std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const ProximityGraph& g, const CandidateOptions& o,
+                                        CandidateCache* shared) {
   check_candidate_options(o);
+  CandidateCache local;
+  CandidateCache& cache = shared ? *shared : local;
   const size_t n = el.size();
   if (g.incident.size() != n) throw Error("the proximity graph does not match the elements");
   std::vector<Candidate> out;
@@ -125,17 +149,32 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
         Candidate cand;
         cand.type = GroupType::proximity;
         cand.members = c;
-        cand.label_cost = inverse_density(el, c);
+        cand.label_cost = inverse_density(el, c, cache);
         add(std::move(cand));
       }
   }
 
   // Similarity: complete linkage under ts (every pair similar), by leader clustering in id order
   // within the components of the similarity relation.
+  // Pairwise shape distances (the quadratic part), kept below a limit with room for restarts.
+  if (cache.shape_limit < o.similarity_threshold || cache.shape_near.size() != n) {
+    cache.shape_limit = std::min(1.0, 1.5 * o.similarity_threshold);
+    std::vector<std::vector<std::pair<uint32_t, double>>> upper(n);
+    parallel_for(n, [&](size_t i) {
+      for (size_t j = i + 1; j < n; ++j) {
+        const double d = shape_distance(el[i], el[j]);
+        if (d < cache.shape_limit) upper[i].emplace_back(uint32_t(j), d);
+      }
+    });
+    cache.shape_near.assign(n, {});
+    for (uint32_t i = 0; i < n; ++i)
+      for (const auto& [j, d] : upper[i]) cache.shape_near[i].emplace_back(j, d), cache.shape_near[j].emplace_back(i, d);
+    for (auto& v : cache.shape_near) std::sort(v.begin(), v.end());
+  }
   std::vector<std::vector<uint32_t>> similar(n);
   for (uint32_t i = 0; i < n; ++i)
-    for (uint32_t j = i + 1; j < n; ++j)
-      if (shape_distance(el[i], el[j]) < o.similarity_threshold) similar[i].push_back(j), similar[j].push_back(i);
+    for (const auto& [j, d] : cache.shape_near[i])
+      if (d < o.similarity_threshold) similar[i].push_back(j);
   auto is_similar = [&](uint32_t a, uint32_t b) { return std::binary_search(similar[a].begin(), similar[a].end(), b); };
   for (auto& s : similar) std::sort(s.begin(), s.end());
   {
@@ -174,6 +213,8 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
   std::vector<std::vector<uint32_t>> nbr(n);
   for (const ProximityEdge& e : g.edges) nbr[e.a].push_back(e.b), nbr[e.b].push_back(e.a);
   std::vector<Candidate> paths;
+  std::vector<uint8_t> in_path(n, 0);
+  std::vector<uint32_t> last_path;
   const double max_turn = 0.8;  // radians: sharper turns (grid corners) are not one pattern
   for (uint32_t start = 0; start < n; ++start)
     for (uint32_t second : nbr[start]) {
@@ -181,7 +222,7 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
       std::vector<uint32_t> path{start, second};
       std::vector<double> steps{norm(sub(el[second].centroid, el[start].centroid))};
       std::vector<double> turns, rotations;
-      std::vector<uint8_t> in_path(n, 0);
+      for (uint32_t m : last_path) in_path[m] = 0;  // reset what the previous path marked
       in_path[start] = in_path[second] = 1;
       while (true) {
         const uint32_t u = path[path.size() - 2], v = path.back();
@@ -225,6 +266,7 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
         turns.push_back(best_turn);
         if (has_main_axis(el[v]) && has_main_axis(el[size_t(best)])) rotations.push_back(best_rot);
       }
+      last_path = path;
       if (path.size() < o.min_regular) continue;
       Candidate c;
       c.type = GroupType::regularity;
@@ -257,10 +299,21 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
       }
       const double step_var = variance(steps) / std::pow(o.length_tolerance * c.mean_step, 2);
       const double turn_var = variance(turns) / (o.angle_tolerance * o.angle_tolerance);
-      c.label_cost = inverse_density(el, path) * step_var * turn_var / double(m);
+      c.label_cost = inverse_density(el, path, cache) * step_var * turn_var / double(m);
       paths.push_back(std::move(c));
     }
-  // Keep maximal paths: drop one whose members all lie in a longer (or equal, earlier) path.
+  // Keep maximal paths: drop one whose members all lie in a longer (or equal, earlier) path. The
+  // same row is found from each of its edges in both directions: exact repeats go first.
+  {
+    std::set<std::vector<uint32_t>> once;
+    std::vector<Candidate> unique;
+    for (Candidate& c : paths) {
+      std::vector<uint32_t> key = c.members;
+      std::sort(key.begin(), key.end());
+      if (once.insert(std::move(key)).second) unique.push_back(std::move(c));
+    }
+    paths = std::move(unique);
+  }
   std::vector<std::vector<uint32_t>> sorted(paths.size());
   for (size_t i = 0; i < paths.size(); ++i) {
     sorted[i] = paths[i].members;

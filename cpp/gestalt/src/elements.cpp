@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/parallel.h"
 #include "formwerk/core/pca.h"
 #include "formwerk/core/random.h"
 #include "formwerk/core/repair.h"
@@ -94,11 +95,11 @@ std::vector<Element> scene_elements(const Mesh& scene, const ElementOptions& o) 
 
   const std::vector<uint32_t> weld = exact_weld_map(scene);
   const double diag = bounds(scene).diagonal();
-  std::vector<Element> out;
-  out.reserve(groups.size());
-  for (size_t g = 0; g < groups.size(); ++g) {
-    Element e;
-    e.id = uint32_t(out.size());
+  // Elements are independent (each draws from its own fresh stream): described in parallel.
+  std::vector<Element> out(groups.size());
+  parallel_for(groups.size(), [&](size_t g) {
+    Element& e = out[g];
+    e.id = uint32_t(g);
     e.name = names[g];
     e.triangles = std::move(groups[g]);
     e.bounds = bounds(scene, e.triangles);
@@ -147,8 +148,7 @@ std::vector<Element> scene_elements(const Mesh& scene, const ElementOptions& o) 
     std::sort(d.begin(), d.end());
     e.d2.resize(kQuantiles);
     for (size_t q = 0; q < kQuantiles; ++q) e.d2[q] = d[std::min(d.size() - 1, size_t((q + 0.5) / kQuantiles * double(d.size())))];
-    out.push_back(std::move(e));
-  }
+  });
   return out;
 }
 

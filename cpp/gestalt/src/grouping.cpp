@@ -121,6 +121,7 @@ GroupingResult group_elements(const Mesh& scene, const GroupingOptions& o) {
     vis = meter->element_visibility();
   }
   double best = std::numeric_limits<double>::infinity();
+  CandidateCache cache;
   for (int attempt = 0; attempt < o.restarts; ++attempt) {
     // 1, 0.9, 1.1, 0.8, 1.2, ...
     const double s = attempt == 0 ? 1.0 : 1.0 + (attempt % 2 ? -1.0 : 1.0) * 0.1 * double((attempt + 1) / 2);
@@ -129,7 +130,7 @@ GroupingResult group_elements(const Mesh& scene, const GroupingOptions& o) {
     co.similarity_threshold = std::min(1.0, co.similarity_threshold * s);
     co.length_tolerance = std::min(0.99, co.length_tolerance * s);
     co.angle_tolerance = std::min(1.5, co.angle_tolerance * s);
-    std::vector<Candidate> cands = candidate_groups(r.elements, r.graph, co);
+    std::vector<Candidate> cands = candidate_groups(r.elements, r.graph, co, &cache);
     if (meter) {
       std::vector<Candidate> fresh;
       std::vector<size_t> where;

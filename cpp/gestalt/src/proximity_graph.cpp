@@ -33,9 +33,14 @@ ProximityGraph proximity_graph(const std::vector<Element>& el, const ProximityOp
     by_box.reserve(n);
     for (size_t j = 0; j < n; ++j)
       if (j != i) by_box.emplace_back(box_gap(el[i].bounds, el[j].bounds), uint32_t(j));
-    std::sort(by_box.begin(), by_box.end());
+    // Only the nearest boxes are usually needed: sort a prefix, and the rest only if the bound
+    // has not passed by then.
+    const size_t prefix = std::min(by_box.size(), 16 * k + 16);
+    std::partial_sort(by_box.begin(), by_box.begin() + long(prefix), by_box.end());
     std::vector<std::pair<double, uint32_t>> best;  // (sample gap, j), at most k, sorted
-    for (const auto& [bg, j] : by_box) {
+    for (size_t q = 0; q < by_box.size(); ++q) {
+      if (q == prefix) std::sort(by_box.begin() + long(prefix), by_box.end());
+      const auto [bg, j] = by_box[q];
       if (best.size() == k && bg > best.back().first) break;
       const double g = sample_gap(el[i], el[j]);
       best.emplace_back(g, j);

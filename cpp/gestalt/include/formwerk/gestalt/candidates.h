@@ -3,6 +3,8 @@
 // conjoining step (grouping.h) picks one group per element.
 #pragma once
 #include <cstdint>
+#include <map>
+#include <utility>
 #include <vector>
 
 #include "formwerk/gestalt/elements.h"
@@ -41,11 +43,20 @@ struct Candidate {
   double dominance = 0;           // average group dominance tau-bar, Eq. 5.10 (0 until measured)
 };
 
+// What candidate searches over the same elements share (restarts with varied thresholds, later
+// sketches): pairwise shape distances below `shape_limit`, and hull volumes by member set. Filled
+// on first use; only valid for one element list.
+struct CandidateCache {
+  double shape_limit = -1;                                          // distances kept below this
+  std::vector<std::vector<std::pair<uint32_t, double>>> shape_near;  // per element, ascending ids
+  std::map<std::vector<uint32_t>, double> hull_volume;             // sorted members -> volume
+};
+
 // Deterministic; candidates with the same type and members are reported once, and a regularity
-// path contained in a longer one of the same direction is dropped. Throws formwerk::Error for
-// absurd thresholds or a graph that does not match the elements.
+// path contained in a longer one is dropped. Throws formwerk::Error for absurd thresholds or a
+// graph that does not match the elements.
 std::vector<Candidate> candidate_groups(const std::vector<Element>& elements, const ProximityGraph& graph,
-                                        const CandidateOptions& options = {});
+                                        const CandidateOptions& options = {}, CandidateCache* cache = nullptr);
 
 // Throws formwerk::Error for thresholds out of range.
 void check_candidate_options(const CandidateOptions& options);
