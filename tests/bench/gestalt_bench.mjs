@@ -51,7 +51,37 @@ for (const scene of scenes) {
   process.stderr.write(`gestalt_bench: ${scene} clean F1 ${entry.clean.truth_f1.toFixed(3)} disturbed ${entry.disturbed.truth_f1.toFixed(3)}` +
     ` native ${entry.clean.native_s.toFixed(3)} s wasm ${entry.wasm_s.toFixed(3)} s\n`);
 }
-const text = JSON.stringify({ scenes: results }, null, 2);
+// A large case: a 35 x 40 facade of boxes (windows, a door every seventh column), 1,400 elements,
+// one OBJ object per box; timed natively and in wasm, with the wasm heap size afterwards.
+function bigFacade() {
+  const lines = [];
+  let v = 0;
+  const faces = [[1, 3, 2], [1, 4, 3], [5, 6, 7], [5, 7, 8], [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 4, 8], [3, 8, 7], [4, 1, 5], [4, 5, 8]];
+  const box = (x0, y0, z0, x1, y1, z1, name) => {
+    lines.push(`o ${name}`);
+    for (const [x, y, z] of [[x0, y0, z0], [x1, y0, z0], [x1, y1, z0], [x0, y1, z0], [x0, y0, z1], [x1, y0, z1], [x1, y1, z1], [x0, y1, z1]])
+      lines.push(`v ${x} ${y} ${z}`);
+    for (const f of faces) lines.push(`f ${f[0] + v} ${f[1] + v} ${f[2] + v}`);
+    v += 8;
+  };
+  for (let r = 0; r < 35; ++r)
+    for (let c = 0; c < 40; ++c) {
+      if (c % 7 === 3) box(2 * c, 3 * r, 0, 2 * c + 1.2, 3 * r + 2.4, 0.3, `door_${r}_${c}`);
+      else box(2 * c, 3 * r, 0, 2 * c + 1, 3 * r + 1.6, 0.2, `window_${r}_${c}`);
+    }
+  return `${lines.join('\n')}\n`;
+}
+const bigFile = join(work, 'big-facade.obj');
+writeFileSync(bigFile, bigFacade());
+const bigNative = run(['gestalt', bigFile, '--groups-json', join(work, 'big-groups.json')]);
+const bigMesh = fw.loadMesh(readFileSync(bigFile), bigFile);
+const bigWasm = fw.groupElements(bigMesh);
+const bigWasmPlain = fw.groupElements(bigMesh, { visibility: false });
+bigMesh.delete();
+const large = { elements: bigNative.elements, groups: bigNative.groups, native_s: bigNative.seconds, wasm_s: bigWasm.seconds,
+  wasm_without_visibility_s: bigWasmPlain.seconds, wasm_heap_mb: fw.module.HEAP8.length / (1 << 20) };
+process.stderr.write(`gestalt_bench: 1,400-element facade: ${large.groups} groups, native ${large.native_s.toFixed(2)} s, wasm ${large.wasm_s.toFixed(2)} s, heap ${large.wasm_heap_mb} MB\n`);
+const text = JSON.stringify({ scenes: results, large }, null, 2);
 if (outIndex >= 0) {
   writeFileSync(`${args[outIndex + 1]}.tmp`, text);
   renameSync(`${args[outIndex + 1]}.tmp`, args[outIndex + 1]);
