@@ -143,6 +143,8 @@ export interface GroupingOptions {
   visibility?: boolean;
   /** View directions for visibility (default 48). */
   views?: number;
+  /** Also return each triangle's group index (`triangle_groups`). */
+  triangleGroups?: boolean;
 }
 
 export type GroupType = 'proximity' | 'similarity' | 'regularity';
@@ -154,6 +156,8 @@ export interface Grouping {
   groups: { id: number; type: GroupType | 'ungrouped'; members: number[]; candidate?: number }[];
   energy: number;
   seconds: number;
+  /** With `triangleGroups`: per triangle the index into `groups`, -1 for triangles of no element. */
+  triangle_groups?: number[];
 }
 
 export declare class FormwerkMesh {

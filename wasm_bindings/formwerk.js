@@ -133,7 +133,8 @@ export class Formwerk {
    * Gestalt grouping (thesis chapter 5) of the mesh's elements (its named elements, else connected
    * components): elements, candidate groups, the conjoined groups (every element in exactly one)
    * and the energy, as `formwerk gestalt` writes them.
-   * @param {{neighbours?: number, restarts?: number, similarity?: number, visibility?: boolean, views?: number}} options
+   * With `triangleGroups: true` the result also holds `triangle_groups`: each triangle's group index.
+   * @param {{neighbours?: number, restarts?: number, similarity?: number, visibility?: boolean, views?: number, triangleGroups?: boolean}} options
    */
   groupElements(mesh, options = {}) {
     return JSON.parse(this.module.groupElements(mesh._handle(), JSON.stringify(options)));

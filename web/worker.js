@@ -17,7 +17,8 @@ function clearLevels() {
 }
 
 // Triangles reordered by material (a counting sort, stable) so the page draws one group per
-// material without sorting on the UI thread; faceElement[k] is the element of sorted triangle k.
+// material without sorting on the UI thread; faceElement[k] is the element of sorted triangle k,
+// faceTriangle[k] its index in the mesh.
 function groupByMaterial(geometry) {
   const { indices, elementIds, materialIds } = geometry;
   const nt = elementIds.length;
@@ -28,8 +29,10 @@ function groupByMaterial(geometry) {
   const next = starts.slice(0, nm);
   const sorted = new Uint32Array(indices.length);
   const faceElement = new Uint32Array(nt);
+  const faceTriangle = new Uint32Array(nt); // the mesh's own index of sorted triangle k
   for (let t = 0; t < nt; ++t) {
     const k = next[materialIds[t]]++;
+    faceTriangle[k] = t;
     sorted[3 * k] = indices[3 * t];
     sorted[3 * k + 1] = indices[3 * t + 1];
     sorted[3 * k + 2] = indices[3 * t + 2];
@@ -41,6 +44,7 @@ function groupByMaterial(geometry) {
   }
   geometry.indices = sorted;
   geometry.faceElement = faceElement;
+  geometry.faceTriangle = faceTriangle;
   geometry.groups = groups;
   delete geometry.elementIds;
   delete geometry.materialIds;
@@ -51,7 +55,7 @@ function geometryMessage(mesh, name) {
   const info = mesh.info();
   groupByMaterial(geometry);
   const transfer = [geometry.positions.buffer, geometry.normals.buffer, geometry.indices.buffer,
-    geometry.faceElement.buffer];
+    geometry.faceElement.buffer, geometry.faceTriangle.buffer];
   if (geometry.uvs) transfer.push(geometry.uvs.buffer);
   for (const t of geometry.textures) transfer.push(t.rgba.buffer);
   return { value: { name, info, geometry }, transfer };
@@ -144,6 +148,15 @@ const ops = {
     const coverage = lodLevels.map((_, i) => 0.4 / 3 ** i);
     const bytes = fw.lodChainGLB(lodLevels, coverage);
     return { value: { bytes }, transfer: [bytes.buffer] };
+  },
+  async gestalt({ visibility }, progress) {
+    const fw = await formwerkReady;
+    if (!current) throw new Error('there is no model to group');
+    progress('finding Gestalt groups in ' + currentName);
+    const g = fw.groupElements(current, { visibility, triangleGroups: true });
+    const triangleGroups = Int32Array.from(g.triangle_groups);
+    delete g.triangle_groups;
+    return { value: { ...g, triangleGroups }, transfer: [triangleGroups.buffer] };
   },
   async tetrahedralize({ quality, maxVolume }, progress) {
     const fw = await formwerkReady;

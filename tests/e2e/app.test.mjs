@@ -46,7 +46,8 @@ after(async () => {
   if (profile) rmSync(profile, { recursive: true, force: true });
 });
 
-// Fraction of canvas pixels that differ from the background, and of leaf-green pixels.
+// Fraction of canvas pixels that differ from the background, of leaf-green pixels and of strongly
+// blue ones (the first Gestalt group colour).
 async function canvasStats() {
   const png = await page.locator('#viewport canvas').screenshot();
   return page.evaluate(async (b64) => {
@@ -57,15 +58,16 @@ async function canvasStats() {
     const g = c.getContext('2d');
     g.drawImage(img, 0, 0);
     const d = g.getImageData(0, 0, img.width, img.height).data;
-    let model = 0, green = 0;
+    let model = 0, green = 0, blue = 0;
     const bg = [0x30, 0x35, 0x3c];
     for (let i = 0; i < d.length; i += 4) {
       const diff = Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]);
       if (diff > 30) model++;
       if (d[i + 1] > d[i] + 25 && d[i + 1] > d[i + 2] + 25) green++;
+      if (d[i + 2] > d[i] + 60) blue++;
     }
     const n = d.length / 4;
-    return { model: model / n, green: green / n };
+    return { model: model / n, green: green / n, blue: blue / n };
   }, png.toString('base64'));
 }
 
@@ -324,6 +326,36 @@ test("three.js's GLTFLoader loads the LoD chain with MSFT_lod", async () => {
   assert.equal(result.lod, 1);
   assert.equal(result.coverage.length, 2);
   assert.ok(result.used.includes('MSFT_lod'));
+});
+
+test('the Gestalt tab groups the facade and names the group under the pointer', async () => {
+  await page.selectOption('#sample-select', 'facade');
+  await page.waitForFunction(() => document.body.dataset.model === 'facade', null, { timeout: 20000 });
+  await page.click('.tabs button[data-tab="gestalt"]');
+  await page.waitForTimeout(300);
+  const before = await canvasStats();
+  await page.click('#gestalt-run');
+  await page.waitForFunction(() => document.body.dataset.groups && Number(document.body.dataset.groups) >= 1, null, { timeout: 60000 });
+  const summary = await page.textContent('#gestalt-summary');
+  assert.match(summary, /26 elements/);
+  const items = await page.$$eval('#gestalt-groups li', (lis) => lis.map((li) => li.textContent));
+  assert.ok(items.some((t) => /similarity: 24 elements \(window/.test(t)), items.join(' | '));
+  await page.waitForTimeout(500);
+  // The windows take the first group colour; nothing was that blue before.
+  await page.locator('#viewport canvas').screenshot({ path: join(shots, 'gestalt.png') });
+  const after = await canvasStats();
+  assert.ok(before.blue < 0.002, `blue before ${before.blue}`);
+  assert.ok(after.blue > 0.03, `blue after ${after.blue}`);
+  // Sweep the pointer until it rests on a window: the hover line names its group.
+  const box = await page.locator('#viewport canvas').boundingBox();
+  let found = '';
+  for (let y = 0.3; y <= 0.7 && !found; y += 0.05)
+    for (let x = 0.3; x <= 0.7 && !found; x += 0.04) {
+      await page.mouse.move(box.x + x * box.width, box.y + y * box.height);
+      found = await page.evaluate(() => (document.body.dataset.hoverGroup === 'similarity' ? document.getElementById('gestalt-hover').textContent : ''));
+    }
+  assert.match(found, /similarity: 24 elements/);
+  await page.screenshot({ path: join(shots, 'gestalt-hover.png') });
 });
 
 test('no script errors were logged', () => {

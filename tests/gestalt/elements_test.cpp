@@ -170,3 +170,26 @@ TEST(GestaltProximityGraph, RowOfCubesIsAChainOfEqualEdges) {
   bad.neighbours = 0;
   EXPECT_THROW(proximity_graph(el, bad), Error);
 }
+
+TEST(GestaltElements, IdsFollowTheFilesElementOrderWhateverTheTriangleOrder) {
+  Mesh s;
+  for (int i = 0; i < 3; ++i) {
+    Mesh b = make_box({float(2 * i), 0, 0}, {float(2 * i + 1), 1, 1});
+    b.element_ids.clear();
+    b.element_names = {"box_" + std::to_string(i)};
+    append(s, b);
+  }
+  // Reverse the triangle order (as a writer grouping triangles by material might).
+  Mesh r = s;
+  const size_t nt = s.triangle_count();
+  for (size_t t = 0; t < nt; ++t) {
+    for (int k = 0; k < 3; ++k) r.triangles[3 * t + k] = s.triangles[3 * (nt - 1 - t) + k];
+    r.element_ids[t] = s.element_ids[nt - 1 - t];
+  }
+  const std::vector<Element> el = scene_elements(r);
+  ASSERT_EQ(el.size(), 3u);
+  for (uint32_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(el[i].name, "box_" + std::to_string(i));
+    EXPECT_NEAR(el[i].centroid[0], 2 * i + 0.5, 1e-6);
+  }
+}

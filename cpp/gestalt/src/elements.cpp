@@ -78,15 +78,12 @@ std::vector<Element> scene_elements(const Mesh& scene, const ElementOptions& o) 
     }
   }
   if (used_elements > 1) {
-    std::map<uint32_t, size_t> index;
-    for (uint32_t t : with_area) {
-      const uint32_t e = scene.element_of(t);
-      auto [it, inserted] = index.emplace(e, groups.size());
-      if (inserted) {
-        groups.emplace_back();
-        names.push_back(e < scene.element_names.size() ? scene.element_names[e] : "element_" + std::to_string(e));
-      }
-      groups[it->second].push_back(t);
+    // In the file's element order (ids ascending), whatever order its triangles come in.
+    std::map<uint32_t, std::vector<uint32_t>> by_element;
+    for (uint32_t t : with_area) by_element[scene.element_of(t)].push_back(t);
+    for (auto& [e, tris] : by_element) {
+      groups.push_back(std::move(tris));
+      names.push_back(e < scene.element_names.size() ? scene.element_names[e] : "element_" + std::to_string(e));
     }
   } else {
     groups = connected_components(scene, with_area);
