@@ -25,6 +25,7 @@
 #include "formwerk/core/tree_generator.h"
 #include "formwerk/gestalt/evaluation.h"
 #include "formwerk/gestalt/grouping.h"
+#include "formwerk/gestalt/operators.h"
 #include "formwerk/gestalt/scenes.h"
 #include "formwerk/lod/baselines.h"
 #include "formwerk/lod/billboard_cloud.h"
@@ -85,6 +86,10 @@ Usage:
       --no-visibility                     no element visibility / group dominance weighting
       --truth T.json                      score the groups against {"groups": [{"name", "members"}]}:
                                           volume-weighted F1 (Eq. 5.14), groups matched one-to-one
+  formwerk abstract IN --group N -o OUT   abstract one of the groups `gestalt` finds (group ids as it reports):
+      --operator box|hull|summarize       embrace by a box along the group's axes or its convex hull, or
+                                          summarise a regularity group by fewer, wider exemplars
+      --count K --min-feature F           summarize: exemplars kept (default half), smallest gap (mesh units)
   formwerk gestalt-scene NAME -o OUT.glb  a built-in scene with ground truth: facade, temple, spiral_stair, city
       --truth T.json                      write its ground-truth groups
       --jitter F --drop F --seed S        move repeated elements by up to F x pitch, drop a fraction of them
@@ -494,6 +499,40 @@ int cmd_gestalt(int argc, char** argv) {
   return 0;
 }
 
+int cmd_abstract(int argc, char** argv) {
+  Args a = parse(argc, argv, 2, {"-o", "--group", "--operator", "--count", "--min-feature"}, {});
+  if (a.positional.size() != 1 || !a.options.count("-o") || !a.options.count("--group"))
+    throw Error("usage: formwerk abstract IN --group N -o OUT [--operator box|hull|summarize] [--count K] [--min-feature F]");
+  const std::string op = a.options.count("--operator") ? a.options["--operator"] : "box";
+  if (op != "box" && op != "hull" && op != "summarize") throw Error("--operator must be box, hull or summarize");
+  const double group = number_option(a, "--group", -1);
+  const double count = number_option(a, "--count", 0);
+  if (!(count >= 0 && count <= 1e6) || count != std::floor(count)) throw Error("--count must be a whole number >= 0");
+  progress("reading " + a.positional[0]);
+  const Mesh scene = read_mesh_file(a.positional[0]);
+  progress("grouping");
+  const gestalt::GroupingResult r = gestalt::group_elements(scene, {});
+  if (!(group >= 0 && group < double(r.groups.size())) || group != std::floor(group))
+    throw Error("--group must be one of the " + std::to_string(r.groups.size()) + " group ids (0.." + std::to_string(r.groups.size() - 1) + ")");
+  const gestalt::Group& g = r.groups[size_t(group)];
+  Mesh out;
+  if (op == "summarize") {
+    if (g.candidate < 0 || r.candidates[size_t(g.candidate)].type != gestalt::GroupType::regularity ||
+        r.candidates[size_t(g.candidate)].members != g.members)
+      throw Error("group " + std::to_string(size_t(group)) + " is not a whole regularity group; summarize needs one");
+    gestalt::SummarizeOptions so;
+    so.count = size_t(count);
+    so.min_feature = number_option(a, "--min-feature", 0);
+    out = gestalt::summarize(scene, r.elements, r.candidates[size_t(g.candidate)], so);
+  } else {
+    out = gestalt::embrace(scene, r.elements, g.members, op == "box" ? gestalt::EmbraceShape::box : gestalt::EmbraceShape::convex_hull);
+  }
+  write_mesh_file(out, a.options["-o"]);
+  std::printf("{\"operator\": \"%s\", \"group\": %zu, \"elements_before\": %zu, \"elements_after\": %zu, \"triangles\": %zu}\n",
+              op.c_str(), size_t(group), r.elements.size(), out.element_names.size(), out.triangle_count());
+  return 0;
+}
+
 int cmd_gestalt_scene(int argc, char** argv) {
   Args a = parse(argc, argv, 2, {"-o", "--truth", "--jitter", "--drop", "--seed"}, {});
   if (a.positional.size() != 1 || !a.options.count("-o"))
@@ -545,6 +584,7 @@ int main(int argc, char** argv) {
     if (cmd == "lod-eval") return cmd_lod_eval(argc, argv);
     if (cmd == "gestalt") return cmd_gestalt(argc, argv);
     if (cmd == "gestalt-scene") return cmd_gestalt_scene(argc, argv);
+    if (cmd == "abstract") return cmd_abstract(argc, argv);
     throw Error("unknown command '" + cmd + "' (see formwerk --help)");
   } catch (const Error& e) {
     std::cerr << "formwerk: " << e.what() << std::endl;

@@ -243,6 +243,25 @@ test('gestalt-scene writes a scene with ground truth that gestalt --truth scores
   assert.deepEqual(written.accuracy, r.accuracy);
 });
 
+test('abstract embraces or summarises a group that gestalt finds', () => {
+  const scene = join(dir, 'stair2.glb');
+  assert.equal(run('gestalt-scene', 'spiral_stair', '-o', scene).code, 0);
+  const g = json('gestalt', scene);
+  const regular = g.groups.find((grp) => grp.type === 'regularity' && grp.members.length === 24);
+  assert.ok(regular, JSON.stringify(g.groups.map((x) => [x.type, x.members.length])));
+  const summary = json('abstract', scene, '--group', `${regular.id}`, '--operator', 'summarize', '--count', '8', '-o', join(dir, 'stair-sum.glb'));
+  assert.equal(summary.elements_after, g.elements.length - 24 + 8);
+  const info = json('info', join(dir, 'stair-sum.glb'));
+  assert.equal(info.elements.length, summary.elements_after);
+  const hull = json('abstract', scene, '--group', `${regular.id}`, '--operator', 'hull', '-o', join(dir, 'stair-hull.glb'));
+  assert.equal(hull.elements_after, g.elements.length - 24 + 1);
+  assert.equal(json('info', join(dir, 'stair-hull.glb')).elements.at(-1).name, 'embraced');
+  const single = g.groups.find((grp) => grp.members.length === 1);
+  const bad = run('abstract', scene, '--group', `${single.id}`, '--operator', 'summarize', '-o', join(dir, 'x.glb'));
+  assert.equal(bad.code, 2);
+  assert.match(bad.err, /not a whole regularity group/);
+});
+
 test('bad input exits with code 2 and one line on stderr, never a crash', () => {
   const cases = [
     ['info', file('empty.obj', '')],
@@ -287,6 +306,9 @@ test('bad input exits with code 2 and one line on stderr, never a crash', () => 
     ['gestalt', join(dir, 'torus.obj'), '--truth', file('truth.json', '{"groups": [{"members": [5]}]}')],
     ['gestalt', join(dir, 'torus.obj'), '--truth', file('truth2.json', '{"groups": 3')],
     ['gestalt-scene', 'castle', '-o', join(dir, 'castle2.glb')],
+    ['abstract', join(dir, 'torus.obj'), '--group', '7', '-o', join(dir, 'a.glb')],
+    ['abstract', join(dir, 'torus.obj'), '--group', '0', '--operator', 'melt', '-o', join(dir, 'a.glb')],
+    ['abstract', join(dir, 'torus.obj'), '-o', join(dir, 'a.glb')],
     ['gestalt-scene', 'facade', '-o', join(dir, 'f.glb'), '--jitter', '2'],
   ];
   for (const args of cases) {

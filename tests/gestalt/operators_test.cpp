@@ -1,0 +1,98 @@
+#include "formwerk/gestalt/operators.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "formwerk/core/error.h"
+#include "formwerk/core/repair.h"
+#include "formwerk/core/samples.h"
+#include "formwerk/gestalt/proximity_graph.h"
+
+using namespace formwerk;
+using namespace formwerk::gestalt;
+
+namespace {
+// Six unit-width windows in a row (pitch 2) in front of a wall; elements 0-5 windows, 6 wall.
+Mesh row() {
+  Mesh s;
+  for (int i = 0; i < 6; ++i) append(s, make_box({float(2 * i), 0, 0}, {float(2 * i + 1), 1.5f, 0.2f}));
+  append(s, make_box({-1, -1, -0.5f}, {12, 3, -0.3f}));
+  return s;
+}
+double closed_volume(const Mesh& m, uint32_t element) {
+  double v = 0;
+  for (size_t t = 0; t < m.triangle_count(); ++t) {
+    if (m.element_of(t) != element) continue;
+    const float* a = &m.positions[3 * m.triangles[3 * t]];
+    const float* b = &m.positions[3 * m.triangles[3 * t + 1]];
+    const float* c = &m.positions[3 * m.triangles[3 * t + 2]];
+    v += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0;
+  }
+  return v;
+}
+Candidate row_candidate(const std::vector<Element>& el) {
+  for (const Candidate& c : candidate_groups(el, proximity_graph(el)))
+    if (c.type == GroupType::regularity && c.members == std::vector<uint32_t>{0, 1, 2, 3, 4, 5}) return c;
+  ADD_FAILURE() << "no regularity candidate for the row";
+  return {};
+}
+}  // namespace
+
+TEST(GestaltOperators, EmbracingBoxAndHullReplaceTheGroupByOneClosedShape) {
+  const Mesh s = row();
+  const std::vector<Element> el = scene_elements(s);
+  const std::vector<uint32_t> windows{0, 1, 2, 3, 4, 5};
+  for (EmbraceShape shape : {EmbraceShape::box, EmbraceShape::convex_hull}) {
+    const Mesh out = embrace(s, el, windows, shape);
+    check_consistent(out);
+    ASSERT_EQ(out.element_names.size(), 2u);  // the wall, then the embracing shape
+    EXPECT_EQ(out.element_names[0], el[6].name);
+    EXPECT_EQ(out.element_names[1], "embraced");
+    EXPECT_NEAR(closed_volume(out, 1), 11 * 1.5 * 0.2, 1e-3);  // outward-facing, closed
+    EXPECT_NEAR(closed_volume(out, 0), 13 * 4 * 0.2, 1e-3);    // the wall unchanged
+    const Bounds b = bounds(out, [&] {
+      std::vector<uint32_t> t;
+      for (size_t i = 0; i < out.triangle_count(); ++i)
+        if (out.element_of(i) == 1) t.push_back(uint32_t(i));
+      return t;
+    }());
+    EXPECT_NEAR(b.min[0], 0, 1e-4);
+    EXPECT_NEAR(b.max[0], 11, 1e-4);
+    EXPECT_TRUE(validate(out).closed);
+  }
+  EXPECT_THROW(embrace(s, el, {}, EmbraceShape::box), Error);
+  EXPECT_THROW(embrace(s, el, {99}, EmbraceShape::box), Error);
+}
+
+TEST(GestaltOperators, SummarizationKeepsTheRowsExtentWithFewerWiderExemplars) {
+  const Mesh s = row();
+  const std::vector<Element> el = scene_elements(s);
+  const Candidate g = row_candidate(el);
+  SummarizeOptions o;
+  o.count = 3;
+  const Mesh out = summarize(s, el, g, o);
+  check_consistent(out);
+  ASSERT_EQ(out.element_names.size(), 4u);  // wall + 3 exemplars
+  const std::vector<Element> after = scene_elements(out);
+  ASSERT_EQ(after.size(), 4u);
+  double lo = 1e300, hi = -1e300;
+  for (size_t i = 1; i < 4; ++i) {
+    EXPECT_TRUE(after[i].closed);
+    EXPECT_NEAR(after[i].bounds.max[0] - after[i].bounds.min[0], 2.0, 1e-4);  // 6 / 3 = twice as wide
+    EXPECT_NEAR(after[i].bounds.max[1] - after[i].bounds.min[1], 1.5, 1e-4);  // not taller
+    lo = std::min(lo, after[i].bounds.min[0]);
+    hi = std::max(hi, after[i].bounds.max[0]);
+  }
+  EXPECT_NEAR(lo, 0, 1e-4);   // the group's extent is kept
+  EXPECT_NEAR(hi, 11, 1e-4);
+  // A minimum feature size larger than the gaps 3 exemplars leave (2.5) keeps fewer.
+  o.min_feature = 3.0;
+  EXPECT_EQ(summarize(s, el, g, o).element_names.size(), 3u);  // wall + 2
+  o = {};
+  o.count = 6;
+  EXPECT_THROW(summarize(s, el, g, o), Error);
+  Candidate not_regular = g;
+  not_regular.type = GroupType::similarity;
+  EXPECT_THROW(summarize(s, el, not_regular, {}), Error);
+}
