@@ -448,7 +448,7 @@ int cmd_gestalt(int argc, char** argv) {
   const Mesh scene = read_mesh_file(a.positional[0]);
   gestalt::GroupingOptions o;
   const double k = number_option(a, "--neighbours", o.proximity.neighbours);
-  if (!(k >= 1 && k <= 64) || k != std::floor(k)) throw Error("--neighbours must be a whole number between 1 and 64");
+  if (k != std::floor(k) || !(std::fabs(k) < 1e6)) throw Error("--neighbours must be a whole number");
   o.proximity.neighbours = int(k);
   const double restarts = number_option(a, "--restarts", o.restarts);
   if (!(restarts >= 1 && restarts <= 20) || restarts != std::floor(restarts)) throw Error("--restarts must be a whole number between 1 and 20");

@@ -230,15 +230,10 @@ std::string group_elements(const MeshHandle& m, const std::string& options_json)
     o.candidates.similarity_threshold = option(j, "similarity", o.candidates.similarity_threshold);
     o.use_visibility = option(j, "visibility", o.use_visibility);
     o.visibility.views = option(j, "views", o.visibility.views);
-    if (o.proximity.neighbours < 1 || o.proximity.neighbours > 64) throw formwerk::Error("neighbours must be between 1 and 64");
     const formwerk::gestalt::GroupingResult r = formwerk::gestalt::group_elements(m.mesh(), o);
     std::string json = formwerk::gestalt::grouping_json(r, -1);
     if (option(j, "triangleGroups", false)) {
-      // Per triangle: the index of its group (-1: not part of any element), for colouring.
-      std::vector<int32_t> tg(m.mesh().triangle_count(), -1);
-      for (size_t g = 0; g < r.groups.size(); ++g)
-        for (uint32_t e : r.groups[g].members)
-          for (uint32_t t : r.elements[e].triangles) tg[t] = int32_t(g);
+      const std::vector<int32_t> tg = formwerk::gestalt::triangle_groups(r, m.mesh().triangle_count());
       json.pop_back();  // the closing brace
       json += ",\"triangle_groups\":" + nlohmann::json(tg).dump() + "}";
     }

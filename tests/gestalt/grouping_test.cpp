@@ -179,3 +179,15 @@ TEST(GestaltVisibility, TheOpenFaceOfAnEnclosedGridDominates) {
   bad.views = 0;
   EXPECT_THROW(measure_visibility(one, two, {both}, bad), Error);
 }
+
+TEST(GestaltGrouping, TriangleGroupsColourEveryElementsTriangles) {
+  const Mesh s = facade();
+  const GroupingResult r = group_elements(s);
+  const std::vector<int32_t> tg = triangle_groups(r, s.triangle_count());
+  ASSERT_EQ(tg.size(), s.triangle_count());
+  for (size_t g = 0; g < r.groups.size(); ++g)
+    for (uint32_t e : r.groups[g].members)
+      for (uint32_t t : r.elements[e].triangles) EXPECT_EQ(tg[t], int32_t(g));
+  for (int32_t x : tg) EXPECT_GE(x, 0);  // every box triangle has area
+  EXPECT_THROW(triangle_groups(r, 3), Error);
+}

@@ -8,7 +8,7 @@
 #include <unordered_set>
 
 #include "formwerk/core/error.h"
-#include "union_find.h"
+#include "formwerk/core/union_find.h"
 
 namespace formwerk {
 
@@ -93,10 +93,10 @@ ValidationReport validate(const Mesh& mesh) {
       ++e.count;
     }
   }
-  detail::UnionFind boundary(mesh.vertex_count());
+  UnionFind boundary(mesh.vertex_count());
   std::unordered_set<uint32_t> boundary_vertices;
   // Corner union-find: corners (t, i) around one vertex joined across manifold edges.
-  detail::UnionFind corners(3 * nt);
+  UnionFind corners(3 * nt);
   auto corner_of = [&](uint32_t t, uint32_t v) -> uint32_t {
     for (uint32_t i = 0; i < 3; ++i)
       if (w[mesh.triangles[3 * t + i]] == v) return 3 * t + i;
@@ -293,7 +293,7 @@ std::vector<uint32_t> triangle_vertices(const Mesh& mesh, const std::vector<uint
 
 std::vector<std::vector<uint32_t>> connected_components(const Mesh& mesh, const std::vector<uint32_t>& triangles) {
   const std::vector<uint32_t> w = exact_weld_map(mesh);
-  detail::UnionFind uf(mesh.vertex_count());
+  UnionFind uf(mesh.vertex_count());
   for (uint32_t t : triangles) {
     if (3 * size_t(t) + 2 >= mesh.triangles.size()) throw Error("a triangle index is out of range");
     uf.unite(w[mesh.triangles[3 * size_t(t)]], w[mesh.triangles[3 * size_t(t) + 1]]);
@@ -312,7 +312,7 @@ std::vector<std::vector<uint32_t>> connected_components(const Mesh& mesh, const 
 size_t segment_connected_components(Mesh& mesh, const std::string& prefix) {
   check_consistent(mesh);
   const std::vector<uint32_t> w = exact_weld_map(mesh);
-  detail::UnionFind uf(mesh.vertex_count());
+  UnionFind uf(mesh.vertex_count());
   const size_t nt = mesh.triangle_count();
   for (size_t t = 0; t < nt; ++t) {
     uf.unite(w[mesh.triangles[3 * t]], w[mesh.triangles[3 * t + 1]]);

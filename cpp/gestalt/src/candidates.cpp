@@ -17,6 +17,7 @@
 
 #include "formwerk/core/error.h"
 #include "formwerk/core/parallel.h"
+#include "formwerk/core/union_find.h"
 
 namespace formwerk::gestalt {
 
@@ -32,18 +33,6 @@ double angle(const Point3& a, const Point3& b) {
 // Angle between two undirected axes, in [0, pi/2].
 double axis_angle(const Point3& a, const Point3& b) { return std::acos(std::clamp(std::fabs(dot(a, b)), 0.0, 1.0)); }
 
-struct Dsu {
-  std::vector<uint32_t> parent;
-  explicit Dsu(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  uint32_t find(uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(uint32_t a, uint32_t b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 double variance(const std::vector<double>& v) {
   if (v.size() < 2) return 0;
@@ -117,6 +106,7 @@ void check_candidate_options(const CandidateOptions& o) {
       !(o.length_tolerance > 0 && o.length_tolerance < 1) || !(o.angle_tolerance > 0 && o.angle_tolerance < 1.6))
     throw Error("grouping thresholds out of range (tp > 0, 0 < ts <= 1, 0 < tl < 1, 0 < ta < pi/2)");
   if (o.min_regular < 3 || o.min_group < 2) throw Error("groups need at least 2 (regular: 3) elements");
+  if (!(o.max_turn >= 0 && o.max_turn <= 3.15)) throw Error("the largest turning angle must be in [0, pi] radians");
 }
 
 std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const ProximityGraph& g, const CandidateOptions& o,
@@ -139,11 +129,17 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
   if (!weights.empty()) {
     std::nth_element(weights.begin(), weights.begin() + long(weights.size() / 2), weights.end());
     const double limit = o.proximity_threshold * weights[weights.size() / 2];
-    Dsu dsu(n);
+    UnionFind sets(n);
     for (const ProximityEdge& e : g.edges)
-      if (e.hausdorff <= limit) dsu.unite(e.a, e.b);
-    std::vector<std::vector<uint32_t>> comp(n);
-    for (uint32_t i = 0; i < n; ++i) comp[dsu.find(i)].push_back(i);
+      if (e.hausdorff <= limit) sets.unite(e.a, e.b);
+    // Components in the order of their smallest element.
+    std::vector<std::vector<uint32_t>> comp;
+    std::map<uint32_t, size_t> index;
+    for (uint32_t i = 0; i < n; ++i) {
+      auto [it, fresh] = index.emplace(sets.find(i), comp.size());
+      if (fresh) comp.emplace_back();
+      comp[it->second].push_back(i);
+    }
     for (auto& c : comp)
       if (c.size() >= o.min_group && c.size() < n) {
         Candidate cand;
@@ -215,7 +211,7 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
   std::vector<Candidate> paths;
   std::vector<uint8_t> in_path(n, 0);
   std::vector<uint32_t> last_path;
-  const double max_turn = 0.8;  // radians: sharper turns (grid corners) are not one pattern
+  const double max_turn = o.max_turn;
   for (uint32_t start = 0; start < n; ++start)
     for (uint32_t second : nbr[start]) {
       if (!is_similar(start, second)) continue;

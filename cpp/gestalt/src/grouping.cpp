@@ -28,6 +28,8 @@ void check_options(const GroupingOptions& o) {
   if (!(o.base_label_cost >= 0) || !std::isfinite(o.base_label_cost)) throw Error("the base label cost must be >= 0");
   if (o.restarts < 1 || o.restarts > 20) throw Error("restarts must be between 1 and 20");
   check_candidate_options(o.candidates);
+  if (o.proximity.neighbours < 1 || o.proximity.neighbours > 64) throw Error("neighbours must be between 1 and 64 per element");
+  if (o.visibility.views < 1 || o.visibility.views > 2000) throw Error("visibility views must be between 1 and 2000");
 }
 
 }  // namespace
@@ -166,6 +168,17 @@ GroupingResult group_elements(const Mesh& scene, const GroupingOptions& o) {
   std::sort(r.groups.begin(), r.groups.end(), [](const Group& a, const Group& b) { return a.members[0] < b.members[0]; });
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+std::vector<int32_t> triangle_groups(const GroupingResult& r, size_t triangle_count) {
+  std::vector<int32_t> out(triangle_count, -1);
+  for (size_t g = 0; g < r.groups.size(); ++g)
+    for (uint32_t e : r.groups[g].members)
+      for (uint32_t t : r.elements.at(e).triangles) {
+        if (t >= triangle_count) throw Error("the grouping belongs to a larger scene");
+        out[t] = int32_t(g);
+      }
+  return out;
 }
 
 std::string grouping_json(const GroupingResult& r, int indent) {

@@ -22,7 +22,7 @@ double box_gap(const Bounds& a, const Bounds& b) {
 }  // namespace
 
 ProximityGraph proximity_graph(const std::vector<Element>& el, const ProximityOptions& o) {
-  if (o.neighbours < 1) throw Error("the proximity graph needs at least one neighbour per element");
+  if (o.neighbours < 1 || o.neighbours > 64) throw Error("neighbours must be between 1 and 64 per element");
   const size_t n = el.size(), k = size_t(o.neighbours);
   // Per element: candidates by box gap (a box gap is a lower bound of the sample gap), then the k
   // nearest by sample gap. A candidate whose box gap exceeds the k-th best sample gap found cannot

@@ -26,6 +26,9 @@ struct CandidateOptions {
   // ta: every turning angle is within this of the path's mean turning angle (radians; 5 degrees),
   // and the angle between consecutive elements' main axes within this of its mean.
   double angle_tolerance = 0.0873;
+  // Largest turning angle of a regular path (radians): sharper turns, such as the corners of a
+  // grid, do not continue one pattern.
+  double max_turn = 0.8;
   size_t min_regular = 3;  // elements of a regularity group, at least
   size_t min_group = 2;    // elements of a proximity or similarity group, at least
 };

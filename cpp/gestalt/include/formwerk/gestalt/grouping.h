@@ -66,6 +66,10 @@ LabelingProblem grouping_problem(const std::vector<Element>& elements, const Pro
                                  const std::vector<Candidate>& candidates, const GroupingOptions& options,
                                  const std::vector<double>& element_visibility = {});
 
+// Per triangle of the scene: the index into result.groups of its element's group, -1 for triangles
+// of no element (without area). For colouring a display of the scene.
+std::vector<int32_t> triangle_groups(const GroupingResult& result, size_t triangle_count);
+
 // The gestalt JSON of the CLI: elements, candidates, final groups and energy.
 std::string grouping_json(const GroupingResult& result, int indent = -1);
 

@@ -9,7 +9,7 @@
 namespace formwerk::gestalt {
 
 struct ProximityOptions {
-  int neighbours = 6;  // k: each element's nearest neighbours by gap (the graph keeps the union)
+  int neighbours = 6;  // k in [1, 64]: each element's nearest neighbours by gap (the graph keeps the union)
 };
 
 struct ProximityEdge {
@@ -26,7 +26,7 @@ struct ProximityGraph {
 
 // Neighbours are chosen by gap, not by Hausdorff distance (which size dominates: a wall beside a
 // window). Candidates are pre-selected by bounding-box gap. Deterministic. Throws
-// formwerk::Error for k < 1.
+// formwerk::Error for k outside [1, 64].
 ProximityGraph proximity_graph(const std::vector<Element>& elements, const ProximityOptions& options = {});
 
 }  // namespace formwerk::gestalt

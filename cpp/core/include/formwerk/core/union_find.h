@@ -1,13 +1,15 @@
-// Internal: disjoint-set forest with path halving and union by size.
+// Disjoint-set forest (union-find) with path halving and union by size.
 #pragma once
 #include <cstdint>
 #include <numeric>
+#include <utility>
 #include <vector>
 
-namespace formwerk::detail {
+namespace formwerk {
 
 class UnionFind {
  public:
+  // n singletons 0..n-1.
   explicit UnionFind(size_t n) : parent_(n), size_(n, 1) { std::iota(parent_.begin(), parent_.end(), 0u); }
   uint32_t find(uint32_t x) {
     while (parent_[x] != x) {
@@ -16,6 +18,7 @@ class UnionFind {
     }
     return x;
   }
+  // Joins the sets of a and b; false when they were one already.
   bool unite(uint32_t a, uint32_t b) {
     a = find(a);
     b = find(b);
@@ -31,4 +34,4 @@ class UnionFind {
   std::vector<uint32_t> size_;
 };
 
-}  // namespace formwerk::detail
+}  // namespace formwerk
