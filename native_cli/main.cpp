@@ -27,6 +27,7 @@
 #include "formwerk/gestalt/grouping.h"
 #include "formwerk/gestalt/operators.h"
 #include "formwerk/gestalt/scenes.h"
+#include "formwerk/gestalt/sketch.h"
 #include "formwerk/lod/baselines.h"
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
@@ -86,10 +87,21 @@ Usage:
       --no-visibility                     no element visibility / group dominance weighting
       --truth T.json                      score the groups against {"groups": [{"name", "members"}]}:
                                           volume-weighted F1 (Eq. 5.14), groups matched one-to-one
+  formwerk abstract IN --sketch S.json -o OUT   sketch-driven abstraction (thesis Sec. 5.5): strokes over a view
+                                          (S.json: width, height, camera, strokes of [x, y, t] points) pick
+                                          the group and the operator: closed/zig-zag = embrace, single
+                                          strokes = summarize (one exemplar per stroke set), both = base shape
+      --gallery N                         also write the next N-1 alternatives as OUT.alt2.glb ...
+      --report R.json                     stroke sets, ranked target groups (precision/recall/F1), gallery
+      --embrace box|hull|alpha            embracing shape (default hull)
   formwerk abstract IN --group N -o OUT   abstract one of the groups `gestalt` finds (group ids as it reports):
-      --operator box|hull|summarize       embrace by a box along the group's axes or its convex hull, or
-                                          summarise a regularity group by fewer, wider exemplars
+      --operator box|hull|alpha|summarize|base
+                                          embrace by a box along the group's axes, its convex hull or alpha
+                                          shape (--alpha R: ball radius, default the one-piece optimum);
+                                          summarise a regularity group by fewer, wider exemplars; or put a
+                                          plate under it with the elements as bas-relief (--relief F, 0.3)
       --count K --min-feature F           summarize: exemplars kept (default half), smallest gap (mesh units)
+      --no-visibility                     group without visibility weighting
   formwerk gestalt-scene NAME -o OUT.glb  a built-in scene with ground truth: facade, temple, spiral_stair, city
       --truth T.json                      write its ground-truth groups
       --jitter F --drop F --seed S        move repeated elements by up to F x pitch, drop a fraction of them
@@ -499,19 +511,73 @@ int cmd_gestalt(int argc, char** argv) {
   return 0;
 }
 
+gestalt::EmbraceShape embrace_shape_option(const std::string& name) {
+  if (name == "box") return gestalt::EmbraceShape::box;
+  if (name == "hull") return gestalt::EmbraceShape::convex_hull;
+  if (name == "alpha") return gestalt::EmbraceShape::alpha_shape;
+  throw Error("the embracing shape must be box, hull or alpha");
+}
+
+// OUT.glb -> OUT.alt2.glb (gallery alternatives).
+std::string alternative_path(const std::string& out, size_t i) {
+  const size_t dot = out.find_last_of('.');
+  const size_t slash = out.find_last_of('/');
+  const bool ext = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  return (ext ? out.substr(0, dot) : out) + ".alt" + std::to_string(i + 1) + (ext ? out.substr(dot) : "");
+}
+
 int cmd_abstract(int argc, char** argv) {
-  Args a = parse(argc, argv, 2, {"-o", "--group", "--operator", "--count", "--min-feature"}, {});
-  if (a.positional.size() != 1 || !a.options.count("-o") || !a.options.count("--group"))
-    throw Error("usage: formwerk abstract IN --group N -o OUT [--operator box|hull|summarize] [--count K] [--min-feature F]");
-  const std::string op = a.options.count("--operator") ? a.options["--operator"] : "box";
-  if (op != "box" && op != "hull" && op != "summarize") throw Error("--operator must be box, hull or summarize");
-  const double group = number_option(a, "--group", -1);
+  Args a = parse(argc, argv, 2,
+                 {"-o", "--group", "--operator", "--count", "--min-feature", "--sketch", "--gallery", "--embrace", "--relief",
+                  "--report", "--alpha"},
+                 {"--no-visibility"});
+  const char* usage =
+      "usage: formwerk abstract IN (--sketch S.json | --group N [--operator box|hull|alpha|summarize|base]) -o OUT";
+  if (a.positional.size() != 1 || !a.options.count("-o") || (a.options.count("--group") == a.options.count("--sketch")))
+    throw Error(usage);
   const double count = number_option(a, "--count", 0);
   if (!(count >= 0 && count <= 1e6) || count != std::floor(count)) throw Error("--count must be a whole number >= 0");
+  const double min_feature = number_option(a, "--min-feature", 0);
+  const double relief = number_option(a, "--relief", 0.3);
+  const double alpha = number_option(a, "--alpha", 0);
+  const gestalt::EmbraceShape shape = embrace_shape_option(a.options.count("--embrace") ? a.options["--embrace"] : "hull");
+  gestalt::Sketch sketch;
+  if (a.options.count("--sketch")) {
+    const std::vector<uint8_t> bytes = read_file_bytes(a.options["--sketch"]);
+    sketch = gestalt::parse_sketch(std::string(bytes.begin(), bytes.end()));
+  }
+  gestalt::GroupingOptions go;
+  go.use_visibility = !a.options.count("--no-visibility");
   progress("reading " + a.positional[0]);
   const Mesh scene = read_mesh_file(a.positional[0]);
   progress("grouping");
-  const gestalt::GroupingResult r = gestalt::group_elements(scene, {});
+  const gestalt::GroupingResult r = gestalt::group_elements(scene, go);
+  if (a.options.count("--sketch")) {
+    gestalt::SketchOptions so;
+    so.embrace_shape = shape;
+    so.min_feature = min_feature;
+    so.relief = relief;
+    const double gallery = number_option(a, "--gallery", 1);
+    if (!(gallery >= 1 && gallery <= 64) || gallery != std::floor(gallery)) throw Error("--gallery must be a whole number between 1 and 64");
+    so.gallery = size_t(gallery);
+    progress("reading the sketch");
+    const gestalt::SketchReading reading = gestalt::read_sketch(scene, r, sketch, so);
+    const std::vector<gestalt::SketchAbstraction> alts = gestalt::abstract_by_sketch(scene, r, sketch, go, so);
+    write_mesh_file(alts[0].mesh, a.options["-o"]);
+    for (size_t i = 1; i < alts.size(); ++i) write_mesh_file(alts[i].mesh, alternative_path(a.options["-o"], i));
+    const std::string json = gestalt::sketch_json(reading, alts, r);
+    if (a.options.count("--report")) write_file_atomically(a.options["--report"], std::vector<uint8_t>(json.begin(), json.end()));
+    std::printf("{\"operator\": \"%s\", \"candidate\": %u, \"type\": \"%s\", \"elements_before\": %zu, \"elements_after\": %zu, "
+                "\"triangles\": %zu, \"alternatives\": %zu}\n",
+                gestalt::sketch_operator_name(alts[0].op), alts[0].target.candidate,
+                gestalt::group_type_name(r.candidates[alts[0].target.candidate].type), r.elements.size(),
+                alts[0].mesh.element_names.size(), alts[0].mesh.triangle_count(), alts.size());
+    return 0;
+  }
+  const std::string op = a.options.count("--operator") ? a.options["--operator"] : "box";
+  if (op != "box" && op != "hull" && op != "alpha" && op != "summarize" && op != "base")
+    throw Error("--operator must be box, hull, alpha, summarize or base");
+  const double group = number_option(a, "--group", -1);
   if (!(group >= 0 && group < double(r.groups.size())) || group != std::floor(group))
     throw Error("--group must be one of the " + std::to_string(r.groups.size()) + " group ids (0.." + std::to_string(r.groups.size() - 1) + ")");
   const gestalt::Group& g = r.groups[size_t(group)];
@@ -522,10 +588,14 @@ int cmd_abstract(int argc, char** argv) {
       throw Error("group " + std::to_string(size_t(group)) + " is not a whole regularity group; summarize needs one");
     gestalt::SummarizeOptions so;
     so.count = size_t(count);
-    so.min_feature = number_option(a, "--min-feature", 0);
+    so.min_feature = min_feature;
     out = gestalt::summarize(scene, r.elements, r.candidates[size_t(g.candidate)], so);
+  } else if (op == "base") {
+    gestalt::BaseShapeOptions bo;
+    bo.relief = relief;
+    out = gestalt::substitute_base_shape(scene, r.elements, g.members, bo);
   } else {
-    out = gestalt::embrace(scene, r.elements, g.members, op == "box" ? gestalt::EmbraceShape::box : gestalt::EmbraceShape::convex_hull);
+    out = gestalt::embrace(scene, r.elements, g.members, embrace_shape_option(op), "embraced", alpha);
   }
   write_mesh_file(out, a.options["-o"]);
   std::printf("{\"operator\": \"%s\", \"group\": %zu, \"elements_before\": %zu, \"elements_after\": %zu, \"triangles\": %zu}\n",

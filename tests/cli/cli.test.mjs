@@ -262,6 +262,62 @@ test('abstract embraces or summarises a group that gestalt finds', () => {
   assert.match(bad.err, /not a whole regularity group/);
 });
 
+// A sketch over the facade's third window row (y 7..8.6, x 0..11), drawn in an orthographic
+// front view 16 units tall on an 800 x 600 canvas.
+function facadeSketch(strokes) {
+  return JSON.stringify({ width: 800, height: 600,
+    camera: { eye: [5.5, 7, 40], target: [5.5, 7, 0], up: [0, 1, 0], height_world: 16 }, strokes });
+}
+const px = (x, y, t) => [(x - 5.5) / (16 * 800 / 600) * 800 + 400, 300 - (y - 7) / 16 * 600, t];
+function loopStroke(x0, y0, x1, y1, t0) {
+  const c = [[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]], points = [];
+  for (let i = 0; i < 4; ++i)
+    for (let k = 0; k < 10; ++k)
+      points.push(px(c[i][0] + k / 10 * (c[i + 1][0] - c[i][0]), c[i][1] + k / 10 * (c[i + 1][1] - c[i][1]), t0 + (10 * i + k) * 0.02));
+  points.push(px(x0, y0, t0 + 0.8));
+  return { points };
+}
+const lineStroke = (x, t0) => ({ points: Array.from({ length: 11 }, (_, k) => px(x, 7.2 + 0.12 * k, t0 + 0.03 * k)) });
+
+test('abstract --sketch: a closed stroke embraces the window row, single strokes summarise it, both substitute a base shape', () => {
+  const scene = join(dir, 'facade-sketch.glb');
+  assert.equal(run('gestalt-scene', 'facade', '-o', scene).code, 0);
+  const cases = [
+    ['closed', [loopStroke(-0.3, 6.8, 11.3, 8.8, 0)], 'embrace', 26 - 6 + 1],
+    ['lines', [0.5, 6.5, 10.5].map((x, i) => lineStroke(x, 2 * i)), 'summarize', 26 - 6 + 3],
+    ['both', [loopStroke(-0.3, 6.8, 11.3, 8.8, 0), ...[0.5, 6.5, 10.5].map((x, i) => lineStroke(x, 3 + 2 * i))], 'base_shape', 26 - 6 + 1],
+  ];
+  for (const [name, strokes, operator, after] of cases) {
+    const out = join(dir, `facade-${name}.glb`), report = join(dir, `facade-${name}.json`);
+    const r = json('abstract', scene, '--sketch', file(`${name}-sketch.json`, facadeSketch(strokes)), '-o', out, '--report', report, '--gallery', '3');
+    assert.equal(r.operator, operator, name);
+    assert.equal(r.elements_after, after, name);
+    assert.equal(json('info', out).elements.length, after, name);
+    const rep = JSON.parse(readFileSync(report, 'utf8'));
+    assert.deepEqual(rep.gallery[0].members.map((m) => Math.floor(m)).length, 6, name);
+    assert.equal(rep.targets[0].type, 'regularity', name);
+    assert.ok(rep.targets[0].f1 > 0.3 && rep.targets[0].visible > 0.9, JSON.stringify(rep.targets[0]));
+    assert.equal(rep.stroke_sets.length, strokes.length);
+    for (let i = 1; i < rep.gallery.length; ++i) assert.ok(existsSync(out.replace('.glb', `.alt${i + 1}.glb`)));
+  }
+  // A sketch beside the model, or a broken sketch file, is a clear error.
+  const beside = run('abstract', scene, '--sketch', file('beside.json', facadeSketch([loopStroke(13.5, 0, 15.5, 2, 0)])), '-o', join(dir, 'x.glb'));
+  assert.equal(beside.code, 2);
+  assert.match(beside.err, /covers no visible group/);
+  const broken = run('abstract', scene, '--sketch', file('broken.json', '{"width": 800'), '-o', join(dir, 'x.glb'));
+  assert.equal(broken.code, 2);
+  assert.match(broken.err, /bad sketch/);
+  // The base-shape and alpha-shape operators by group id.
+  const g = json('gestalt', scene);
+  const rowGroup = g.groups.find((grp) => grp.type !== 'ungrouped' && grp.members.length >= 4);
+  assert.ok(rowGroup);
+  const base = json('abstract', scene, '--group', `${rowGroup.id}`, '--operator', 'base', '-o', join(dir, 'facade-base.glb'));
+  assert.equal(base.elements_after, 26 - rowGroup.members.length + 1);
+  assert.equal(json('info', join(dir, 'facade-base.glb')).elements.at(-1).name, 'base_shape');
+  const alpha = json('abstract', scene, '--group', `${rowGroup.id}`, '--operator', 'alpha', '-o', join(dir, 'facade-alpha.glb'));
+  assert.equal(alpha.elements_after, 26 - rowGroup.members.length + 1);
+});
+
 test('bad input exits with code 2 and one line on stderr, never a crash', () => {
   const cases = [
     ['info', file('empty.obj', '')],

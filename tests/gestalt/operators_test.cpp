@@ -96,3 +96,90 @@ TEST(GestaltOperators, SummarizationKeepsTheRowsExtentWithFewerWiderExemplars) {
   not_regular.type = GroupType::similarity;
   EXPECT_THROW(summarize(s, el, not_regular, {}), Error);
 }
+
+TEST(GestaltOperators, AlphaShapeEmbracesTheRowMoreTightlyThanItsHull) {
+  const Mesh s = row();
+  const std::vector<Element> el = scene_elements(s);
+  const std::vector<uint32_t> windows{0, 1, 2, 3, 4, 5};
+  const Mesh hull = embrace(s, el, windows, EmbraceShape::convex_hull);
+  const Mesh alpha = embrace(s, el, windows, EmbraceShape::alpha_shape);
+  check_consistent(alpha);
+  ASSERT_EQ(alpha.element_names.size(), 2u);
+  EXPECT_TRUE(validate(alpha).closed);
+  const double v = closed_volume(alpha, 1);
+  EXPECT_GE(v, 6 * 1.5 * 0.2 - 1e-3);                  // holds every window
+  EXPECT_LE(v, closed_volume(hull, 1) + 1e-3);         // inside the convex hull
+  // An L of cubes: the hull fills the corner between the arms, the alpha shape does not.
+  Mesh l;
+  for (int i = 0; i < 5; ++i) append(l, make_box({1.5f * float(i), 0, 0}, {1.5f * float(i) + 1, 1, 1}));
+  for (int j = 1; j < 5; ++j) append(l, make_box({0, 0, 1.5f * float(j)}, {1, 1, 1.5f * float(j) + 1}));
+  const std::vector<Element> lel = scene_elements(l);
+  std::vector<uint32_t> all(lel.size());
+  for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+  const Mesh la = embrace(l, lel, all, EmbraceShape::alpha_shape), lh = embrace(l, lel, all, EmbraceShape::convex_hull);
+  EXPECT_TRUE(validate(la).closed);
+  EXPECT_GE(closed_volume(la, 0), 9 - 1e-3);
+  EXPECT_LT(closed_volume(la, 0), 0.5 * closed_volume(lh, 0));
+  EXPECT_THROW(embrace(s, el, windows, EmbraceShape::alpha_shape, "embraced", -1), Error);
+}
+
+TEST(GestaltOperators, BaseShapeMergesTheMembersIntoAPlateAsBasRelief) {
+  const Mesh s = row();
+  const std::vector<Element> el = scene_elements(s);
+  const std::vector<uint32_t> windows{0, 1, 2, 3, 4, 5};
+  BaseShapeOptions o;
+  o.relief = 0.5;
+  const Mesh out = substitute_base_shape(s, el, windows, o);
+  check_consistent(out);
+  ASSERT_EQ(out.element_names.size(), 2u);  // the wall, then the plate with the relief
+  EXPECT_EQ(out.element_names[1], "base_shape");
+  EXPECT_TRUE(validate(out).closed);        // plate and window shells all closed
+  std::vector<uint32_t> tris;
+  for (size_t i = 0; i < out.triangle_count(); ++i)
+    if (out.element_of(i) == 1) tris.push_back(uint32_t(i));
+  const Bounds b = bounds(out, tris);
+  // In the windows' plane the plate covers their hull and no more (no margin).
+  EXPECT_NEAR(b.min[0], 0, 1e-4);
+  EXPECT_NEAR(b.max[0], 11, 1e-4);
+  EXPECT_NEAR(b.min[1], 0, 1e-4);
+  EXPECT_NEAR(b.max[1], 1.5, 1e-4);
+  // Depth: the plate sits behind the windows (towards the wall, which is behind them), its
+  // thickness 4% of the smaller in-plane extent; the windows keep half their depth of 0.2.
+  EXPECT_NEAR(b.min[2], -0.04 * 1.5, 1e-4);
+  EXPECT_NEAR(b.max[2], 0.1, 1e-4);
+  // Seen from behind the wall, the plate goes on the other side.
+  o.toward_viewer = {0, 0, -1};
+  const Bounds back = bounds(substitute_base_shape(s, el, windows, o), [&] {
+    std::vector<uint32_t> t;
+    const Mesh m = substitute_base_shape(s, el, windows, o);
+    for (size_t i = 0; i < m.triangle_count(); ++i)
+      if (m.element_of(i) == 1) t.push_back(uint32_t(i));
+    return t;
+  }());
+  EXPECT_NEAR(back.max[2], 0.2 + 0.04 * 1.5, 1e-4);
+  EXPECT_NEAR(back.min[2], 0.1, 1e-4);
+  o = {};
+  o.relief = 0;
+  EXPECT_THROW(substitute_base_shape(s, el, windows, o), Error);
+  EXPECT_THROW(substitute_base_shape(s, el, {0}, {}), Error);
+}
+
+TEST(GestaltOperators, SummarizationTakesTheExemplarWidthItIsGiven) {
+  const Mesh s = row();
+  const std::vector<Element> el = scene_elements(s);
+  const Candidate g = row_candidate(el);
+  SummarizeOptions o;
+  o.count = 3;
+  o.exemplar_scale = 1.5;
+  const std::vector<Element> after = scene_elements(summarize(s, el, g, o));
+  ASSERT_EQ(after.size(), 4u);
+  double lo = 1e300, hi = -1e300;
+  for (size_t i = 1; i < 4; ++i) {
+    EXPECT_NEAR(after[i].bounds.max[0] - after[i].bounds.min[0], 1.5, 1e-4);
+    lo = std::min(lo, after[i].bounds.min[0]), hi = std::max(hi, after[i].bounds.max[0]);
+  }
+  EXPECT_NEAR(lo, 0, 1e-4);  // spread over the same extent
+  EXPECT_NEAR(hi, 11, 1e-4);
+  o.exemplar_scale = 100;
+  EXPECT_THROW(summarize(s, el, g, o), Error);
+}

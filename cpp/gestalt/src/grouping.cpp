@@ -159,15 +159,80 @@ GroupingResult group_elements(const Mesh& scene, const GroupingOptions& o) {
     }
   }
   r.element_visibility = vis.empty() ? std::vector<double>(n, 0.0) : vis;
-  std::map<int32_t, std::vector<uint32_t>> by_label;
-  for (uint32_t p = 0; p < n; ++p) {
-    if (r.label[p] < 0) r.groups.push_back({GroupType::proximity, {p}, -1});
-    else by_label[r.label[p]].push_back(p);
-  }
-  for (auto& [c, members] : by_label) r.groups.push_back({r.candidates[size_t(c)].type, members, c});
-  std::sort(r.groups.begin(), r.groups.end(), [](const Group& a, const Group& b) { return a.members[0] < b.members[0]; });
+  r.groups = groups_of_labels(r.label, r.candidates);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+std::vector<Group> groups_of_labels(const std::vector<int32_t>& label, const std::vector<Candidate>& cands) {
+  std::vector<Group> groups;
+  std::map<int32_t, std::vector<uint32_t>> by_label;
+  for (uint32_t p = 0; p < label.size(); ++p) {
+    if (label[p] < 0) groups.push_back({GroupType::proximity, {p}, -1});
+    else if (size_t(label[p]) >= cands.size()) throw Error("a label refers to a candidate that does not exist");
+    else by_label[label[p]].push_back(p);
+  }
+  for (auto& [c, members] : by_label) groups.push_back({cands[size_t(c)].type, members, c});
+  std::sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) { return a.members[0] < b.members[0]; });
+  return groups;
+}
+
+Regrouping regroup_with_intent(const GroupingResult& r, uint32_t candidate, const GroupingOptions& o, double wc) {
+  if (candidate >= r.candidates.size()) throw Error("the intended group is not one of the candidates");
+  if (!(wc >= 0 && wc <= 1)) throw Error("the intent weight wc must be in [0, 1]");
+  const size_t n = r.elements.size();
+  if (r.label.size() != n) throw Error("the grouping is incomplete");
+  LabelingProblem pr = grouping_problem(r.elements, r.graph, r.candidates, o, r.element_visibility);
+  for (uint32_t p : r.candidates[candidate].members) {
+    double cheapest = LabelingProblem::kForbidden;
+    for (size_t l = 0; l < pr.labels; ++l)
+      if (l != candidate) cheapest = std::min(cheapest, pr.cost(p, l));
+    pr.cost(p, candidate) = wc * cheapest;  // Eq. 5.13 ("ungrouped" is always allowed: finite)
+  }
+  ExpansionOptions eo;
+  eo.max_cycles = o.max_cycles;
+  eo.initial.resize(n);
+  for (size_t p = 0; p < n; ++p) eo.initial[p] = r.label[p] < 0 ? uint32_t(pr.labels - 1) : uint32_t(r.label[p]);
+  Labeling lab = expand_labels(pr, eo);
+  Regrouping out;
+  auto all_won = [&] {
+    for (uint32_t p : r.candidates[candidate].members)
+      if (lab.label[p] != candidate) return false;
+    return true;
+  };
+  if (!all_won()) {
+    pr.label_cost[candidate] = 0;
+    eo.initial = lab.label;
+    lab = expand_labels(pr, eo);
+    out.intent = IntentForce::label_cost_waived;
+  }
+  if (!all_won()) {
+    // Visibility can leave the data costs of well-visible members near zero, so that smoothness
+    // towards their other groups outweighs any reweighting: then the members are held to the group.
+    eo.initial = lab.label;
+    for (uint32_t p : r.candidates[candidate].members) {
+      for (size_t l = 0; l < pr.labels; ++l)
+        if (l != candidate) pr.cost(p, l) = LabelingProblem::kForbidden;
+      eo.initial[p] = candidate;
+    }
+    lab = expand_labels(pr, eo);
+    out.intent = IntentForce::pinned;
+  }
+  out.label.assign(n, -1);
+  for (size_t p = 0; p < n; ++p)
+    if (lab.label[p] + 1 < pr.labels) out.label[p] = int32_t(lab.label[p]);
+  out.groups = groups_of_labels(out.label, r.candidates);
+  out.energy = lab.energy;
+  return out;
+}
+
+const char* intent_force_name(IntentForce f) {
+  switch (f) {
+    case IntentForce::reweighted: return "reweighted";
+    case IntentForce::label_cost_waived: return "label_cost_waived";
+    case IntentForce::pinned: return "pinned";
+  }
+  return "reweighted";
 }
 
 std::vector<int32_t> triangle_groups(const GroupingResult& r, size_t triangle_count) {

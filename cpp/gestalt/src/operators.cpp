@@ -1,7 +1,12 @@
 #include "formwerk/gestalt/operators.h"
 
+#include <CGAL/Alpha_shape_3.h>
+#include <CGAL/Alpha_shape_cell_base_3.h>
+#include <CGAL/Alpha_shape_vertex_base_3.h>
+#include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_2.h>
 #include <CGAL/convex_hull_3.h>
 
 #include <algorithm>
@@ -13,6 +18,8 @@
 namespace formwerk::gestalt {
 
 namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 Point3 sub(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 double dot(const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -98,8 +105,70 @@ std::vector<Point3> element_corners(const Mesh& scene, const Element& e, F f) {
 
 }  // namespace
 
+namespace {
+
+// The regularized alpha shape's boundary facets, oriented away from its interior cells.
+std::vector<Point3> alpha_shape_corners(const std::vector<Point3>& pts, double alpha) {
+  using Vb = CGAL::Alpha_shape_vertex_base_3<K>;
+  using Cb = CGAL::Alpha_shape_cell_base_3<K>;
+  using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
+  using Delaunay = CGAL::Delaunay_triangulation_3<K, Tds>;
+  using Shape = CGAL::Alpha_shape_3<Delaunay>;
+  std::vector<K::Point_3> cp;
+  for (const Point3& q : pts) cp.emplace_back(q[0], q[1], q[2]);
+  Shape shape(cp.begin(), cp.end(), 0, Shape::REGULARIZED);
+  if (shape.dimension() < 3) throw Error("the group has no volume to embrace with an alpha shape");
+  if (alpha > 0) {
+    shape.set_alpha(alpha * alpha);  // CGAL's alpha is the squared radius
+  } else {
+    auto optimal = shape.find_optimal_alpha(1);
+    if (optimal == shape.alpha_end()) throw Error("no alpha shape holds all of the group's points");
+    shape.set_alpha(*optimal);
+  }
+  std::vector<Shape::Facet> facets;
+  shape.get_alpha_shape_facets(std::back_inserter(facets), Shape::REGULAR);
+  std::vector<Point3> corners;
+  for (Shape::Facet f : facets) {
+    if (shape.classify(f.first) != Shape::INTERIOR) f = shape.mirror_facet(f);
+    const auto c = f.first;
+    const int i = f.second;
+    Point3 v[3];
+    for (int k = 0; k < 3; ++k) {
+      const K::Point_3& q = c->vertex((i + 1 + k) % 4)->point();
+      v[k] = {q.x(), q.y(), q.z()};
+    }
+    const K::Point_3& o = c->vertex(i)->point();
+    const Point3 away = sub(v[0], {o.x(), o.y(), o.z()});
+    if (dot(cross(sub(v[1], v[0]), sub(v[2], v[0])), away) < 0) std::swap(v[1], v[2]);
+    corners.insert(corners.end(), {v[0], v[1], v[2]});
+  }
+  if (corners.size() < 12) throw Error("the group's alpha shape has no volume");
+  return corners;
+}
+
+}  // namespace
+
+const char* embrace_shape_name(EmbraceShape shape) {
+  switch (shape) {
+    case EmbraceShape::box: return "box";
+    case EmbraceShape::convex_hull: return "hull";
+    case EmbraceShape::alpha_shape: return "alpha";
+  }
+  return "box";
+}
+
+namespace {
+// Signed volume of closed triangles given as corners (positive when they face outwards).
+double signed_volume(const std::vector<Point3>& c) {
+  double v = 0;
+  for (size_t i = 0; i + 2 < c.size(); i += 3) v += dot(c[i], cross(c[i + 1], c[i + 2])) / 6;
+  return v;
+}
+}  // namespace
+
 Mesh embrace(const Mesh& scene, const std::vector<Element>& el, const std::vector<uint32_t>& members, EmbraceShape shape,
-             const std::string& name) {
+             const std::string& name, double alpha) {
+  if (!(alpha >= 0) || !std::isfinite(alpha)) throw Error("the alpha radius must be >= 0");
   check_members(el, members);
   std::vector<Point3> pts;
   std::vector<uint32_t> tris;
@@ -130,8 +199,9 @@ Mesh embrace(const Mesh& scene, const std::vector<Element>& el, const std::vecto
       corners.insert(corners.end(), {corner(f[0]), corner(f[1]), corner(f[2])});
       corners.insert(corners.end(), {corner(f[0]), corner(f[2]), corner(f[3])});
     }
+  } else if (shape == EmbraceShape::alpha_shape) {
+    corners = alpha_shape_corners(pts, alpha);
   } else {
-    using K = CGAL::Exact_predicates_inexact_constructions_kernel;
     std::vector<K::Point_3> cp;
     for (const Point3& q : pts) cp.emplace_back(q[0], q[1], q[2]);
     CGAL::Surface_mesh<K::Point_3> hull;
@@ -185,9 +255,11 @@ Mesh summarize(const Mesh& scene, const std::vector<Element>& el, const Candidat
   }
   // k exemplars, scaled by m / k along the path, the first and last flush with the group's ends;
   // fewer while the gaps would fall below the minimum feature size.
+  if (!(o.exemplar_scale >= 0) || !std::isfinite(o.exemplar_scale) || o.exemplar_scale > double(m))
+    throw Error("the exemplar scale must be between 0 and the group's size");
   double scale = 0, pitch = 0;
   while (true) {
-    scale = double(m) / double(k);
+    scale = o.exemplar_scale > 0 ? o.exemplar_scale : double(m) / double(k);
     const double w = scale * width, span = length + width;  // centre of first to centre of last + one width
     pitch = (span - w) / double(k - 1);
     if (pitch - w < 0) {  // exemplars would overlap: shrink them to touch
@@ -215,6 +287,115 @@ Mesh summarize(const Mesh& scene, const std::vector<Element>& el, const Candidat
     });
     add_element(out, corners, e.name + "_summary_" + std::to_string(j), scene.material_of(e.triangles[0]));
   }
+  return out;
+}
+
+}  // namespace formwerk::gestalt
+
+namespace formwerk::gestalt {
+
+Mesh substitute_base_shape(const Mesh& scene, const std::vector<Element>& el, const std::vector<uint32_t>& members,
+                           const BaseShapeOptions& o, const std::string& name) {
+  check_members(el, members);
+  if (members.size() < 2) throw Error("base-shape substitution needs a group of at least 2 elements");
+  if (!(o.relief > 0 && o.relief <= 1)) throw Error("the relief factor must be in (0, 1]");
+  if (!(o.thickness >= 0) || !std::isfinite(o.thickness)) throw Error("the plate thickness must be >= 0");
+  if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw Error("the plate margin must be >= 0");
+  for (double c : o.toward_viewer)
+    if (!std::isfinite(c)) throw Error("the viewer direction must be finite");
+  std::vector<uint32_t> tris;
+  std::vector<Point3> pts;
+  std::vector<uint8_t> member(el.size(), 0);
+  for (uint32_t m : members) {
+    member[m] = 1;
+    tris.insert(tris.end(), el[m].triangles.begin(), el[m].triangles.end());
+    pts.insert(pts.end(), el[m].hull_points.begin(), el[m].hull_points.end());
+  }
+  const PcaResult p = surface_pca(scene, tris);
+  const Point3 u = p.axes[0], v = p.axes[1];
+  Point3 f = p.axes[2];
+  // The plate goes behind the members: away from the viewer, else towards the rest of the scene,
+  // else below.
+  double side = dot(o.toward_viewer, f);
+  if (side == 0) {
+    Point3 rest{0, 0, 0};
+    double area = 0;
+    for (const Element& e : el)
+      if (!member[e.id])
+        for (int c = 0; c < 3; ++c) rest[c] += e.area * e.centroid[c];
+    for (const Element& e : el)
+      if (!member[e.id]) area += e.area;
+    if (area > 0) {
+      for (double& c : rest) c /= area;
+      side = -dot(sub(rest, p.mean), f);
+    }
+    if (std::fabs(side) < 1e-12) side = f[1] != 0 ? f[1] : 1.0;
+  }
+  if (side < 0)
+    for (double& c : f) c = -c;
+  double hmin = 1e300, hmax = -1e300;
+  std::vector<K::Point_2> flat;
+  for (const Point3& q : pts) {
+    const Point3 d = sub(q, p.mean);
+    hmin = std::min(hmin, dot(d, f)), hmax = std::max(hmax, dot(d, f));
+    flat.emplace_back(dot(d, u), dot(d, v));
+  }
+  std::vector<K::Point_2> hull;
+  CGAL::convex_hull_2(flat.begin(), flat.end(), std::back_inserter(hull));
+  if (hull.size() < 3) throw Error("the group has no extent in its plane for a base shape");
+  // In-plane extent along the hull's own axes (for the default thickness).
+  double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+  for (const K::Point_2& q : hull) umin = std::min(umin, q.x()), umax = std::max(umax, q.x()), vmin = std::min(vmin, q.y()), vmax = std::max(vmax, q.y());
+  const double thickness = o.thickness > 0 ? o.thickness : 0.04 * std::min(umax - umin, vmax - vmin);
+  if (!(thickness > 0)) throw Error("the group has no extent in its plane for a base shape");
+  // The hull grown by the margin (each edge moved out by it; CGAL returns it counter-clockwise).
+  std::vector<std::array<double, 2>> poly;
+  const size_t h = hull.size();
+  for (size_t i = 0; i < h; ++i) {
+    const K::Point_2 &a = hull[(i + h - 1) % h], &b = hull[i], &c = hull[(i + 1) % h];
+    auto normal = [](const K::Point_2& x, const K::Point_2& y) {
+      const double dx = y.x() - x.x(), dy = y.y() - x.y(), l = std::hypot(dx, dy);
+      return std::array<double, 2>{dy / l, -dx / l};
+    };
+    const auto n1 = normal(a, b), n2 = normal(b, c);
+    const double k = o.margin / std::max(1e-6, 1 + n1[0] * n2[0] + n1[1] * n2[1]);
+    poly.push_back({b.x() + k * (n1[0] + n2[0]), b.y() + k * (n1[1] + n2[1])});
+  }
+  // The plate: its front slightly above the members' backs, so they sink into it.
+  const double depth = hmax - hmin;
+  const double front = hmin + 0.1 * o.relief * depth, back = hmin - thickness;
+  auto at = [&](const std::array<double, 2>& q, double hh) {
+    Point3 r;
+    for (int c = 0; c < 3; ++c) r[c] = p.mean[c] + q[0] * u[c] + q[1] * v[c] + hh * f[c];
+    return r;
+  };
+  std::vector<Point3> plate;
+  for (size_t i = 1; i + 1 < poly.size(); ++i) {
+    plate.insert(plate.end(), {at(poly[0], front), at(poly[i], front), at(poly[i + 1], front)});
+    plate.insert(plate.end(), {at(poly[0], back), at(poly[i + 1], back), at(poly[i], back)});
+  }
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const auto &a = poly[i], &b = poly[(i + 1) % poly.size()];
+    plate.insert(plate.end(), {at(a, back), at(b, back), at(b, front)});
+    plate.insert(plate.end(), {at(a, back), at(b, front), at(a, front)});
+  }
+  if (signed_volume(plate) < 0)
+    for (size_t i = 0; i + 2 < plate.size(); i += 3) std::swap(plate[i + 1], plate[i + 2]);
+  // The members as bas-relief: their height above the plate's back plane scaled by the relief.
+  std::vector<Point3> corners = plate;
+  for (uint32_t m : members) {
+    const std::vector<Point3> c = element_corners(scene, el[m], [&](const Point3& q) {
+      const double hh = dot(sub(q, p.mean), f);
+      const double target = hmin + o.relief * (hh - hmin);
+      Point3 r;
+      for (int k = 0; k < 3; ++k) r[k] = q[k] + (target - hh) * f[k];
+      return r;
+    });
+    corners.insert(corners.end(), c.begin(), c.end());
+  }
+  Mesh out = without(scene, el, members);
+  const uint32_t material = el[members[0]].triangles.empty() ? 0 : scene.material_of(el[members[0]].triangles[0]);
+  add_element(out, corners, name, material);
   return out;
 }
 

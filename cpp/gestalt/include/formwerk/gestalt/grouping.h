@@ -66,6 +66,28 @@ LabelingProblem grouping_problem(const std::vector<Element>& elements, const Pro
                                  const std::vector<Candidate>& candidates, const GroupingOptions& options,
                                  const std::vector<double>& element_visibility = {});
 
+// A new conjoining of an existing grouping's candidates in which one candidate is what the user
+// means (a sketch targets it): Eq. 5.13 sets each of its members' data cost for it to
+// intent_weight (wc) x the cheapest of that member's conflicting labels (the other candidates that
+// hold it, and "ungrouped"), so the group wins the graph cut. Should it still lose members, the cut
+// is repeated with its label cost waived, and then with its members held to it (visibility can
+// leave well-visible members' data costs near zero, so that smoothness outweighs any
+// reweighting). The rest of the scene is conjoined anew around it, from the grouping's labelling.
+// Throws formwerk::Error for a candidate out of range or wc outside [0, 1].
+enum class IntentForce { reweighted, label_cost_waived, pinned };
+const char* intent_force_name(IntentForce force);
+struct Regrouping {
+  std::vector<int32_t> label;  // per element: candidate index, -1 = ungrouped
+  std::vector<Group> groups;   // as GroupingResult::groups
+  double energy = 0;           // of the reweighted problem
+  IntentForce intent = IntentForce::reweighted;  // what it took for the group to win
+};
+Regrouping regroup_with_intent(const GroupingResult& grouping, uint32_t candidate, const GroupingOptions& options = {},
+                               double intent_weight = 0.2);
+
+// Groups (every element in one, singletons included, sorted by first member) of a labelling.
+std::vector<Group> groups_of_labels(const std::vector<int32_t>& label, const std::vector<Candidate>& candidates);
+
 // Per triangle of the scene: the index into result.groups of its element's group, -1 for triangles
 // of no element (without area). For colouring a display of the scene.
 std::vector<int32_t> triangle_groups(const GroupingResult& result, size_t triangle_count);

@@ -15,22 +15,45 @@ namespace formwerk::gestalt {
 enum class EmbraceShape {
   box,          // the members' bounding box along their common PCA axes
   convex_hull,  // the convex hull of the members
+  alpha_shape,  // the (regularized) alpha shape of the members' hull points and surface samples
 };
 
-// Embracing object: one closed shape around the members. Throws formwerk::Error for an empty or
-// out-of-range member list, or members without volume (all coplanar: no hull).
+// Embracing object: one closed shape around the members. alpha (alpha shapes only): the radius of
+// the empty balls that carve the shape, mesh units; 0 = the smallest radius that makes one solid
+// shape of all the points (CGAL's optimal alpha for one component). Throws formwerk::Error for an
+// empty or out-of-range member list, or members without volume (all coplanar: no hull).
 Mesh embrace(const Mesh& scene, const std::vector<Element>& elements, const std::vector<uint32_t>& members,
-             EmbraceShape shape, const std::string& name = "embraced");
+             EmbraceShape shape, const std::string& name = "embraced", double alpha = 0);
+const char* embrace_shape_name(EmbraceShape shape);
+
+struct BaseShapeOptions {
+  double relief = 0.3;     // the members keep this fraction of their depth above the plate (0, 1]
+  double thickness = 0;    // of the plate, mesh units; 0 = 4% of the plate's smaller in-plane extent
+  double margin = 0;       // the plate reaches this far beyond the members' hull, mesh units
+  // Unit direction towards the viewer (e.g. a sketch's camera): the plate goes behind the members.
+  // Zero = away from the rest of the scene (behind a facade's windows is the wall), or below.
+  Point3 toward_viewer{0, 0, 0};
+};
+
+// Base-shape substitution (Fig. 5.8 c): the plane of least spread of the members carries a plate
+// over their convex hull; the members are merged into it as a bas-relief (their depth above the
+// plate's front scaled by `relief`). The result is one element: the plate and every member as
+// closed shells where the members were closed. Throws formwerk::Error for an empty or
+// out-of-range member list, fewer than 2 members, absurd options, or members without extent.
+Mesh substitute_base_shape(const Mesh& scene, const std::vector<Element>& elements, const std::vector<uint32_t>& members,
+                           const BaseShapeOptions& options = {}, const std::string& name = "base_shape");
 
 struct SummarizeOptions {
   size_t count = 0;          // exemplars to keep; 0 = half of the group (at least 2)
   double min_feature = 0;    // mesh units: the gap between exemplars never falls below this
                              // (fewer exemplars are used instead), e.g. a printable feature size
+  double exemplar_scale = 0; // the exemplars' width along the path relative to a member's (a sketch
+                             // gives it); 0 = as wide as keeps the group's extent (count / size)
 };
 
 // Visual summarization of a regularity group: fewer exemplars spaced evenly along the group's
 // path, each a copy of the member nearest to its place, scaled along the path direction so the
-// group keeps its extent. Throws formwerk::Error for a group that is not a regularity group with a
+// group keeps its extent (or by exemplar_scale, spread over the same extent). Throws formwerk::Error for a group that is not a regularity group with a
 // path of at least 3 elements, or a count not below the group's size.
 Mesh summarize(const Mesh& scene, const std::vector<Element>& elements, const Candidate& group,
                const SummarizeOptions& options = {});
