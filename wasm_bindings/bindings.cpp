@@ -3,6 +3,7 @@
 #include <emscripten/bind.h>
 #include <emscripten/val.h>
 
+#include <chrono>
 #include <memory>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "formwerk/core/samples.h"
 #include "formwerk/core/tetrahedralize.h"
 #include "formwerk/gestalt/grouping.h"
+#include "formwerk/gestalt/sketch.h"
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
 
@@ -241,6 +243,81 @@ std::string group_elements(const MeshHandle& m, const std::string& options_json)
   });
 }
 
+// The alternatives of one sketch: the report JSON and one mesh per alternative (taken by JS).
+class SketchResultHandle {
+ public:
+  std::string report;
+  std::vector<std::unique_ptr<MeshHandle>> meshes;
+  std::string report_json() const { return report; }
+  size_t count() const { return meshes.size(); }
+  MeshHandle* take_mesh(size_t i) {
+    if (i >= meshes.size() || !meshes[i]) throw_js_error("no such alternative");
+    return meshes[i].release();
+  }
+};
+
+// A grouping kept for the interactions that follow it (sketches), over a copy of the scene.
+class GestaltHandle {
+ public:
+  GestaltHandle(const formwerk::Mesh& scene, const formwerk::gestalt::GroupingOptions& o)
+      : scene_(scene), options_(o), result_(formwerk::gestalt::group_elements(scene_, options_)) {}
+  std::string json(bool triangle_groups) const {
+    return guarded([&] {
+      std::string out = formwerk::gestalt::grouping_json(result_, -1);
+      if (triangle_groups) {
+        const std::vector<int32_t> tg = formwerk::gestalt::triangle_groups(result_, scene_.triangle_count());
+        out.pop_back();
+        out += ",\"triangle_groups\":" + nlohmann::json(tg).dump() + "}";
+      }
+      return out;
+    });
+  }
+  SketchResultHandle* abstract_sketch(const std::string& sketch_json, const std::string& options_json) const {
+    return guarded([&] {
+      const nlohmann::json j = parse_options(options_json);
+      formwerk::gestalt::SketchOptions o;
+      o.gallery = option<size_t>(j, "gallery", o.gallery);
+      o.intent_weight = option(j, "intentWeight", o.intent_weight);
+      o.min_feature = option(j, "minFeature", o.min_feature);
+      o.relief = option(j, "relief", o.relief);
+      const std::string shape = option<std::string>(j, "embrace", "hull");
+      if (shape == "box") o.embrace_shape = formwerk::gestalt::EmbraceShape::box;
+      else if (shape == "hull") o.embrace_shape = formwerk::gestalt::EmbraceShape::convex_hull;
+      else if (shape == "alpha") o.embrace_shape = formwerk::gestalt::EmbraceShape::alpha_shape;
+      else throw formwerk::Error("embrace must be 'box', 'hull' or 'alpha'");
+      const auto t0 = std::chrono::steady_clock::now();
+      const formwerk::gestalt::Sketch sketch = formwerk::gestalt::parse_sketch(sketch_json);
+      const formwerk::gestalt::SketchReading reading = formwerk::gestalt::read_sketch(scene_, result_, sketch, o);
+      std::vector<formwerk::gestalt::SketchAbstraction> alts = formwerk::gestalt::abstract_by_sketch(scene_, result_, sketch, options_, o);
+      auto* r = new SketchResultHandle;
+      r->report = formwerk::gestalt::sketch_json(reading, alts, result_);
+      r->report.pop_back();
+      while (!r->report.empty() && (r->report.back() == '\n' || r->report.back() == ' ')) r->report.pop_back();
+      r->report += ",\"seconds\":" + std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) + "}";
+      for (auto& a : alts) r->meshes.push_back(std::make_unique<MeshHandle>(std::move(a.mesh)));
+      return r;
+    });
+  }
+
+ private:
+  formwerk::Mesh scene_;
+  formwerk::gestalt::GroupingOptions options_;
+  formwerk::gestalt::GroupingResult result_;
+};
+
+GestaltHandle* gestalt_session(const MeshHandle& m, const std::string& options_json) {
+  return guarded([&] {
+    const nlohmann::json j = parse_options(options_json);
+    formwerk::gestalt::GroupingOptions o;
+    o.proximity.neighbours = option(j, "neighbours", o.proximity.neighbours);
+    o.restarts = option(j, "restarts", o.restarts);
+    o.candidates.similarity_threshold = option(j, "similarity", o.candidates.similarity_threshold);
+    o.use_visibility = option(j, "visibility", o.use_visibility);
+    o.visibility.views = option(j, "views", o.visibility.views);
+    return new GestaltHandle(m.mesh(), o);
+  });
+}
+
 // RGBA8 precision/recall picture (resolution x resolution) from the view direction (dx, dy, dz).
 val lod_overlay(const MeshHandle& reference, const MeshHandle& test, double dx, double dy, double dz, int resolution,
                 bool alpha) {
@@ -312,4 +389,12 @@ EMSCRIPTEN_BINDINGS(formwerk) {
   function("lodChainGlb", &lod_chain_glb);
   function("lodOverlay", &lod_overlay);
   function("groupElements", &group_elements);
+  class_<GestaltHandle>("GestaltSession")
+      .function("json", &GestaltHandle::json)
+      .function("abstractSketch", &GestaltHandle::abstract_sketch, allow_raw_pointers());
+  class_<SketchResultHandle>("SketchResult")
+      .function("report", &SketchResultHandle::report_json)
+      .function("count", &SketchResultHandle::count)
+      .function("takeMesh", &SketchResultHandle::take_mesh, allow_raw_pointers());
+  function("gestaltSession", &gestalt_session, allow_raw_pointers());
 }

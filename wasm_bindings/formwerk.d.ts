@@ -160,6 +160,50 @@ export interface Grouping {
   triangle_groups?: number[];
 }
 
+export interface SketchStroke {
+  /** [x, y, t]: canvas pixels (y down) and seconds; without t a stroke starts 1 s after the previous. */
+  points: ([number, number, number] | [number, number])[];
+}
+
+export interface Sketch {
+  width: number;
+  height: number;
+  /** Column-major 4x4 matrices (three.js matrixWorldInverse / projectionMatrix), or eye/target/up/fov. */
+  camera: { view: number[]; projection: number[] } | { eye: number[]; target: number[]; up?: number[]; fov?: number; height_world?: number; near?: number; far?: number };
+  strokes: SketchStroke[];
+}
+
+export interface SketchOptions {
+  /** Alternatives at most (4). */
+  gallery?: number;
+  embrace?: 'box' | 'hull' | 'alpha';
+  /** Base shape: depth the bas-relief keeps (0.3). */
+  relief?: number;
+  /** Summarization: smallest gap between exemplars, mesh units (0). */
+  minFeature?: number;
+  /** wc of Eq. 5.13 (0.2). */
+  intentWeight?: number;
+}
+
+export type SketchOperator = 'embrace' | 'summarize' | 'base_shape';
+
+export interface SketchReport {
+  operator: SketchOperator;
+  stroke_sets: { strokes: number[]; shape: 'line' | 'closed' | 'zigzag'; bounds: [number, number, number, number] }[];
+  targets: { candidate: number; type: GroupType; members: number; precision: number; recall: number; f1: number; visible: number; score: number; exemplar_sets: number }[];
+  gallery: { candidate: number; type: GroupType; operator: SketchOperator; score: number; members: number[]; elements: number; triangles: number;
+             intent: 'reweighted' | 'label_cost_waived' | 'pinned'; exemplars?: number; exemplar_scale?: number }[];
+  seconds: number;
+}
+
+export declare class GestaltSession {
+  private constructor();
+  grouping(triangleGroups?: boolean): Grouping;
+  /** Throws Error for a malformed sketch or one that covers no visible group. The meshes must be deleted. */
+  abstractSketch(sketch: Sketch, options?: SketchOptions): { report: SketchReport; meshes: FormwerkMesh[] };
+  delete(): void;
+}
+
 export declare class FormwerkMesh {
   private constructor();
   readonly vertexCount: number;
@@ -192,6 +236,8 @@ export declare class Formwerk {
              resolution?: number, mode?: 'alpha' | 'poly'): Uint8Array;
   /** Gestalt grouping of the mesh's elements (thesis chapter 5). Throws Error for an empty mesh or absurd options. */
   groupElements(mesh: FormwerkMesh, options?: GroupingOptions): Grouping;
+  /** The grouping kept for sketches; delete() it when done. */
+  gestaltSession(mesh: FormwerkMesh, options?: GroupingOptions): GestaltSession;
   /** Screen-coverage hints: one per level, finest first, decreasing in [0, 1]. */
   lodChainGLB(levels: FormwerkMesh[], screenCoverage: number[]): Uint8Array;
 }

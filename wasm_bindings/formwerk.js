@@ -81,6 +81,47 @@ export class FormwerkMesh {
   }
 }
 
+/**
+ * A Gestalt grouping kept for the interactions that follow it (sketches). Owns wasm memory: call
+ * `delete()` when the model changes.
+ */
+export class GestaltSession {
+  constructor(handle) {
+    this._h = handle;
+  }
+  _handle() {
+    if (!this._h) throw new Error('this Gestalt session has been deleted');
+    return this._h;
+  }
+  /** The grouping (as groupElements returns it); triangleGroups adds per-triangle group indices. */
+  grouping(triangleGroups = false) { return JSON.parse(this._handle().json(!!triangleGroups)); }
+  /**
+   * Sketch-driven abstraction (thesis Sec. 5.5): strokes in canvas pixels with times in seconds,
+   * the camera's view and projection matrices (column-major, as three.js's matrixWorldInverse and
+   * projectionMatrix). Returns the report (operator, stroke sets, ranked targets, gallery) and one
+   * mesh per alternative, best first; the caller deletes the meshes.
+   * @param {{width: number, height: number, camera: object, strokes: {points: number[][]}[]}} sketch
+   * @param {{gallery?: number, embrace?: 'box'|'hull'|'alpha', relief?: number, minFeature?: number, intentWeight?: number}} [options]
+   */
+  abstractSketch(sketch, options = {}) {
+    const r = this._handle().abstractSketch(JSON.stringify(sketch), JSON.stringify(options));
+    try {
+      const report = JSON.parse(r.report());
+      const meshes = [];
+      for (let i = 0; i < r.count(); ++i) meshes.push(new FormwerkMesh(r.takeMesh(i)));
+      return { report, meshes };
+    } finally {
+      r.delete();
+    }
+  }
+  delete() {
+    if (this._h) {
+      this._h.delete();
+      this._h = null;
+    }
+  }
+}
+
 export class Formwerk {
   constructor(module) {
     this.module = module;
@@ -138,6 +179,10 @@ export class Formwerk {
    */
   groupElements(mesh, options = {}) {
     return JSON.parse(this.module.groupElements(mesh._handle(), JSON.stringify(options)));
+  }
+  /** The same grouping kept as a session for sketches (same options); delete it when done. */
+  gestaltSession(mesh, options = {}) {
+    return new GestaltSession(this.module.gestaltSession(mesh._handle(), JSON.stringify(options)));
   }
   /**
    * Precision/recall picture of one orthographic view (thesis Fig. 3.3): RGBA8, light grey true

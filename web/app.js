@@ -27,12 +27,16 @@ const client = new WorkerClient(new URL('./worker.js', import.meta.url), {
     }
   },
 });
-// The model's source bytes are kept so that a cancelled (restarted) worker gets it back.
+// The model's source bytes are kept so that a cancelled (restarted) worker gets it back; after an
+// abstraction they are the edited model's GLB, so cancelling keeps the user's work (the undo
+// history, which lives in the worker, is lost).
 let currentSource = null; // {kind: 'sample', name} | {kind: 'file', name, bytes}
 
 $('cancel-button').addEventListener('click', async () => {
   client.restart();
   clearLods();  // the restarted worker no longer holds the levels
+  clearGestalt();  // nor the grouping, the gallery or the history
+  resetSketchState();
   if (currentSource) {
     try {
       await restoreSource(currentSource);
@@ -127,7 +131,7 @@ function buildModel(result) {
   return { mesh, faceElement: g.faceElement, faceTriangle: g.faceTriangle, index: g.indices, geometry: g, info: result.info, name: result.name, highlight: null };
 }
 
-function showModel(result) {
+function showModel(result, { keepView = false } = {}) {
   clearLods();
   clearGestalt();
   if (model) {
@@ -138,7 +142,8 @@ function showModel(result) {
   }
   model = buildModel(result);
   scene.add(model.mesh);
-  fitView();
+  if (!keepView) fitView();
+  document.body.dataset.elements = String(result.geometry.elementNames.length);
   renderInfo();
   $('model-name').textContent = result.name;
   document.body.dataset.model = result.name;
@@ -290,6 +295,7 @@ async function loadFile(file) {
     const result = await client.call('load', { bytes, name: file.name }, [bytes]);
     currentSource = { kind: 'file', name: file.name, bytes: keep };
     $('error').hidden = true;
+    resetSketchState();
     showModel(result);
   } catch (e) {
     if (!e.cancelled) showError(e.message);
@@ -300,6 +306,7 @@ async function loadSample(name) {
   try {
     const result = await client.call('sample', { name });
     currentSource = { kind: 'sample', name };
+    resetSketchState();
     showModel(result);
   } catch (e) {
     if (!e.cancelled) showError(e.message);
@@ -402,7 +409,9 @@ function describeGroup(result, i) {
   return `${g.type}: ${g.members.length} element${g.members.length > 1 ? 's' : ''} (${first}${g.members.length > 1 ? ', …' : ''})`;
 }
 
-$('gestalt-run').addEventListener('click', async () => {
+$('gestalt-run').addEventListener('click', () => runGrouping());
+
+async function runGrouping() {
   if (!model) return;
   clearGestalt();
   try {
@@ -426,10 +435,205 @@ $('gestalt-run').addEventListener('click', async () => {
       list.appendChild(li);
     });
     document.body.dataset.groups = String(multi);
+    $('gestalt-sketch-mode').disabled = false;
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+}
+
+// ---- sketching (thesis Sec. 5.5.2): strokes on an SVG layer over the view ---------------------------
+const sketchLayer = $('sketch-layer');
+let strokes = []; // [{points: [[x, y, t], ...], el}]
+let drawing = null;
+let sketching = false;
+
+function setSketchMode(on) {
+  sketching = on;
+  $('gestalt-sketch-mode').setAttribute('aria-pressed', String(on));
+  sketchLayer.toggleAttribute('hidden', !on);  // an SVG element has no `hidden` property
+  controls.enabled = !on;
+  document.body.dataset.sketchMode = on ? '1' : '';
+}
+function clearStrokes() {
+  strokes = [];
+  sketchLayer.textContent = '';
+  $('gestalt-sketch-apply').disabled = true;
+  $('gestalt-sketch-clear').disabled = true;
+}
+$('gestalt-sketch-mode').addEventListener('click', () => setSketchMode(!sketching));
+$('gestalt-sketch-clear').addEventListener('click', clearStrokes);
+sketchLayer.addEventListener('pointerdown', (e) => {
+  const r = sketchLayer.getBoundingClientRect();
+  const el = document.createElementNS('http://www.w3.org/2000/svg', 'polyline');
+  sketchLayer.appendChild(el);
+  drawing = { points: [], el };
+  sketchLayer.setPointerCapture(e.pointerId);
+  addPoint(e, r);
+});
+function addPoint(e, r) {
+  drawing.points.push([e.clientX - r.left, e.clientY - r.top, performance.now() / 1000]);
+  drawing.el.setAttribute('points', drawing.points.map((p) => `${p[0]},${p[1]}`).join(' '));
+}
+sketchLayer.addEventListener('pointermove', (e) => { if (drawing) addPoint(e, sketchLayer.getBoundingClientRect()); });
+sketchLayer.addEventListener('pointerup', () => {
+  if (!drawing) return;
+  if (drawing.points.length > 1) strokes.push(drawing);
+  else drawing.el.remove();
+  drawing = null;
+  $('gestalt-sketch-apply').disabled = strokes.length === 0;
+  $('gestalt-sketch-clear').disabled = strokes.length === 0;
+});
+window.addEventListener('keydown', (e) => {
+  if (e.target.closest?.('input, select, textarea')) return;
+  if (e.key === 'Enter' && sketching && strokes.length) interpretSketch();
+  else if ((e.ctrlKey || e.metaKey) && e.key.toLowerCase() === 'z') { e.preventDefault(); historyStep(e.shiftKey ? 'redo' : 'undo'); }
+  else if ((e.ctrlKey || e.metaKey) && e.key.toLowerCase() === 'y') { e.preventDefault(); historyStep('redo'); }
+});
+$('gestalt-sketch-apply').addEventListener('click', () => interpretSketch());
+
+// The sketch as the core reads it: canvas pixels of the view, its camera's matrices, timed strokes.
+function currentSketch() {
+  camera.updateMatrixWorld();
+  return {
+    width: Math.max(1, Math.round(viewport.clientWidth)),
+    height: Math.max(1, Math.round(viewport.clientHeight)),
+    camera: { view: Array.from(camera.matrixWorldInverse.elements), projection: Array.from(camera.projectionMatrix.elements) },
+    strokes: strokes.map((k) => ({ points: k.points })),
+  };
+}
+
+let galleryShots = null; // a small renderer for the gallery's thumbnails
+function thumbnail(result) {
+  if (!galleryShots) {
+    galleryShots = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    galleryShots.outputColorSpace = THREE.SRGBColorSpace;
+  }
+  const w = 280, h = Math.max(1, Math.round(280 * viewport.clientHeight / Math.max(1, viewport.clientWidth)));
+  galleryShots.setSize(w, h, false);
+  const m = buildModel(result);
+  const s = new THREE.Scene();
+  s.background = scene.background;
+  s.add(new THREE.HemisphereLight(0xf4f1ea, 0x4a4036, 1.1));
+  const light = sun.clone();
+  s.add(light, m.mesh);
+  galleryShots.render(s, camera);
+  const url = galleryShots.domElement.toDataURL('image/png');
+  m.mesh.geometry.dispose();
+  for (const mat of m.mesh.material) { mat.map?.dispose(); mat.dispose(); }
+  return url;
+}
+
+function clearGalleryView() {
+  $('gestalt-gallery').textContent = '';
+  $('gestalt-sketch-result').textContent = '';
+  document.body.dataset.gallery = '';
+}
+
+const OPERATOR_NAMES = { embrace: 'embraced', summarize: 'summarised', base_shape: 'base shape' };
+
+async function interpretSketch() {
+  if (!model || !strokes.length) return;
+  const sketch = currentSketch();
+  try {
+    const { report, alternatives } = await client.call('sketch', { sketch, options: { embrace: $('gestalt-embrace').value, gallery: 4 } });
+    clearGalleryView();
+    const sets = report.stroke_sets.map((k) => k.shape).join(', ');
+    $('gestalt-sketch-result').textContent = `${report.stroke_sets.length} stroke set${report.stroke_sets.length > 1 ? 's' : ''} (${sets}) → ` +
+      `${OPERATOR_NAMES[report.operator]}; ${alternatives.length} alternative${alternatives.length > 1 ? 's' : ''} (${(report.seconds * 1000).toFixed(0)} ms)`;
+    const box = $('gestalt-gallery');
+    alternatives.forEach((alt, i) => {
+      const g = report.gallery[i];
+      const b = document.createElement('button');
+      b.dataset.index = String(i);
+      b.title = `${g.type} group of ${g.members.length} elements, score ${g.score.toFixed(2)}`;
+      const img = document.createElement('img');
+      img.alt = `alternative ${i + 1}`;
+      img.src = thumbnail(alt);
+      const label = document.createElement('span');
+      label.textContent = `${i + 1}. ${g.type} ×${g.members.length} → ${g.elements} el.`;
+      b.append(img, label);
+      b.addEventListener('click', () => applyAlternative(i));
+      box.appendChild(b);
+    });
+    document.body.dataset.gallery = String(alternatives.length);
+    clearStrokes();
+    await applyAlternative(0);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);  // the strokes stay, to be redrawn or cleared
+  }
+}
+
+function showEdit(result) {
+  currentSource = { kind: 'file', name: `${(model?.name || 'model').replace(/\.[^.]+$/, '')}.glb`, bytes: result.glb.buffer.slice(0) };
+  showModel(result, { keepView: true });
+  $('gestalt-undo').disabled = result.history.undo === 0;
+  $('gestalt-redo').disabled = result.history.redo === 0;
+  document.body.dataset.history = `${result.history.undo}/${result.history.redo}`;
+  return runGrouping();
+}
+
+async function applyAlternative(index) {
+  try {
+    const result = await client.call('applyAlternative', { index });
+    document.querySelectorAll('#gestalt-gallery button').forEach((b) => b.classList.toggle('chosen', b.dataset.index === String(index)));
+    await showEdit(result);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+}
+
+async function historyStep(op) {
+  if ($(op === 'undo' ? 'gestalt-undo' : 'gestalt-redo').disabled) return;
+  try {
+    const result = await client.call(op);
+    document.querySelectorAll('#gestalt-gallery button.chosen').forEach((b) => b.classList.remove('chosen'));
+    await showEdit(result);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+}
+$('gestalt-undo').addEventListener('click', () => historyStep('undo'));
+$('gestalt-redo').addEventListener('click', () => historyStep('redo'));
+$('gestalt-export-stl').addEventListener('click', async () => {
+  if (!model) return;
+  try {
+    const base = model.name.replace(/\.[^.]+$/, '') || 'model';
+    const { bytes, fileName } = await client.call('export', { fileName: `${base}.stl` });
+    downloadBytes(bytes, fileName);
   } catch (e) {
     if (!e.cancelled) showError(e.message);
   }
 });
+
+// A new model (file or sample): no strokes, gallery or history.
+function resetSketchState() {
+  clearStrokes();
+  clearGalleryView();
+  setSketchMode(false);
+  $('gestalt-sketch-mode').disabled = true;
+  $('gestalt-undo').disabled = true;
+  $('gestalt-redo').disabled = true;
+  document.body.dataset.history = '0/0';
+}
+
+// For the browser tests: where a world point appears on the page (client pixels).
+window.formwerkView = {
+  project(x, y, z) {
+    camera.updateMatrixWorld();
+    const v = new THREE.Vector3(x, y, z).project(camera);
+    const r = renderer.domElement.getBoundingClientRect();
+    return { x: r.left + (v.x + 1) / 2 * r.width, y: r.top + (1 - v.y) / 2 * r.height };
+  },
+  // Look straight at the model's front (-z), its bounding box filling the view.
+  front() {
+    if (!model) return;
+    const box = model.mesh.geometry.boundingBox, c = box.getCenter(new THREE.Vector3()), size = box.getSize(new THREE.Vector3());
+    const dist = Math.max(size.x / camera.aspect, size.y) / 2 / Math.tan(THREE.MathUtils.degToRad(camera.fov / 2)) * 1.15 + size.z;
+    camera.position.set(c.x, c.y, box.max.z + dist);
+    controls.target.copy(c);
+    controls.update();
+  },
+};
 
 // Hover: the group under the pointer (Gestalt tab, after grouping).
 renderer.domElement.addEventListener('pointermove', (e) => {

@@ -10,6 +10,26 @@ const formwerkReady = createFormwerk();
 let current = null; // FormwerkMesh
 let currentName = '';
 let lodLevels = []; // FormwerkMesh per level of the current model, finest first
+let session = null; // GestaltSession of the current model (after 'gestalt')
+let gallery = []; // FormwerkMesh per alternative of the last sketch (one of them may be current)
+const undoStack = [], redoStack = []; // earlier / undone models (FormwerkMesh), newest last
+
+function owned(mesh) {
+  return mesh === current || undoStack.includes(mesh) || redoStack.includes(mesh);
+}
+function clearGallery() {
+  for (const m of gallery) if (!owned(m)) m.delete();
+  gallery = [];
+}
+function clearSession() {
+  session?.delete();
+  session = null;
+}
+function clearHistory() {
+  for (const m of [...undoStack, ...redoStack]) if (m !== current) m.delete();
+  undoStack.length = 0;
+  redoStack.length = 0;
+}
 
 function clearLevels() {
   for (const l of lodLevels) l.delete();
@@ -61,11 +81,34 @@ function geometryMessage(mesh, name) {
   return { value: { name, info, geometry }, transfer };
 }
 
+// A new model from a file or a sample: history, gallery and grouping start afresh.
 function replaceCurrent(mesh, name) {
   clearLevels();
-  if (current) current.delete();
+  clearSession();
+  const old = current;
+  current = null;
+  clearGallery();
+  clearHistory();
+  if (old) old.delete();
   current = mesh;
   currentName = name;
+}
+
+// The current model becomes `mesh` by an edit (an abstraction, undo, redo): no deletion, the caller
+// keeps the old one in the history.
+function editCurrent(mesh) {
+  clearLevels();
+  clearSession();
+  current = mesh;
+}
+
+function editMessage(counts) {
+  const msg = geometryMessage(current, currentName);
+  const glb = current.toGLB(); // the page keeps it: a cancelled (restarted) worker gets the edit back
+  msg.value.glb = glb;
+  msg.value.history = { undo: undoStack.length, redo: redoStack.length, ...counts };
+  msg.transfer.push(glb.buffer);
+  return msg;
 }
 
 const ops = {
@@ -153,10 +196,53 @@ const ops = {
     const fw = await formwerkReady;
     if (!current) throw new Error('there is no model to group');
     progress('finding Gestalt groups in ' + currentName);
-    const g = fw.groupElements(current, { visibility, triangleGroups: true });
+    clearSession();
+    session = fw.gestaltSession(current, { visibility });
+    const g = session.grouping(true);
     const triangleGroups = Int32Array.from(g.triangle_groups);
     delete g.triangle_groups;
     return { value: { ...g, triangleGroups }, transfer: [triangleGroups.buffer] };
+  },
+  // Sketch interpretation: the alternatives (gallery), best first, each as display geometry.
+  async sketch({ sketch, options }, progress) {
+    if (!session) throw new Error('find the groups first');
+    progress('interpreting the sketch');
+    const { report, meshes } = session.abstractSketch(sketch, options || {});
+    clearGallery();
+    gallery = meshes;
+    const alternatives = [], transfer = [];
+    for (const [i, m] of meshes.entries()) {
+      const msg = geometryMessage(m, `${currentName} (alternative ${i + 1})`);
+      alternatives.push(msg.value);
+      transfer.push(...msg.transfer);
+    }
+    return { value: { report, alternatives }, transfer };
+  },
+  // Makes alternative `index` of the last sketch the current model. Choosing another alternative
+  // of the same gallery replaces the first choice instead of stacking up.
+  async applyAlternative({ index }) {
+    const m = gallery[index];
+    if (!m) throw new Error('there is no such alternative; sketch again');
+    if (m === current) return editMessage({});
+    if (!gallery.includes(current)) {
+      undoStack.push(current);
+      for (const r of redoStack) if (!gallery.includes(r)) r.delete();
+      redoStack.length = 0;
+    }
+    editCurrent(m);
+    return editMessage({});
+  },
+  async undo() {
+    if (!undoStack.length) throw new Error('nothing to undo');
+    redoStack.push(current);
+    editCurrent(undoStack.pop());
+    return editMessage({});
+  },
+  async redo() {
+    if (!redoStack.length) throw new Error('nothing to redo');
+    undoStack.push(current);
+    editCurrent(redoStack.pop());
+    return editMessage({});
   },
   async tetrahedralize({ quality, maxVolume }, progress) {
     const fw = await formwerkReady;

@@ -358,6 +358,76 @@ test('the Gestalt tab groups the facade and names the group under the pointer', 
   await page.screenshot({ path: join(shots, 'gestalt-hover.png') });
 });
 
+// Fraction of pixels that differ clearly between two screenshots (PNG bytes) of the same size.
+async function pixelChange(a, b) {
+  return page.evaluate(async ([x, y]) => {
+    const load = async (b64) => {
+      const img = new Image();
+      img.src = 'data:image/png;base64,' + b64;
+      await img.decode();
+      const c = new OffscreenCanvas(img.width, img.height);
+      const g = c.getContext('2d');
+      g.drawImage(img, 0, 0);
+      return g.getImageData(0, 0, img.width, img.height).data;
+    };
+    const [p, q] = [await load(x), await load(y)];
+    let n = 0;
+    for (let i = 0; i < p.length; i += 4) if (Math.abs(p[i] - q[i]) + Math.abs(p[i + 1] - q[i + 1]) + Math.abs(p[i + 2] - q[i + 2]) > 40) n++;
+    return n / (p.length / 4);
+  }, [a.toString('base64'), b.toString('base64')]);
+}
+
+test('a closed stroke drawn over a window row embraces the row, with a gallery, undo and redo', async () => {
+  await page.selectOption('#sample-select', 'torus');
+  await page.waitForFunction(() => document.body.dataset.model === 'torus', null, { timeout: 20000 });
+  await page.selectOption('#sample-select', 'facade');
+  await page.waitForFunction(() => document.body.dataset.model === 'facade', null, { timeout: 20000 });
+  await page.click('.tabs button[data-tab="gestalt"]');
+  assert.equal(await page.getAttribute('#gestalt-sketch-mode', 'disabled'), '');  // no groups yet
+  await page.click('#gestalt-run');
+  await page.waitForFunction(() => Number(document.body.dataset.groups) >= 1, null, { timeout: 60000 });
+  await page.evaluate(() => window.formwerkView.front());
+  await page.waitForTimeout(300);
+  const before = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'gestalt-sketch-before.png') });
+  await page.click('#gestalt-sketch-mode');
+  // A loop around the second window row (windows y 1.45..2.1, x 0.35..5.65, front at z 0.62).
+  const corners = [[0.22, 1.34], [5.78, 1.34], [5.78, 2.21], [0.22, 2.21], [0.22, 1.36]];
+  const pts = [];
+  for (const [x, y] of corners) pts.push(await page.evaluate(([a, b]) => window.formwerkView.project(a, b, 0.62), [x, y]));
+  await page.mouse.move(pts[0].x, pts[0].y);
+  await page.mouse.down();
+  for (const p of pts.slice(1)) await page.mouse.move(p.x, p.y, { steps: 12 });
+  await page.mouse.up();
+  await page.screenshot({ path: join(shots, 'gestalt-sketch-stroke.png') });
+  assert.equal(await page.locator('#sketch-layer polyline').count(), 1);
+  await page.click('#gestalt-sketch-apply');
+  await page.waitForFunction(() => document.body.dataset.history === '1/0', null, { timeout: 60000 });
+  // The row's six windows became one embracing element: 26 - 6 + 1.
+  assert.equal(await page.evaluate(() => document.body.dataset.elements), '21');
+  assert.match(await page.textContent('#gestalt-sketch-result'), /1 stroke set \(closed\) → embraced/);
+  const alternatives = Number(await page.evaluate(() => document.body.dataset.gallery));
+  assert.ok(alternatives >= 1);
+  assert.equal(await page.locator('#gestalt-gallery img').count(), alternatives);
+  assert.equal(await page.locator('#sketch-layer polyline').count(), 0);  // the strokes were used
+  await page.waitForFunction(() => Number(document.body.dataset.groups) >= 1, null, { timeout: 60000 });  // regrouped
+  await page.click('#gestalt-sketch-mode');  // back to orbiting
+  await page.waitForTimeout(300);
+  const after = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'gestalt-sketch-after.png') });
+  await page.screenshot({ path: join(shots, 'gestalt-sketch-panel.png') });
+  const changed = await pixelChange(before, after);
+  assert.ok(changed > 0.005, `only ${changed} of the pixels changed`);
+  // Undo restores the 26 elements, redo the abstraction.
+  await page.click('#gestalt-undo');
+  await page.waitForFunction(() => document.body.dataset.history === '0/1', null, { timeout: 30000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.elements), '26');
+  await page.keyboard.press('Control+Shift+Z');
+  await page.waitForFunction(() => document.body.dataset.history === '1/0', null, { timeout: 30000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.elements), '21');
+  // The abstraction downloads as STL.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#gestalt-export-stl')]);
+  assert.match(download.suggestedFilename(), /\.stl$/);
+});
+
 test('no script errors were logged', () => {
   assert.deepEqual(consoleErrors, []);
 });

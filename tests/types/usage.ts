@@ -32,6 +32,15 @@ async function main(): Promise<void> {
   const firstGroup: number[] = grouping.groups[0].members;
   // @ts-expect-error visibility is a boolean
   fw.groupElements(mesh, { visibility: 'yes' });
+  const session = fw.gestaltSession(mesh, { restarts: 1 });
+  const sketched = session.abstractSketch({ width: 800, height: 600, camera: { eye: [0, 0, 5], target: [0, 0, 0], fov: 45 },
+    strokes: [{ points: [[10, 10, 0], [20, 20, 0.1]] }] }, { gallery: 2, embrace: 'alpha' });
+  const operator: 'embrace' | 'summarize' | 'base_shape' = sketched.report.operator;
+  for (const m of sketched.meshes) m.delete();
+  // @ts-expect-error embrace is 'box', 'hull' or 'alpha'
+  session.abstractSketch({ width: 1, height: 1, camera: { view: [], projection: [] }, strokes: [] }, { embrace: 'blob' });
+  session.delete();
+  void operator;
   lod.mesh.delete();
   mesh.delete();
   void [f1, chain, firstGroup];

@@ -147,6 +147,38 @@ test('billboard clouds and their evaluation through wasm', () => {
   tree.delete();
 });
 
+test('a sketch through wasm: a closed stroke around a window row of the facade sample embraces it', () => {
+  const facade = fw.sample('facade');
+  const session = fw.gestaltSession(facade);
+  const g = session.grouping(true);
+  assert.equal(g.triangle_groups.length, facade.triangleCount);
+  const names = g.elements.map((e) => e.name);
+  // Orthographic front view, 6 units tall, of the second window row (y 1.45..2.1, x 0.35..5.65).
+  const px = (x, y, t) => [(x - 3) / 8 * 800 + 400, 300 - (y - 2) / 6 * 600, t];
+  const corners = [[0.2, 1.3], [5.8, 1.3], [5.8, 2.25], [0.2, 2.25], [0.2, 1.3]];
+  const points = [];
+  for (let i = 0; i < 4; ++i)
+    for (let k = 0; k < 10; ++k)
+      points.push(px(corners[i][0] + k / 10 * (corners[i + 1][0] - corners[i][0]), corners[i][1] + k / 10 * (corners[i + 1][1] - corners[i][1]), 0.02 * (10 * i + k)));
+  points.push(px(0.2, 1.3, 0.8));
+  const sketch = { width: 800, height: 600, camera: { eye: [3, 2, 20], target: [3, 2, 0], up: [0, 1, 0], height_world: 6 }, strokes: [{ points }] };
+  const { report, meshes } = session.abstractSketch(sketch, { gallery: 2 });
+  assert.equal(report.operator, 'embrace');
+  assert.equal(report.stroke_sets[0].shape, 'closed');
+  const best = report.gallery[0];
+  assert.deepEqual(best.members.map((m) => names[m]).sort(), [0, 1, 2, 3, 4, 5].map((c) => `window_1_${c}`).sort());
+  assert.equal(meshes.length, report.gallery.length);
+  assert.equal(meshes[0].elementNames().length, names.length - 6 + 1);
+  assert.ok(meshes[0].elementNames().includes('embraced'));
+  assert.ok(report.seconds > 0);
+  for (const m of meshes) m.delete();
+  assert.throws(() => session.abstractSketch({ ...sketch, strokes: [] }), /no strokes/);
+  assert.throws(() => session.abstractSketch(sketch, { embrace: 'blob' }), /embrace/);
+  session.delete();
+  assert.throws(() => session.grouping(), /deleted/);
+  facade.delete();
+});
+
 test('Gestalt grouping through wasm matches the CLI and groups the facade windows', () => {
   const facade = fw.sample('facade');
   const g = fw.groupElements(facade);
