@@ -23,6 +23,7 @@
 #include "formwerk/core/samples.h"
 #include "formwerk/core/tetrahedralize.h"
 #include "formwerk/core/tree_generator.h"
+#include "formwerk/gestalt/abstraction.h"
 #include "formwerk/gestalt/evaluation.h"
 #include "formwerk/gestalt/grouping.h"
 #include "formwerk/gestalt/operators.h"
@@ -94,6 +95,15 @@ Usage:
       --gallery N                         also write the next N-1 alternatives as OUT.alt2.glb ...
       --report R.json                     stroke sets, ranked target groups (precision/recall/F1), gallery
       --embrace box|hull|alpha            embracing shape (default hull)
+  formwerk abstract IN --auto --target-elements N -o OUT
+                                          automatic abstraction (levels of detail, Sec. 5.7.2): groups are
+                                          embraced / summarised / put on a base plate, regrouping after each
+                                          step, until at most N elements remain; occluded rows keep fewer
+      --region IDS                        only these element ids (comma-separated; e.g. a lasso's)
+      --keep F                            a visible row keeps F of its elements (0.5), a hidden one F/2
+      --direction X,Y,Z                   (also for gestalt and --sketch) favour groups along this direction
+      --view CAMERA.json                  (also for gestalt and --sketch) view-dependent: visibility from this
+                                          camera (eye/target/up/fov or view/projection, optional aspect)
   formwerk abstract IN --group N -o OUT   abstract one of the groups `gestalt` finds (group ids as it reports):
       --operator box|hull|alpha|summarize|base
                                           embrace by a box along the group's axes, its convex hull or alpha
@@ -452,8 +462,31 @@ int cmd_lod_eval(int argc, char** argv) {
   return 0;
 }
 
+// --direction X,Y,Z and --view CAMERA.json, shared by gestalt and abstract.
+void grouping_view_options(Args& a, gestalt::GroupingOptions& o) {
+  if (a.options.count("--direction")) {
+    const std::string& t = a.options["--direction"];
+    double v[3];
+    char extra;
+    if (std::sscanf(t.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &extra) != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) ||
+        !std::isfinite(v[2]) || (v[0] == 0 && v[1] == 0 && v[2] == 0))
+      throw Error("--direction needs three numbers X,Y,Z, not all zero");
+    o.preferred_direction = {v[0], v[1], v[2]};
+  }
+  if (a.options.count("--view")) {
+    const std::vector<uint8_t> bytes = read_file_bytes(a.options["--view"]);
+    const std::string text(bytes.begin(), bytes.end());
+    double aspect = 1;
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (j.is_object() && j.contains("aspect") && j["aspect"].is_number()) aspect = j["aspect"].get<double>();
+    o.visibility.cameras = {gestalt::parse_camera(text, aspect)};
+    o.use_visibility = true;
+  }
+}
+
 int cmd_gestalt(int argc, char** argv) {
-  Args a = parse(argc, argv, 2, {"--groups-json", "--neighbours", "--restarts", "--similarity", "--truth"}, {"--no-visibility"});
+  Args a = parse(argc, argv, 2, {"--groups-json", "--neighbours", "--restarts", "--similarity", "--truth", "--direction", "--view"},
+                 {"--no-visibility"});
   if (a.positional.size() != 1)
     throw Error("usage: formwerk gestalt IN [--groups-json G.json] [--neighbours K] [--restarts N] [--similarity T]");
   progress("reading " + a.positional[0]);
@@ -467,6 +500,7 @@ int cmd_gestalt(int argc, char** argv) {
   o.restarts = int(restarts);
   o.candidates.similarity_threshold = number_option(a, "--similarity", o.candidates.similarity_threshold);
   o.use_visibility = !a.options.count("--no-visibility");
+  grouping_view_options(a, o);
   // Ground truth (read before the work, so a bad file fails fast).
   std::vector<std::vector<uint32_t>> truth;
   if (a.options.count("--truth")) {
@@ -529,12 +563,12 @@ std::string alternative_path(const std::string& out, size_t i) {
 int cmd_abstract(int argc, char** argv) {
   Args a = parse(argc, argv, 2,
                  {"-o", "--group", "--operator", "--count", "--min-feature", "--sketch", "--gallery", "--embrace", "--relief",
-                  "--report", "--alpha"},
-                 {"--no-visibility"});
+                  "--report", "--alpha", "--target-elements", "--region", "--keep", "--direction", "--view"},
+                 {"--no-visibility", "--auto"});
   const char* usage =
-      "usage: formwerk abstract IN (--sketch S.json | --group N [--operator box|hull|alpha|summarize|base]) -o OUT";
-  if (a.positional.size() != 1 || !a.options.count("-o") || (a.options.count("--group") == a.options.count("--sketch")))
-    throw Error(usage);
+      "usage: formwerk abstract IN (--sketch S.json | --auto --target-elements N | --group N [--operator box|hull|alpha|summarize|base]) -o OUT";
+  const int modes = int(a.options.count("--group") + a.options.count("--sketch") + a.options.count("--auto"));
+  if (a.positional.size() != 1 || !a.options.count("-o") || modes != 1) throw Error(usage);
   const double count = number_option(a, "--count", 0);
   if (!(count >= 0 && count <= 1e6) || count != std::floor(count)) throw Error("--count must be a whole number >= 0");
   const double min_feature = number_option(a, "--min-feature", 0);
@@ -548,8 +582,39 @@ int cmd_abstract(int argc, char** argv) {
   }
   gestalt::GroupingOptions go;
   go.use_visibility = !a.options.count("--no-visibility");
+  grouping_view_options(a, go);
   progress("reading " + a.positional[0]);
   const Mesh scene = read_mesh_file(a.positional[0]);
+  if (a.options.count("--auto")) {
+    gestalt::AutoAbstractionOptions ao;
+    const double target = number_option(a, "--target-elements", 0);
+    if (!(target >= 1 && target <= 1e9) || target != std::floor(target)) throw Error("--auto needs --target-elements N, a whole number >= 1");
+    ao.target_elements = size_t(target);
+    ao.keep = number_option(a, "--keep", ao.keep);
+    ao.embrace_shape = shape;
+    ao.min_feature = min_feature;
+    ao.relief = relief;
+    if (a.options.count("--region")) {
+      std::stringstream list(a.options["--region"]);
+      std::string item;
+      while (std::getline(list, item, ',')) {
+        char* end = nullptr;
+        const double v = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end || !(v >= 0 && v < 4e9) || v != std::floor(v)) throw Error("--region needs element ids like 0,4,7");
+        ao.region.push_back(uint32_t(v));
+      }
+    }
+    const gestalt::AutoAbstractionResult r = gestalt::auto_abstract(scene, go, ao, [](int step, size_t elements) {
+      progress("step " + std::to_string(step + 1) + ": " + std::to_string(elements) + " elements");
+      return true;
+    });
+    write_mesh_file(r.mesh, a.options["-o"]);
+    const std::string json = gestalt::auto_abstraction_json(r);
+    if (a.options.count("--report")) write_file_atomically(a.options["--report"], std::vector<uint8_t>(json.begin(), json.end()));
+    std::printf("{\"elements_before\": %zu, \"elements_after\": %zu, \"steps\": %zu, \"reached\": %s, \"seconds\": %.3f}\n",
+                r.elements_before, r.elements_after, r.steps.size(), r.reached ? "true" : "false", r.seconds);
+    return 0;
+  }
   progress("grouping");
   const gestalt::GroupingResult r = gestalt::group_elements(scene, go);
   if (a.options.count("--sketch")) {

@@ -222,17 +222,21 @@ std::string evaluate_lod(const MeshHandle& reference, const MeshHandle& test, co
   });
 }
 
+formwerk::gestalt::GroupingOptions grouping_options(const nlohmann::json& j) {
+  formwerk::gestalt::GroupingOptions o;
+  o.proximity.neighbours = option(j, "neighbours", o.proximity.neighbours);
+  o.restarts = option(j, "restarts", o.restarts);
+  o.candidates.similarity_threshold = option(j, "similarity", o.candidates.similarity_threshold);
+  o.use_visibility = option(j, "visibility", o.use_visibility);
+  o.visibility.views = option(j, "views", o.visibility.views);
+  return o;
+}
+
 // Gestalt grouping of a mesh's elements: the JSON of `formwerk gestalt`.
 std::string group_elements(const MeshHandle& m, const std::string& options_json) {
   return guarded([&] {
     const nlohmann::json j = parse_options(options_json);
-    formwerk::gestalt::GroupingOptions o;
-    o.proximity.neighbours = option(j, "neighbours", o.proximity.neighbours);
-    o.restarts = option(j, "restarts", o.restarts);
-    o.candidates.similarity_threshold = option(j, "similarity", o.candidates.similarity_threshold);
-    o.use_visibility = option(j, "visibility", o.use_visibility);
-    o.visibility.views = option(j, "views", o.visibility.views);
-    const formwerk::gestalt::GroupingResult r = formwerk::gestalt::group_elements(m.mesh(), o);
+    const formwerk::gestalt::GroupingResult r = formwerk::gestalt::group_elements(m.mesh(), grouping_options(j));
     std::string json = formwerk::gestalt::grouping_json(r, -1);
     if (option(j, "triangleGroups", false)) {
       const std::vector<int32_t> tg = formwerk::gestalt::triangle_groups(r, m.mesh().triangle_count());
@@ -308,13 +312,7 @@ class GestaltHandle {
 GestaltHandle* gestalt_session(const MeshHandle& m, const std::string& options_json) {
   return guarded([&] {
     const nlohmann::json j = parse_options(options_json);
-    formwerk::gestalt::GroupingOptions o;
-    o.proximity.neighbours = option(j, "neighbours", o.proximity.neighbours);
-    o.restarts = option(j, "restarts", o.restarts);
-    o.candidates.similarity_threshold = option(j, "similarity", o.candidates.similarity_threshold);
-    o.use_visibility = option(j, "visibility", o.use_visibility);
-    o.visibility.views = option(j, "views", o.visibility.views);
-    return new GestaltHandle(m.mesh(), o);
+    return new GestaltHandle(m.mesh(), grouping_options(j));
   });
 }
 

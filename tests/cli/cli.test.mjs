@@ -318,6 +318,40 @@ test('abstract --sketch: a closed stroke embraces the window row, single strokes
   assert.equal(alpha.elements_after, 26 - rowGroup.members.length + 1);
 });
 
+test('abstract --auto reaches a target element count; --direction turns the grid into rows or columns; --view measures from a camera', () => {
+  const facade = join(dir, 'facade-sample.glb');
+  assert.equal(run('sample', 'facade', '-o', facade).code, 0);
+  const out = join(dir, 'facade-auto.glb'), report = join(dir, 'facade-auto.json');
+  const r = json('abstract', facade, '--auto', '--target-elements', '10', '-o', out, '--report', report);
+  assert.equal(r.elements_before, 26);
+  assert.ok(r.reached && r.elements_after <= 10, JSON.stringify(r));
+  assert.equal(json('info', out).elements.length, r.elements_after);
+  const steps = JSON.parse(readFileSync(report, 'utf8')).steps;
+  assert.equal(steps.length, r.steps);
+  assert.equal(steps.at(-1).elements_after, r.elements_after);
+  // Favouring the vertical, the automatic abstraction works on columns: summarised, not embraced whole.
+  const v = json('abstract', facade, '--auto', '--target-elements', '20', '--direction', '0,1,0', '-o', join(dir, 'facade-auto-v.glb'), '--report', report);
+  const vsteps = JSON.parse(readFileSync(report, 'utf8')).steps;
+  assert.ok(v.reached);
+  assert.ok(vsteps.every((st) => st.type === 'regularity' && st.members.length === 4), JSON.stringify(vsteps));
+  const sizes = (g) => g.groups.filter((x) => x.members.length > 1).map((x) => x.members.length);
+  assert.deepEqual(sizes(json('gestalt', facade, '--direction', '0,1,0')), [4, 4, 4, 4, 4, 4]);
+  assert.deepEqual(sizes(json('gestalt', facade, '--direction', '1,0,0')), [6, 6, 6, 6]);
+  // View-dependent: from a camera that sees only the top-left window, every other window counts as hidden.
+  const cam = file('camera.json', JSON.stringify({ eye: [0.62, 3.77, 1.5], target: [0.62, 3.77, 0], fov: 20, aspect: 1 }));
+  const seen = json('gestalt', facade, '--view', cam);
+  assert.equal(seen.elements.length, 26);
+  const region = run('abstract', facade, '--auto', '--target-elements', '3', '--region', '1,2,x', '-o', join(dir, 'x.glb'));
+  assert.equal(region.code, 2);
+  assert.match(region.err, /--region/);
+  const dirBad = run('gestalt', facade, '--direction', '0,0,0');
+  assert.equal(dirBad.code, 2);
+  assert.match(dirBad.err, /--direction/);
+  const noTarget = run('abstract', facade, '--auto', '-o', join(dir, 'x.glb'));
+  assert.equal(noTarget.code, 2);
+  assert.match(noTarget.err, /--target-elements/);
+});
+
 test('bad input exits with code 2 and one line on stderr, never a crash', () => {
   const cases = [
     ['info', file('empty.obj', '')],

@@ -36,6 +36,17 @@ before(async () => {
       '--disable-background-networking', '--disable-component-update', '--disable-sync'],
   });
   page = context.pages()[0] || (await context.newPage());
+  // RGBA pixels of a base64 PNG, for the pixel checks below.
+  await page.addInitScript(() => {
+    window.decodePng = async (b64) => {
+      const img = new Image();
+      img.src = 'data:image/png;base64,' + b64;
+      await img.decode();
+      const g = new OffscreenCanvas(img.width, img.height).getContext('2d');
+      g.drawImage(img, 0, 0);
+      return g.getImageData(0, 0, img.width, img.height).data;
+    };
+  });
   page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
   page.on('pageerror', (e) => consoleErrors.push(String(e)));
 });
@@ -51,13 +62,7 @@ after(async () => {
 async function canvasStats() {
   const png = await page.locator('#viewport canvas').screenshot();
   return page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = 'data:image/png;base64,' + b64;
-    await img.decode();
-    const c = new OffscreenCanvas(img.width, img.height);
-    const g = c.getContext('2d');
-    g.drawImage(img, 0, 0);
-    const d = g.getImageData(0, 0, img.width, img.height).data;
+    const d = await window.decodePng(b64);
     let model = 0, green = 0, blue = 0;
     const bg = [0x30, 0x35, 0x3c];
     for (let i = 0; i < d.length; i += 4) {
@@ -361,16 +366,7 @@ test('the Gestalt tab groups the facade and names the group under the pointer', 
 // Fraction of pixels that differ clearly between two screenshots (PNG bytes) of the same size.
 async function pixelChange(a, b) {
   return page.evaluate(async ([x, y]) => {
-    const load = async (b64) => {
-      const img = new Image();
-      img.src = 'data:image/png;base64,' + b64;
-      await img.decode();
-      const c = new OffscreenCanvas(img.width, img.height);
-      const g = c.getContext('2d');
-      g.drawImage(img, 0, 0);
-      return g.getImageData(0, 0, img.width, img.height).data;
-    };
-    const [p, q] = [await load(x), await load(y)];
+    const [p, q] = [await window.decodePng(x), await window.decodePng(y)];
     let n = 0;
     for (let i = 0; i < p.length; i += 4) if (Math.abs(p[i] - q[i]) + Math.abs(p[i + 1] - q[i + 1]) + Math.abs(p[i + 2] - q[i + 2]) > 40) n++;
     return n / (p.length / 4);

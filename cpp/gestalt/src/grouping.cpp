@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/pca.h"
 
 namespace formwerk::gestalt {
 
@@ -30,9 +31,37 @@ void check_options(const GroupingOptions& o) {
   check_candidate_options(o.candidates);
   if (o.proximity.neighbours < 1 || o.proximity.neighbours > 64) throw Error("neighbours must be between 1 and 64 per element");
   if (o.visibility.views < 1 || o.visibility.views > 2000) throw Error("visibility views must be between 1 and 2000");
+  if (!(o.direction_weight >= 0 && o.direction_weight < 1)) throw Error("the direction weight must be in [0, 1)");
+  for (double x : o.preferred_direction)
+    if (!std::isfinite(x)) throw Error("the preferred direction must be finite");
 }
 
 }  // namespace
+
+Point3 group_direction(const std::vector<Element>& el, const Candidate& k) {
+  if (k.type == GroupType::regularity && k.ideal.size() >= 2) {
+    Point3 d{k.ideal.back()[0] - k.ideal.front()[0], k.ideal.back()[1] - k.ideal.front()[1], k.ideal.back()[2] - k.ideal.front()[2]};
+    const double l = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (l > 0) return {d[0] / l, d[1] / l, d[2] / l};
+  }
+  if (k.members.size() < 2) return {0, 0, 0};
+  std::vector<float> pts;
+  for (uint32_t m : k.members)
+    for (double c : el.at(m).centroid) pts.push_back(float(c));
+  const PcaResult p = pca(pts);
+  if (!(p.eigenvalues[0] > 0)) return {0, 0, 0};
+  return p.axes[0];
+}
+
+double group_linearity(const std::vector<Element>& el, const Candidate& k) {
+  if (k.type == GroupType::regularity) return std::fabs(k.mean_turn) < 0.05 ? 1.0 : 0.5;  // rows; spirals half
+  if (k.members.size() < 2) return 0;
+  std::vector<float> pts;
+  for (uint32_t m : k.members)
+    for (double c : el.at(m).centroid) pts.push_back(float(c));
+  const PcaResult p = pca(pts);
+  return p.eigenvalues[0] > 0 ? 1 - std::sqrt(std::max(0.0, p.eigenvalues[1]) / p.eigenvalues[0]) : 0.0;
+}
 
 LabelingProblem grouping_problem(const std::vector<Element>& el, const ProximityGraph& g, const std::vector<Candidate>& cands,
                                  const GroupingOptions& o, const std::vector<double>& vis) {
@@ -45,6 +74,11 @@ LabelingProblem grouping_problem(const std::vector<Element>& el, const Proximity
   pr.data.assign(n * L, LabelingProblem::kForbidden);
   pr.label_cost.assign(L, 0);
   const double median = median_hausdorff(g);
+  Point3 dir = o.preferred_direction;
+  const double dl = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+  const bool preferred = dl > 0;
+  if (preferred)
+    for (double& x : dir) x /= dl;
   const double ts = o.candidates.similarity_threshold;
   // Hausdorff distance between graph neighbours, for the proximity data cost.
   std::map<std::pair<uint32_t, uint32_t>, double> edge;
@@ -85,6 +119,15 @@ LabelingProblem grouping_problem(const std::vector<Element>& el, const Proximity
       pr.cost(p, c) = d;
     }
     pr.label_cost[c] = o.label_weight * (o.base_label_cost + k.label_cost) * (1 - std::clamp(k.dominance, 0.0, 1.0));
+    if (preferred) {
+      // Aligned, line-like groups cost less; across the direction, or without a direction (a
+      // grid, a cluster), more.
+      const Point3 d = group_direction(el, k);
+      const double a = (d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2]) * group_linearity(el, k);
+      const double f = std::max(0.05, 1 - o.direction_weight * (2 * a * a - 1));
+      for (uint32_t p : k.members) pr.cost(p, c) *= f;
+      pr.label_cost[c] *= f;
+    }
   }
   for (size_t p = 0; p < n; ++p) pr.cost(p, L - 1) = o.ungrouped_cost;
   // Eq. 5.12: an element's data costs weigh less the more visible it is.
@@ -100,6 +143,15 @@ LabelingProblem grouping_problem(const std::vector<Element>& el, const Proximity
   for (const ProximityEdge& e : g.edges) {
     double w = 1;
     if (dmax > dmin && dmin > 0) w = (1 / std::max(e.hausdorff, 1e-300) - 1 / dmax) / (1 / dmin - 1 / dmax);
+    if (preferred) {
+      // Neighbours side by side across the direction are cheap to separate.
+      const Point3 &ca = el[e.a].centroid, &cb = el[e.b].centroid;
+      const Point3 d{cb[0] - ca[0], cb[1] - ca[1], cb[2] - ca[2]};
+      const double l = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const double c = l > 0 ? (d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2]) / l : 1.0;
+      const double c2 = c * c;
+      w *= 1 - o.direction_weight * (1 - c2 * c2 * c2 * c2);  // cos^8: diagonals count as across
+    }
     pr.pairs.push_back({e.a, e.b, o.smoothness_weight * std::clamp(w, 0.0, 1.0)});
   }
   return pr;
@@ -147,6 +199,18 @@ GroupingResult group_elements(const Mesh& scene, const GroupingOptions& o) {
     const LabelingProblem pr = grouping_problem(r.elements, r.graph, cands, o, vis);
     ExpansionOptions eo;
     eo.max_cycles = o.max_cycles;
+    // Start from each element's cheapest label with the label's cost shared among the group's
+    // members: a single move cannot empty a large group whose members all prefer smaller ones.
+    eo.initial.assign(n, uint32_t(pr.labels - 1));
+    for (size_t p = 0; p < n; ++p) {
+      double best_cost = pr.cost(p, pr.labels - 1);
+      for (size_t c = 0; c < cands.size(); ++c) {
+        const double d = pr.cost(p, c);
+        if (!std::isfinite(d)) continue;
+        const double shared = d + pr.label_cost[c] / double(cands[c].members.size());
+        if (shared < best_cost) best_cost = shared, eo.initial[p] = uint32_t(c);
+      }
+    }
     const Labeling lab = expand_labels(pr, eo);
     if (lab.energy < best - 1e-12) {
       best = lab.energy;

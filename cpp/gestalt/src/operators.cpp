@@ -148,6 +148,15 @@ std::vector<Point3> alpha_shape_corners(const std::vector<Point3>& pts, double a
 
 }  // namespace
 
+const char* abstraction_operator_name(AbstractionOperator op) {
+  switch (op) {
+    case AbstractionOperator::embrace: return "embrace";
+    case AbstractionOperator::summarize: return "summarize";
+    case AbstractionOperator::base_shape: return "base_shape";
+  }
+  return "embrace";
+}
+
 const char* embrace_shape_name(EmbraceShape shape) {
   switch (shape) {
     case EmbraceShape::box: return "box";

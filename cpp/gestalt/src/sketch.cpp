@@ -275,15 +275,6 @@ const char* stroke_shape_name(StrokeShape s) {
   return "line";
 }
 
-const char* sketch_operator_name(SketchOperator op) {
-  switch (op) {
-    case SketchOperator::embrace: return "embrace";
-    case SketchOperator::summarize: return "summarize";
-    case SketchOperator::base_shape: return "base_shape";
-  }
-  return "embrace";
-}
-
 Camera parse_camera(const std::string& text, double aspect) {
   if (!(aspect > 0) || !std::isfinite(aspect)) throw Error("the camera needs a positive aspect ratio");
   try {

@@ -33,33 +33,63 @@ VisibilityMeter::VisibilityMeter(const Mesh& scene, const std::vector<Element>& 
       const double v[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
       area_vectors[e.id].push_back({0.5 * (u[1] * v[2] - u[2] * v[1]), 0.5 * (u[2] * v[0] - u[0] * v[2]), 0.5 * (u[0] * v[1] - u[1] * v[0])});
     }
-  directions_ = poisson_disk_sphere(SphereSamplingOptions{});
-  if (directions_.size() > size_t(o.views)) directions_.resize(size_t(o.views));
-  const size_t V = directions_.size();
   bounds_ = bounds(scene);
   radius_ = std::max(bounds_.diagonal() / 2, 1e-12);
   pixel_ = 2 * radius_ / o.resolution;  // orthographic_fit frames [-r, r] on both axes
+  std::vector<std::array<double, 3>> directions;
+  if (o.cameras.empty()) {
+    directions = poisson_disk_sphere(SphereSamplingOptions{});
+    if (directions.size() > size_t(o.views)) directions.resize(size_t(o.views));
+    for (const auto& d : directions) cameras_.push_back(Camera::orthographic_fit(bounds_, d));
+  } else {
+    if (o.cameras.size() > 2000) throw Error("visibility takes at most 2000 cameras");
+    for (const Camera& c : o.cameras)
+      for (int i = 0; i < 16; ++i)
+        if (!std::isfinite(c.view[size_t(i)]) || !std::isfinite(c.projection[size_t(i)])) throw Error("a visibility camera is not finite");
+    cameras_ = o.cameras;
+    fitted_ = false;
+  }
+  const size_t V = cameras_.size();
   visible_.assign(V * n, 0);
   alone_.assign(V * n, 0);
   std::vector<double> frac(V * n, -1.0);
   parallel_for(V, [&](size_t vi) {
-    const std::array<double, 3>& d = directions_[vi];
     RasterOptions ro;
     ro.width = ro.height = o.resolution;
     ro.alpha_test = false;
-    const RasterResult full = rasterize(scene, Camera::orthographic_fit(bounds_, d), ro);
+    const RasterResult full = rasterize(scene, cameras_[vi], ro);
     double* visible = &visible_[vi * n];
     double* alone = &alone_[vi * n];
     for (int32_t t : full.triangle_id)
       if (t >= 0 && tri_elem[size_t(t)] >= 0) visible[tri_elem[size_t(t)]] += 1;
+    const Mat4 clip = multiply(cameras_[vi].projection, cameras_[vi].view);
     for (size_t e = 0; e < n; ++e) {
       double s = 0;
-      for (const Point3& a : area_vectors[e]) s += std::fabs(a[0] * d[0] + a[1] * d[1] + a[2] * d[2]);
-      alone[e] = (el[e].closed ? 0.5 : 1.0) * s / (pixel_ * pixel_);
+      if (fitted_) {
+        const std::array<double, 3>& d = directions[vi];
+        for (const Point3& a : area_vectors[e]) s += std::fabs(a[0] * d[0] + a[1] * d[1] + a[2] * d[2]);
+        s /= pixel_ * pixel_;
+      } else {
+        // Any camera: the faces' projected areas in pixels (faces reaching behind the eye skipped).
+        for (uint32_t t : el[e].triangles) {
+          double q[3][2];
+          bool ok = true;
+          for (int k = 0; k < 3 && ok; ++k) {
+            const float* p = &scene.positions[3 * size_t(scene.triangles[3 * size_t(t) + size_t(k)])];
+            const std::array<double, 4> c = transform(clip, {p[0], p[1], p[2], 1.0});
+            ok = c[3] > 1e-12;
+            q[k][0] = (c[0] / c[3] + 1) / 2 * o.resolution, q[k][1] = (c[1] / c[3] + 1) / 2 * o.resolution;
+          }
+          if (ok) s += std::fabs((q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[2][0] - q[0][0]) * (q[1][1] - q[0][1])) / 2;
+        }
+      }
+      alone[e] = (el[e].closed ? 0.5 : 1.0) * s;
       if (alone[e] >= 0.5) frac[vi * n + e] = std::min(1.0, visible[e] / alone[e]);
     }
   });
-  element_.assign(n, 1.0);
+  // An element no view shows at all: fully visible by default among directions around the scene
+  // (too small to measure), not visible for given cameras (outside their view).
+  element_.assign(n, fitted_ ? 1.0 : 0.0);
   for (size_t e = 0; e < n; ++e) {
     double s = 0;
     size_t count = 0;
@@ -71,7 +101,7 @@ VisibilityMeter::VisibilityMeter(const Mesh& scene, const std::vector<Element>& 
 
 std::vector<double> VisibilityMeter::dominance(const std::vector<Candidate>& cands) const {
   const std::vector<Element>& el = elements_;
-  const size_t n = el.size(), V = directions_.size();
+  const size_t n = el.size(), V = cameras_.size();
   for (const Candidate& c : cands)
     for (uint32_t m : c.members)
       if (m >= n) throw Error("a candidate refers to an element that does not exist");
@@ -90,13 +120,26 @@ std::vector<double> VisibilityMeter::dominance(const std::vector<Candidate>& can
   const int R = options_.resolution;
   std::vector<double> tau(V * cands.size(), 0.0);
   parallel_for(V, [&](size_t vi) {
-    const Camera cam = Camera::orthographic_fit(bounds_, directions_[vi]);
+    const Camera& cam = cameras_[vi];
     const double* visible = &visible_[vi * n];
     const double* alone = &alone_[vi * n];
     for (size_t c = 0; c < cands.size(); ++c) {
       const Candidate& k = cands[c];
       const Bounds& gb = group_bounds[c];
       if (gb.empty) continue;
+      if (!fitted_) {
+        // Any camera: the group rendered alone in the full view.
+        RasterOptions fo;
+        fo.width = fo.height = R;
+        fo.alpha_test = false;
+        const double area = double(rasterize(group_mesh[c], cam, fo).covered_pixels());
+        double sum_alone = 0, shown = 0;
+        for (uint32_t m : k.members) sum_alone += alone[m], shown += visible[m];
+        const double rho = sum_alone > 0 ? std::min(1.0, area / sum_alone) : 0.0;
+        const double sigma = area > 0 ? std::min(1.0, shown / area) : 0.0;
+        tau[vi * cands.size() + c] = rho * sigma;
+        continue;
+      }
       // The group's pixel rectangle in this view (its bounds' corners in eye space): the group is
       // rendered alone into that window at the scene render's pixel size.
       double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;

@@ -29,6 +29,15 @@ struct GroupingOptions {
   // Visibility (Eq. 5.12): data costs x (1 - A(p)), label costs x (1 - tau-bar). Off: both factors 1.
   bool use_visibility = true;
   VisibilityOptions visibility;
+  // A user direction (Fig. 5.22; need not be unit length; zero = none): a group whose main
+  // direction (a regular path's, else its members' principal axis) makes the angle theta with it
+  // has its data and label costs scaled by 1 - direction_weight x (2 a^2 - 1), a = cos(theta) x
+  // its linearity (1 for a straight row, 1 - sqrt(l1 / l0) of its members' centroids otherwise),
+  // at least 0.05: aligned rows win their conflicts, groups across it or without a direction lose.
+  // The smoothness between neighbours side by side across the direction is scaled by
+  // 1 - direction_weight x (1 - cos^8) of their offset's angle with it (diagonals count as across).
+  Point3 preferred_direction{0, 0, 0};
+  double direction_weight = 0.9;  // in [0, 1)
   int restarts = 3;               // threshold sets tried: 1, then x0.9 and x1.1 alternately
   int max_cycles = 30;            // alpha-expansion sweeps
   // Scenes with more elements are refused (the similarity and neighbour searches are quadratic):
@@ -57,6 +66,14 @@ struct GroupingResult {
 // Elements, proximity graph, candidates and their conjoining. Throws formwerk::Error for an empty
 // scene, one with more than max_elements elements, or absurd options.
 GroupingResult group_elements(const Mesh& scene, const GroupingOptions& options = {});
+
+// The main direction of a candidate: a regular path's first-to-last direction, else the principal
+// axis of its members' centroids (unit length; zero for a single element).
+Point3 group_direction(const std::vector<Element>& elements, const Candidate& candidate);
+
+// How line-like a candidate is, in [0, 1]: 1 for a straight regular row (0.5 for a turning one),
+// else 1 - sqrt(l1 / l0) of its members' centroids.
+double group_linearity(const std::vector<Element>& elements, const Candidate& candidate);
 
 // The labeling problem for given elements, graph and candidates (label i < candidates.size() is
 // candidate i, the last label is "ungrouped"); exposed for tests and for reweighting by sketches.

@@ -12,6 +12,10 @@
 
 namespace formwerk::gestalt {
 
+// The three abstraction operators of Sec. 5.5.1.
+enum class AbstractionOperator { embrace, summarize, base_shape };
+const char* abstraction_operator_name(AbstractionOperator op);
+
 enum class EmbraceShape {
   box,          // the members' bounding box along their common PCA axes
   convex_hull,  // the convex hull of the members

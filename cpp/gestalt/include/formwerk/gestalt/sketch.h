@@ -70,8 +70,8 @@ struct SketchOptions {
 // Stroke sets of a sketch, in time order. Throws formwerk::Error for absurd options.
 std::vector<StrokeSet> stroke_sets(const Sketch& sketch, const SketchOptions& options = {});
 
-enum class SketchOperator { embrace, summarize, base_shape };
-const char* sketch_operator_name(SketchOperator op);
+using SketchOperator = AbstractionOperator;
+inline const char* sketch_operator_name(SketchOperator op) { return abstraction_operator_name(op); }
 
 struct SketchTarget {
   uint32_t candidate = 0;   // index into the grouping's candidates

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "formwerk/core/mesh.h"
+#include "formwerk/core/rasterizer.h"
 #include "formwerk/gestalt/candidates.h"
 #include "formwerk/gestalt/elements.h"
 
@@ -14,11 +15,15 @@ namespace formwerk::gestalt {
 struct VisibilityOptions {
   int views = 48;         // the first N Poisson-disk directions (min. geodesic distance 0.1) on the sphere
   int resolution = 256;   // pixels per side of a view framing the scene's bounding sphere
+  // View-dependent visibility (thesis Sec. 5.7.3): measure from these cameras (any projection;
+  // rendered at resolution x resolution) instead of the directions. Empty = the directions.
+  std::vector<Camera> cameras;
 };
 
 struct Visibility {
   // A(p) in [0, 1], Eq. 5.11: over the view directions, the fraction of the element's projected area
-  // that other elements leave visible (self-occlusion does not count).
+  // that other elements leave visible (self-occlusion does not count). With cameras, parts outside
+  // the view count as hidden, and an element no camera sees at all has 0.
   std::vector<double> element;
   // tau-bar in [0, 1] per candidate, Eq. 5.10: the mean over views of rho x sigma, where rho (Eq. 5.8)
   // is the group's projected area over the sum of its elements' projected areas and sigma (Eq. 5.9)
@@ -40,7 +45,8 @@ class VisibilityMeter {
   const Mesh& scene_;
   const std::vector<Element>& elements_;
   VisibilityOptions options_;
-  std::vector<std::array<double, 3>> directions_;
+  std::vector<Camera> cameras_;  // one per view
+  bool fitted_ = true;            // orthographic views framing the scene's bounding sphere
   std::vector<double> visible_, alone_;  // views x elements, pixels
   std::vector<double> element_;
   double radius_ = 1, pixel_ = 1;

@@ -1,0 +1,145 @@
+#include "formwerk/gestalt/abstraction.h"
+
+#include <gtest/gtest.h>
+
+#include "formwerk/core/error.h"
+#include "formwerk/core/repair.h"
+#include "formwerk/core/samples.h"
+#include "formwerk/gestalt/visibility.h"
+
+using namespace formwerk;
+using namespace formwerk::gestalt;
+
+namespace {
+
+// Two rows of eight: cubes in the open (elements 0-7) and tall posts inside a closed hollow shed
+// (8-15); the shed's walls are elements 16-21.
+Mesh open_and_hidden_rows() {
+  Mesh s;
+  for (int i = 0; i < 8; ++i) append(s, make_box({float(2 * i), 0, 6}, {float(2 * i + 1), 1, 7}));
+  for (int i = 0; i < 8; ++i) append(s, make_box({float(2 * i), 0, 0}, {float(2 * i) + 0.5f, 2, 0.5f}));
+  append(s, make_box({-2, -0.5f, -2}, {17, 0, 2.5f}));    // floor
+  append(s, make_box({-2, 3, -2}, {17, 3.5f, 2.5f}));     // roof
+  append(s, make_box({-2, 0, -2}, {17, 3, -1.5f}));       // back wall
+  append(s, make_box({-2, 0, 2}, {17, 3, 2.5f}));         // front wall
+  append(s, make_box({-2, 0, -1.5f}, {-1.5f, 3, 2}));     // left wall
+  append(s, make_box({16.5f, 0, -1.5f}, {17, 3, 2}));     // right wall
+  for (size_t i = 0; i < s.element_names.size(); ++i) s.element_names[i] = "part_" + std::to_string(i);
+  return s;
+}
+
+std::vector<std::string> names(const std::vector<uint32_t>& ids, const std::vector<Element>& el) {
+  std::vector<std::string> out;
+  for (uint32_t i : ids) out.push_back(el[i].name);
+  return out;
+}
+
+}  // namespace
+
+TEST(GestaltDirection, AUserDirectionTurnsTheFacadeGridIntoRowsOrColumns) {
+  const Mesh s = make_sample("facade");
+  GroupingOptions o;
+  auto multi = [&](const GroupingResult& r) {
+    std::vector<const Group*> out;
+    for (const Group& g : r.groups)
+      if (g.members.size() > 1) out.push_back(&g);
+    return out;
+  };
+  const GroupingResult plain = group_elements(s, o);
+  ASSERT_EQ(multi(plain).size(), 1u);  // one similarity group of all 24 windows
+  EXPECT_EQ(multi(plain)[0]->members.size(), 24u);
+  o.preferred_direction = {0, 1, 0};
+  const GroupingResult vertical = group_elements(s, o);
+  ASSERT_EQ(multi(vertical).size(), 6u);  // six columns of four
+  for (const Group* g : multi(vertical)) {
+    EXPECT_EQ(g->type, GroupType::regularity);
+    EXPECT_EQ(g->members.size(), 4u);
+  }
+  o.preferred_direction = {2, 0, 0};  // any length
+  const GroupingResult horizontal = group_elements(s, o);
+  ASSERT_EQ(multi(horizontal).size(), 4u);  // four rows of six
+  for (const Group* g : multi(horizontal)) EXPECT_EQ(g->members.size(), 6u);
+  o.direction_weight = 1;
+  EXPECT_THROW(group_elements(s, o), Error);
+}
+
+TEST(GestaltVisibility, ViewDependentVisibilityFollowsTheCamera) {
+  const Mesh s = open_and_hidden_rows();
+  const std::vector<Element> el = scene_elements(s);
+  ASSERT_EQ(el.size(), 22u);
+  // From the open side the cubes show and the posts in the shed do not; from inside the shed
+  // (between the posts and the front wall, looking at them) the posts show.
+  VisibilityOptions o;
+  Camera outside = Camera::look_at({8, 1, 20}, {8, 1, 0}, {0, 1, 0});
+  outside.set_perspective(75, 1, 0.5, 100);
+  o.cameras = {outside};
+  const VisibilityMeter a(s, el, o);
+  for (int i = 0; i < 8; ++i) EXPECT_GT(a.element_visibility()[size_t(i)], 0.9) << i;
+  for (int i = 8; i < 16; ++i) EXPECT_LT(a.element_visibility()[size_t(i)], 0.05) << i;
+  Camera inside = Camera::look_at({8, 1.5, 1.9}, {8, 1, 0}, {0, 1, 0});
+  inside.set_perspective(140, 1, 0.05, 100);
+  o.cameras = {inside};
+  const VisibilityMeter b(s, el, o);
+  double posts = 0;
+  for (int i = 8; i < 16; ++i) posts += b.element_visibility()[size_t(i)] / 8;
+  EXPECT_GT(posts, 0.5);
+  for (int i = 0; i < 8; ++i) EXPECT_LT(b.element_visibility()[size_t(i)], 0.05) << i;
+  // Group dominance from the camera too: the cube row dominates outside, not inside.
+  const std::vector<Candidate> rows = [&] {
+    Candidate c;
+    c.type = GroupType::regularity;
+    for (uint32_t i = 0; i < 8; ++i) c.members.push_back(i);
+    return std::vector<Candidate>{c};
+  }();
+  EXPECT_GT(a.dominance(rows)[0], 0.5);
+  EXPECT_LT(b.dominance(rows)[0], 0.05);
+}
+
+TEST(GestaltAutoAbstraction, AbstractsUntilTheTargetAndHiddenRowsKeepFewerExemplars) {
+  const Mesh s = open_and_hidden_rows();
+  const std::vector<Element> el = scene_elements(s);
+  AutoAbstractionOptions o;
+  o.target_elements = 12;
+  for (uint32_t i = 0; i < 16; ++i) o.region.push_back(i);  // the two rows, not the shed
+  const AutoAbstractionResult r = auto_abstract(s, {}, o);
+  check_consistent(r.mesh);
+  EXPECT_EQ(r.elements_before, 22u);
+  EXPECT_EQ(r.elements_after, r.mesh.element_names.size());
+  ASSERT_GE(r.steps.size(), 2u);
+  const AbstractionStep* cubes = nullptr;
+  const AbstractionStep* posts = nullptr;
+  for (const AbstractionStep& st : r.steps) {
+    if (st.members == names({0, 1, 2, 3, 4, 5, 6, 7}, el)) cubes = &st;
+    if (st.members == names({8, 9, 10, 11, 12, 13, 14, 15}, el)) posts = &st;
+    // Nothing outside the region was touched.
+    for (const std::string& m : st.members)
+      for (uint32_t w = 16; w < 22; ++w) EXPECT_NE(m, el[w].name);
+  }
+  ASSERT_TRUE(cubes && posts);
+  EXPECT_EQ(cubes->op, AbstractionOperator::summarize);
+  EXPECT_EQ(posts->op, AbstractionOperator::summarize);
+  EXPECT_GT(cubes->visibility, posts->visibility);
+  EXPECT_GT(cubes->exemplars, posts->exemplars);  // the hidden row is abstracted more strongly
+  for (uint32_t w = 16; w < 22; ++w) {
+    bool kept = false;
+    for (const std::string& n : r.mesh.element_names) kept = kept || n == el[w].name;
+    EXPECT_TRUE(kept) << el[w].name;
+  }
+  // Without a region everything may go, down to the target.
+  o.region.clear();
+  o.target_elements = 8;
+  const AutoAbstractionResult all = auto_abstract(s, {}, o);
+  EXPECT_TRUE(all.reached);
+  EXPECT_LE(all.elements_after, 8u);
+  EXPECT_GE(all.steps.size(), 3u);
+  // Cancelling after the first step keeps one step.
+  o.target_elements = 1;
+  int calls = 0;
+  const AutoAbstractionResult cut = auto_abstract(s, {}, o, [&](int, size_t) { return calls++ < 1; });
+  EXPECT_EQ(cut.steps.size(), 1u);
+  o.target_elements = 0;
+  EXPECT_THROW(auto_abstract(s, {}, o), Error);
+  o.target_elements = 5;
+  o.region = {99};
+  EXPECT_THROW(auto_abstract(s, {}, o), Error);
+}
