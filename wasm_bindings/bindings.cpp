@@ -13,6 +13,7 @@
 #include "formwerk/core/repair.h"
 #include "formwerk/core/samples.h"
 #include "formwerk/core/tetrahedralize.h"
+#include "formwerk/gestalt/abstraction.h"
 #include "formwerk/gestalt/grouping.h"
 #include "formwerk/gestalt/sketch.h"
 #include "formwerk/lod/billboard_cloud.h"
@@ -229,6 +230,15 @@ formwerk::gestalt::GroupingOptions grouping_options(const nlohmann::json& j) {
   o.candidates.similarity_threshold = option(j, "similarity", o.candidates.similarity_threshold);
   o.use_visibility = option(j, "visibility", o.use_visibility);
   o.visibility.views = option(j, "views", o.visibility.views);
+  if (j.contains("direction") && !j["direction"].is_null()) {
+    const auto d = j["direction"].get<std::vector<double>>();
+    if (d.size() != 3) throw formwerk::Error("direction needs 3 numbers");
+    o.preferred_direction = {d[0], d[1], d[2]};
+  }
+  if (j.contains("view") && !j["view"].is_null()) {  // view-dependent: a camera object
+    o.visibility.cameras = {formwerk::gestalt::parse_camera(j["view"].dump(), j["view"].value("aspect", 1.0))};
+    o.use_visibility = true;
+  }
   return o;
 }
 
@@ -273,6 +283,33 @@ class GestaltHandle {
         out.pop_back();
         out += ",\"triangle_groups\":" + nlohmann::json(tg).dump() + "}";
       }
+      return out;
+    });
+  }
+  // Automatic abstraction of the elements a lasso encloses (all without one) until the target.
+  SketchResultHandle* auto_abstract(const std::string& options_json) const {
+    return guarded([&] {
+      const nlohmann::json j = parse_options(options_json);
+      formwerk::gestalt::AutoAbstractionOptions o;
+      o.target_elements = option<size_t>(j, "targetElements", 0);
+      o.keep = option(j, "keep", o.keep);
+      o.min_feature = option(j, "minFeature", o.min_feature);
+      if (j.contains("lasso") && !j["lasso"].is_null()) {
+        o.region = formwerk::gestalt::elements_in_lasso(result_.elements, formwerk::gestalt::parse_sketch(j["lasso"].dump()));
+        if (o.region.empty()) throw formwerk::Error("the lasso encloses no element");
+      }
+      if (j.contains("degree")) {  // remove this fraction of the region's elements
+        const double degree = j["degree"].get<double>();
+        if (!(degree > 0 && degree < 1)) throw formwerk::Error("the degree of abstraction must be in (0, 1)");
+        const size_t n = result_.elements.size(), region = o.region.empty() ? n : o.region.size();
+        o.target_elements = std::max<size_t>(1, n - size_t(std::lround(degree * double(region))));
+      }
+      formwerk::gestalt::AutoAbstractionResult r = formwerk::gestalt::auto_abstract(scene_, options_, o);
+      auto* out = new SketchResultHandle;
+      nlohmann::json rep = nlohmann::json::parse(formwerk::gestalt::auto_abstraction_json(r, -1));
+      rep["region"] = o.region.size();
+      out->report = rep.dump();
+      out->meshes.push_back(std::make_unique<MeshHandle>(std::move(r.mesh)));
       return out;
     });
   }
@@ -389,7 +426,8 @@ EMSCRIPTEN_BINDINGS(formwerk) {
   function("groupElements", &group_elements);
   class_<GestaltHandle>("GestaltSession")
       .function("json", &GestaltHandle::json)
-      .function("abstractSketch", &GestaltHandle::abstract_sketch, allow_raw_pointers());
+      .function("abstractSketch", &GestaltHandle::abstract_sketch, allow_raw_pointers())
+      .function("autoAbstract", &GestaltHandle::auto_abstract, allow_raw_pointers());
   class_<SketchResultHandle>("SketchResult")
       .function("report", &SketchResultHandle::report_json)
       .function("count", &SketchResultHandle::count)

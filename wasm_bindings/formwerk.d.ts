@@ -145,6 +145,10 @@ export interface GroupingOptions {
   views?: number;
   /** Also return each triangle's group index (`triangle_groups`). */
   triangleGroups?: boolean;
+  /** Favour groups along this direction (Fig. 5.22). */
+  direction?: [number, number, number];
+  /** View-dependent visibility from this camera (Sec. 5.7.3): matrices, or eye/target/fov (with aspect). */
+  view?: { view: number[]; projection: number[] } | { eye: number[]; target: number[]; up?: number[]; fov?: number; height_world?: number; aspect?: number };
 }
 
 export type GroupType = 'proximity' | 'similarity' | 'regularity';
@@ -185,6 +189,27 @@ export interface SketchOptions {
   intentWeight?: number;
 }
 
+export interface AutoAbstractionOptions {
+  /** Stop once at most this many elements remain (>= 1). */
+  targetElements?: number;
+  /** Or: remove this fraction (0..1) of the region's elements. */
+  degree?: number;
+  /** A sketch whose points outline the area to abstract (elements whose centroid is inside). */
+  lasso?: Sketch;
+  /** A visible row keeps this fraction of its elements (0.5), a hidden one half as many. */
+  keep?: number;
+  minFeature?: number;
+}
+
+export interface AutoAbstractionReport {
+  elements_before: number;
+  elements_after: number;
+  reached: boolean;
+  region: number;
+  steps: { operator: SketchOperator; type: GroupType; members: string[]; visibility: number; elements_after: number; seconds: number; exemplars?: number }[];
+  seconds: number;
+}
+
 export type SketchOperator = 'embrace' | 'summarize' | 'base_shape';
 
 export interface SketchReport {
@@ -201,6 +226,8 @@ export declare class GestaltSession {
   grouping(triangleGroups?: boolean): Grouping;
   /** Throws Error for a malformed sketch or one that covers no visible group. The meshes must be deleted. */
   abstractSketch(sketch: Sketch, options?: SketchOptions): { report: SketchReport; meshes: FormwerkMesh[] };
+  /** Throws Error for a target below 1 or a lasso that encloses nothing. The mesh must be deleted. */
+  autoAbstract(options: AutoAbstractionOptions): { report: AutoAbstractionReport; mesh: FormwerkMesh };
   delete(): void;
 }
 

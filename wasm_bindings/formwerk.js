@@ -114,6 +114,21 @@ export class GestaltSession {
       r.delete();
     }
   }
+  /**
+   * Automatic abstraction (thesis Sec. 5.7.2) of the elements a lasso encloses (a sketch whose
+   * points outline the area; all elements without one), until at most targetElements remain.
+   * Returns the report (steps) and the abstracted mesh; the caller deletes the mesh.
+   * @param {{targetElements?: number, degree?: number, lasso?: object, keep?: number, minFeature?: number}} options
+   *   degree: remove this fraction of the region's elements instead of a target count
+   */
+  autoAbstract(options) {
+    const r = this._handle().autoAbstract(JSON.stringify(options));
+    try {
+      return { report: JSON.parse(r.report()), mesh: new FormwerkMesh(r.takeMesh(0)) };
+    } finally {
+      r.delete();
+    }
+  }
   delete() {
     if (this._h) {
       this._h.delete();

@@ -415,7 +415,10 @@ async function runGrouping() {
   if (!model) return;
   clearGestalt();
   try {
-    const result = await client.call('gestalt', { visibility: $('gestalt-visibility').checked });
+    camera.updateMatrixWorld();
+    const view = $('gestalt-view').checked
+      ? { view: Array.from(camera.matrixWorldInverse.elements), projection: Array.from(camera.projectionMatrix.elements) } : null;
+    const result = await client.call('gestalt', { visibility: $('gestalt-visibility').checked, direction, view });
     const { triangleGroups } = result;
     const { overlay, colourOf } = buildGestaltOverlay(result, triangleGroups);
     gestalt = { result, triangleGroups, overlay };
@@ -435,7 +438,7 @@ async function runGrouping() {
       list.appendChild(li);
     });
     document.body.dataset.groups = String(multi);
-    $('gestalt-sketch-mode').disabled = false;
+    for (const id of ['gestalt-sketch-mode', 'gestalt-lasso-mode', 'gestalt-direction-mode', 'gestalt-auto']) $(id).disabled = false;
   } catch (e) {
     if (!e.cancelled) showError(e.message);
   }
@@ -446,25 +449,36 @@ const sketchLayer = $('sketch-layer');
 let strokes = []; // [{points: [[x, y, t], ...], el}]
 let drawing = null;
 let sketching = false;
+let layerMode = null; // 'sketch' | 'lasso' | 'direction' | null: what strokes on the layer are for
+let lasso = null; // the last lasso, as a sketch (camera and one stroke)
+let direction = null; // [x, y, z] preferred by the user, or null
+const MODE_BUTTONS = { sketch: 'gestalt-sketch-mode', lasso: 'gestalt-lasso-mode', direction: 'gestalt-direction-mode' };
 
-function setSketchMode(on) {
-  sketching = on;
-  $('gestalt-sketch-mode').setAttribute('aria-pressed', String(on));
-  sketchLayer.toggleAttribute('hidden', !on);  // an SVG element has no `hidden` property
-  controls.enabled = !on;
-  document.body.dataset.sketchMode = on ? '1' : '';
+function setLayerMode(mode) {
+  layerMode = mode;
+  sketching = mode === 'sketch';
+  for (const [m, id] of Object.entries(MODE_BUTTONS)) $(id).setAttribute('aria-pressed', String(m === mode));
+  sketchLayer.toggleAttribute('hidden', !mode);  // an SVG element has no `hidden` property
+  controls.enabled = !mode;
+  document.body.dataset.sketchMode = mode || '';
+  if (mode !== 'lasso') sketchLayer.querySelectorAll('polyline.lasso').forEach((el) => el.remove());
 }
+function setSketchMode(on) { setLayerMode(on ? 'sketch' : null); }
 function clearStrokes() {
   strokes = [];
-  sketchLayer.textContent = '';
+  sketchLayer.querySelectorAll('polyline:not(.lasso)').forEach((el) => el.remove());
   $('gestalt-sketch-apply').disabled = true;
   $('gestalt-sketch-clear').disabled = true;
 }
-$('gestalt-sketch-mode').addEventListener('click', () => setSketchMode(!sketching));
+for (const [m, id] of Object.entries(MODE_BUTTONS)) $(id).addEventListener('click', () => setLayerMode(layerMode === m ? null : m));
 $('gestalt-sketch-clear').addEventListener('click', clearStrokes);
 sketchLayer.addEventListener('pointerdown', (e) => {
   const r = sketchLayer.getBoundingClientRect();
   const el = document.createElementNS('http://www.w3.org/2000/svg', 'polyline');
+  if (layerMode === 'lasso') {
+    sketchLayer.querySelectorAll('polyline.lasso').forEach((old) => old.remove());
+    el.classList.add('lasso');
+  }
   sketchLayer.appendChild(el);
   drawing = { points: [], el };
   sketchLayer.setPointerCapture(e.pointerId);
@@ -477,12 +491,63 @@ function addPoint(e, r) {
 sketchLayer.addEventListener('pointermove', (e) => { if (drawing) addPoint(e, sketchLayer.getBoundingClientRect()); });
 sketchLayer.addEventListener('pointerup', () => {
   if (!drawing) return;
-  if (drawing.points.length > 1) strokes.push(drawing);
-  else drawing.el.remove();
+  const done = drawing;
   drawing = null;
+  if (done.points.length < 2) {
+    done.el.remove();
+    return;
+  }
+  if (layerMode === 'lasso') {
+    lasso = { ...currentSketch(), strokes: [{ points: done.points }] };  // with the camera it was drawn in
+    $('gestalt-auto-result').textContent = 'Lasso drawn: Auto-abstract works inside it.';
+    return;
+  }
+  if (layerMode === 'direction') {
+    done.el.remove();
+    setLayerMode(null);
+    setDirection(strokeDirection(done.points));
+    return;
+  }
+  strokes.push(done);
   $('gestalt-sketch-apply').disabled = strokes.length === 0;
   $('gestalt-sketch-clear').disabled = strokes.length === 0;
 });
+
+// A line on the screen as a direction in the world: its ends unprojected at the depth of the
+// orbit centre.
+function strokeDirection(points) {
+  const w = viewport.clientWidth, h = viewport.clientHeight;
+  const depth = controls.target.clone().project(camera).z;
+  const at = ([x, y]) => new THREE.Vector3(x / w * 2 - 1, 1 - y / h * 2, depth).unproject(camera);
+  const d = at(points.at(-1)).sub(at(points[0]));
+  return d.lengthSq() > 0 ? d.normalize().toArray() : null;
+}
+function setDirection(d) {
+  direction = d;
+  $('gestalt-direction').textContent = d ? `Favouring groups along (${d.map((x) => x.toFixed(2)).join(', ')}).` : 'No preferred direction.';
+  $('gestalt-direction-clear').disabled = !d;
+  document.body.dataset.direction = d ? d.map((x) => x.toFixed(2)).join(',') : '';
+  return runGrouping();
+}
+$('gestalt-direction-clear').addEventListener('click', () => setDirection(null));
+$('gestalt-degree').addEventListener('input', (e) => { $('gestalt-degree-value').textContent = `${e.target.value}%`; });
+$('gestalt-auto').addEventListener('click', async () => {
+  if (!model) return;
+  const degree = Number($('gestalt-degree').value) / 100;
+  try {
+    const result = await client.call('autoAbstract', { lasso, degree });
+    const r = result.report;
+    $('gestalt-auto-result').textContent = `${r.steps.length} step${r.steps.length > 1 ? 's' : ''}: ${r.elements_before} → ` +
+      `${r.elements_after} elements (${r.steps.map((st) => OPERATOR_NAMES[st.operator]).join(', ')}; ${r.seconds.toFixed(2)} s)`;
+    lasso = null;
+    setLayerMode(null);
+    clearGalleryView();
+    await showEdit(result);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});
+
 window.addEventListener('keydown', (e) => {
   if (e.target.closest?.('input, select, textarea')) return;
   if (e.key === 'Enter' && sketching && strokes.length) interpretSketch();
@@ -609,8 +674,12 @@ $('gestalt-export-stl').addEventListener('click', async () => {
 function resetSketchState() {
   clearStrokes();
   clearGalleryView();
-  setSketchMode(false);
-  $('gestalt-sketch-mode').disabled = true;
+  setLayerMode(null);
+  lasso = null;
+  direction = null;
+  $('gestalt-direction').textContent = 'No preferred direction.';
+  $('gestalt-auto-result').textContent = '';
+  for (const id of ['gestalt-sketch-mode', 'gestalt-lasso-mode', 'gestalt-direction-mode', 'gestalt-auto', 'gestalt-direction-clear']) $(id).disabled = true;
   $('gestalt-undo').disabled = true;
   $('gestalt-redo').disabled = true;
   document.body.dataset.history = '0/0';

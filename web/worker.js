@@ -102,11 +102,12 @@ function editCurrent(mesh) {
   current = mesh;
 }
 
-function editMessage(counts) {
+function editMessage(extra) {
   const msg = geometryMessage(current, currentName);
   const glb = current.toGLB(); // the page keeps it: a cancelled (restarted) worker gets the edit back
+  Object.assign(msg.value, extra);
   msg.value.glb = glb;
-  msg.value.history = { undo: undoStack.length, redo: redoStack.length, ...counts };
+  msg.value.history = { undo: undoStack.length, redo: redoStack.length };
   msg.transfer.push(glb.buffer);
   return msg;
 }
@@ -192,12 +193,12 @@ const ops = {
     const bytes = fw.lodChainGLB(lodLevels, coverage);
     return { value: { bytes }, transfer: [bytes.buffer] };
   },
-  async gestalt({ visibility }, progress) {
+  async gestalt({ visibility, direction, view }, progress) {
     const fw = await formwerkReady;
     if (!current) throw new Error('there is no model to group');
     progress('finding Gestalt groups in ' + currentName);
     clearSession();
-    session = fw.gestaltSession(current, { visibility });
+    session = fw.gestaltSession(current, { visibility, direction, view });
     const g = session.grouping(true);
     const triangleGroups = Int32Array.from(g.triangle_groups);
     delete g.triangle_groups;
@@ -231,6 +232,22 @@ const ops = {
     }
     editCurrent(m);
     return editMessage({});
+  },
+  // Automatic abstraction of what a lasso encloses; the result becomes the current model.
+  async autoAbstract({ lasso, degree }, progress) {
+    if (!session) throw new Error('find the groups first');
+    progress('abstracting automatically');
+    const { report, mesh } = session.autoAbstract({ lasso, degree });
+    if (!report.steps.length) {
+      mesh.delete();
+      throw new Error('nothing inside the lasso could be abstracted');
+    }
+    clearGallery();
+    undoStack.push(current);
+    for (const r of redoStack) r.delete();
+    redoStack.length = 0;
+    editCurrent(mesh);
+    return editMessage({ report });
   },
   async undo() {
     if (!undoStack.length) throw new Error('nothing to undo');

@@ -424,6 +424,48 @@ test('a closed stroke drawn over a window row embraces the row, with a gallery, 
   assert.match(download.suggestedFilename(), /\.stl$/);
 });
 
+test('a direction stroke turns the window grid into columns; a lasso auto-abstracts the lower rows', async () => {
+  // Continues on the abstracted facade of the previous test: undo back to the sample first.
+  await page.click('#gestalt-undo');
+  await page.waitForFunction(() => document.body.dataset.history === '0/1', null, { timeout: 30000 });
+  await page.waitForFunction(() => Number(document.body.dataset.groups) === 1, null, { timeout: 60000 });
+  await page.evaluate(() => window.formwerkView.front());
+  await page.waitForTimeout(200);
+  const p = (x, y) => page.evaluate(([a, b]) => window.formwerkView.project(a, b, 0.62), [x, y]);
+  // A vertical line: the grid becomes six columns of four.
+  await page.click('#gestalt-direction-mode');
+  const [lo, hi] = [await p(3, 0.6), await p(3, 3.8)];
+  await page.mouse.move(lo.x, lo.y);
+  await page.mouse.down();
+  await page.mouse.move(hi.x, hi.y, { steps: 10 });
+  await page.mouse.up();
+  await page.waitForFunction(() => document.body.dataset.direction === '0.00,1.00,0.00' && Number(document.body.dataset.groups) === 6, null, { timeout: 60000 });
+  const items = await page.$$eval('#gestalt-groups li', (lis) => lis.map((li) => li.textContent));
+  assert.equal(items.length, 6);
+  assert.ok(items.every((t) => /regularity: 4 elements/.test(t)), items.join(' | '));
+  await page.locator('#viewport canvas').screenshot({ path: join(shots, 'gestalt-direction.png') });
+  // A lasso around the two lowest rows, then automatic abstraction at the default degree.
+  await page.click('#gestalt-lasso-mode');
+  const loop = [await p(0.2, 0.3), await p(5.9, 0.3), await p(5.9, 2.25), await p(0.2, 2.25), await p(0.2, 0.32)];
+  await page.mouse.move(loop[0].x, loop[0].y);
+  await page.mouse.down();
+  for (const q of loop.slice(1)) await page.mouse.move(q.x, q.y, { steps: 8 });
+  await page.mouse.up();
+  assert.equal(await page.locator('#sketch-layer polyline.lasso').count(), 1);
+  await page.screenshot({ path: join(shots, 'gestalt-lasso.png') });
+  await page.click('#gestalt-auto');
+  await page.waitForFunction(() => document.body.dataset.history === '1/0', null, { timeout: 60000 });
+  const elements = Number(await page.evaluate(() => document.body.dataset.elements));
+  assert.ok(elements < 26 && elements >= 26 - 12 + 2, `elements ${elements}`);  // only the lassoed windows went
+  assert.match(await page.textContent('#gestalt-auto-result'), /26 → \d+ elements/);
+  await page.waitForFunction(() => Number(document.body.dataset.groups) >= 1, null, { timeout: 60000 });
+  await page.waitForTimeout(300);
+  await page.locator('#viewport canvas').screenshot({ path: join(shots, 'gestalt-auto.png') });
+  await page.click('#gestalt-undo');
+  await page.waitForFunction(() => document.body.dataset.history === '0/1', null, { timeout: 30000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.elements), '26');
+});
+
 test('no script errors were logged', () => {
   assert.deepEqual(consoleErrors, []);
 });

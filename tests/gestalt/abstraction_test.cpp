@@ -143,3 +143,22 @@ TEST(GestaltAutoAbstraction, AbstractsUntilTheTargetAndHiddenRowsKeepFewerExempl
   o.region = {99};
   EXPECT_THROW(auto_abstract(s, {}, o), Error);
 }
+
+TEST(GestaltAutoAbstraction, ALassoSelectsTheElementsItEncloses) {
+  const Mesh s = make_sample("facade");
+  const std::vector<Element> el = scene_elements(s);
+  Sketch lasso;
+  lasso.width = 400, lasso.height = 400;
+  lasso.camera = Camera::look_at({3, 2.25, 20}, {3, 2.25, 0}, {0, 1, 0});
+  lasso.camera.set_orthographic(-3.5, 3.5, -3.5, 3.5, 1, 50);
+  // World x, y -> pixels: 400 / 7 per unit, centred on (3, 2.25).
+  auto px = [](double x, double y) { return SketchPoint{(x - 3) * 400 / 7 + 200, 200 - (y - 2.25) * 400 / 7, 0}; };
+  Stroke loop;
+  for (auto [x, y] : std::vector<std::pair<double, double>>{{0.2, 0.3}, {6, 0.3}, {6, 2.2}, {0.2, 2.2}}) loop.points.push_back(px(x, y));
+  lasso.strokes = {loop};
+  const std::vector<uint32_t> inside = elements_in_lasso(el, lasso);
+  ASSERT_EQ(inside.size(), 12u);  // the two lowest window rows
+  for (uint32_t e : inside) EXPECT_TRUE(el[e].name == "window_0_" + el[e].name.substr(9) || el[e].name.rfind("window_1_", 0) == 0) << el[e].name;
+  lasso.strokes[0].points.resize(2);
+  EXPECT_THROW(elements_in_lasso(el, lasso), Error);
+}

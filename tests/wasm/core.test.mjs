@@ -179,6 +179,29 @@ test('a sketch through wasm: a closed stroke around a window row of the facade s
   facade.delete();
 });
 
+test('automatic abstraction, user direction and view-dependent grouping through wasm', () => {
+  const facade = fw.sample('facade');
+  const vertical = fw.gestaltSession(facade, { direction: [0, 1, 0] });
+  assert.deepEqual(vertical.grouping().groups.filter((g) => g.members.length > 1).map((g) => g.members.length), [4, 4, 4, 4, 4, 4]);
+  // A lasso around the two lowest window rows (orthographic front view, 7 units square on 400 px).
+  const px = (x, y) => [(x - 3) * 400 / 7 + 200, 200 - (y - 2.25) * 400 / 7];
+  const lasso = { width: 400, height: 400, camera: { eye: [3, 2.25, 20], target: [3, 2.25, 0], height_world: 7 },
+    strokes: [{ points: [px(0.2, 0.3), px(6, 0.3), px(6, 2.2), px(0.2, 2.2)] }] };
+  const { report, mesh } = vertical.autoAbstract({ targetElements: 20, lasso });
+  assert.equal(report.region, 12);
+  assert.ok(report.reached && report.elements_after <= 20, JSON.stringify(report));
+  assert.equal(mesh.elementNames().length, report.elements_after);
+  for (const st of report.steps) for (const m of st.members) assert.match(m, /^window_[01]_/);  // inside the lasso only
+  mesh.delete();
+  assert.throws(() => vertical.autoAbstract({ targetElements: 0 }), /target/);
+  vertical.delete();
+  // From a camera that sees only the lowest left window, the others count as hidden.
+  const seen = fw.gestaltSession(facade, { view: { eye: [0.62, 0.77, 2], target: [0.62, 0.77, 0], fov: 15 } });
+  assert.equal(seen.grouping().elements.length, 26);
+  seen.delete();
+  facade.delete();
+});
+
 test('Gestalt grouping through wasm matches the CLI and groups the facade windows', () => {
   const facade = fw.sample('facade');
   const g = fw.groupElements(facade);

@@ -81,23 +81,28 @@ AutoAbstractionResult auto_abstract(const Mesh& scene, const GroupingOptions& go
     out.elements_after = n;
     if (n <= o.target_elements) break;
     if (progress && !progress(step, n)) break;
-    // Groups of several elements inside the region, largest first (more visible first on ties).
-    std::vector<size_t> order;
-    for (size_t g = 0; g < r.groups.size(); ++g) {
-      const Group& grp = r.groups[g];
-      if (grp.candidate < 0 || grp.members.size() < 2) continue;
-      bool inside = true;
-      for (uint32_t m : grp.members) inside = inside && in_region[m];
-      if (inside) order.push_back(g);
-    }
-    auto dominance = [&](size_t g) { return r.candidates[size_t(r.groups[g].candidate)].dominance; };
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-      if (r.groups[a].members.size() != r.groups[b].members.size()) return r.groups[a].members.size() > r.groups[b].members.size();
-      return dominance(a) > dominance(b);
-    });
+    // Groups of several elements inside the region, largest first (more visible first on ties);
+    // then candidates inside it, for regions that cut through the conjoined groups.
+    std::vector<Group> order;
+    auto inside = [&](const std::vector<uint32_t>& members) {
+      for (uint32_t m : members)
+        if (!in_region[m]) return false;
+      return true;
+    };
+    for (const Group& grp : r.groups)
+      if (grp.candidate >= 0 && grp.members.size() >= 2 && inside(grp.members)) order.push_back(grp);
+    const size_t conjoined = order.size();
+    for (size_t c = 0; c < r.candidates.size(); ++c)
+      if (r.candidates[c].members.size() >= 2 && inside(r.candidates[c].members))
+        order.push_back({r.candidates[c].type, r.candidates[c].members, int32_t(c)});
+    auto by_size = [&](const Group& a, const Group& b) {
+      if (a.members.size() != b.members.size()) return a.members.size() > b.members.size();
+      return r.candidates[size_t(a.candidate)].dominance > r.candidates[size_t(b.candidate)].dominance;
+    };
+    std::stable_sort(order.begin(), order.begin() + long(conjoined), by_size);
+    std::stable_sort(order.begin() + long(conjoined), order.end(), by_size);
     bool applied = false;
-    for (size_t g : order) {
-      const Group& grp = r.groups[g];
+    for (const Group& grp : order) {
       const Candidate& k = r.candidates[size_t(grp.candidate)];
       AbstractionStep s;
       s.type = k.type;
@@ -155,6 +160,27 @@ AutoAbstractionResult auto_abstract(const Mesh& scene, const GroupingOptions& go
   }
   out.reached = out.elements_after <= o.target_elements;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+std::vector<uint32_t> elements_in_lasso(const std::vector<Element>& el, const Sketch& lasso) {
+  std::vector<std::array<double, 2>> poly;
+  for (const Stroke& k : lasso.strokes)
+    for (const SketchPoint& p : k.points) poly.push_back({p.x, p.y});
+  if (poly.size() < 3) throw Error("a lasso needs at least 3 points");
+  const Mat4 clip = multiply(lasso.camera.projection, lasso.camera.view);
+  std::vector<uint32_t> out;
+  for (const Element& e : el) {
+    const std::array<double, 4> c = transform(clip, {e.centroid[0], e.centroid[1], e.centroid[2], 1.0});
+    if (!(c[3] > 1e-12)) continue;
+    const double x = (c[0] / c[3] + 1) / 2 * lasso.width, y = (1 - c[1] / c[3]) / 2 * lasso.height;
+    bool inside = false;  // even-odd rule
+    for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+      if ((poly[i][1] > y) != (poly[j][1] > y) &&
+          x < (poly[j][0] - poly[i][0]) * (y - poly[i][1]) / (poly[j][1] - poly[i][1]) + poly[i][0])
+        inside = !inside;
+    if (inside) out.push_back(e.id);
+  }
   return out;
 }
 

@@ -3,6 +3,8 @@
 // one after another - proximity and similarity groups embraced, regularity groups summarised (or
 // put on a base plate when they are thin), the more occluded a group the fewer exemplars kept -
 // and the scene regrouped after each step, until it has no more than a target number of elements.
+// Each step takes the largest conjoined group inside the region, or, when the region cuts through
+// them all, the largest candidate group inside it.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -12,6 +14,7 @@
 #include "formwerk/core/mesh.h"
 #include "formwerk/gestalt/grouping.h"
 #include "formwerk/gestalt/operators.h"
+#include "formwerk/gestalt/sketch.h"
 
 namespace formwerk::gestalt {
 
@@ -57,6 +60,11 @@ struct AutoAbstractionResult {
 // of range.
 AutoAbstractionResult auto_abstract(const Mesh& scene, const GroupingOptions& grouping, const AutoAbstractionOptions& options,
                                     const std::function<bool(int, size_t)>& progress = {});
+
+// The elements a lasso encloses: those whose centroid projects inside the polygon of the sketch's
+// strokes (all points in drawing order, closed from the last to the first), seen through the
+// sketch's camera. Throws formwerk::Error for a sketch with fewer than 3 points.
+std::vector<uint32_t> elements_in_lasso(const std::vector<Element>& elements, const Sketch& lasso);
 
 std::string auto_abstraction_json(const AutoAbstractionResult& result, int indent = 1);
 
