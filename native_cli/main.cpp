@@ -111,6 +111,8 @@ Usage:
                                           summarise a regularity group by fewer, wider exemplars; or put a
                                           plate under it with the elements as bas-relief (--relief F, 0.3)
       --count K --min-feature F           summarize: exemplars kept (default half), smallest gap (mesh units)
+      --transfer                          (also for --sketch) repeat the abstraction on every copy of the group
+                                          (VF2 subgraph matching on the proximity graph, rigid fit check)
       --no-visibility                     group without visibility weighting
   formwerk gestalt-scene NAME -o OUT.glb  a built-in scene with ground truth: facade, temple, spiral_stair, city
       --truth T.json                      write its ground-truth groups
@@ -564,7 +566,7 @@ int cmd_abstract(int argc, char** argv) {
   Args a = parse(argc, argv, 2,
                  {"-o", "--group", "--operator", "--count", "--min-feature", "--sketch", "--gallery", "--embrace", "--relief",
                   "--report", "--alpha", "--target-elements", "--region", "--keep", "--direction", "--view"},
-                 {"--no-visibility", "--auto"});
+                 {"--no-visibility", "--auto", "--transfer"});
   const char* usage =
       "usage: formwerk abstract IN (--sketch S.json | --auto --target-elements N | --group N [--operator box|hull|alpha|summarize|base]) -o OUT";
   const int modes = int(a.options.count("--group") + a.options.count("--sketch") + a.options.count("--auto"));
@@ -627,16 +629,23 @@ int cmd_abstract(int argc, char** argv) {
     so.gallery = size_t(gallery);
     progress("reading the sketch");
     const gestalt::SketchReading reading = gestalt::read_sketch(scene, r, sketch, so);
-    const std::vector<gestalt::SketchAbstraction> alts = gestalt::abstract_by_sketch(scene, r, sketch, go, so);
+    std::vector<gestalt::SketchAbstraction> alts = gestalt::abstract_by_sketch(scene, r, sketch, go, so);
+    size_t copies = 0;
+    if (a.options.count("--transfer")) {
+      progress("transferring to similar structures");
+      gestalt::TransferredAbstraction t = gestalt::transfer_sketch_abstraction(scene, r, sketch, alts[0], so);
+      copies = t.matches.size();
+      alts[0].mesh = std::move(t.mesh);
+    }
     write_mesh_file(alts[0].mesh, a.options["-o"]);
     for (size_t i = 1; i < alts.size(); ++i) write_mesh_file(alts[i].mesh, alternative_path(a.options["-o"], i));
     const std::string json = gestalt::sketch_json(reading, alts, r);
     if (a.options.count("--report")) write_file_atomically(a.options["--report"], std::vector<uint8_t>(json.begin(), json.end()));
     std::printf("{\"operator\": \"%s\", \"candidate\": %u, \"type\": \"%s\", \"elements_before\": %zu, \"elements_after\": %zu, "
-                "\"triangles\": %zu, \"alternatives\": %zu}\n",
+                "\"triangles\": %zu, \"alternatives\": %zu, \"copies\": %zu}\n",
                 gestalt::sketch_operator_name(alts[0].op), alts[0].target.candidate,
                 gestalt::group_type_name(r.candidates[alts[0].target.candidate].type), r.elements.size(),
-                alts[0].mesh.element_names.size(), alts[0].mesh.triangle_count(), alts.size());
+                alts[0].mesh.element_names.size(), alts[0].mesh.triangle_count(), alts.size(), copies);
     return 0;
   }
   const std::string op = a.options.count("--operator") ? a.options["--operator"] : "box";
@@ -647,6 +656,27 @@ int cmd_abstract(int argc, char** argv) {
     throw Error("--group must be one of the " + std::to_string(r.groups.size()) + " group ids (0.." + std::to_string(r.groups.size() - 1) + ")");
   const gestalt::Group& g = r.groups[size_t(group)];
   Mesh out;
+  if (a.options.count("--transfer")) {
+    if (g.candidate < 0) throw Error("group " + std::to_string(size_t(group)) + " is a single element; --transfer needs a group");
+    gestalt::OperatorSettings st;
+    st.op = op == "summarize" ? gestalt::AbstractionOperator::summarize
+            : op == "base"    ? gestalt::AbstractionOperator::base_shape
+                              : gestalt::AbstractionOperator::embrace;
+    if (st.op == gestalt::AbstractionOperator::embrace) st.embrace_shape = embrace_shape_option(op);
+    st.summarize.count = size_t(count);
+    st.summarize.min_feature = min_feature;
+    st.base_shape.relief = relief;
+    gestalt::Candidate k = r.candidates[size_t(g.candidate)];
+    if (st.op == gestalt::AbstractionOperator::summarize && k.members != g.members)
+      throw Error("group " + std::to_string(size_t(group)) + " is not a whole regularity group; summarize needs one");
+    k.members = g.members;
+    progress("transferring to similar structures");
+    const gestalt::TransferredAbstraction t = gestalt::abstract_with_transfer(scene, r.elements, r.graph, k, st);
+    write_mesh_file(t.mesh, a.options["-o"]);
+    std::printf("{\"operator\": \"%s\", \"group\": %zu, \"elements_before\": %zu, \"elements_after\": %zu, \"triangles\": %zu, \"copies\": %zu}\n",
+                op.c_str(), size_t(group), r.elements.size(), t.mesh.element_names.size(), t.mesh.triangle_count(), t.matches.size());
+    return 0;
+  }
   if (op == "summarize") {
     if (g.candidate < 0 || r.candidates[size_t(g.candidate)].type != gestalt::GroupType::regularity ||
         r.candidates[size_t(g.candidate)].members != g.members)

@@ -7,7 +7,7 @@ target_link_libraries(core_tests PRIVATE core formwerk_warnings GTest::gtest GTe
 add_executable(lod_tests lod/evaluation_test.cpp lod/tree_parts_test.cpp lod/billboard_test.cpp lod/skeleton_test.cpp lod/billboard_cloud_test.cpp lod/baselines_test.cpp)
 target_include_directories(lod_tests PRIVATE .)
 target_link_libraries(lod_tests PRIVATE lod formwerk_warnings GTest::gtest GTest::gtest_main)
-add_executable(gestalt_tests gestalt/label_costs_test.cpp gestalt/elements_test.cpp gestalt/grouping_test.cpp gestalt/scenes_test.cpp gestalt/operators_test.cpp gestalt/sketch_test.cpp gestalt/abstraction_test.cpp)
+add_executable(gestalt_tests gestalt/label_costs_test.cpp gestalt/elements_test.cpp gestalt/grouping_test.cpp gestalt/scenes_test.cpp gestalt/operators_test.cpp gestalt/sketch_test.cpp gestalt/abstraction_test.cpp gestalt/transfer_test.cpp)
 target_include_directories(gestalt_tests PRIVATE .)
 target_link_libraries(gestalt_tests PRIVATE gestalt formwerk_warnings GTest::gtest GTest::gtest_main)
 

@@ -300,6 +300,11 @@ test('abstract --sketch: a closed stroke embraces the window row, single strokes
     assert.equal(rep.stroke_sets.length, strokes.length);
     for (let i = 1; i < rep.gallery.length; ++i) assert.ok(existsSync(out.replace('.glb', `.alt${i + 1}.glb`)));
   }
+  // --transfer repeats the closed-stroke embrace on the other complete window rows (1 and 3).
+  const t = json('abstract', scene, '--sketch', file('closed-sketch.json', facadeSketch(cases[0][1])), '-o', join(dir, 'facade-transfer.glb'), '--transfer');
+  assert.equal(t.copies, 2);
+  assert.equal(t.elements_after, 26 - 18 + 3);
+  assert.equal(json('info', join(dir, 'facade-transfer.glb')).elements.length, 26 - 18 + 3);
   // A sketch beside the model, or a broken sketch file, is a clear error.
   const beside = run('abstract', scene, '--sketch', file('beside.json', facadeSketch([loopStroke(13.5, 0, 15.5, 2, 0)])), '-o', join(dir, 'x.glb'));
   assert.equal(beside.code, 2);

@@ -175,8 +175,8 @@ double signed_volume(const std::vector<Point3>& c) {
 }
 }  // namespace
 
-Mesh embrace(const Mesh& scene, const std::vector<Element>& el, const std::vector<uint32_t>& members, EmbraceShape shape,
-             const std::string& name, double alpha) {
+Replacement embrace_replacement(const Mesh& scene, const std::vector<Element>& el, const std::vector<uint32_t>& members,
+                                EmbraceShape shape, const std::string& name, double alpha) {
   if (!(alpha >= 0) || !std::isfinite(alpha)) throw Error("the alpha radius must be >= 0");
   check_members(el, members);
   std::vector<Point3> pts;
@@ -225,13 +225,14 @@ Mesh embrace(const Mesh& scene, const std::vector<Element>& el, const std::vecto
       for (size_t i = 1; i + 1 < poly.size(); ++i) corners.insert(corners.end(), {poly[0], poly[i], poly[i + 1]});
     }
   }
-  Mesh out = without(scene, el, members);
   const uint32_t material = el[members[0]].triangles.empty() ? 0 : scene.material_of(el[members[0]].triangles[0]);
-  add_element(out, corners, name, material);
-  return out;
+  Replacement r;
+  r.removed = members;
+  r.parts.push_back({name, material, std::move(corners)});
+  return r;
 }
 
-Mesh summarize(const Mesh& scene, const std::vector<Element>& el, const Candidate& g, const SummarizeOptions& o) {
+Replacement summarize_replacement(const Mesh& scene, const std::vector<Element>& el, const Candidate& g, const SummarizeOptions& o) {
   if (g.type != GroupType::regularity || g.path.size() < 3 || g.ideal.size() != g.path.size())
     throw Error("summarization needs a regularity group of at least 3 elements");
   check_members(el, g.path);
@@ -278,7 +279,8 @@ Mesh summarize(const Mesh& scene, const std::vector<Element>& el, const Candidat
     if (k == 2 || pitch - scale * width >= o.min_feature) break;
     --k;
   }
-  Mesh out = without(scene, el, g.path);
+  Replacement out;
+  out.removed = g.path;
   for (size_t j = 0; j < k; ++j) {
     // Arc position of the exemplar's centre (the first is centred half a new width from the start).
     const double a = (scale * width - width) / 2 + double(j) * pitch;
@@ -294,7 +296,7 @@ Mesh summarize(const Mesh& scene, const std::vector<Element>& el, const Candidat
       for (int c = 0; c < 3; ++c) r[c] = centre[c] + d[c] + (scale - 1) * along * dir[c];
       return r;
     });
-    add_element(out, corners, e.name + "_summary_" + std::to_string(j), scene.material_of(e.triangles[0]));
+    out.parts.push_back({e.name + "_summary_" + std::to_string(j), scene.material_of(e.triangles[0]), corners});
   }
   return out;
 }
@@ -303,8 +305,8 @@ Mesh summarize(const Mesh& scene, const std::vector<Element>& el, const Candidat
 
 namespace formwerk::gestalt {
 
-Mesh substitute_base_shape(const Mesh& scene, const std::vector<Element>& el, const std::vector<uint32_t>& members,
-                           const BaseShapeOptions& o, const std::string& name) {
+Replacement base_shape_replacement(const Mesh& scene, const std::vector<Element>& el, const std::vector<uint32_t>& members,
+                                   const BaseShapeOptions& o, const std::string& name) {
   check_members(el, members);
   if (members.size() < 2) throw Error("base-shape substitution needs a group of at least 2 elements");
   if (!(o.relief > 0 && o.relief <= 1)) throw Error("the relief factor must be in (0, 1]");
@@ -402,10 +404,42 @@ Mesh substitute_base_shape(const Mesh& scene, const std::vector<Element>& el, co
     });
     corners.insert(corners.end(), c.begin(), c.end());
   }
-  Mesh out = without(scene, el, members);
   const uint32_t material = el[members[0]].triangles.empty() ? 0 : scene.material_of(el[members[0]].triangles[0]);
-  add_element(out, corners, name, material);
+  Replacement r;
+  r.removed = members;
+  r.parts.push_back({name, material, std::move(corners)});
+  return r;
+}
+
+Mesh apply_replacements(const Mesh& scene, const std::vector<Element>& el, const std::vector<Replacement>& reps) {
+  std::vector<uint32_t> removed;
+  std::vector<uint8_t> seen(el.size(), 0);
+  for (const Replacement& r : reps) {
+    check_members(el, r.removed);
+    for (uint32_t m : r.removed) {
+      if (seen[m]) throw Error("two abstractions replace the same element");
+      seen[m] = 1;
+      removed.push_back(m);
+    }
+  }
+  Mesh out = without(scene, el, removed);
+  for (const Replacement& r : reps)
+    for (const Replacement::Part& part : r.parts) add_element(out, part.corners, part.name, part.material);
   return out;
+}
+
+Mesh embrace(const Mesh& scene, const std::vector<Element>& el, const std::vector<uint32_t>& members, EmbraceShape shape,
+             const std::string& name, double alpha) {
+  return apply_replacements(scene, el, {embrace_replacement(scene, el, members, shape, name, alpha)});
+}
+
+Mesh summarize(const Mesh& scene, const std::vector<Element>& el, const Candidate& g, const SummarizeOptions& o) {
+  return apply_replacements(scene, el, {summarize_replacement(scene, el, g, o)});
+}
+
+Mesh substitute_base_shape(const Mesh& scene, const std::vector<Element>& el, const std::vector<uint32_t>& members,
+                           const BaseShapeOptions& o, const std::string& name) {
+  return apply_replacements(scene, el, {base_shape_replacement(scene, el, members, o, name)});
 }
 
 }  // namespace formwerk::gestalt

@@ -637,7 +637,7 @@ std::vector<SketchAbstraction> abstract_by_sketch(const Mesh& scene, const Group
         const double l = std::sqrt(towards[0] * towards[0] + towards[1] * towards[1] + towards[2] * towards[2]);
         if (l > 0)
           for (double& d : towards) d /= l;
-        bo.toward_viewer = towards;
+        bo.toward_viewer = a.toward_viewer = towards;
         a.mesh = substitute_base_shape(scene, g.elements, a.members, bo);
       } else {
         try {
@@ -653,6 +653,24 @@ std::vector<SketchAbstraction> abstract_by_sketch(const Mesh& scene, const Group
   }
   if (gallery.empty()) throw Error("the sketched abstraction applies to none of the groups under the sketch");
   return gallery;
+}
+
+TransferredAbstraction transfer_sketch_abstraction(const Mesh& scene, const GroupingResult& g, const Sketch&,
+                                                   const SketchAbstraction& a, const SketchOptions& o, const TransferOptions& t) {
+  if (a.target.candidate >= g.candidates.size()) throw Error("the alternative does not belong to this grouping");
+  Candidate group = g.candidates[a.target.candidate];
+  if (a.op != SketchOperator::summarize) group.members = a.members;  // what won the cut
+  OperatorSettings s;
+  s.op = a.op;
+  s.embrace_shape = o.embrace_shape;
+  s.summarize.count = a.exemplars;
+  s.summarize.exemplar_scale = a.exemplar_scale;
+  s.summarize.min_feature = o.min_feature;
+  s.base_shape.relief = o.relief;
+  s.base_shape.toward_viewer = a.toward_viewer;
+  TransferOptions to = t;
+  to.similarity_threshold = std::min(1.0, std::max(t.similarity_threshold, 1e-6));
+  return abstract_with_transfer(scene, g.elements, g.graph, group, s, to);
 }
 
 std::string sketch_json(const SketchReading& r, const std::vector<SketchAbstraction>& gallery, const GroupingResult& g) {

@@ -62,4 +62,26 @@ struct SummarizeOptions {
 Mesh summarize(const Mesh& scene, const std::vector<Element>& elements, const Candidate& group,
                const SummarizeOptions& options = {});
 
+// What an operator puts in place of a group, before it is merged into the scene: the operators
+// above are apply_replacements of one of these. Several replacements of disjoint groups can be
+// merged at once (a transfer of one abstraction to all copies of a structure).
+struct Replacement {
+  std::vector<uint32_t> removed;  // element ids replaced
+  struct Part {
+    std::string name;
+    uint32_t material = 0;
+    std::vector<Point3> corners;  // 3 per triangle, counter-clockwise seen from outside
+  };
+  std::vector<Part> parts;        // one new element each
+};
+Replacement embrace_replacement(const Mesh& scene, const std::vector<Element>& elements, const std::vector<uint32_t>& members,
+                                EmbraceShape shape, const std::string& name = "embraced", double alpha = 0);
+Replacement summarize_replacement(const Mesh& scene, const std::vector<Element>& elements, const Candidate& group,
+                                  const SummarizeOptions& options = {});
+Replacement base_shape_replacement(const Mesh& scene, const std::vector<Element>& elements, const std::vector<uint32_t>& members,
+                                   const BaseShapeOptions& options = {}, const std::string& name = "base_shape");
+// The scene without every replaced element (the rest in order), then each replacement's parts in
+// order. Throws formwerk::Error when two replacements share an element or one is out of range.
+Mesh apply_replacements(const Mesh& scene, const std::vector<Element>& elements, const std::vector<Replacement>& replacements);
+
 }  // namespace formwerk::gestalt

@@ -13,6 +13,7 @@
 #include "formwerk/core/rasterizer.h"
 #include "formwerk/gestalt/grouping.h"
 #include "formwerk/gestalt/operators.h"
+#include "formwerk/gestalt/transfer.h"
 
 namespace formwerk::gestalt {
 
@@ -101,6 +102,7 @@ struct SketchAbstraction {
   std::vector<uint32_t> members;  // the elements abstracted
   size_t exemplars = 0;           // summarization: exemplars kept
   double exemplar_scale = 0;      // summarization: width relative to a member (0 = extent kept)
+  Point3 toward_viewer{0, 0, 0};  // base shape: the direction it faces
   Regrouping regrouping;          // the conjoining with the target reweighted (Eq. 5.13)
   Mesh mesh;                      // the abstracted scene
 };
@@ -112,6 +114,12 @@ struct SketchAbstraction {
 std::vector<SketchAbstraction> abstract_by_sketch(const Mesh& scene, const GroupingResult& grouping, const Sketch& sketch,
                                                   const GroupingOptions& grouping_options = {},
                                                   const SketchOptions& options = {});
+
+// The alternative's abstraction repeated on every copy of its group (find_transfers), merged into
+// one scene. The base shape faces the sketch's viewer as in the alternative.
+TransferredAbstraction transfer_sketch_abstraction(const Mesh& scene, const GroupingResult& grouping, const Sketch& sketch,
+                                                   const SketchAbstraction& alternative, const SketchOptions& options = {},
+                                                   const TransferOptions& transfer = {});
 
 // JSON of a reading and its gallery (the CLI's and the web app's report): stroke sets, operator,
 // ranked targets, and per alternative its target, operator, members and element count.
