@@ -313,7 +313,7 @@ class GestaltHandle {
       return out;
     });
   }
-  SketchResultHandle* abstract_sketch(const std::string& sketch_json, const std::string& options_json) const {
+  SketchResultHandle* abstract_sketch(const std::string& sketch_json, const std::string& options_json) {
     return guarded([&] {
       const nlohmann::json j = parse_options(options_json);
       formwerk::gestalt::SketchOptions o;
@@ -336,6 +336,21 @@ class GestaltHandle {
       while (!r->report.empty() && (r->report.back() == '\n' || r->report.back() == ' ')) r->report.pop_back();
       r->report += ",\"seconds\":" + std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) + "}";
       for (auto& a : alts) r->meshes.push_back(std::make_unique<MeshHandle>(std::move(a.mesh)));
+      last_sketch_ = sketch;
+      last_options_ = o;
+      last_ = std::move(alts);  // meshes moved out: what remains says how each was made
+      return r;
+    });
+  }
+  // Alternative `index` of the last sketch, repeated on every copy of its group.
+  SketchResultHandle* transfer(size_t index) const {
+    return guarded([&] {
+      if (index >= last_.size()) throw formwerk::Error("there is no such alternative to transfer; sketch first");
+      formwerk::gestalt::TransferredAbstraction t =
+          formwerk::gestalt::transfer_sketch_abstraction(scene_, result_, last_sketch_, last_[index], last_options_);
+      auto* r = new SketchResultHandle;
+      r->report = nlohmann::json{{"copies", t.matches.size()}, {"elements", t.mesh.element_names.size()}}.dump();
+      r->meshes.push_back(std::make_unique<MeshHandle>(std::move(t.mesh)));
       return r;
     });
   }
@@ -344,6 +359,9 @@ class GestaltHandle {
   formwerk::Mesh scene_;
   formwerk::gestalt::GroupingOptions options_;
   formwerk::gestalt::GroupingResult result_;
+  formwerk::gestalt::Sketch last_sketch_;
+  formwerk::gestalt::SketchOptions last_options_;
+  std::vector<formwerk::gestalt::SketchAbstraction> last_;
 };
 
 GestaltHandle* gestalt_session(const MeshHandle& m, const std::string& options_json) {
@@ -427,7 +445,8 @@ EMSCRIPTEN_BINDINGS(formwerk) {
   class_<GestaltHandle>("GestaltSession")
       .function("json", &GestaltHandle::json)
       .function("abstractSketch", &GestaltHandle::abstract_sketch, allow_raw_pointers())
-      .function("autoAbstract", &GestaltHandle::auto_abstract, allow_raw_pointers());
+      .function("autoAbstract", &GestaltHandle::auto_abstract, allow_raw_pointers())
+      .function("transfer", &GestaltHandle::transfer, allow_raw_pointers());
   class_<SketchResultHandle>("SketchResult")
       .function("report", &SketchResultHandle::report_json)
       .function("count", &SketchResultHandle::count)

@@ -115,6 +115,18 @@ export class GestaltSession {
     }
   }
   /**
+   * Alternative `index` of the last abstractSketch repeated on every copy of its group (VF2
+   * matching on the proximity graph). Returns {report: {copies, elements}, mesh}; delete the mesh.
+   */
+  transfer(index = 0) {
+    const r = this._handle().transfer(index);
+    try {
+      return { report: JSON.parse(r.report()), mesh: new FormwerkMesh(r.takeMesh(0)) };
+    } finally {
+      r.delete();
+    }
+  }
+  /**
    * Automatic abstraction (thesis Sec. 5.7.2) of the elements a lasso encloses (a sketch whose
    * points outline the area; all elements without one), until at most targetElements remain.
    * Returns the report (steps) and the abstracted mesh; the caller deletes the mesh.

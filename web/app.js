@@ -590,6 +590,7 @@ function thumbnail(result) {
 
 function clearGalleryView() {
   $('gestalt-gallery').textContent = '';
+  $('gestalt-transfer').disabled = true;
   $('gestalt-sketch-result').textContent = '';
   document.body.dataset.gallery = '';
 }
@@ -637,9 +638,23 @@ function showEdit(result) {
   return runGrouping();
 }
 
+$('gestalt-transfer').addEventListener('click', async () => {
+  try {
+    const result = await client.call('transfer');
+    $('gestalt-sketch-result').textContent = `Repeated on ${result.report.copies} cop${result.report.copies > 1 ? 'ies' : 'y'}: ` +
+      `${result.report.elements} elements.`;
+    $('gestalt-transfer').disabled = true;
+    document.querySelectorAll('#gestalt-gallery button.chosen').forEach((b) => b.classList.remove('chosen'));
+    await showEdit(result);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});
+
 async function applyAlternative(index) {
   try {
     const result = await client.call('applyAlternative', { index });
+    $('gestalt-transfer').disabled = false;
     document.querySelectorAll('#gestalt-gallery button').forEach((b) => b.classList.toggle('chosen', b.dataset.index === String(index)));
     await showEdit(result);
   } catch (e) {
@@ -651,6 +666,7 @@ async function historyStep(op) {
   if ($(op === 'undo' ? 'gestalt-undo' : 'gestalt-redo').disabled) return;
   try {
     const result = await client.call(op);
+    $('gestalt-transfer').disabled = true;
     document.querySelectorAll('#gestalt-gallery button.chosen').forEach((b) => b.classList.remove('chosen'));
     await showEdit(result);
   } catch (e) {

@@ -11,6 +11,7 @@ let current = null; // FormwerkMesh
 let currentName = '';
 let lodLevels = []; // FormwerkMesh per level of the current model, finest first
 let session = null; // GestaltSession of the current model (after 'gestalt')
+let sourceSession = null; // the session the current gallery came from (for transfer)
 let gallery = []; // FormwerkMesh per alternative of the last sketch (one of them may be current)
 const undoStack = [], redoStack = []; // earlier / undone models (FormwerkMesh), newest last
 
@@ -20,9 +21,11 @@ function owned(mesh) {
 function clearGallery() {
   for (const m of gallery) if (!owned(m)) m.delete();
   gallery = [];
+  if (sourceSession && sourceSession !== session) sourceSession.delete();
+  sourceSession = null;
 }
 function clearSession() {
-  session?.delete();
+  if (session !== sourceSession) session?.delete();
   session = null;
 }
 function clearHistory() {
@@ -211,6 +214,7 @@ const ops = {
     const { report, meshes } = session.abstractSketch(sketch, options || {});
     clearGallery();
     gallery = meshes;
+    sourceSession = session;
     const alternatives = [], transfer = [];
     for (const [i, m] of meshes.entries()) {
       const msg = geometryMessage(m, `${currentName} (alternative ${i + 1})`);
@@ -246,6 +250,20 @@ const ops = {
     undoStack.push(current);
     for (const r of redoStack) r.delete();
     redoStack.length = 0;
+    editCurrent(mesh);
+    return editMessage({ report });
+  },
+  // The chosen alternative of the last sketch, repeated on every copy of its group: replaces the
+  // choice (one undo step for both).
+  async transfer() {
+    const index = gallery.indexOf(current);
+    if (!sourceSession || index < 0) throw new Error('choose an abstraction from the gallery first');
+    const { report, mesh } = sourceSession.transfer(index);
+    if (!report.copies) {
+      mesh.delete();
+      throw new Error('no copies of that group were found');
+    }
+    gallery.push(mesh);  // owned like an alternative, so undo and later sketches treat it alike
     editCurrent(mesh);
     return editMessage({ report });
   },

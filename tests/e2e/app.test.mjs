@@ -412,6 +412,17 @@ test('a closed stroke drawn over a window row embraces the row, with a gallery, 
   await page.screenshot({ path: join(shots, 'gestalt-sketch-panel.png') });
   const changed = await pixelChange(before, after);
   assert.ok(changed > 0.005, `only ${changed} of the pixels changed`);
+  // Transfer repeats the embrace on the three other rows, in the same undo step.
+  await page.click('#gestalt-transfer');
+  await page.waitForFunction(() => document.body.dataset.elements === '6', null, { timeout: 60000 });
+  assert.match(await page.textContent('#gestalt-sketch-result'), /Repeated on 3 copies/);
+  assert.equal(await page.evaluate(() => document.body.dataset.history), '1/0');
+  await page.waitForFunction(() => Number(document.body.dataset.groups) >= 1, null, { timeout: 60000 });
+  await page.waitForTimeout(300);
+  await page.locator('#viewport canvas').screenshot({ path: join(shots, 'gestalt-transfer.png') });
+  // Choosing the first alternative again takes the transfer back.
+  await page.click('#gestalt-gallery button[data-index="0"]');
+  await page.waitForFunction(() => document.body.dataset.elements === '21', null, { timeout: 60000 });
   // Undo restores the 26 elements, redo the abstraction.
   await page.click('#gestalt-undo');
   await page.waitForFunction(() => document.body.dataset.history === '0/1', null, { timeout: 30000 });

@@ -172,6 +172,12 @@ test('a sketch through wasm: a closed stroke around a window row of the facade s
   assert.ok(meshes[0].elementNames().includes('embraced'));
   assert.ok(report.seconds > 0);
   for (const m of meshes) m.delete();
+  // The same embrace on the three other window rows.
+  const moved = session.transfer(0);
+  assert.equal(moved.report.copies, 3);
+  assert.equal(moved.mesh.elementNames().length, names.length - 24 + 4);
+  moved.mesh.delete();
+  assert.throws(() => session.transfer(9), /no such alternative/);
   assert.throws(() => session.abstractSketch({ ...sketch, strokes: [] }), /no strokes/);
   assert.throws(() => session.abstractSketch(sketch, { embrace: 'blob' }), /embrace/);
   session.delete();
