@@ -629,7 +629,7 @@ int cmd_abstract(int argc, char** argv) {
     so.gallery = size_t(gallery);
     progress("reading the sketch");
     const gestalt::SketchReading reading = gestalt::read_sketch(scene, r, sketch, so);
-    std::vector<gestalt::SketchAbstraction> alts = gestalt::abstract_by_sketch(scene, r, sketch, go, so);
+    std::vector<gestalt::SketchAbstraction> alts = gestalt::abstract_by_sketch(scene, r, sketch, go, so, &reading);
     size_t copies = 0;
     if (a.options.count("--transfer")) {
       progress("transferring to similar structures");

@@ -329,7 +329,7 @@ class GestaltHandle {
       const auto t0 = std::chrono::steady_clock::now();
       const formwerk::gestalt::Sketch sketch = formwerk::gestalt::parse_sketch(sketch_json);
       const formwerk::gestalt::SketchReading reading = formwerk::gestalt::read_sketch(scene_, result_, sketch, o);
-      std::vector<formwerk::gestalt::SketchAbstraction> alts = formwerk::gestalt::abstract_by_sketch(scene_, result_, sketch, options_, o);
+      std::vector<formwerk::gestalt::SketchAbstraction> alts = formwerk::gestalt::abstract_by_sketch(scene_, result_, sketch, options_, o, &reading);
       auto* r = new SketchResultHandle;
       r->report = formwerk::gestalt::sketch_json(reading, alts, result_);
       r->report.pop_back();

@@ -1,8 +1,9 @@
 #!/usr/bin/env node
 // Gestalt grouping benchmark: accuracy against each built-in scene's ground truth (volume-weighted
 // F1 of Eq. 5.14, also member-weighted), clean and disturbed (repeated elements jittered by 5% of
-// their pitch and 10% dropped, three seeds), and the grouping time natively (the CLI) and in wasm
-// under Node. Prints JSON.
+// their pitch and 10% dropped, three seeds), the grouping time natively (the CLI) and in wasm
+// under Node, and one sketch interaction in wasm (the columns of the thesis's Table 5.2: reading
+// the sketch, regrouping with the intent, the operator, the transfer to copies). Prints JSON.
 //   node tests/bench/gestalt_bench.mjs [--out FILE]
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync, renameSync } from 'node:fs';
@@ -23,6 +24,54 @@ globalThis.__dirname = join(root, 'build', 'wasm');
 const { createFormwerk } = await import(pathToFileURL(join(root, 'build', 'wasm', 'formwerk.js')).href);
 const fw = await createFormwerk({ wasmBinary: readFileSync(join(root, 'build', 'wasm', 'formwerk.wasm')) });
 
+// A closed stroke around the largest regularity candidate (else the largest candidate), drawn in
+// an orthographic front view of the scene on an 800 x 600 canvas; best of three runs per column.
+function interaction(mesh) {
+  const session = fw.gestaltSession(mesh);
+  const g = session.grouping();
+  const geo = mesh.geometry();
+  const boxes = new Map();
+  for (let t = 0; t < geo.elementIds.length; ++t) {
+    const e = geo.elementIds[t];
+    const b = boxes.get(e) || [Infinity, Infinity, -Infinity, -Infinity];
+    for (let k = 0; k < 3; ++k) {
+      const v = geo.indices[3 * t + k];
+      b[0] = Math.min(b[0], geo.positions[3 * v]), b[1] = Math.min(b[1], geo.positions[3 * v + 1]);
+      b[2] = Math.max(b[2], geo.positions[3 * v]), b[3] = Math.max(b[3], geo.positions[3 * v + 1]);
+    }
+    boxes.set(e, b);
+  }
+  const all = [...boxes.values()].reduce((a, b) => [Math.min(a[0], b[0]), Math.min(a[1], b[1]), Math.max(a[2], b[2]), Math.max(a[3], b[3])]);
+  const pick = [...g.candidates].sort((a, b) => (b.type === 'regularity') - (a.type === 'regularity') || b.members.length - a.members.length)[0];
+  const box = pick.members.map((m) => boxes.get(m)).reduce((a, b) => [Math.min(a[0], b[0]), Math.min(a[1], b[1]), Math.max(a[2], b[2]), Math.max(a[3], b[3])]);
+  const cx = (all[0] + all[2]) / 2, cy = (all[1] + all[3]) / 2, h = Math.max(all[3] - all[1], (all[2] - all[0]) * 0.75) * 1.1;
+  const px = (x, y, t) => [(x - cx) / (h * 4 / 3) * 800 + 400, 300 - (y - cy) / h * 600, t];
+  const m = 0.05 * Math.max(box[2] - box[0], box[3] - box[1]);
+  const c = [[box[0] - m, box[1] - m], [box[2] + m, box[1] - m], [box[2] + m, box[3] + m], [box[0] - m, box[3] + m], [box[0] - m, box[1] - m]];
+  const points = [];
+  for (let i = 0; i < 4; ++i) for (let k = 0; k < 10; ++k) points.push(px(c[i][0] + k / 10 * (c[i + 1][0] - c[i][0]), c[i][1] + k / 10 * (c[i + 1][1] - c[i][1]), 0.02 * (10 * i + k)));
+  const sketch = { width: 800, height: 600, camera: { eye: [cx, cy, 1e3], target: [cx, cy, 0], height_world: h, near: 1, far: 1e4 }, strokes: [{ points }] };
+  const best = { read_s: Infinity, regroup_s: Infinity, operator_s: Infinity, transfer_s: Infinity, total_s: Infinity };
+  let copies = 0;
+  for (let i = 0; i < 3; ++i) {
+    const t0 = performance.now();
+    const { report, meshes } = session.abstractSketch(sketch, { gallery: 1 });
+    const t1 = performance.now();
+    const moved = session.transfer(0);
+    const t2 = performance.now();
+    copies = moved.report.copies;
+    moved.mesh.delete();
+    for (const x of meshes) x.delete();
+    best.read_s = Math.min(best.read_s, report.read_seconds);
+    best.regroup_s = Math.min(best.regroup_s, report.gallery[0].regroup_seconds);
+    best.operator_s = Math.min(best.operator_s, report.gallery[0].operator_seconds);
+    best.transfer_s = Math.min(best.transfer_s, (t2 - t1) / 1000);
+    best.total_s = Math.min(best.total_s, (t1 - t0) / 1000);
+  }
+  session.delete();
+  return { target: `${pick.type} of ${pick.members.length}`, copies, ...best };
+}
+
 const scenes = ['facade', 'temple', 'spiral_stair', 'city'];
 const results = [];
 for (const scene of scenes) {
@@ -40,6 +89,7 @@ for (const scene of scenes) {
         const times = [];
         for (let i = 0; i < 2; ++i) times.push(fw.groupElements(mesh).seconds);
         entry.wasm_s = Math.min(...times);
+        entry.interaction = interaction(mesh);
         mesh.delete();
       }
     }
@@ -49,7 +99,8 @@ for (const scene of scenes) {
   }
   results.push(entry);
   process.stderr.write(`gestalt_bench: ${scene} clean F1 ${entry.clean.truth_f1.toFixed(3)} disturbed ${entry.disturbed.truth_f1.toFixed(3)}` +
-    ` native ${entry.clean.native_s.toFixed(3)} s wasm ${entry.wasm_s.toFixed(3)} s\n`);
+    ` native ${entry.clean.native_s.toFixed(3)} s wasm ${entry.wasm_s.toFixed(3)} s;` +
+    ` sketch (wasm) ${(entry.interaction.total_s * 1000).toFixed(0)} ms, transfer ${(entry.interaction.transfer_s * 1000).toFixed(0)} ms\n`);
 }
 // A large case: a 35 x 40 facade of boxes (windows, a door every seventh column), 1,400 elements,
 // one OBJ object per box; timed natively and in wasm, with the wasm heap size afterwards.
@@ -77,10 +128,12 @@ const bigNative = run(['gestalt', bigFile, '--groups-json', join(work, 'big-grou
 const bigMesh = fw.loadMesh(readFileSync(bigFile), bigFile);
 const bigWasm = fw.groupElements(bigMesh);
 const bigWasmPlain = fw.groupElements(bigMesh, { visibility: false });
+const bigInteraction = interaction(bigMesh);
 bigMesh.delete();
 const large = { elements: bigNative.elements, groups: bigNative.groups, native_s: bigNative.seconds, wasm_s: bigWasm.seconds,
-  wasm_without_visibility_s: bigWasmPlain.seconds, wasm_heap_mb: fw.module.HEAP8.length / (1 << 20) };
-process.stderr.write(`gestalt_bench: 1,400-element facade: ${large.groups} groups, native ${large.native_s.toFixed(2)} s, wasm ${large.wasm_s.toFixed(2)} s, heap ${large.wasm_heap_mb} MB\n`);
+  wasm_without_visibility_s: bigWasmPlain.seconds, interaction: bigInteraction, wasm_heap_mb: fw.module.HEAP8.length / (1 << 20) };
+process.stderr.write(`gestalt_bench: 1,400-element facade: ${large.groups} groups, native ${large.native_s.toFixed(2)} s, wasm ${large.wasm_s.toFixed(2)} s, heap ${large.wasm_heap_mb} MB;` +
+  ` sketch (wasm) ${(bigInteraction.total_s * 1000).toFixed(0)} ms, transfer ${(bigInteraction.transfer_s * 1000).toFixed(0)} ms\n`);
 const text = JSON.stringify({ scenes: results, large }, null, 2);
 if (outIndex >= 0) {
   writeFileSync(`${args[outIndex + 1]}.tmp`, text);

@@ -4,6 +4,7 @@
 #include <CGAL/convex_hull_2.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -116,15 +117,30 @@ std::vector<double> distance_squared(const Mask& m, uint8_t to) {
 }
 
 // Morphological closing by a disc of radius r: the raster alpha hull of the mask (the complement
-// of every empty disc of radius r), which fills gaps narrower than 2r.
+// of every empty disc of radius r), which fills gaps narrower than 2r. Worked out in the window of
+// the set's bounds grown by r + 2 (the dilation cannot reach further, and the ring beyond it is
+// empty, so distances to empty pixels inside the window are exact).
 void close_mask(Mask& m, double r) {
   if (!(r > 0)) return;
-  const std::vector<double> to_set = distance_squared(m, 1);
-  Mask dilated(m.w, m.h);
-  for (size_t i = 0; i < m.v.size(); ++i) dilated.v[i] = to_set[i] <= r * r;
+  int x0 = m.w, y0 = m.h, x1 = -1, y1 = -1;
+  for (int y = 0; y < m.h; ++y)
+    for (int x = 0; x < m.w; ++x)
+      if (m.v[size_t(y) * size_t(m.w) + size_t(x)]) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  if (x1 < 0) return;
+  const int grow = int(std::ceil(r)) + 2;
+  x0 = std::max(0, x0 - grow), y0 = std::max(0, y0 - grow), x1 = std::min(m.w - 1, x1 + grow), y1 = std::min(m.h - 1, y1 + grow);
+  Mask win(x1 - x0 + 1, y1 - y0 + 1);
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) win.v[size_t(y - y0) * size_t(win.w) + size_t(x - x0)] = m.v[size_t(y) * size_t(m.w) + size_t(x)];
+  const std::vector<double> to_set = distance_squared(win, 1);
+  Mask dilated(win.w, win.h);
+  for (size_t i = 0; i < win.v.size(); ++i) dilated.v[i] = to_set[i] <= r * r;
   const std::vector<double> to_gap = distance_squared(dilated, 0);
-  for (size_t i = 0; i < m.v.size(); ++i) m.v[i] = dilated.v[i] && to_gap[i] > r * r;
-  // Closing never removes pixels of the original set; the border counts as empty here, so keep them.
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const size_t i = size_t(y - y0) * size_t(win.w) + size_t(x - x0);
+      m.v[size_t(y) * size_t(m.w) + size_t(x)] = dilated.v[i] && to_gap[i] > r * r;
+    }
 }
 
 std::vector<P2> convex_hull(const std::vector<P2>& pts) {
@@ -377,6 +393,7 @@ std::vector<StrokeSet> stroke_sets(const Sketch& sketch, const SketchOptions& o)
 }
 
 SketchReading read_sketch(const Mesh& scene, const GroupingResult& g, const Sketch& sketch, const SketchOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
   SketchReading reading;
   reading.sets = stroke_sets(sketch, o);
   const double s = double(o.mask_size) / double(std::max(sketch.width, sketch.height));
@@ -554,12 +571,13 @@ SketchReading read_sketch(const Mesh& scene, const GroupingResult& g, const Sket
     else targets = kept;
   }
   reading.targets = std::move(targets);
+  reading.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return reading;
 }
 
 std::vector<SketchAbstraction> abstract_by_sketch(const Mesh& scene, const GroupingResult& g, const Sketch& sketch,
-                                                  const GroupingOptions& go, const SketchOptions& o) {
-  const SketchReading reading = read_sketch(scene, g, sketch, o);
+                                                  const GroupingOptions& go, const SketchOptions& o, const SketchReading* given) {
+  const SketchReading reading = given ? *given : read_sketch(scene, g, sketch, o);
   const double s = double(o.mask_size) / double(std::max(sketch.width, sketch.height));
   const Projector project{multiply(sketch.camera.projection, sketch.camera.view), double(sketch.width) * s, double(sketch.height) * s};
   // Towards the viewer: the eye (perspective) or the view axis (orthographic) in world space.
@@ -574,7 +592,10 @@ std::vector<SketchAbstraction> abstract_by_sketch(const Mesh& scene, const Group
     SketchAbstraction a;
     a.target = t;
     a.op = reading.op;
+    auto t1 = std::chrono::steady_clock::now();
     a.regrouping = regroup_with_intent(g, t.candidate, go, o.intent_weight);
+    a.regroup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    t1 = std::chrono::steady_clock::now();
     for (uint32_t p = 0; p < a.regrouping.label.size(); ++p)
       if (a.regrouping.label[p] == int32_t(t.candidate)) a.members.push_back(p);
     if (a.members.empty()) continue;
@@ -649,6 +670,7 @@ std::vector<SketchAbstraction> abstract_by_sketch(const Mesh& scene, const Group
     } catch (const Error&) {
       continue;  // this target cannot take the operator; the next alternative may
     }
+    a.operator_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     gallery.push_back(std::move(a));
   }
   if (gallery.empty()) throw Error("the sketched abstraction applies to none of the groups under the sketch");
@@ -676,6 +698,7 @@ TransferredAbstraction transfer_sketch_abstraction(const Mesh& scene, const Grou
 std::string sketch_json(const SketchReading& r, const std::vector<SketchAbstraction>& gallery, const GroupingResult& g) {
   nlohmann::ordered_json j;
   j["operator"] = sketch_operator_name(r.op);
+  j["read_seconds"] = r.seconds;
   j["stroke_sets"] = nlohmann::ordered_json::array();
   for (const StrokeSet& s : r.sets)
     j["stroke_sets"].push_back({{"strokes", s.strokes}, {"shape", stroke_shape_name(s.shape)}, {"bounds", {s.min_x, s.min_y, s.max_x, s.max_y}}});
@@ -699,7 +722,9 @@ std::string sketch_json(const SketchReading& r, const std::vector<SketchAbstract
                                 {"members", a.members},
                                 {"elements", a.mesh.element_names.size()},
                                 {"triangles", a.mesh.triangle_count()},
-                                {"intent", intent_force_name(a.regrouping.intent)}};
+                                {"intent", intent_force_name(a.regrouping.intent)},
+                                {"regroup_seconds", a.regroup_seconds},
+                                {"operator_seconds", a.operator_seconds}};
     if (a.op == SketchOperator::summarize) x["exemplars"] = a.exemplars, x["exemplar_scale"] = a.exemplar_scale;
     j["gallery"].push_back(x);
   }

@@ -89,6 +89,7 @@ struct SketchReading {
   SketchOperator op = SketchOperator::embrace;
   std::vector<SketchTarget> targets;  // best first; only groups the sketch touches (recall > 0)
                                       // and, for summarization, regularity groups
+  double seconds = 0;                 // wall time of the reading (stroke sets, coverage, targets)
 };
 
 // Reads a sketch against a grouping of the scene. Throws formwerk::Error for a sketch without
@@ -105,15 +106,18 @@ struct SketchAbstraction {
   Point3 toward_viewer{0, 0, 0};  // base shape: the direction it faces
   Regrouping regrouping;          // the conjoining with the target reweighted (Eq. 5.13)
   Mesh mesh;                      // the abstracted scene
+  double regroup_seconds = 0;     // wall time of the reweighted graph cut
+  double operator_seconds = 0;    // wall time of the operator
 };
 
 // The gallery: one abstraction per target of the reading that scores at least gallery_ratio x the
 // best (at most `gallery`), best first; targets that abstract the same elements as a better one
 // are left out. Targets whose operator cannot apply (e.g. a hull of flat
 // members) are skipped; throws formwerk::Error when none applies.
+// reading: the sketch's reading with the same options, when already made (else it is read here).
 std::vector<SketchAbstraction> abstract_by_sketch(const Mesh& scene, const GroupingResult& grouping, const Sketch& sketch,
                                                   const GroupingOptions& grouping_options = {},
-                                                  const SketchOptions& options = {});
+                                                  const SketchOptions& options = {}, const SketchReading* reading = nullptr);
 
 // The alternative's abstraction repeated on every copy of its group (find_transfers), merged into
 // one scene. The base shape faces the sketch's viewer as in the alternative.
