@@ -114,7 +114,8 @@ Usage:
       --transfer                          (also for --sketch) repeat the abstraction on every copy of the group
                                           (VF2 subgraph matching on the proximity graph, rigid fit check)
       --no-visibility                     group without visibility weighting
-  formwerk gestalt-scene NAME -o OUT.glb  a built-in scene with ground truth: facade, temple, spiral_stair, city
+  formwerk gestalt-scene NAME -o OUT.glb  a built-in scene with ground truth: facade, temple, spiral_stair, city,
+                                          truss_bridge, japanese_house (740 elements)
       --truth T.json                      write its ground-truth groups
       --jitter F --drop F --seed S        move repeated elements by up to F x pitch, drop a fraction of them
   formwerk --help | --version

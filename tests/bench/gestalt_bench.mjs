@@ -72,7 +72,7 @@ function interaction(mesh) {
   return { target: `${pick.type} of ${pick.members.length}`, copies, ...best };
 }
 
-const scenes = ['facade', 'temple', 'spiral_stair', 'city'];
+const scenes = ['facade', 'temple', 'spiral_stair', 'city', 'truss_bridge', 'japanese_house'];
 const results = [];
 for (const scene of scenes) {
   const entry = { scene };

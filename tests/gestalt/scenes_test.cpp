@@ -103,7 +103,7 @@ TEST(GestaltScenes, GroupingRecoversTheTruth) {
   disturbed.jitter = 0.05;
   disturbed.drop = 0.1;
   disturbed.seed = 3;
-  for (const std::string name : {"facade", "spiral_stair", "city"}) {
+  for (const std::string name : {"facade", "spiral_stair", "city", "truss_bridge", "japanese_house"}) {
     EXPECT_GE(score(name, {}).truth_f1, 0.9) << name;
     EXPECT_GE(score(name, disturbed).truth_f1, 0.8) << name << " jittered";
   }

@@ -183,9 +183,130 @@ GestaltScene city(const SceneOptions& o) {
   return b.build(o);
 }
 
+// A square bar (4-sided tube) from a to b, its faces turned to the axes where it runs in a plane.
+Mesh bar(double ax, double ay, double az, double bx, double by, double bz, double half) {
+  Mesh m = make_tube({float(ax), float(ay), float(az)}, {float(bx), float(by), float(bz)}, float(half * std::sqrt(2.0)),
+                     float(half * std::sqrt(2.0)), 4);
+  m.element_ids.clear();
+  return m;
+}
+
+GestaltScene truss_bridge(const SceneOptions& o) {
+  // A Warren truss with verticals on each side (z = 0 and z = 4): top and bottom chords, nine
+  // verticals at pitch 3, eight diagonals alternating in direction (mirror images of each other),
+  // a deck of 24 planks across, three piers.
+  Builder b;
+  const int bays = 8;
+  const double pitch = 3, height = 3, width = 4;
+  for (int side = 0; side < 2; ++side) {
+    const double z = side * width;
+    const std::string s = std::to_string(side);
+    b.add(box(-0.2, 0, z - 0.2, bays * pitch + 0.2, 0.4, z + 0.2), "bottom_chord_" + s, "chords");
+    b.add(box(-0.2, height, z - 0.2, bays * pitch + 0.2, height + 0.4, z + 0.2), "top_chord_" + s, "chords");
+    for (int i = 0; i <= bays; ++i)
+      b.add(bar(i * pitch, 0.4, z, i * pitch, height, z, 0.12), "vertical_" + s + "_" + std::to_string(i), "verticals", true, pitch);
+    for (int i = 0; i < bays; ++i) {
+      const double x0 = i * pitch + 0.25, x1 = (i + 1) * pitch - 0.25;
+      if (i % 2 == 0) b.add(bar(x0, 0.45, z, x1, height - 0.05, z, 0.1), "diagonal_" + s + "_" + std::to_string(i), "diagonals", true, pitch);
+      else b.add(bar(x0, height - 0.05, z, x1, 0.45, z, 0.1), "diagonal_" + s + "_" + std::to_string(i), "diagonals", true, pitch);
+    }
+  }
+  for (int k = 0; k < 24; ++k) {
+    const double x = 0.05 + k * 1.0;
+    b.add(box(x, 0.4, 0.2, x + 0.85, 0.55, width - 0.2), "plank_" + std::to_string(k), "deck", true, 1.0);
+  }
+  for (int p = 0; p < 3; ++p) {
+    const double x = p * bays * pitch / 2;
+    b.add(box(x - 0.6, -6, -0.6, x + 0.6, 0, width + 0.6), "pier_" + std::to_string(p), "piers", true, bays * pitch / 2);
+  }
+  return b.build(o);
+}
+
+GestaltScene japanese_house(const SceneOptions& o) {
+  // About 750 elements: a raised floor of boards on a plinth, a 7 x 4 grid of posts, beams along
+  // the top, shoji between the outer posts and along an inner partition (two panels per bay, each
+  // a frame with a lattice of 3 vertical and 7 horizontal bars), rafters on both roof slopes, a
+  // ridge, a veranda of boards on short posts along the front.
+  Builder b;
+  const int nx = 7, nz = 4;
+  const double px = 1.8, pz = 1.8, floor_y = 0.6, wall = 2.2;
+  const double lx = (nx - 1) * px, lz = (nz - 1) * pz;
+  b.add(box(-0.3, 0, -0.3, lx + 0.3, floor_y - 0.1, lz + 0.3), "plinth", "plinth");
+  for (int k = 0; k < 40; ++k) {
+    const double x = -0.15 + k * (lx + 0.3) / 40;
+    b.add(box(x, floor_y - 0.1, -0.15, x + (lx + 0.3) / 40 - 0.02, floor_y, lz + 0.15), "floor_board_" + std::to_string(k), "floor_boards", true,
+          (lx + 0.3) / 40);
+  }
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < nz; ++j)
+      b.add(bar(i * px, floor_y, j * pz, i * px, floor_y + wall + 0.2, j * pz, 0.09), "post_" + std::to_string(i) + "_" + std::to_string(j),
+            "posts", true, px);
+  const double top = floor_y + wall + 0.2;
+  for (int j = 0; j < nz; ++j) b.add(box(-0.2, top, j * pz - 0.1, lx + 0.2, top + 0.25, j * pz + 0.1), "beam_x_" + std::to_string(j), "beams");
+  for (int i = 0; i < nx; ++i) b.add(box(i * px - 0.1, top + 0.25, -0.2, i * px + 0.1, top + 0.45, lz + 0.2), "beam_z_" + std::to_string(i), "tie_beams");
+  // Shoji: the bays of the outer walls (front and back along x, the two ends along z).
+  int panel = 0;
+  auto shoji = [&](double ax, double az, double bx, double bz) {
+    const double len = std::hypot(bx - ax, bz - az), ux = (bx - ax) / len, uz = (bz - az) / len;
+    for (int half = 0; half < 2; ++half) {
+      const double s0 = 0.1 + half * (len / 2 - 0.05), s1 = s0 + len / 2 - 0.15;
+      auto at = [&](double s, double y) { return std::array<double, 3>{ax + ux * s, y, az + uz * s}; };
+      const std::string n = std::to_string(panel++);
+      const double y0 = floor_y + 0.05, y1 = floor_y + wall - 0.05;
+      // The frame: four bars as one element.
+      Mesh frame;
+      const auto p00 = at(s0, y0), p10 = at(s1, y0), p01 = at(s0, y1), p11 = at(s1, y1);
+      append(frame, bar(p00[0], p00[1], p00[2], p10[0], p10[1], p10[2], 0.035));
+      append(frame, bar(p01[0], p01[1], p01[2], p11[0], p11[1], p11[2], 0.035));
+      append(frame, bar(p00[0], p00[1], p00[2], p01[0], p01[1], p01[2], 0.035));
+      append(frame, bar(p10[0], p10[1], p10[2], p11[0], p11[1], p11[2], 0.035));
+      frame.element_ids.clear();
+      frame.element_names.clear();
+      b.add(frame, "shoji_frame_" + n, "shoji_frames", true, len / 2);
+      for (int v = 1; v <= 3; ++v) {
+        const double s = s0 + v * (s1 - s0) / 4;
+        const auto p = at(s, y0 + 0.05), q = at(s, y1 - 0.05);
+        b.add(bar(p[0], p[1], p[2], q[0], q[1], q[2], 0.012), "lattice_v_" + n + "_" + std::to_string(v), "lattice_vertical", true, (s1 - s0) / 4);
+      }
+      for (int h = 1; h <= 7; ++h) {
+        const double y = y0 + h * (y1 - y0) / 8;
+        const auto p = at(s0 + 0.05, y), q = at(s1 - 0.05, y);
+        b.add(bar(p[0], p[1], p[2], q[0], q[1], q[2], 0.012), "lattice_h_" + n + "_" + std::to_string(h), "lattice_horizontal", true,
+              (y1 - y0) / 8);
+      }
+    }
+  };
+  for (int i = 0; i + 1 < nx; ++i) {
+    shoji(i * px, 0, (i + 1) * px, 0);
+    shoji(i * px, pz, (i + 1) * px, pz);  // an inner partition behind the front rooms
+    shoji(i * px, lz, (i + 1) * px, lz);
+  }
+  for (int j = 0; j + 1 < nz; ++j) {
+    shoji(0, j * pz, 0, (j + 1) * pz);
+    shoji(lx, j * pz, lx, (j + 1) * pz);
+  }
+  // Rafters on both slopes, ridge along x.
+  const double ridge = top + 1.6, eave = 0.9;
+  for (int k = 0; k < 50; ++k) {
+    const double x = -0.3 + k * (lx + 0.6) / 49;
+    b.add(bar(x, top + 0.45, -eave, x, ridge, lz / 2, 0.05), "rafter_front_" + std::to_string(k), "rafters", true, (lx + 0.6) / 49);
+    b.add(bar(x, ridge, lz / 2, x, top + 0.45, lz + eave, 0.05), "rafter_back_" + std::to_string(k), "rafters", true, (lx + 0.6) / 49);
+  }
+  b.add(box(-0.4, ridge, lz / 2 - 0.15, lx + 0.4, ridge + 0.25, lz / 2 + 0.15), "ridge", "ridge");
+  // The veranda along the front (z < 0): boards on short posts.
+  for (int k = 0; k < 24; ++k) {
+    const double x = -0.2 + k * (lx + 0.4) / 24;
+    b.add(box(x, floor_y - 0.15, -1.1, x + (lx + 0.4) / 24 - 0.03, floor_y - 0.05, -0.35), "veranda_board_" + std::to_string(k), "veranda_boards",
+          true, (lx + 0.4) / 24);
+  }
+  for (int i = 0; i < nx; ++i)
+    b.add(bar(i * px, 0, -1.0, i * px, floor_y - 0.15, -1.0, 0.06), "veranda_post_" + std::to_string(i), "veranda_posts", true, px);
+  return b.build(o);
+}
+
 }  // namespace
 
-std::vector<std::string> gestalt_scene_names() { return {"facade", "temple", "spiral_stair", "city"}; }
+std::vector<std::string> gestalt_scene_names() { return {"facade", "temple", "spiral_stair", "city", "truss_bridge", "japanese_house"}; }
 
 GestaltScene gestalt_scene(const std::string& name, const SceneOptions& o) {
   if (!(o.jitter >= 0 && o.jitter <= 0.5)) throw Error("scene jitter must be in [0, 0.5] of the pitch");
@@ -194,7 +315,9 @@ GestaltScene gestalt_scene(const std::string& name, const SceneOptions& o) {
   if (name == "temple") return temple(o);
   if (name == "spiral_stair") return spiral_stair(o);
   if (name == "city") return city(o);
-  throw Error("unknown Gestalt scene '" + name + "' (facade, temple, spiral_stair, city)");
+  if (name == "truss_bridge") return truss_bridge(o);
+  if (name == "japanese_house") return japanese_house(o);
+  throw Error("unknown Gestalt scene '" + name + "' (facade, temple, spiral_stair, city, truss_bridge, japanese_house)");
 }
 
 }  // namespace formwerk::gestalt

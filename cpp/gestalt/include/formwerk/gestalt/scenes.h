@@ -25,7 +25,10 @@ struct GestaltScene {
 // "temple": three stylobate plates, a peristyle of 8 x 4 columns, cella walls hiding a row of four
 // inner columns, a roof. "spiral_stair": 24 wedge steps turning 20 degrees and rising 0.2 each,
 // a baluster on each, a central post. "city": a 6 x 6 grid of blocks alternating towers and houses
-// on a ground plate.
+// on a ground plate. "truss_bridge": two Warren trusses with verticals (chords, 9 verticals and 8
+// mirrored diagonals each), 24 deck planks, three piers. "japanese_house": about 750 elements -
+// plinth, floor boards, a 7 x 4 post grid, beams, shoji panels (frames with lattice bars) in the
+// outer walls, rafters on both roof slopes, a ridge, veranda boards and posts.
 std::vector<std::string> gestalt_scene_names();
 
 // Throws formwerk::Error for an unknown name or jitter / drop outside [0, 0.5].
