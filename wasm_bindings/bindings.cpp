@@ -286,6 +286,13 @@ class GestaltHandle {
       return out;
     });
   }
+  // The cut and join tools: edit the kept grouping; returns how many groups were cut / joined.
+  size_t cut(const std::string& sketch_json) {
+    return guarded([&] { return formwerk::gestalt::cut_groups(result_, formwerk::gestalt::parse_sketch(sketch_json), options_); });
+  }
+  size_t join(const std::string& sketch_json) {
+    return guarded([&] { return formwerk::gestalt::join_lassoed(result_, formwerk::gestalt::parse_sketch(sketch_json), options_).size(); });
+  }
   // Automatic abstraction of the elements a lasso encloses (all without one) until the target.
   SketchResultHandle* auto_abstract(const std::string& options_json) const {
     return guarded([&] {
@@ -304,7 +311,7 @@ class GestaltHandle {
         const size_t n = result_.elements.size(), region = o.region.empty() ? n : o.region.size();
         o.target_elements = std::max<size_t>(1, n - size_t(std::lround(degree * double(region))));
       }
-      formwerk::gestalt::AutoAbstractionResult r = formwerk::gestalt::auto_abstract(scene_, options_, o);
+      formwerk::gestalt::AutoAbstractionResult r = formwerk::gestalt::auto_abstract(scene_, options_, o, {}, &result_);
       auto* out = new SketchResultHandle;
       nlohmann::json rep = nlohmann::json::parse(formwerk::gestalt::auto_abstraction_json(r, -1));
       rep["region"] = o.region.size();
@@ -446,7 +453,9 @@ EMSCRIPTEN_BINDINGS(formwerk) {
       .function("json", &GestaltHandle::json)
       .function("abstractSketch", &GestaltHandle::abstract_sketch, allow_raw_pointers())
       .function("autoAbstract", &GestaltHandle::auto_abstract, allow_raw_pointers())
-      .function("transfer", &GestaltHandle::transfer, allow_raw_pointers());
+      .function("transfer", &GestaltHandle::transfer, allow_raw_pointers())
+      .function("cut", &GestaltHandle::cut)
+      .function("join", &GestaltHandle::join);
   class_<SketchResultHandle>("SketchResult")
       .function("report", &SketchResultHandle::report_json)
       .function("count", &SketchResultHandle::count)

@@ -226,6 +226,10 @@ export declare class GestaltSession {
   grouping(triangleGroups?: boolean): Grouping;
   /** Throws Error for a malformed sketch or one that covers no visible group. The meshes must be deleted. */
   abstractSketch(sketch: Sketch, options?: SketchOptions): { report: SketchReport; meshes: FormwerkMesh[] };
+  /** Splits the groups a stroke's line passes through; the split is kept. Returns the groups cut. */
+  cut(stroke: Sketch): number;
+  /** Joins the elements a lasso encloses into one group (kept); throws Error for fewer than 2. Returns their count. */
+  join(lasso: Sketch): number;
   /** The last sketch's alternative repeated on every copy of its group; throws Error before a sketch. The mesh must be deleted. */
   transfer(index?: number): { report: { copies: number; elements: number }; mesh: FormwerkMesh };
   /** Throws Error for a target below 1 or a lasso that encloses nothing. The mesh must be deleted. */

@@ -115,6 +115,14 @@ export class GestaltSession {
     }
   }
   /**
+   * The cut tool: splits every group the stroke's line passes through into its two sides and
+   * keeps the split in later conjoinings. Returns the number of groups cut.
+   * @param {{width: number, height: number, camera: object, strokes: {points: number[][]}[]}} stroke
+   */
+  cut(stroke) { return this._handle().cut(JSON.stringify(stroke)); }
+  /** The join tool: the elements a lasso encloses become one group (kept). Returns their count. */
+  join(lasso) { return this._handle().join(JSON.stringify(lasso)); }
+  /**
    * Alternative `index` of the last abstractSketch repeated on every copy of its group (VF2
    * matching on the proximity graph). Returns {report: {copies, elements}, mesh}; delete the mesh.
    */

@@ -418,30 +418,45 @@ async function runGrouping() {
     camera.updateMatrixWorld();
     const view = $('gestalt-view').checked
       ? { view: Array.from(camera.matrixWorldInverse.elements), projection: Array.from(camera.projectionMatrix.elements) } : null;
-    const result = await client.call('gestalt', { visibility: $('gestalt-visibility').checked, direction, view });
-    const { triangleGroups } = result;
-    const { overlay, colourOf } = buildGestaltOverlay(result, triangleGroups);
-    gestalt = { result, triangleGroups, overlay };
-    scene.add(overlay);
-    const multi = result.groups.filter((g) => g.members.length > 1).length;
-    $('gestalt-summary').textContent = `${result.elements.length} elements, ${result.candidates.length} candidate groups, ` +
-      `${multi} groups of several elements (energy ${result.energy.toFixed(2)}, ${result.seconds.toFixed(2)} s)`;
-    const list = $('gestalt-groups');
-    result.groups.forEach((g, i) => {
-      if (g.members.length < 2) return;
-      const li = document.createElement('li');
-      const swatch = document.createElement('span');
-      swatch.className = 'swatch';
-      swatch.style.background = `#${colourOf.get(i).getHexString()}`;
-      li.append(swatch, document.createTextNode(describeGroup(result, i)));
-      li.dataset.group = String(i);
-      list.appendChild(li);
-    });
-    document.body.dataset.groups = String(multi);
-    for (const id of ['gestalt-sketch-mode', 'gestalt-lasso-mode', 'gestalt-direction-mode', 'gestalt-auto']) $(id).disabled = false;
+    showGrouping(await client.call('gestalt', { visibility: $('gestalt-visibility').checked, direction, view }));
+    for (const id of ['gestalt-sketch-mode', 'gestalt-lasso-mode', 'gestalt-direction-mode', 'gestalt-auto', 'gestalt-cut-mode', 'gestalt-join-mode'])
+      $(id).disabled = false;
   } catch (e) {
     if (!e.cancelled) showError(e.message);
   }
+}
+
+// The cut and join tools (the worker keeps the edit for later sketches).
+async function editGroups(kind, sketch) {
+  try {
+    const result = await client.call('editGroups', { kind, sketch });
+    clearGestalt();
+    showGrouping(result);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+}
+
+function showGrouping(result) {
+  const { triangleGroups } = result;
+  const { overlay, colourOf } = buildGestaltOverlay(result, triangleGroups);
+  gestalt = { result, triangleGroups, overlay };
+  scene.add(overlay);
+  const multi = result.groups.filter((g) => g.members.length > 1).length;
+  $('gestalt-summary').textContent = `${result.elements.length} elements, ${result.candidates.length} candidate groups, ` +
+    `${multi} groups of several elements (energy ${result.energy.toFixed(2)}, ${result.seconds.toFixed(2)} s)`;
+  const list = $('gestalt-groups');
+  result.groups.forEach((g, i) => {
+    if (g.members.length < 2) return;
+    const li = document.createElement('li');
+    const swatch = document.createElement('span');
+    swatch.className = 'swatch';
+    swatch.style.background = `#${colourOf.get(i).getHexString()}`;
+    li.append(swatch, document.createTextNode(describeGroup(result, i)));
+    li.dataset.group = String(i);
+    list.appendChild(li);
+  });
+  document.body.dataset.groups = String(multi);
 }
 
 // ---- sketching (thesis Sec. 5.5.2): strokes on an SVG layer over the view ---------------------------
@@ -452,7 +467,8 @@ let sketching = false;
 let layerMode = null; // 'sketch' | 'lasso' | 'direction' | null: what strokes on the layer are for
 let lasso = null; // the last lasso, as a sketch (camera and one stroke)
 let direction = null; // [x, y, z] preferred by the user, or null
-const MODE_BUTTONS = { sketch: 'gestalt-sketch-mode', lasso: 'gestalt-lasso-mode', direction: 'gestalt-direction-mode' };
+const MODE_BUTTONS = { sketch: 'gestalt-sketch-mode', lasso: 'gestalt-lasso-mode', direction: 'gestalt-direction-mode',
+  cut: 'gestalt-cut-mode', join: 'gestalt-join-mode' };
 
 function setLayerMode(mode) {
   layerMode = mode;
@@ -506,6 +522,11 @@ sketchLayer.addEventListener('pointerup', () => {
     done.el.remove();
     setLayerMode(null);
     setDirection(strokeDirection(done.points));
+    return;
+  }
+  if (layerMode === 'cut' || layerMode === 'join') {
+    done.el.remove();
+    editGroups(layerMode, { ...currentSketch(), strokes: [{ points: done.points }] });
     return;
   }
   strokes.push(done);
@@ -695,7 +716,8 @@ function resetSketchState() {
   direction = null;
   $('gestalt-direction').textContent = 'No preferred direction.';
   $('gestalt-auto-result').textContent = '';
-  for (const id of ['gestalt-sketch-mode', 'gestalt-lasso-mode', 'gestalt-direction-mode', 'gestalt-auto', 'gestalt-direction-clear']) $(id).disabled = true;
+  for (const id of ['gestalt-sketch-mode', 'gestalt-lasso-mode', 'gestalt-direction-mode', 'gestalt-auto', 'gestalt-direction-clear',
+    'gestalt-cut-mode', 'gestalt-join-mode']) $(id).disabled = true;
   $('gestalt-undo').disabled = true;
   $('gestalt-redo').disabled = true;
   document.body.dataset.history = '0/0';

@@ -207,6 +207,16 @@ const ops = {
     delete g.triangle_groups;
     return { value: { ...g, triangleGroups }, transfer: [triangleGroups.buffer] };
   },
+  // The cut and join tools: edit the grouping (kept for later sketches) and return it anew.
+  async editGroups({ kind, sketch }) {
+    if (!session) throw new Error('find the groups first');
+    const changed = kind === 'cut' ? session.cut(sketch) : session.join(sketch);
+    if (kind === 'cut' && !changed) throw new Error('the cut passes through no group');
+    const g = session.grouping(true);
+    const triangleGroups = Int32Array.from(g.triangle_groups);
+    delete g.triangle_groups;
+    return { value: { ...g, triangleGroups, changed }, transfer: [triangleGroups.buffer] };
+  },
   // Sketch interpretation: the alternatives (gallery), best first, each as display geometry.
   async sketch({ sketch, options }, progress) {
     if (!session) throw new Error('find the groups first');

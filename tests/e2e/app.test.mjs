@@ -435,7 +435,7 @@ test('a closed stroke drawn over a window row embraces the row, with a gallery, 
   assert.match(download.suggestedFilename(), /\.stl$/);
 });
 
-test('a direction stroke turns the window grid into columns; a lasso auto-abstracts the lower rows', async () => {
+test('a direction stroke turns the window grid into columns, a cut halves them, a lasso auto-abstracts the lower rows', async () => {
   // Continues on the abstracted facade of the previous test: undo back to the sample first.
   await page.click('#gestalt-undo');
   await page.waitForFunction(() => document.body.dataset.history === '0/1', null, { timeout: 30000 });
@@ -455,6 +455,16 @@ test('a direction stroke turns the window grid into columns; a lasso auto-abstra
   assert.equal(items.length, 6);
   assert.ok(items.every((t) => /regularity: 4 elements/.test(t)), items.join(' | '));
   await page.locator('#viewport canvas').screenshot({ path: join(shots, 'gestalt-direction.png') });
+  // A horizontal cut through the middle splits every column into two pairs.
+  await page.click('#gestalt-cut-mode');
+  const [l, r] = [await p(-0.3, 2.25), await p(6.3, 2.25)];
+  await page.mouse.move(l.x, l.y);
+  await page.mouse.down();
+  await page.mouse.move(r.x, r.y, { steps: 10 });
+  await page.mouse.up();
+  await page.waitForFunction(() => Number(document.body.dataset.groups) === 12, null, { timeout: 30000 });
+  await page.click('#gestalt-cut-mode');
+  await page.locator('#viewport canvas').screenshot({ path: join(shots, 'gestalt-cut.png') });
   // A lasso around the two lowest rows, then automatic abstraction at the default degree.
   await page.click('#gestalt-lasso-mode');
   const loop = [await p(0.2, 0.3), await p(5.9, 0.3), await p(5.9, 2.25), await p(0.2, 2.25), await p(0.2, 0.32)];

@@ -162,3 +162,52 @@ TEST(GestaltAutoAbstraction, ALassoSelectsTheElementsItEncloses) {
   lasso.strokes[0].points.resize(2);
   EXPECT_THROW(elements_in_lasso(el, lasso), Error);
 }
+
+TEST(GestaltTools, CutSplitsAGroupAndJoinMakesOneAndBothAreKept) {
+  const Mesh s = make_sample("facade");
+  GroupingResult r = group_elements(s);
+  auto multi = [](const GroupingResult& g) {
+    std::vector<size_t> sizes;
+    for (const Group& x : g.groups)
+      if (x.members.size() > 1) sizes.push_back(x.members.size());
+    std::sort(sizes.begin(), sizes.end());
+    return sizes;
+  };
+  ASSERT_EQ(multi(r), (std::vector<size_t>{24}));
+  // Front view, 7 units square on 400 px, centred on (3, 2.25).
+  Sketch view;
+  view.width = view.height = 400;
+  view.camera = Camera::look_at({3, 2.25, 20}, {3, 2.25, 0}, {0, 1, 0});
+  view.camera.set_orthographic(-3.5, 3.5, -3.5, 3.5, 1, 50);
+  auto px = [](double x, double y) { return SketchPoint{(x - 3) * 400 / 7 + 200, 200 - (y - 2.25) * 400 / 7, 0}; };
+  // A vertical cut between the third and fourth window columns.
+  Sketch cut = view;
+  cut.strokes = {Stroke{{px(3.0, -0.2), px(3.0, 4.6)}}};
+  EXPECT_EQ(cut_groups(r, cut), 1u);
+  EXPECT_EQ(multi(r), (std::vector<size_t>{12, 12}));
+  for (const Group& g : r.groups)
+    if (g.members.size() == 12) {
+      const bool left = r.elements[g.members[0]].centroid[0] < 3.0;
+      for (uint32_t m : g.members) EXPECT_EQ(r.elements[m].centroid[0] < 3.0, left);
+    }
+  // A sketch over the lowest row still makes that row win; the cut halves keep the rest.
+  uint32_t row = 0;
+  for (uint32_t c = 0; c < r.candidates.size(); ++c)
+    if (r.candidates[c].type == GroupType::regularity && r.candidates[c].members.size() == 6 && r.elements[r.candidates[c].members[0]].name == "window_0_0")
+      row = c;
+  const Regrouping rg = regroup_with_intent(r, row);
+  size_t sixes = 0, nines = 0;
+  for (const Group& g : rg.groups) sixes += g.members.size() == 6, nines += g.members.size() == 9;
+  EXPECT_EQ(sixes, 1u);
+  EXPECT_EQ(nines, 2u);  // each half minus its three windows of that row
+  // A lasso around the top row joins it into one group; the halves lose those windows.
+  Sketch lasso = view;
+  lasso.strokes = {Stroke{{px(0.2, 3.3), px(5.9, 3.3), px(5.9, 4.2), px(0.2, 4.2)}}};
+  EXPECT_EQ(join_lassoed(r, lasso).size(), 6u);
+  EXPECT_EQ(multi(r), (std::vector<size_t>{6, 9, 9}));
+  // A cut beside every group cuts nothing; a lasso around one window joins nothing.
+  cut.strokes = {Stroke{{px(-2, -0.2), px(-2, 4.6)}}};
+  EXPECT_EQ(cut_groups(r, cut), 0u);
+  lasso.strokes = {Stroke{{px(0.3, 0.4), px(0.95, 0.4), px(0.95, 1.15), px(0.3, 1.15)}}};
+  EXPECT_THROW(join_lassoed(r, lasso), Error);
+}

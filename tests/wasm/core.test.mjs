@@ -200,6 +200,12 @@ test('automatic abstraction, user direction and view-dependent grouping through 
   for (const st of report.steps) for (const m of st.members) assert.match(m, /^window_[01]_/);  // inside the lasso only
   mesh.delete();
   assert.throws(() => vertical.autoAbstract({ targetElements: 0 }), /target/);
+  // The cut tool splits each column the horizontal line crosses (all six) into two pairs.
+  const cut = { ...lasso, strokes: [{ points: [px(-0.5, 2.25), px(6.5, 2.25)] }] };
+  assert.equal(vertical.cut(cut), 6);
+  assert.deepEqual(vertical.grouping().groups.filter((g) => g.members.length > 1).map((g) => g.members.length), new Array(12).fill(2));
+  assert.equal(vertical.join(lasso), 12);
+  assert.deepEqual(vertical.grouping().groups.filter((g) => g.members.length > 1).map((g) => g.members.length).sort((a, b) => a - b), [2, 2, 2, 2, 2, 2, 12]);
   vertical.delete();
   // From a camera that sees only the lowest left window, the others count as hidden.
   const seen = fw.gestaltSession(facade, { view: { eye: [0.62, 0.77, 2], target: [0.62, 0.77, 0], fov: 15 } });

@@ -53,7 +53,7 @@ bool close_together(const std::vector<Element>& el, const std::vector<uint32_t>&
 }  // namespace
 
 AutoAbstractionResult auto_abstract(const Mesh& scene, const GroupingOptions& go, const AutoAbstractionOptions& o,
-                                    const std::function<bool(int, size_t)>& progress) {
+                                    const std::function<bool(int, size_t)>& progress, const GroupingResult* first) {
   if (o.target_elements < 1) throw Error("automatic abstraction needs a target of at least 1 element");
   if (!(o.keep > 0 && o.keep < 1)) throw Error("the kept fraction of a summarisation must be in (0, 1)");
   if (!(o.thin >= 0 && o.thin <= 1)) throw Error("the thinness threshold must be in [0, 1]");
@@ -67,7 +67,7 @@ AutoAbstractionResult auto_abstract(const Mesh& scene, const GroupingOptions& go
   std::vector<uint8_t> in_region;  // per element of out.mesh
   for (int step = 0; step < o.max_steps; ++step) {
     const auto ts = std::chrono::steady_clock::now();
-    const GroupingResult r = group_elements(out.mesh, go);
+    const GroupingResult r = step == 0 && first ? *first : group_elements(out.mesh, go);
     const size_t n = r.elements.size();
     if (step == 0) {
       out.elements_before = n;
@@ -182,6 +182,72 @@ std::vector<uint32_t> elements_in_lasso(const std::vector<Element>& el, const Sk
     if (inside) out.push_back(e.id);
   }
   return out;
+}
+
+size_t cut_groups(GroupingResult& r, const Sketch& cut, const GroupingOptions& o) {
+  std::vector<std::array<double, 2>> pts;
+  for (const Stroke& k : cut.strokes)
+    for (const SketchPoint& p : k.points) pts.push_back({p.x, p.y});
+  if (pts.size() < 2) throw Error("a cut needs a stroke");
+  const std::array<double, 2> a = pts.front(), b = pts.back();
+  const double dx = b[0] - a[0], dy = b[1] - a[1];
+  if (!(std::hypot(dx, dy) > 0)) throw Error("a cut needs a stroke with length");
+  const Mat4 clip = multiply(cut.camera.projection, cut.camera.view);
+  std::vector<std::array<double, 2>> at(r.elements.size());
+  std::vector<uint8_t> seen(r.elements.size(), 0);
+  for (const Element& e : r.elements) {
+    const std::array<double, 4> c = transform(clip, {e.centroid[0], e.centroid[1], e.centroid[2], 1.0});
+    if (!(c[3] > 1e-12)) continue;
+    at[e.id] = {(c[0] / c[3] + 1) / 2 * cut.width, (1 - c[1] / c[3]) / 2 * cut.height};
+    seen[e.id] = 1;
+  }
+  // Does the segment a-b cross the rectangle?  (Liang-Barsky clipping.)
+  auto crosses = [&](double x0, double y0, double x1, double y1) {
+    double t0 = 0, t1 = 1;
+    const double p[4] = {-dx, dx, -dy, dy}, q[4] = {a[0] - x0, x1 - a[0], a[1] - y0, y1 - a[1]};
+    for (int i = 0; i < 4; ++i) {
+      if (p[i] == 0) {
+        if (q[i] < 0) return false;
+      } else {
+        const double t = q[i] / p[i];
+        if (p[i] < 0) t0 = std::max(t0, t);
+        else t1 = std::min(t1, t);
+      }
+    }
+    return t0 <= t1;
+  };
+  std::vector<std::vector<std::vector<uint32_t>>> cuts;
+  for (const Group& g : r.groups) {
+    if (g.members.size() < 2 || g.candidate < 0) continue;
+    std::vector<uint32_t> left, right;
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    bool visible = true;
+    for (uint32_t m : g.members) {
+      visible = visible && seen[m];
+      const double side = dx * (at[m][1] - a[1]) - dy * (at[m][0] - a[0]);
+      (side < 0 ? left : right).push_back(m);
+      x0 = std::min(x0, at[m][0]), x1 = std::max(x1, at[m][0]), y0 = std::min(y0, at[m][1]), y1 = std::max(y1, at[m][1]);
+    }
+    if (visible && !left.empty() && !right.empty() && crosses(x0, y0, x1, y1)) cuts.push_back({left, right});
+  }
+  for (const auto& parts : cuts) {
+    std::vector<uint32_t> members;
+    for (const auto& p : parts) members.insert(members.end(), p.begin(), p.end());
+    std::sort(members.begin(), members.end());
+    for (size_t g = 0; g < r.groups.size(); ++g)
+      if (r.groups[g].members == members) {
+        split_group(r, g, parts, o);
+        break;
+      }
+  }
+  return cuts.size();
+}
+
+std::vector<uint32_t> join_lassoed(GroupingResult& r, const Sketch& lasso, const GroupingOptions& o) {
+  const std::vector<uint32_t> inside = elements_in_lasso(r.elements, lasso);
+  if (inside.size() < 2) throw Error("the lasso encloses fewer than 2 elements; nothing to join");
+  join_elements(r, inside, o);
+  return inside;
 }
 
 std::string auto_abstraction_json(const AutoAbstractionResult& r, int indent) {

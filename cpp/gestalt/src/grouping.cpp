@@ -241,12 +241,121 @@ std::vector<Group> groups_of_labels(const std::vector<int32_t>& label, const std
   return groups;
 }
 
+namespace {
+
+// The user's held labels as hard constraints (every other label forbidden), except for the
+// elements in `free` (what a newer action decides).
+void hold_labels(LabelingProblem& pr, const GroupingResult& r, const std::vector<uint32_t>* free = nullptr) {
+  if (r.held.empty()) return;
+  std::vector<uint8_t> skip(pr.sites, 0);
+  if (free)
+    for (uint32_t p : *free) skip[p] = 1;
+  for (size_t p = 0; p < pr.sites && p < r.held.size(); ++p) {
+    if (r.held[p] < -1 || skip[p]) continue;
+    const size_t keep = r.held[p] < 0 ? pr.labels - 1 : size_t(r.held[p]);
+    for (size_t l = 0; l < pr.labels; ++l)
+      if (l != keep) pr.cost(p, l) = LabelingProblem::kForbidden;
+    if (!std::isfinite(pr.cost(p, keep))) pr.cost(p, keep) = 0;
+  }
+}
+
+// The grouping's labelling as a start, moved onto held labels where they differ.
+std::vector<uint32_t> initial_labels(const LabelingProblem& pr, const GroupingResult& r) {
+  std::vector<uint32_t> init(pr.sites);
+  for (size_t p = 0; p < pr.sites; ++p) {
+    init[p] = r.label[p] < 0 ? uint32_t(pr.labels - 1) : uint32_t(r.label[p]);
+    if (!std::isfinite(pr.cost(p, init[p])))
+      for (uint32_t l = 0; l < pr.labels; ++l)
+        if (std::isfinite(pr.cost(p, l))) {
+          init[p] = l;
+          break;
+        }
+  }
+  return init;
+}
+
+// Conjoins the grouping anew with its held labels (after a cut or a join).
+void reconjoin(GroupingResult& r, const GroupingOptions& o) {
+  LabelingProblem pr = grouping_problem(r.elements, r.graph, r.candidates, o, r.element_visibility);
+  hold_labels(pr, r);
+  ExpansionOptions eo;
+  eo.max_cycles = o.max_cycles;
+  eo.initial = initial_labels(pr, r);
+  const Labeling lab = expand_labels(pr, eo);
+  for (size_t p = 0; p < r.elements.size(); ++p) r.label[p] = lab.label[p] + 1 < pr.labels ? int32_t(lab.label[p]) : -1;
+  r.groups = groups_of_labels(r.label, r.candidates);
+  r.energy = lab.energy;
+}
+
+}  // namespace
+
+void join_elements(GroupingResult& r, std::vector<uint32_t> members, const GroupingOptions& o) {
+  std::sort(members.begin(), members.end());
+  members.erase(std::unique(members.begin(), members.end()), members.end());
+  if (members.size() < 2) throw Error("joining needs at least 2 elements");
+  for (uint32_t m : members)
+    if (m >= r.elements.size()) throw Error("a joined element does not exist");
+  Candidate c;
+  c.type = GroupType::similarity;
+  for (uint32_t m : members)
+    if (shape_distance(r.elements[m], r.elements[members[0]]) >= o.candidates.similarity_threshold) c.type = GroupType::proximity;
+  c.members = members;
+  c.dominance = 0;
+  r.candidates.push_back(c);
+  if (r.held.empty()) r.held.assign(r.elements.size(), -2);
+  for (uint32_t m : members) r.held[m] = int32_t(r.candidates.size() - 1);
+  reconjoin(r, o);
+}
+
+void split_group(GroupingResult& r, size_t group, const std::vector<std::vector<uint32_t>>& parts, const GroupingOptions& o) {
+  if (group >= r.groups.size()) throw Error("the group to split does not exist");
+  const Group g = r.groups[group];
+  std::vector<uint32_t> all;
+  size_t non_empty = 0;
+  for (const auto& part : parts) {
+    all.insert(all.end(), part.begin(), part.end());
+    non_empty += !part.empty();
+  }
+  std::sort(all.begin(), all.end());
+  if (non_empty < 2 || all != g.members) throw Error("a cut must divide the group into at least two parts");
+  if (r.held.empty()) r.held.assign(r.elements.size(), -2);
+  for (const auto& part : parts) {
+    if (part.empty()) continue;
+    if (part.size() == 1) {
+      r.held[part[0]] = -1;
+      continue;
+    }
+    Candidate c;
+    c.type = g.type;
+    c.members = part;
+    std::sort(c.members.begin(), c.members.end());
+    if (g.candidate >= 0) {
+      const Candidate& parent = r.candidates[size_t(g.candidate)];
+      c.dominance = parent.dominance;
+      c.label_cost = parent.label_cost;
+      if (parent.type == GroupType::regularity) {
+        // The part's run along the parent's path (a cut across a row leaves two sub-rows).
+        std::vector<uint8_t> in(r.elements.size(), 0);
+        for (uint32_t m : part) in[m] = 1;
+        for (size_t i = 0; i < parent.path.size(); ++i)
+          if (in[parent.path[i]]) c.path.push_back(parent.path[i]), c.ideal.push_back(parent.ideal[i]);
+        c.mean_step = parent.mean_step, c.mean_turn = parent.mean_turn;
+        if (c.path.size() != c.members.size()) c.type = GroupType::proximity, c.path.clear(), c.ideal.clear();
+      }
+    }
+    r.candidates.push_back(c);
+    for (uint32_t m : part) r.held[m] = int32_t(r.candidates.size() - 1);
+  }
+  reconjoin(r, o);
+}
+
 Regrouping regroup_with_intent(const GroupingResult& r, uint32_t candidate, const GroupingOptions& o, double wc) {
   if (candidate >= r.candidates.size()) throw Error("the intended group is not one of the candidates");
   if (!(wc >= 0 && wc <= 1)) throw Error("the intent weight wc must be in [0, 1]");
   const size_t n = r.elements.size();
   if (r.label.size() != n) throw Error("the grouping is incomplete");
   LabelingProblem pr = grouping_problem(r.elements, r.graph, r.candidates, o, r.element_visibility);
+  hold_labels(pr, r, &r.candidates[candidate].members);
   for (uint32_t p : r.candidates[candidate].members) {
     double cheapest = LabelingProblem::kForbidden;
     for (size_t l = 0; l < pr.labels; ++l)
@@ -255,8 +364,7 @@ Regrouping regroup_with_intent(const GroupingResult& r, uint32_t candidate, cons
   }
   ExpansionOptions eo;
   eo.max_cycles = o.max_cycles;
-  eo.initial.resize(n);
-  for (size_t p = 0; p < n; ++p) eo.initial[p] = r.label[p] < 0 ? uint32_t(pr.labels - 1) : uint32_t(r.label[p]);
+  eo.initial = initial_labels(pr, r);
   Labeling lab = expand_labels(pr, eo);
   Regrouping out;
   auto all_won = [&] {

@@ -58,13 +58,25 @@ struct AutoAbstractionResult {
 // progress(step, elements): called before each step; return false to stop (cancel) early, which
 // keeps the steps done so far. Throws formwerk::Error for absurd options or a region element out
 // of range.
+// first: the scene's grouping to start from (e.g. with the user's cuts and joins), else it is
+// grouped here; later steps regroup the abstracted scene.
 AutoAbstractionResult auto_abstract(const Mesh& scene, const GroupingOptions& grouping, const AutoAbstractionOptions& options,
-                                    const std::function<bool(int, size_t)>& progress = {});
+                                    const std::function<bool(int, size_t)>& progress = {}, const GroupingResult* first = nullptr);
 
 // The elements a lasso encloses: those whose centroid projects inside the polygon of the sketch's
 // strokes (all points in drawing order, closed from the last to the first), seen through the
 // sketch's camera. Throws formwerk::Error for a sketch with fewer than 3 points.
 std::vector<uint32_t> elements_in_lasso(const std::vector<Element>& elements, const Sketch& lasso);
+
+// The cut tool: every group of several elements that the stroke's line (first to last point) passes
+// through - its members' projected centroids on both sides and the stroke's segment crossing their
+// bounding rectangle - is split into the two sides (split_group). Returns how many groups were
+// cut. Throws formwerk::Error for a stroke without length.
+size_t cut_groups(GroupingResult& grouping, const Sketch& cut, const GroupingOptions& options = {});
+
+// The join tool: the elements a lasso encloses become one group (join_elements). Returns their ids.
+// Throws formwerk::Error when it encloses fewer than 2 elements.
+std::vector<uint32_t> join_lassoed(GroupingResult& grouping, const Sketch& lasso, const GroupingOptions& options = {});
 
 std::string auto_abstraction_json(const AutoAbstractionResult& result, int indent = 1);
 

@@ -61,6 +61,9 @@ struct GroupingResult {
   double energy = 0;
   int restart = 0;                        // which threshold set won
   double seconds = 0;                     // wall time of the whole grouping
+  // Labels the user's cut and join tools hold (per element: -2 free, -1 ungrouped, else a
+  // candidate); every later conjoining of this grouping keeps them. Empty = none held.
+  std::vector<int32_t> held;
 };
 
 // Elements, proximity graph, candidates and their conjoining. Throws formwerk::Error for an empty
@@ -101,6 +104,17 @@ struct Regrouping {
 };
 Regrouping regroup_with_intent(const GroupingResult& grouping, uint32_t candidate, const GroupingOptions& options = {},
                                double intent_weight = 0.2);
+
+// The cut and join tools (Sec. 5.5.2), editing a grouping in place. join_elements makes the
+// members one group (a new proximity candidate without label cost, or similarity when all are
+// alike) and holds them to it; split_group divides a group into parts (each of 2 or more elements a
+// new candidate of the group's type, a regular path cut into its sub-paths; single elements become
+// ungrouped) and holds them. Both conjoin the rest of the scene anew around the held labels.
+// Throws formwerk::Error for fewer than 2 members, a group out of range, or parts that do not
+// partition the group into at least two non-empty parts.
+void join_elements(GroupingResult& grouping, std::vector<uint32_t> members, const GroupingOptions& options = {});
+void split_group(GroupingResult& grouping, size_t group, const std::vector<std::vector<uint32_t>>& parts,
+                 const GroupingOptions& options = {});
 
 // Groups (every element in one, singletons included, sorted by first member) of a labelling.
 std::vector<Group> groups_of_labels(const std::vector<int32_t>& label, const std::vector<Candidate>& candidates);
