@@ -119,6 +119,13 @@ TEST(GestaltSketch, ParsesSketchFilesAndRejectsBadOnes) {
   // Points without times start a second after the previous stroke.
   EXPECT_GT(s.strokes[1].points[0].t, 1.0);
   EXPECT_EQ(stroke_sets(s).size(), 2u);
+  // A huge stroke is read without quadratic work; absurd sizes are refused.
+  Sketch big = s;
+  big.strokes.assign(2, Stroke{});
+  for (int i = 0; i < 200000; ++i) big.strokes[0].points.push_back({double(i % 800), 10.0, 0.001 * i}), big.strokes[1].points.push_back({double(i % 800), 12.0, 300 + 0.001 * i});
+  EXPECT_EQ(stroke_sets(big).size(), 2u);
+  big.strokes.assign(10001, Stroke{{{1, 1, 0}}});
+  EXPECT_THROW(stroke_sets(big), Error);
   EXPECT_THROW(parse_sketch("{"), Error);
   EXPECT_THROW(parse_sketch(R"({"width": 800, "height": 600, "strokes": []})"), Error);  // no camera
   EXPECT_THROW(parse_sketch(R"({"width": 0, "height": 600, "camera": {"eye": [0,0,1], "target": [0,0,0], "fov": 30}, "strokes": [[[1,1]]]})"), Error);

@@ -173,7 +173,12 @@ double path_length(const Stroke& s) {
 
 // Douglas-Peucker simplification, then the number of reversals: sharp turns (above `angle`) whose
 // direction alternates, as a zig-zag's do.
-int reversals(const std::vector<P2>& pts, double tolerance, double angle) {
+int reversals(const std::vector<P2>& all, double tolerance, double angle) {
+  // At most about 1,024 points (Douglas-Peucker is quadratic at worst).
+  std::vector<P2> pts;
+  const size_t stride = std::max<size_t>(1, all.size() / 1024);
+  for (size_t i = 0; i < all.size(); i += stride) pts.push_back(all[i]);
+  if (!all.empty() && (all.size() - 1) % stride) pts.push_back(all.back());
   if (pts.size() < 3) return 0;
   std::vector<uint8_t> keep(pts.size(), 0);
   keep.front() = keep.back() = 1;
@@ -230,6 +235,9 @@ void check_sketch(const Sketch& s) {
   if (s.width < 1 || s.height < 1 || s.width > 65536 || s.height > 65536)
     throw Error("a sketch needs a canvas between 1 and 65536 pixels per side");
   if (s.strokes.empty()) throw Error("the sketch has no strokes");
+  size_t points = 0;
+  for (const Stroke& k : s.strokes) points += k.points.size();
+  if (s.strokes.size() > 10000 || points > 1000000) throw Error("the sketch has too many strokes or points (at most 10,000 and 1,000,000)");
   for (const Stroke& k : s.strokes) {
     if (k.points.empty()) throw Error("a stroke of the sketch has no points");
     for (const SketchPoint& p : k.points)
@@ -341,11 +349,16 @@ std::vector<StrokeSet> stroke_sets(const Sketch& sketch, const SketchOptions& o)
   std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
     return sketch.strokes[a].points.front().t < sketch.strokes[b].points.front().t;
   });
+  // Nearest distance between a set's strokes and a stroke, on at most 256 points of each stroke.
   auto gap = [&](const StrokeSet& set, const Stroke& k) {
     double best = 1e300;
-    for (uint32_t si : set.strokes)
-      for (const SketchPoint& a : sketch.strokes[si].points)
-        for (const SketchPoint& b : k.points) best = std::min(best, std::hypot(a.x - b.x, a.y - b.y));
+    const size_t kb = std::max<size_t>(1, k.points.size() / 256);
+    for (uint32_t si : set.strokes) {
+      const auto& pts = sketch.strokes[si].points;
+      const size_t ka = std::max<size_t>(1, pts.size() / 256);
+      for (size_t i = 0; i < pts.size(); i += ka)
+        for (size_t j = 0; j < k.points.size(); j += kb) best = std::min(best, std::hypot(pts[i].x - k.points[j].x, pts[i].y - k.points[j].y));
+    }
     return best;
   };
   std::vector<StrokeSet> sets;
