@@ -548,13 +548,6 @@ int cmd_gestalt(int argc, char** argv) {
   return 0;
 }
 
-gestalt::EmbraceShape embrace_shape_option(const std::string& name) {
-  if (name == "box") return gestalt::EmbraceShape::box;
-  if (name == "hull") return gestalt::EmbraceShape::convex_hull;
-  if (name == "alpha") return gestalt::EmbraceShape::alpha_shape;
-  throw Error("the embracing shape must be box, hull or alpha");
-}
-
 // OUT.glb -> OUT.alt2.glb (gallery alternatives).
 std::string alternative_path(const std::string& out, size_t i) {
   const size_t dot = out.find_last_of('.');
@@ -577,7 +570,7 @@ int cmd_abstract(int argc, char** argv) {
   const double min_feature = number_option(a, "--min-feature", 0);
   const double relief = number_option(a, "--relief", 0.3);
   const double alpha = number_option(a, "--alpha", 0);
-  const gestalt::EmbraceShape shape = embrace_shape_option(a.options.count("--embrace") ? a.options["--embrace"] : "hull");
+  const gestalt::EmbraceShape shape = gestalt::embrace_shape_from_name(a.options.count("--embrace") ? a.options["--embrace"] : "hull");
   gestalt::Sketch sketch;
   if (a.options.count("--sketch")) {
     const std::vector<uint8_t> bytes = read_file_bytes(a.options["--sketch"]);
@@ -663,7 +656,7 @@ int cmd_abstract(int argc, char** argv) {
     st.op = op == "summarize" ? gestalt::AbstractionOperator::summarize
             : op == "base"    ? gestalt::AbstractionOperator::base_shape
                               : gestalt::AbstractionOperator::embrace;
-    if (st.op == gestalt::AbstractionOperator::embrace) st.embrace_shape = embrace_shape_option(op);
+    if (st.op == gestalt::AbstractionOperator::embrace) st.embrace_shape = gestalt::embrace_shape_from_name(op);
     st.summarize.count = size_t(count);
     st.summarize.min_feature = min_feature;
     st.base_shape.relief = relief;
@@ -691,7 +684,7 @@ int cmd_abstract(int argc, char** argv) {
     bo.relief = relief;
     out = gestalt::substitute_base_shape(scene, r.elements, g.members, bo);
   } else {
-    out = gestalt::embrace(scene, r.elements, g.members, embrace_shape_option(op), "embraced", alpha);
+    out = gestalt::embrace(scene, r.elements, g.members, gestalt::embrace_shape_from_name(op), "embraced", alpha);
   }
   write_mesh_file(out, a.options["-o"]);
   std::printf("{\"operator\": \"%s\", \"group\": %zu, \"elements_before\": %zu, \"elements_after\": %zu, \"triangles\": %zu}\n",

@@ -328,11 +328,7 @@ class GestaltHandle {
       o.intent_weight = option(j, "intentWeight", o.intent_weight);
       o.min_feature = option(j, "minFeature", o.min_feature);
       o.relief = option(j, "relief", o.relief);
-      const std::string shape = option<std::string>(j, "embrace", "hull");
-      if (shape == "box") o.embrace_shape = formwerk::gestalt::EmbraceShape::box;
-      else if (shape == "hull") o.embrace_shape = formwerk::gestalt::EmbraceShape::convex_hull;
-      else if (shape == "alpha") o.embrace_shape = formwerk::gestalt::EmbraceShape::alpha_shape;
-      else throw formwerk::Error("embrace must be 'box', 'hull' or 'alpha'");
+      o.embrace_shape = formwerk::gestalt::embrace_shape_from_name(option<std::string>(j, "embrace", "hull"));
       const auto t0 = std::chrono::steady_clock::now();
       const formwerk::gestalt::Sketch sketch = formwerk::gestalt::parse_sketch(sketch_json);
       const formwerk::gestalt::SketchReading reading = formwerk::gestalt::read_sketch(scene_, result_, sketch, o);

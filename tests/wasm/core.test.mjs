@@ -179,7 +179,7 @@ test('a sketch through wasm: a closed stroke around a window row of the facade s
   moved.mesh.delete();
   assert.throws(() => session.transfer(9), /no such alternative/);
   assert.throws(() => session.abstractSketch({ ...sketch, strokes: [] }), /no strokes/);
-  assert.throws(() => session.abstractSketch(sketch, { embrace: 'blob' }), /embrace/);
+  assert.throws(() => session.abstractSketch(sketch, { embrace: 'blob' }), /embracing shape/);
   session.delete();
   assert.throws(() => session.grouping(), /deleted/);
   facade.delete();

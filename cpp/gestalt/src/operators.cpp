@@ -166,6 +166,12 @@ const char* embrace_shape_name(EmbraceShape shape) {
   return "box";
 }
 
+EmbraceShape embrace_shape_from_name(const std::string& name) {
+  for (EmbraceShape s : {EmbraceShape::box, EmbraceShape::convex_hull, EmbraceShape::alpha_shape})
+    if (name == embrace_shape_name(s)) return s;
+  throw Error("the embracing shape must be box, hull or alpha");
+}
+
 namespace {
 // Signed volume of closed triangles given as corners (positive when they face outwards).
 double signed_volume(const std::vector<Point3>& c) {

@@ -28,7 +28,9 @@ enum class EmbraceShape {
 // empty or out-of-range member list, or members without volume (all coplanar: no hull).
 Mesh embrace(const Mesh& scene, const std::vector<Element>& elements, const std::vector<uint32_t>& members,
              EmbraceShape shape, const std::string& name = "embraced", double alpha = 0);
-const char* embrace_shape_name(EmbraceShape shape);
+const char* embrace_shape_name(EmbraceShape shape);  // "box", "hull", "alpha"
+// The shape of a name embrace_shape_name gives; throws formwerk::Error for any other.
+EmbraceShape embrace_shape_from_name(const std::string& name);
 
 struct BaseShapeOptions {
   double relief = 0.3;     // the members keep this fraction of their depth above the plate (0, 1]
