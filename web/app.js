@@ -260,7 +260,9 @@ document.querySelectorAll('.tabs button').forEach((b) => b.addEventListener('cli
 }));
 
 function downloadBytes(bytes, fileName) {
-  const url = URL.createObjectURL(new Blob([bytes], { type: 'model/gltf-binary' }));
+  const types = { glb: 'model/gltf-binary', stl: 'model/stl', obj: 'model/obj', gltf: 'model/gltf+json' };
+  const type = types[fileName.split('.').pop().toLowerCase()] || 'application/octet-stream';
+  const url = URL.createObjectURL(new Blob([bytes], { type }));
   const a = Object.assign(document.createElement('a'), { href: url, download: fileName });
   document.body.appendChild(a);
   a.click();
@@ -325,16 +327,18 @@ $('wireframe-toggle').addEventListener('change', (e) => {
   wireframe = e.target.checked;
   if (model) for (const m of model.mesh.material) m.wireframe = wireframe;
 });
-$('export-button').addEventListener('click', async () => {
+// Downloads the current model (as the worker holds it, edits included) in the given format.
+async function downloadCurrent(extension) {
   if (!model) return;
   try {
     const base = model.name.replace(/\.[^.]+$/, '') || 'model';
-    const { bytes, fileName } = await client.call('export', { fileName: `${base}.glb` });
+    const { bytes, fileName } = await client.call('export', { fileName: `${base}.${extension}` });
     downloadBytes(bytes, fileName);
   } catch (e) {
     if (!e.cancelled) showError(e.message);
   }
-});
+}
+$('export-button').addEventListener('click', () => downloadCurrent('glb'));
 $('tet-button').addEventListener('click', async () => {
   const quality = Number($('tet-quality').value);
   const maxVolume = Number($('tet-volume').value);
@@ -696,16 +700,7 @@ async function historyStep(op) {
 }
 $('gestalt-undo').addEventListener('click', () => historyStep('undo'));
 $('gestalt-redo').addEventListener('click', () => historyStep('redo'));
-$('gestalt-export-stl').addEventListener('click', async () => {
-  if (!model) return;
-  try {
-    const base = model.name.replace(/\.[^.]+$/, '') || 'model';
-    const { bytes, fileName } = await client.call('export', { fileName: `${base}.stl` });
-    downloadBytes(bytes, fileName);
-  } catch (e) {
-    if (!e.cancelled) showError(e.message);
-  }
-});
+$('gestalt-export-stl').addEventListener('click', () => downloadCurrent('stl'));
 
 // A new model (file or sample): no strokes, gallery or history.
 function resetSketchState() {
