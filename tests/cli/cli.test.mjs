@@ -343,9 +343,15 @@ test('abstract --auto reaches a target element count; --direction turns the grid
   assert.deepEqual(sizes(json('gestalt', facade, '--direction', '0,1,0')), [4, 4, 4, 4, 4, 4]);
   assert.deepEqual(sizes(json('gestalt', facade, '--direction', '1,0,0')), [6, 6, 6, 6]);
   // View-dependent: from a camera that sees only the top-left window, every other window counts as hidden.
-  const cam = file('camera.json', JSON.stringify({ eye: [0.62, 3.77, 1.5], target: [0.62, 3.77, 0], fov: 20, aspect: 1 }));
+  // View-dependent: from a camera that sees only the lowest left window, the whole window group
+  // hardly shows (its dominance falls), unlike over the sphere of directions.
+  const cam = file('camera.json', JSON.stringify({ eye: [0.62, 0.77, 2], target: [0.62, 0.77, 0], fov: 15, aspect: 1 }));
+  const dominance = (g) => g.candidates.find((c) => c.type === 'similarity' && c.members.length === 24).dominance;
   const seen = json('gestalt', facade, '--view', cam);
-  assert.equal(seen.elements.length, 26);
+  assert.ok(dominance(seen) < 0.1 && dominance(json('gestalt', facade)) > 0.2, `${dominance(seen)}`);
+  const badCam = run('gestalt', facade, '--view', file('bad-camera.json', '{"eye": [0, 0, 1]}'));
+  assert.equal(badCam.code, 2);
+  assert.match(badCam.err, /camera/);
   const region = run('abstract', facade, '--auto', '--target-elements', '3', '--region', '1,2,x', '-o', join(dir, 'x.glb'));
   assert.equal(region.code, 2);
   assert.match(region.err, /--region/);

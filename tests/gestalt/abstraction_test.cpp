@@ -190,6 +190,13 @@ TEST(GestaltTools, CutSplitsAGroupAndJoinMakesOneAndBothAreKept) {
       const bool left = r.elements[g.members[0]].centroid[0] < 3.0;
       for (uint32_t m : g.members) EXPECT_EQ(r.elements[m].centroid[0] < 3.0, left);
     }
+  // Automatic abstraction starting from the edited grouping works on a half, not the whole grid.
+  AutoAbstractionOptions ao;
+  ao.target_elements = 25;
+  const AutoAbstractionResult half = auto_abstract(s, {}, ao, {}, &r);
+  ASSERT_EQ(half.steps.size(), 1u);
+  EXPECT_EQ(half.steps[0].members.size(), 12u);
+  EXPECT_EQ(half.elements_after, 26u - 12u + 1u);
   // A sketch over the lowest row still makes that row win; the cut halves keep the rest.
   uint32_t row = 0;
   for (uint32_t c = 0; c < r.candidates.size(); ++c)

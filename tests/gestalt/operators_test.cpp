@@ -31,6 +31,13 @@ double closed_volume(const Mesh& m, uint32_t element) {
   }
   return v;
 }
+// Bounds of one element's triangles.
+Bounds element_bounds(const Mesh& m, uint32_t element) {
+  std::vector<uint32_t> t;
+  for (size_t i = 0; i < m.triangle_count(); ++i)
+    if (m.element_of(i) == element) t.push_back(uint32_t(i));
+  return bounds(m, t);
+}
 Candidate row_candidate(const std::vector<Element>& el) {
   for (const Candidate& c : candidate_groups(el, proximity_graph(el)))
     if (c.type == GroupType::regularity && c.members == std::vector<uint32_t>{0, 1, 2, 3, 4, 5}) return c;
@@ -51,12 +58,7 @@ TEST(GestaltOperators, EmbracingBoxAndHullReplaceTheGroupByOneClosedShape) {
     EXPECT_EQ(out.element_names[1], "embraced");
     EXPECT_NEAR(closed_volume(out, 1), 11 * 1.5 * 0.2, 1e-3);  // outward-facing, closed
     EXPECT_NEAR(closed_volume(out, 0), 13 * 4 * 0.2, 1e-3);    // the wall unchanged
-    const Bounds b = bounds(out, [&] {
-      std::vector<uint32_t> t;
-      for (size_t i = 0; i < out.triangle_count(); ++i)
-        if (out.element_of(i) == 1) t.push_back(uint32_t(i));
-      return t;
-    }());
+    const Bounds b = element_bounds(out, 1);
     EXPECT_NEAR(b.min[0], 0, 1e-4);
     EXPECT_NEAR(b.max[0], 11, 1e-4);
     EXPECT_TRUE(validate(out).closed);
@@ -134,10 +136,7 @@ TEST(GestaltOperators, BaseShapeMergesTheMembersIntoAPlateAsBasRelief) {
   ASSERT_EQ(out.element_names.size(), 2u);  // the wall, then the plate with the relief
   EXPECT_EQ(out.element_names[1], "base_shape");
   EXPECT_TRUE(validate(out).closed);        // plate and window shells all closed
-  std::vector<uint32_t> tris;
-  for (size_t i = 0; i < out.triangle_count(); ++i)
-    if (out.element_of(i) == 1) tris.push_back(uint32_t(i));
-  const Bounds b = bounds(out, tris);
+  const Bounds b = element_bounds(out, 1);
   // In the windows' plane the plate covers their hull and no more (no margin).
   EXPECT_NEAR(b.min[0], 0, 1e-4);
   EXPECT_NEAR(b.max[0], 11, 1e-4);
@@ -149,15 +148,17 @@ TEST(GestaltOperators, BaseShapeMergesTheMembersIntoAPlateAsBasRelief) {
   EXPECT_NEAR(b.max[2], 0.1, 1e-4);
   // Seen from behind the wall, the plate goes on the other side.
   o.toward_viewer = {0, 0, -1};
-  const Bounds back = bounds(substitute_base_shape(s, el, windows, o), [&] {
-    std::vector<uint32_t> t;
-    const Mesh m = substitute_base_shape(s, el, windows, o);
-    for (size_t i = 0; i < m.triangle_count(); ++i)
-      if (m.element_of(i) == 1) t.push_back(uint32_t(i));
-    return t;
-  }());
+  const Bounds back = element_bounds(substitute_base_shape(s, el, windows, o), 1);
   EXPECT_NEAR(back.max[2], 0.2 + 0.04 * 1.5, 1e-4);
   EXPECT_NEAR(back.min[2], 0.1, 1e-4);
+  // A margin grows the plate beyond the members' hull, an explicit thickness sets its depth.
+  o.margin = 0.5;
+  o.thickness = 0.3;
+  const Bounds wide = element_bounds(substitute_base_shape(s, el, windows, o), 1);
+  EXPECT_NEAR(wide.min[0], -0.5, 1e-4);
+  EXPECT_NEAR(wide.max[0], 11.5, 1e-4);
+  EXPECT_NEAR(wide.max[1], 2.0, 1e-4);
+  EXPECT_NEAR(wide.max[2], 0.2 + 0.3, 1e-4);
   o = {};
   o.relief = 0;
   EXPECT_THROW(substitute_base_shape(s, el, windows, o), Error);

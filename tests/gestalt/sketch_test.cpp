@@ -242,13 +242,20 @@ TEST(GestaltSketch, AHiddenGroupIsNotTheTarget) {
   for (const Candidate& c : g.candidates) hidden_row = hidden_row || c.members == std::vector<uint32_t>{7, 8, 9, 10, 11, 12};
   ASSERT_TRUE(hidden_row);
   const Sketch sk = sketch_of({polyline(front_camera(), {{-0.3, 1.7}, {11.3, 1.7}, {11.3, 2.9}, {-0.3, 2.9}, {-0.3, 1.7}}, 0, 1.0)});
-  try {
-    const SketchReading r = read_sketch(s, g, sk);
-    // Groups that hold visible elements (the wall) may be meant; one of hidden elements only not.
-    for (const SketchTarget& t : r.targets) EXPECT_LT(g.candidates[t.candidate].members.front(), 7u);
-  } catch (const Error&) {
-    SUCCEED();  // nothing visible is grouped there
-  }
+  const std::vector<uint32_t> hidden{7, 8, 9, 10, 11, 12};
+  // With the wall, groups that hold visible elements (the wall) may be meant; the hidden row not.
+  const SketchReading r = read_sketch(s, g, sk);
+  ASSERT_FALSE(r.targets.empty());
+  for (const SketchTarget& t : r.targets) EXPECT_NE(g.candidates[t.candidate].members, hidden);
+  // Without the wall (the same row, nothing in front of it) the same loop means that row.
+  Mesh open;
+  for (int i = 0; i < 6; ++i) append(open, make_box({float(2 * i), 0, 0}, {float(2 * i + 1), 1.5f, 0.2f}));
+  for (int i = 0; i < 6; ++i) append(open, make_box({float(2 * i), 1.8f, -2.2f}, {float(2 * i + 1), 2.8f, -2}));
+  const GroupingResult go = group_elements(open);
+  const SketchReading ro = read_sketch(open, go, sk);
+  ASSERT_FALSE(ro.targets.empty());
+  EXPECT_EQ(go.candidates[ro.targets[0].candidate].members, (std::vector<uint32_t>{6, 7, 8, 9, 10, 11}));
+  EXPECT_GT(ro.targets[0].visible, 0.9);
 }
 
 TEST(GestaltSketch, ASketchBesideTheModelIsAnError) {

@@ -171,9 +171,9 @@ std::vector<uint32_t> elements_in_lasso(const std::vector<Element>& el, const Sk
   const Mat4 clip = multiply(lasso.camera.projection, lasso.camera.view);
   std::vector<uint32_t> out;
   for (const Element& e : el) {
-    const std::array<double, 4> c = transform(clip, {e.centroid[0], e.centroid[1], e.centroid[2], 1.0});
-    if (!(c[3] > 1e-12)) continue;
-    const double x = (c[0] / c[3] + 1) / 2 * lasso.width, y = (1 - c[1] / c[3]) / 2 * lasso.height;
+    std::array<double, 2> q;
+    if (!project_to_window(clip, e.centroid, lasso.width, lasso.height, q)) continue;
+    const double x = q[0], y = q[1];
     bool inside = false;  // even-odd rule
     for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
       if ((poly[i][1] > y) != (poly[j][1] > y) &&
@@ -196,10 +196,7 @@ size_t cut_groups(GroupingResult& r, const Sketch& cut, const GroupingOptions& o
   std::vector<std::array<double, 2>> at(r.elements.size());
   std::vector<uint8_t> seen(r.elements.size(), 0);
   for (const Element& e : r.elements) {
-    const std::array<double, 4> c = transform(clip, {e.centroid[0], e.centroid[1], e.centroid[2], 1.0});
-    if (!(c[3] > 1e-12)) continue;
-    at[e.id] = {(c[0] / c[3] + 1) / 2 * cut.width, (1 - c[1] / c[3]) / 2 * cut.height};
-    seen[e.id] = 1;
+    seen[e.id] = project_to_window(clip, e.centroid, cut.width, cut.height, at[e.id]);
   }
   // Does the segment a-b cross the rectangle?  (Liang-Barsky clipping.)
   auto crosses = [&](double x0, double y0, double x1, double y1) {

@@ -157,12 +157,7 @@ std::vector<P2> convex_hull(const std::vector<P2>& pts) {
 struct Projector {
   Mat4 clip;
   double w, h;  // target pixels
-  bool operator()(const Point3& p, P2& out) const {
-    const std::array<double, 4> c = transform(clip, {p[0], p[1], p[2], 1.0});
-    if (!(c[3] > 1e-12)) return false;
-    out = {(c[0] / c[3] + 1) / 2 * w, (1 - c[1] / c[3]) / 2 * h};
-    return std::isfinite(out[0]) && std::isfinite(out[1]);
-  }
+  bool operator()(const Point3& p, P2& out) const { return project_to_window(clip, p, w, h, out); }
 };
 
 double path_length(const Stroke& s) {
@@ -468,30 +463,15 @@ SketchReading read_sketch(const Mesh& scene, const GroupingResult& g, const Sket
     for (int x = 0; x < mw; ++x)
       if (sketch_mask.v[size_t(y) * size_t(mw) + size_t(x)]) sx0 = std::min(sx0, x), sx1 = std::max(sx1, x), sy0 = std::min(sy0, y), sy1 = std::max(sy1, y);
 
-  // What the view shows of each element (front-most triangles), and its projected area alone.
+  // What the view shows of each element (front-most triangles), and its projected area alone:
+  // the visibility meter with the sketch's camera (a square render; only ratios are used).
   const size_t n = g.elements.size();
-  std::vector<int32_t> element_of(scene.triangle_count(), -1);
-  for (const Element& e : g.elements)
-    for (uint32_t t : e.triangles) element_of.at(t) = int32_t(e.id);
-  RasterOptions ro;
-  ro.width = mw, ro.height = mh;
-  const RasterResult render = rasterize(scene, sketch.camera, ro);
+  VisibilityOptions vo;
+  vo.cameras = {sketch.camera};
+  vo.resolution = std::max(mw, mh);
+  const VisibilityMeter meter(scene, g.elements, vo);
   std::vector<double> shown(n, 0.0), alone(n, 0.0);
-  for (int32_t t : render.triangle_id)
-    if (t >= 0 && element_of[size_t(t)] >= 0) shown[size_t(element_of[size_t(t)])] += 1;
-  for (const Element& e : g.elements) {
-    double area = 0;
-    for (uint32_t t : e.triangles) {
-      P2 q[3];
-      bool ok = true;
-      for (int k = 0; k < 3 && ok; ++k) {
-        const uint32_t v = scene.triangles[3 * size_t(t) + size_t(k)];
-        ok = project({scene.positions[3 * size_t(v)], scene.positions[3 * size_t(v) + 1], scene.positions[3 * size_t(v) + 2]}, q[k]);
-      }
-      if (ok) area += std::fabs((q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[2][0] - q[0][0]) * (q[1][1] - q[0][1])) / 2;
-    }
-    alone[e.id] = e.closed ? area / 2 : area;
-  }
+  for (uint32_t e = 0; e < n; ++e) shown[e] = meter.shown_pixels(0, e), alone[e] = meter.alone_pixels(0, e);
 
   // Each candidate's projected envelope: the convex hull of its members (proximity, similarity),
   // or the alpha shape of the members' projected hulls over the path's step (regularity).

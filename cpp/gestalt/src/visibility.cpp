@@ -72,13 +72,11 @@ VisibilityMeter::VisibilityMeter(const Mesh& scene, const std::vector<Element>& 
       } else {
         // Any camera: the faces' projected areas in pixels (faces reaching behind the eye skipped).
         for (uint32_t t : el[e].triangles) {
-          double q[3][2];
+          std::array<double, 2> q[3];
           bool ok = true;
           for (int k = 0; k < 3 && ok; ++k) {
             const float* p = &scene.positions[3 * size_t(scene.triangles[3 * size_t(t) + size_t(k)])];
-            const std::array<double, 4> c = transform(clip, {p[0], p[1], p[2], 1.0});
-            ok = c[3] > 1e-12;
-            q[k][0] = (c[0] / c[3] + 1) / 2 * o.resolution, q[k][1] = (c[1] / c[3] + 1) / 2 * o.resolution;
+            ok = project_to_window(clip, {p[0], p[1], p[2]}, o.resolution, o.resolution, q[k]);
           }
           if (ok) s += std::fabs((q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[2][0] - q[0][0]) * (q[1][1] - q[0][1])) / 2;
         }

@@ -40,6 +40,11 @@ class VisibilityMeter {
   VisibilityMeter(const Mesh& scene, const std::vector<Element>& elements, const VisibilityOptions& options = {});
   const std::vector<double>& element_visibility() const { return element_; }
   std::vector<double> dominance(const std::vector<Candidate>& candidates) const;
+  size_t views() const { return cameras_.size(); }
+  // In view v: the pixels where element e is front-most, and its projected area alone (pixels;
+  // half its faces' for a closed element). No range check.
+  double shown_pixels(size_t view, uint32_t element) const { return visible_[view * elements_.size() + element]; }
+  double alone_pixels(size_t view, uint32_t element) const { return alone_[view * elements_.size() + element]; }
 
  private:
   const Mesh& scene_;
