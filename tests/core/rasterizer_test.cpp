@@ -137,19 +137,7 @@ TEST(Rasterizer, NearestSurfaceWinsTheDepthTest) {
 }
 
 TEST(Rasterizer, AlphaMaskedTextureDiscardsTransparentTexels) {
-  Mesh m = unit_square(4.f, 3.f, 3.f);
-  m.uvs = {0, 1, 1, 1, 1, 0, 0, 0};
-  Texture t;
-  t.width = 8;
-  t.height = 8;
-  t.rgba.assign(8 * 8 * 4, 255);
-  for (int y = 0; y < 8; ++y)
-    for (int x = 0; x < 4; ++x) t.rgba[(y * 8 + x) * 4 + 3] = 0;  // left half transparent
-  m.textures = {t};
-  Material mat;
-  mat.base_color_texture = 0;
-  mat.alpha_mask = true;
-  m.materials = {mat};
+  const Mesh m = half_transparent_quad(4.f, 3.f, 3.f);
   RasterResult masked = rasterize(m, top_camera(), size100());
   EXPECT_NEAR(double(masked.covered_pixels()), 800.0, 40.0);  // half of 40 x 40
   RasterOptions opaque = size100();
@@ -161,6 +149,30 @@ TEST(Rasterizer, AlphaMaskedTextureDiscardsTransparentTexels) {
   const size_t p = size_t((100 - 50) * 100 + 60);  // right half: white, opaque
   EXPECT_EQ(c.color[p * 4 + 0], 255);
   EXPECT_EQ(c.color[p * 4 + 3], 255);
+}
+
+TEST(Rasterizer, CoverageOnlyCoversTheSameSamples) {
+  // Overlapping closed shapes seen from an oblique view, one to four samples per pixel, with and
+  // without an alpha-masked texture: coverage alone equals the full render's coverage.
+  Mesh m = make_sample("temple");
+  Camera cam = Camera::orthographic_fit(bounds(m), {0.4, 0.7, 0.6});
+  for (int samples : {1, 2}) {
+    RasterOptions full;
+    full.width = 97;
+    full.height = 61;
+    full.samples_per_axis = samples;
+    RasterOptions only = full;
+    only.coverage_only = true;
+    const RasterResult a = rasterize(m, cam, full), b = rasterize(m, cam, only);
+    EXPECT_GT(a.covered_pixels(), 1000u);
+    EXPECT_EQ(a.coverage, b.coverage) << samples;
+    EXPECT_TRUE(b.depth.empty() && b.triangle_id.empty() && b.element_id.empty());
+  }
+  const Mesh q = half_transparent_quad(4.f, 3.f, 3.f);
+  RasterOptions only = size100();
+  only.coverage_only = true;
+  EXPECT_EQ(rasterize(q, top_camera(), only).coverage, rasterize(q, top_camera(), size100()).coverage);
+  EXPECT_LT(rasterize(q, top_camera(), only).covered_pixels(), 1000u);  // the alpha test still holds
 }
 
 TEST(Rasterizer, BackFacesCanBeCulled) {

@@ -25,6 +25,24 @@ inline Mesh unit_square(float size = 1.f, float x0 = 0.f, float y0 = 0.f) {
   return m;
 }
 
+// A size x size square (as unit_square) whose 8 x 8 alpha-masked texture is transparent on its
+// left half.
+inline Mesh half_transparent_quad(float size = 4.f, float x0 = 0.f, float y0 = 0.f) {
+  Mesh m = unit_square(size, x0, y0);
+  m.uvs = {0, 1, 1, 1, 1, 0, 0, 0};
+  Texture t;
+  t.width = t.height = 8;
+  t.rgba.assign(8 * 8 * 4, 255);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 4; ++x) t.rgba[(y * 8 + x) * 4 + 3] = 0;
+  m.textures = {t};
+  Material mat;
+  mat.base_color_texture = 0;
+  mat.alpha_mask = true;
+  m.materials = {mat};
+  return m;
+}
+
 // Closed, consistently oriented tetrahedron with 4 shared vertices.
 inline Mesh tetrahedron() {
   Mesh m;

@@ -97,6 +97,28 @@ TEST(GestaltElements, ShapeDistanceIgnoresPoseAndMirroringButNotShapeOrScale) {
   EXPECT_DOUBLE_EQ(shape_distance(el[1], el[4]), shape_distance(el[4], el[1]));
 }
 
+TEST(GestaltElements, CongruentCopiesShareAShapeClass) {
+  const std::vector<Element> el = scene_elements(row_scene());
+  // The cubes are one class, the wedge and its rotated copy another; the mirror image lists its
+  // corners in the other order (its samples differ), the wall and the larger cube are alone.
+  for (int i = 1; i < 5; ++i) EXPECT_EQ(el[size_t(i)].shape_class, el[0].shape_class);
+  EXPECT_EQ(el[6].shape_class, el[5].shape_class);
+  EXPECT_NE(el[5].shape_class, el[0].shape_class);
+  EXPECT_NE(el[7].shape_class, el[5].shape_class);
+  EXPECT_NE(el[8].shape_class, el[0].shape_class);
+  EXPECT_NE(el[9].shape_class, el[0].shape_class);
+  EXPECT_NE(el[9].shape_class, el[8].shape_class);
+  EXPECT_EQ(el[0].shape_class, 0);  // numbered by first appearance
+  EXPECT_EQ(el[3].d2, el[0].d2);
+  EXPECT_EQ(el[6].d2, el[5].d2);
+  EXPECT_EQ(shape_distance(el[0], el[4]), 0.0);
+  // An element made by hand has no class, and equal classes only mean something from scene_elements.
+  Element a = el[0], b = el[1];
+  a.shape_class = b.shape_class = -1;
+  b.spread[0] *= 2;
+  EXPECT_GT(shape_distance(a, b), 0.3);
+}
+
 TEST(GestaltElements, HausdorffAndGapOfTwoCubes) {
   const std::vector<Element> el = scene_elements(row_scene());
   // Unit cubes 1 apart: each point's nearest point on the other is at most 2 away (the far face).
@@ -104,6 +126,14 @@ TEST(GestaltElements, HausdorffAndGapOfTwoCubes) {
   EXPECT_NEAR(sample_gap(el[0], el[1]), 1.0, 0.2);
   EXPECT_GE(sample_gap(el[0], el[1]), 1.0 - 1e-9);  // samples lie on the surfaces
   EXPECT_NEAR(hausdorff_distance(el[0], el[2]), 4.0, 0.15);
+  // The gap skips samples that cannot be nearer; it equals the closest of all sample pairs.
+  for (const auto& [i, j] : std::vector<std::pair<int, int>>{{0, 1}, {0, 5}, {5, 7}, {8, 9}, {6, 0}}) {
+    double best = 1e300;
+    for (const Point3& p : el[size_t(i)].samples)
+      for (const Point3& q : el[size_t(j)].samples)
+        best = std::min(best, (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+    EXPECT_DOUBLE_EQ(sample_gap(el[size_t(i)], el[size_t(j)]), std::sqrt(best)) << i << " " << j;
+  }
 }
 
 TEST(GestaltElements, ComponentsWhenTheFileHasNoElementsAndDeterministic) {

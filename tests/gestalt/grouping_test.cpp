@@ -56,13 +56,15 @@ TEST(GestaltCandidates, EachGroupTypeIsFoundOnAFacade) {
     if (k.type == GroupType::similarity) {
       if (m.size() == 12 && m.back() == 11) all_windows_similar = true;
       if (m == std::vector<uint32_t>{12, 13, 14}) doors_similar = true;
+      // A similarity group with the members of a regular path is left out: the path says more.
+      for (const Candidate& r : c) EXPECT_FALSE(r.type == GroupType::regularity && r.members == m);
     }
     if (k.type == GroupType::proximity) proximity = true;
   }
   EXPECT_TRUE(window_row);
   EXPECT_TRUE(window_column);
   EXPECT_TRUE(all_windows_similar);
-  EXPECT_TRUE(doors_similar);
+  EXPECT_FALSE(doors_similar);  // the three doors are a regular row instead
   EXPECT_TRUE(doors_row);
   EXPECT_TRUE(proximity);
 }

@@ -22,22 +22,6 @@ RasterOptions px128() {
   o.width = o.height = 128;
   return o;
 }
-// A 4 x 4 quad whose texture is transparent on its left half.
-Mesh half_transparent_quad() {
-  Mesh m = unit_square(4.f, 2.f, 2.f);
-  m.uvs = {0, 1, 1, 1, 1, 0, 0, 0};
-  Texture t;
-  t.width = t.height = 8;
-  t.rgba.assign(8 * 8 * 4, 255);
-  for (int y = 0; y < 8; ++y)
-    for (int x = 0; x < 4; ++x) t.rgba[(y * 8 + x) * 4 + 3] = 0;
-  m.textures = {t};
-  Material mat;
-  mat.base_color_texture = 0;
-  mat.alpha_mask = true;
-  m.materials = {mat};
-  return m;
-}
 }  // namespace
 
 TEST(LodEvaluation, KnownPrecisionAndRecall) {
@@ -77,7 +61,7 @@ TEST(LodEvaluation, PrecisionRecallImageColoursTheThreeClasses) {
 }
 
 TEST(LodEvaluation, AlphaModeUsesLeafTexturesPolygonModeDoesNot) {
-  Mesh ref = half_transparent_quad();
+  Mesh ref = half_transparent_quad(4.f, 2.f, 2.f);
   Mesh right_half = unit_square(2.f, 4.f, 2.f);
   right_half.positions[3 * 3 + 1] = right_half.positions[3 * 2 + 1] = 6.f;  // 2 wide, 4 tall
   RasterOptions alpha = px128();

@@ -158,7 +158,9 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
   for (int i = 0; i < n; ++i) sample_offset[size_t(i)] = (i + 0.5) / n;
 
   std::vector<uint32_t> order(mesh.triangle_count());
-  {
+  if (o.coverage_only) {
+    for (size_t t = 0; t < order.size(); ++t) order[t] = uint32_t(t);  // any order covers the same samples
+  } else {
     std::vector<std::pair<double, uint32_t>> keyed(order.size());
     for (size_t t = 0; t < order.size(); ++t) {
       double z = 0;
@@ -212,7 +214,13 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
       long x0 = std::max(0L, long(std::floor(minx))), x1 = std::min(long(W) - 1, long(std::floor(maxx)));
       long y0 = std::max(0L, long(std::floor(miny))), y1 = std::min(long(H) - 1, long(std::floor(maxy)));
       if (x0 > x1 || y0 > y1) continue;
-      {
+      if (o.coverage_only) {
+        bool covered = true;  // every block it touches is full already
+        for (size_t by = size_t(y0) / kBlock; covered && by <= size_t(y1) / kBlock; ++by)
+          for (size_t bx = size_t(x0) / kBlock; covered && bx <= size_t(x1) / kBlock; ++bx)
+            covered = block_covered[by * BW + bx] == block_samples(bx, by);
+        if (covered) continue;
+      } else {
         const double zmin = std::min({v0.z, v1.z, v2.z});
         bool hidden = true;
         for (size_t by = size_t(y0) / kBlock; hidden && by <= size_t(y1) / kBlock; ++by)
@@ -283,6 +291,12 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
               const double z = zrow + zdx * sx;
               if (z < -1.0 - 1e-12 || z > 1.0) continue;  // outside the near/far range
               const size_t idx = ((py * W + size_t(px)) * S) + size_t(sj) * n + size_t(si);
+              if (o.coverage_only && stri[idx] >= 0) continue;  // covered already
+              if (o.coverage_only && !alpha_test) {
+                stri[idx] = int32_t(t);
+                ++block_covered[size_t(py) / kBlock * BW + size_t(px) / kBlock];
+                continue;
+              }
               if (!(z < sdepth[idx]) && !(z == sdepth[idx] && t < uint32_t(stri[idx]))) continue;
               const double l0 = b[0] * inv_area, l1 = b[1] * inv_area, l2 = 1.0 - l0 - l1;
               float rgba[4] = {1, 1, 1, 1};
@@ -298,6 +312,12 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
                 for (int c = first; c < 4; ++c) rgba[c] *= texel[c];
               }
               if (alpha_test && rgba[3] < mat->alpha_cutoff) continue;
+              if (o.coverage_only) {
+                const size_t qx = size_t(px) / kBlock, qy = size_t(py) / kBlock;
+                stri[idx] = int32_t(t);
+                ++block_covered[qy * BW + qx];
+                continue;
+              }
               if (sdepth[idx] == inf) {
                 const size_t qx = size_t(px) / kBlock, qy = size_t(py) / kBlock;
                 sdepth[idx] = float(z);
@@ -315,6 +335,15 @@ RasterResult rasterize(const Mesh& mesh, const Camera& camera, const RasterOptio
   RasterResult r;
   r.width = o.width;
   r.height = o.height;
+  if (o.coverage_only) {
+    r.coverage.assign(W * H, 0.f);
+    for (size_t p = 0; p < W * H; ++p) {
+      size_t covered = 0;
+      for (size_t s = 0; s < S; ++s) covered += stri[p * S + s] >= 0;
+      r.coverage[p] = float(double(covered) / double(S));
+    }
+    return r;
+  }
   r.depth.assign(W * H, inf);
   r.element_id.assign(W * H, -1);
   r.triangle_id.assign(W * H, -1);

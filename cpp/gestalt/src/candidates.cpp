@@ -152,32 +152,63 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
 
   // Similarity: complete linkage under ts (every pair similar), by leader clustering in id order
   // within the components of the similarity relation.
-  // Pairwise shape distances (the quadratic part), kept below a limit with room for restarts.
-  if (cache.shape_limit < o.similarity_threshold || cache.shape_near.size() != n) {
+  // Pairwise shape distances (the quadratic part) between shape classes (congruent copies are at
+  // distance 0), kept below a limit with room for restarts.
+  int32_t classes = 0;
+  for (const Element& e : el) classes = std::max(classes, e.shape_class + 1);
+  std::vector<uint32_t> class_of(n), first_of;  // elements without a class get one of their own
+  {
+    std::vector<int32_t> class_first(size_t(classes), -1);
+    for (uint32_t i = 0; i < n; ++i) {
+      const int32_t c = el[i].shape_class;
+      if (c >= 0 && class_first[size_t(c)] >= 0) {
+        class_of[i] = uint32_t(class_first[size_t(c)]);
+        continue;
+      }
+      class_of[i] = uint32_t(first_of.size());
+      if (c >= 0) class_first[size_t(c)] = int32_t(first_of.size());
+      first_of.push_back(i);
+    }
+  }
+  const size_t nc = first_of.size();
+  if (cache.shape_limit < o.similarity_threshold || cache.shape_near.size() != nc) {
     cache.shape_limit = std::min(1.0, 1.5 * o.similarity_threshold);
-    std::vector<std::vector<std::pair<uint32_t, double>>> upper(n);
-    parallel_for(n, [&](size_t i) {
-      for (size_t j = i + 1; j < n; ++j) {
-        const double d = shape_distance(el[i], el[j]);
+    std::vector<std::vector<std::pair<uint32_t, double>>> upper(nc);
+    parallel_for(nc, [&](size_t i) {
+      for (size_t j = i + 1; j < nc; ++j) {
+        const double d = shape_distance(el[first_of[i]], el[first_of[j]]);
         if (d < cache.shape_limit) upper[i].emplace_back(uint32_t(j), d);
       }
     });
-    cache.shape_near.assign(n, {});
-    for (uint32_t i = 0; i < n; ++i)
+    cache.shape_near.assign(nc, {});
+    for (uint32_t i = 0; i < nc; ++i) {
+      cache.shape_near[i].emplace_back(i, 0.0);
       for (const auto& [j, d] : upper[i]) cache.shape_near[i].emplace_back(j, d), cache.shape_near[j].emplace_back(i, d);
+    }
     for (auto& v : cache.shape_near) std::sort(v.begin(), v.end());
   }
-  std::vector<std::vector<uint32_t>> similar(n);
-  for (uint32_t i = 0; i < n; ++i)
+  // Per class: the classes similar to it (itself included), ascending.
+  std::vector<std::vector<uint32_t>> similar_classes(nc);
+  std::vector<size_t> class_size(nc, 0);
+  for (uint32_t i = 0; i < n; ++i) ++class_size[class_of[i]];
+  for (uint32_t i = 0; i < nc; ++i)
     for (const auto& [j, d] : cache.shape_near[i])
-      if (d < o.similarity_threshold) similar[i].push_back(j);
-  auto is_similar = [&](uint32_t a, uint32_t b) { return std::binary_search(similar[a].begin(), similar[a].end(), b); };
-  for (auto& s : similar) std::sort(s.begin(), s.end());
+      if (d < o.similarity_threshold) similar_classes[i].push_back(j);
+  auto is_similar = [&](uint32_t a, uint32_t b) {
+    const std::vector<uint32_t>& s = similar_classes[class_of[a]];
+    return a != b && std::binary_search(s.begin(), s.end(), class_of[b]);
+  };
+  // Whether an element has any similar element.
+  auto has_similar = [&](uint32_t a) {
+    for (uint32_t c : similar_classes[class_of[a]])
+      if (c != class_of[a] || class_size[c] > 1) return true;
+    return false;
+  };
   {
     std::vector<int32_t> cluster_of(n, -1);
     std::vector<std::vector<uint32_t>> clusters;
     for (uint32_t i = 0; i < n; ++i) {
-      if (similar[i].empty()) continue;
+      if (!has_similar(i)) continue;
       bool placed = false;
       for (size_t c = 0; c < clusters.size() && !placed; ++c) {
         bool all = true;
@@ -218,12 +249,13 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
       std::vector<uint32_t> path{start, second};
       std::vector<double> steps{norm(sub(el[second].centroid, el[start].centroid))};
       std::vector<double> turns, rotations;
+      double step_sum = steps[0], turn_sum = 0, rotation_sum = 0;  // running sums for the means
       for (uint32_t m : last_path) in_path[m] = 0;  // reset what the previous path marked
       in_path[start] = in_path[second] = 1;
       while (true) {
         const uint32_t u = path[path.size() - 2], v = path.back();
         const Point3 ev = sub(el[v].centroid, el[u].centroid);
-        const double mean_step = std::accumulate(steps.begin(), steps.end(), 0.0) / double(steps.size());
+        const double mean_step = step_sum / double(steps.size());
         int64_t best = -1;
         double best_score = 1e300, best_turn = 0, best_rot = 0, best_len = 0;
         for (uint32_t w : nbr[v]) {
@@ -235,7 +267,7 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
           if (turn > max_turn) continue;
           double score = std::fabs(len - mean_step) / (o.length_tolerance * mean_step);
           if (!turns.empty()) {
-            const double mean_turn = std::accumulate(turns.begin(), turns.end(), 0.0) / double(turns.size());
+            const double mean_turn = turn_sum / double(turns.size());
             if (std::fabs(turn - mean_turn) > o.angle_tolerance) continue;
             score += std::fabs(turn - mean_turn) / o.angle_tolerance;
             // A consistent spiral keeps the angle over two steps too (a zig-zag does not).
@@ -249,7 +281,7 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
           if (has_main_axis(el[v]) && has_main_axis(el[w])) {
             rot = axis_angle(el[v].axes[0], el[w].axes[0]);
             if (!rotations.empty()) {
-              const double mean_rot = std::accumulate(rotations.begin(), rotations.end(), 0.0) / double(rotations.size());
+              const double mean_rot = rotation_sum / double(rotations.size());
               if (std::fabs(rot - mean_rot) > o.angle_tolerance) continue;
             }
           }
@@ -260,7 +292,8 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
         in_path[size_t(best)] = 1;
         steps.push_back(best_len);
         turns.push_back(best_turn);
-        if (has_main_axis(el[v]) && has_main_axis(el[size_t(best)])) rotations.push_back(best_rot);
+        step_sum += best_len, turn_sum += best_turn;
+        if (has_main_axis(el[v]) && has_main_axis(el[size_t(best)])) rotations.push_back(best_rot), rotation_sum += best_rot;
       }
       last_path = path;
       if (path.size() < o.min_regular) continue;
@@ -295,7 +328,8 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
       }
       const double step_var = variance(steps) / std::pow(o.length_tolerance * c.mean_step, 2);
       const double turn_var = variance(turns) / (o.angle_tolerance * o.angle_tolerance);
-      c.label_cost = inverse_density(el, path, cache) * step_var * turn_var / double(m);
+      // The inverse density (a convex hull) waits until the path is known to be kept.
+      c.label_cost = step_var * turn_var / double(m);
       paths.push_back(std::move(c));
     }
   // Keep maximal paths: drop one whose members all lie in a longer (or equal, earlier) path. The
@@ -329,7 +363,18 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
     if (!contained) kept.push_back(i);
   }
   std::sort(kept.begin(), kept.end());
-  for (size_t i : kept) add(std::move(paths[i]));
+  for (size_t i : kept) {
+    if (paths[i].label_cost > 0) paths[i].label_cost *= inverse_density(el, paths[i].path, cache);
+    add(std::move(paths[i]));
+  }
+  // A regular path says more than a similarity group of the same members (its members are alike
+  // and also evenly placed): the similarity duplicate goes, so that the two cannot tie.
+  std::set<std::vector<uint32_t>> regular;
+  for (const Candidate& c : out)
+    if (c.type == GroupType::regularity) regular.insert(c.members);
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [&](const Candidate& c) { return c.type == GroupType::similarity && regular.count(c.members); }),
+            out.end());
   return out;
 }
 

@@ -52,6 +52,25 @@ double enclosed_volume(const Mesh& m, const std::vector<uint32_t>& tris) {
   return std::fabs(v) / 6.0;
 }
 
+// What rigid motions and mirroring keep, in the element's triangle order: per triangle its three
+// edge lengths and its corners' distances to the area-weighted centroid.
+std::vector<double> congruence_key(const Mesh& m, const Element& e) {
+  std::vector<double> key;
+  key.reserve(6 * e.triangles.size());
+  for (uint32_t t : e.triangles) {
+    Point3 p[3];
+    for (int k = 0; k < 3; ++k) {
+      const float* v = &m.positions[3 * size_t(m.triangles[3 * size_t(t) + k])];
+      p[k] = {v[0], v[1], v[2]};
+    }
+    for (int k = 0; k < 3; ++k) {
+      key.push_back(std::sqrt(dist2(p[k], p[(k + 1) % 3])));
+      key.push_back(std::sqrt(dist2(p[k], e.centroid)));
+    }
+  }
+  return key;
+}
+
 }  // namespace
 
 std::vector<Element> scene_elements(const Mesh& scene, const ElementOptions& o) {
@@ -92,6 +111,7 @@ std::vector<Element> scene_elements(const Mesh& scene, const ElementOptions& o) 
 
   const std::vector<uint32_t> weld = exact_weld_map(scene);
   const double diag = bounds(scene).diagonal();
+  std::vector<std::vector<double>> key(groups.size());
   // Elements are independent (each draws from its own fresh stream): described in parallel.
   std::vector<Element> out(groups.size());
   parallel_for(groups.size(), [&](size_t g) {
@@ -136,6 +156,37 @@ std::vector<Element> scene_elements(const Mesh& scene, const ElementOptions& o) 
     // samples in their own frame (their D2 distributions agree exactly).
     Random local(o.seed);
     e.samples = sample_surface(scene, e.triangles, o.samples, local);
+    key[g] = congruence_key(scene, e);
+  });
+  // Congruent copies (the same tessellation up to a rigid motion or mirroring: instanced windows,
+  // columns) share one shape class: their keys agree within 1e-4 of the element's size (copies
+  // placed far out, where float rounding exceeds that, get classes of their own). The D2
+  // distribution, the costly descriptor, is drawn once per class by its first element, and the
+  // class's PCA spreads are that element's.
+  std::vector<uint32_t> first;  // per class
+  {
+    std::vector<std::pair<double, uint32_t>> by_area;
+    for (const Element& e : out) by_area.emplace_back(e.area, e.id);
+    std::sort(by_area.begin(), by_area.end());
+    for (Element& e : out) {
+      if (e.shape_class >= 0) continue;
+      e.shape_class = int32_t(first.size());
+      first.push_back(e.id);
+      const double tol = 1e-4 * e.bounds.diagonal();
+      auto it = std::lower_bound(by_area.begin(), by_area.end(), std::make_pair(e.area * (1 - 1e-3), uint32_t(0)));
+      for (; it != by_area.end() && it->first <= e.area * (1 + 1e-3); ++it) {
+        Element& f = out[it->second];
+        if (f.shape_class >= 0 || key[f.id].size() != key[e.id].size()) continue;
+        bool same = true;
+        for (size_t i = 0; i < key[e.id].size() && same; ++i) same = std::fabs(key[e.id][i] - key[f.id][i]) <= tol;
+        if (same) f.shape_class = e.shape_class;
+      }
+    }
+  }
+  parallel_for(first.size(), [&](size_t c) {
+    Element& e = out[first[c]];
+    Random local(o.seed);
+    sample_surface(scene, e.triangles, o.samples, local);  // the same stream position as before
     const std::vector<Point3> d2s = sample_surface(scene, e.triangles, o.d2_samples, local);
     std::vector<double> d(o.d2_pairs);
     for (double& x : d) {
@@ -146,10 +197,13 @@ std::vector<Element> scene_elements(const Mesh& scene, const ElementOptions& o) 
     e.d2.resize(kQuantiles);
     for (size_t q = 0; q < kQuantiles; ++q) e.d2[q] = d[std::min(d.size() - 1, size_t((q + 0.5) / kQuantiles * double(d.size())))];
   });
+  for (Element& e : out)
+    if (const uint32_t f = first[size_t(e.shape_class)]; f != e.id) e.d2 = out[f].d2, e.spread = out[f].spread;
   return out;
 }
 
 double shape_distance(const Element& a, const Element& b) {
+  if (a.shape_class >= 0 && a.shape_class == b.shape_class) return 0;  // congruent: the same descriptors
   double ext = 0;
   for (int k = 0; k < 3; ++k) {
     const double m = std::max({a.spread[k], b.spread[k], 1e-12 * std::max(a.spread[0], b.spread[0]), 1e-300});
@@ -184,9 +238,18 @@ double hausdorff_distance(const Element& a, const Element& b) {
 }
 
 double sample_gap(const Element& a, const Element& b) {
+  // A sample of a farther from b's box than the best pair so far cannot improve it: most of an
+  // element's samples face away from its neighbour.
   double best = 1e300;
-  for (const Point3& p : a.samples)
+  for (const Point3& p : a.samples) {
+    double box = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double d = std::max({0.0, double(b.bounds.min[k]) - p[k], p[k] - double(b.bounds.max[k])});
+      box += d * d;
+    }
+    if (box >= best) continue;
     for (const Point3& q : b.samples) best = std::min(best, dist2(p, q));
+  }
   return std::sqrt(best);
 }
 

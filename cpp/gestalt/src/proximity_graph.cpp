@@ -36,7 +36,8 @@ ProximityGraph proximity_graph(const std::vector<Element>& el, const ProximityOp
     // Only the nearest boxes are usually needed: sort a prefix, and the rest only if the bound
     // has not passed by then.
     const size_t prefix = std::min(by_box.size(), 16 * k + 16);
-    std::partial_sort(by_box.begin(), by_box.begin() + long(prefix), by_box.end());
+    if (prefix < by_box.size()) std::nth_element(by_box.begin(), by_box.begin() + long(prefix), by_box.end());
+    std::sort(by_box.begin(), by_box.begin() + long(prefix));
     std::vector<std::pair<double, uint32_t>> best;  // (sample gap, j), at most k, sorted
     for (size_t q = 0; q < by_box.size(); ++q) {
       if (q == prefix) std::sort(by_box.begin() + long(prefix), by_box.end());

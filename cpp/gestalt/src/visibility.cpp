@@ -116,6 +116,25 @@ std::vector<double> VisibilityMeter::dominance(const std::vector<Candidate>& can
   });
   const double r = radius_, ps = pixel_;
   const int R = options_.resolution;
+  // Per view and element: its bounds' rectangle in eye space (x0, y0, x1, y1).
+  std::vector<std::array<double, 4>> rects;
+  if (fitted_) {
+    rects.resize(V * n);
+    parallel_for(V, [&](size_t vi) {
+      for (size_t e = 0; e < n; ++e) {
+        const Bounds& b = el[e].bounds;
+        std::array<double, 4> q{1e300, 1e300, -1e300, -1e300};
+        for (int corner = 0; corner < 8; ++corner) {
+          const std::array<double, 4> p{corner & 1 ? b.max[0] : b.min[0], corner & 2 ? b.max[1] : b.min[1],
+                                        corner & 4 ? b.max[2] : b.min[2], 1.0};
+          const std::array<double, 4> x = transform(cameras_[vi].view, p);
+          q = {std::min(q[0], x[0]), std::min(q[1], x[1]), std::max(q[2], x[0]), std::max(q[3], x[1])};
+        }
+        rects[vi * n + e] = q;
+      }
+    });
+  }
+  std::vector<std::vector<uint32_t>> scratch(V);
   std::vector<double> tau(V * cands.size(), 0.0);
   parallel_for(V, [&](size_t vi) {
     const Camera& cam = cameras_[vi];
@@ -130,6 +149,7 @@ std::vector<double> VisibilityMeter::dominance(const std::vector<Candidate>& can
         RasterOptions fo;
         fo.width = fo.height = R;
         fo.alpha_test = false;
+        fo.coverage_only = true;
         const double area = double(rasterize(group_mesh[c], cam, fo).covered_pixels());
         double sum_alone = 0, shown = 0;
         for (uint32_t m : k.members) sum_alone += alone[m], shown += visible[m];
@@ -138,15 +158,45 @@ std::vector<double> VisibilityMeter::dominance(const std::vector<Candidate>& can
         tau[vi * cands.size() + c] = rho * sigma;
         continue;
       }
-      // The group's pixel rectangle in this view (its bounds' corners in eye space): the group is
-      // rendered alone into that window at the scene render's pixel size.
-      double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-      for (int corner = 0; corner < 8; ++corner) {
-        const std::array<double, 4> p{corner & 1 ? gb.max[0] : gb.min[0], corner & 2 ? gb.max[1] : gb.min[1],
-                                      corner & 4 ? gb.max[2] : gb.min[2], 1.0};
-        const std::array<double, 4> e = transform(cam.view, p);
-        xmin = std::min(xmin, e[0]), xmax = std::max(xmax, e[0]), ymin = std::min(ymin, e[1]), ymax = std::max(ymax, e[1]);
+      double sum_alone = 0, shown = 0;
+      for (uint32_t m : k.members) sum_alone += alone[m], shown += visible[m];
+      // Members whose screen rectangles do not overlap cover the sum of their own projected areas:
+      // rho is 1 without a render.
+      const std::array<double, 4>* rect = &rects[vi * n];
+      bool overlap = false;
+      {
+        std::vector<uint32_t>& order = scratch[vi];
+        order.assign(k.members.begin(), k.members.end());
+        std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return rect[a][0] < rect[b][0]; });
+        // Sweep along x; an active rectangle ends at its x1.
+        std::vector<uint32_t> active;
+        for (uint32_t m : order) {
+          size_t w = 0;
+          for (uint32_t a : active)
+            if (rect[a][2] > rect[m][0]) active[w++] = a;
+          active.resize(w);
+          for (uint32_t a : active)
+            if (rect[a][1] < rect[m][3] && rect[m][1] < rect[a][3]) {
+              overlap = true;
+              break;
+            }
+          if (overlap || active.size() > 64) {
+            overlap = true;  // a crowded sweep: render instead
+            break;
+          }
+          active.push_back(m);
+        }
       }
+      if (!overlap) {
+        tau[vi * cands.size() + c] = sum_alone > 0 ? std::min(1.0, shown / sum_alone) : 0.0;
+        continue;
+      }
+      // The group's pixel rectangle in this view: the group is rendered alone into that window at
+      // the scene render's pixel size.
+      double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+      for (uint32_t m : k.members)
+        xmin = std::min(xmin, rect[m][0]), ymin = std::min(ymin, rect[m][1]), xmax = std::max(xmax, rect[m][2]),
+        ymax = std::max(ymax, rect[m][3]);
       const int x0 = std::clamp(int(std::floor((xmin + r) / ps)), 0, R - 1), x1 = std::clamp(int(std::floor((xmax + r) / ps)), 0, R - 1);
       const int y0 = std::clamp(int(std::floor((r - ymax) / ps)), 0, R - 1), y1 = std::clamp(int(std::floor((r - ymin) / ps)), 0, R - 1);
       Camera crop = cam;
@@ -155,9 +205,8 @@ std::vector<double> VisibilityMeter::dominance(const std::vector<Candidate>& can
       co.width = x1 - x0 + 1;
       co.height = y1 - y0 + 1;
       co.alpha_test = false;
+      co.coverage_only = true;
       const double area = double(rasterize(group_mesh[c], crop, co).covered_pixels());
-      double sum_alone = 0, shown = 0;
-      for (uint32_t m : k.members) sum_alone += alone[m], shown += visible[m];
       const double rho = sum_alone > 0 ? std::min(1.0, area / sum_alone) : 0.0;   // Eq. 5.8
       const double sigma = area > 0 ? std::min(1.0, shown / area) : 0.0;        // Eq. 5.9
       tau[vi * cands.size() + c] = rho * sigma;

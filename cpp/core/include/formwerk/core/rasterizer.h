@@ -39,6 +39,9 @@ struct RasterOptions {
   bool cull_back_faces = false;
   bool alpha_test = true;       // discard texels of alpha-masked materials below their cutoff
   bool shade_color = false;     // fill the colour buffer (base colour x texture, unlit)
+  // Only `coverage` is filled (depth, ids and colour stay empty) and no depth test is made: the
+  // same covered samples, sooner (projected areas; a triangle over fully covered blocks is skipped).
+  bool coverage_only = false;
 };
 
 struct RasterResult {

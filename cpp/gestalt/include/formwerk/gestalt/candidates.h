@@ -47,11 +47,13 @@ struct Candidate {
 };
 
 // What candidate searches over the same elements share (restarts with varied thresholds, later
-// sketches): pairwise shape distances below `shape_limit`, and hull volumes by member set. Filled
-// on first use; only valid for one element list.
+// sketches): pairwise shape distances below `shape_limit` between shape classes (elements.h;
+// congruent copies are one class, an element without a class is one of its own; classes are
+// numbered by their first element), and hull volumes by member set. Filled on first use; only
+// valid for one element list.
 struct CandidateCache {
   double shape_limit = -1;                                          // distances kept below this
-  std::vector<std::vector<std::pair<uint32_t, double>>> shape_near;  // per element, ascending ids
+  std::vector<std::vector<std::pair<uint32_t, double>>> shape_near;  // per class: (class, d), ascending
   std::map<std::vector<uint32_t>, double> hull_volume;             // sorted members -> volume
 };
 

@@ -36,6 +36,10 @@ struct Element {
   std::vector<Point3> hull_points;      // the vertices of its convex hull (all its vertices when flat)
   std::vector<Point3> samples;          // surface samples
   std::vector<double> d2;               // 64 quantiles of the D2 distance distribution, mesh units
+  // Elements with the same class are congruent copies (the same tessellation up to a rigid motion
+  // or mirroring) and share their D2 distribution and spreads; classes number from 0 in order of
+  // first appearance (scene_elements); an element made otherwise has none (-1) until given one.
+  int32_t shape_class = -1;
 };
 
 // One element per named element of the mesh when it has several, else per connected component
