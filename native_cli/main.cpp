@@ -110,7 +110,8 @@ Usage:
                                           shape (--alpha R: ball radius, default the one-piece optimum);
                                           summarise a regularity group by fewer, wider exemplars; or put a
                                           plate under it with the elements as bas-relief (--relief F, 0.3)
-      --count K --min-feature F           summarize: exemplars kept (default half), smallest gap (mesh units)
+      --count K --min-feature F           summarize: exemplars kept (default half; per row of a grid),
+                                          smallest gap between exemplars (mesh units)
       --transfer                          (also for --sketch) repeat the abstraction on every copy of the group
                                           (VF2 subgraph matching on the proximity graph, rigid fit check)
       --no-visibility                     group without visibility weighting

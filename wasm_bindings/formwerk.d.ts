@@ -155,9 +155,10 @@ export type GroupType = 'proximity' | 'similarity' | 'regularity';
 
 export interface Grouping {
   elements: { id: number; name: string; triangles: number }[];
-  candidates: { id: number; type: GroupType; members: number[]; label_cost: number; dominance: number }[];
-  /** Every element in exactly one group; singletons are 'ungrouped'. */
-  groups: { id: number; type: GroupType | 'ungrouped'; members: number[]; candidate?: number }[];
+  /** A grid (a regularity group of two row families) lists its `rows`, element ids in lattice order. */
+  candidates: { id: number; type: GroupType; members: number[]; label_cost: number; dominance: number; rows?: number[][] }[];
+  /** Every element in exactly one group; singletons are 'ungrouped'. A grid says its rows and longest row. */
+  groups: { id: number; type: GroupType | 'ungrouped'; members: number[]; candidate?: number; grid?: { rows: number; columns: number } }[];
   energy: number;
   seconds: number;
   /** With `triangleGroups`: per triangle the index into `groups`, -1 for triangles of no element. */

@@ -410,7 +410,8 @@ function buildGestaltOverlay(result, triangleGroups) {
 function describeGroup(result, i) {
   const g = result.groups[i];
   const first = result.elements[g.members[0]]?.name ?? '';
-  return `${g.type}: ${g.members.length} element${g.members.length > 1 ? 's' : ''} (${first}${g.members.length > 1 ? ', …' : ''})`;
+  const kind = g.grid ? `grid of ${g.grid.rows} rows × ${g.grid.columns}` : g.type;  // two row families
+  return `${kind}: ${g.members.length} element${g.members.length > 1 ? 's' : ''} (${first}${g.members.length > 1 ? ', …' : ''})`;
 }
 
 $('gestalt-run').addEventListener('click', () => runGrouping());

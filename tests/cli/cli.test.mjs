@@ -222,11 +222,21 @@ test('gestalt groups the facade sample: the windows together, wall and cornice a
   const groupOf = (id) => g.groups.find((grp) => grp.members.includes(id));
   for (const w of windows) assert.ok(!groupOf(w).members.some((m) => !names[m].startsWith('window')), 'windows only with windows');
   assert.equal(groupOf(names.indexOf('wall')).members.length, 1);
-  for (const type of ['proximity', 'similarity', 'regularity']) assert.ok(g.candidates.some((c) => c.type === type), type);
+  // (similarity groups of the same members as a grid or row give way to it; other scenes have them)
+  for (const type of ['proximity', 'regularity']) assert.ok(g.candidates.some((c) => c.type === type), type);
   assert.ok(Number.isFinite(g.energy));
   // To stdout without --groups-json, and the same result.
   const again = json('gestalt', facade);
   assert.deepEqual(again.groups, g.groups);
+  // The 6 x 4 window grid is one group of two row families: a grid candidate with its rows, and
+  // summarising it keeps 3 exemplars in each of its 4 rows.
+  const grid = g.groups.find((grp) => grp.grid);
+  assert.ok(grid, JSON.stringify(g.groups.map((x) => [x.type, x.members.length])));
+  assert.equal(grid.type, 'regularity');
+  assert.deepEqual(grid.grid, { rows: 4, columns: 6 });
+  assert.deepEqual(g.candidates[grid.candidate].rows.map((r) => r.length), [6, 6, 6, 6]);
+  const sum = json('abstract', facade, '--group', `${grid.id}`, '--operator', 'summarize', '--count', '3', '-o', join(dir, 'facade-sum.glb'));
+  assert.equal(sum.elements_after, names.length - 24 + 12);
 });
 
 test('gestalt-scene writes a scene with ground truth that gestalt --truth scores', () => {
@@ -346,7 +356,7 @@ test('abstract --auto reaches a target element count; --direction turns the grid
   // View-dependent: from a camera that sees only the lowest left window, the whole window group
   // hardly shows (its dominance falls), unlike over the sphere of directions.
   const cam = file('camera.json', JSON.stringify({ eye: [0.62, 0.77, 2], target: [0.62, 0.77, 0], fov: 15, aspect: 1 }));
-  const dominance = (g) => g.candidates.find((c) => c.type === 'similarity' && c.members.length === 24).dominance;
+  const dominance = (g) => g.candidates.find((c) => c.rows && c.members.length === 24).dominance;  // the window grid
   const seen = json('gestalt', facade, '--view', cam);
   assert.ok(dominance(seen) < 0.1 && dominance(json('gestalt', facade)) > 0.2, `${dominance(seen)}`);
   const badCam = run('gestalt', facade, '--view', file('bad-camera.json', '{"eye": [0, 0, 1]}'));

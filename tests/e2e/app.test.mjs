@@ -344,7 +344,7 @@ test('the Gestalt tab groups the facade and names the group under the pointer', 
   const summary = await page.textContent('#gestalt-summary');
   assert.match(summary, /26 elements/);
   const items = await page.$$eval('#gestalt-groups li', (lis) => lis.map((li) => li.textContent));
-  assert.ok(items.some((t) => /similarity: 24 elements \(window/.test(t)), items.join(' | '));
+  assert.ok(items.some((t) => /grid of 4 rows × 6: 24 elements \(window/.test(t)), items.join(' | '));
   await page.waitForTimeout(500);
   // The windows take the first group colour; nothing was that blue before.
   await page.locator('#viewport canvas').screenshot({ path: join(shots, 'gestalt.png') });
@@ -357,9 +357,9 @@ test('the Gestalt tab groups the facade and names the group under the pointer', 
   for (let y = 0.3; y <= 0.7 && !found; y += 0.05)
     for (let x = 0.3; x <= 0.7 && !found; x += 0.04) {
       await page.mouse.move(box.x + x * box.width, box.y + y * box.height);
-      found = await page.evaluate(() => (document.body.dataset.hoverGroup === 'similarity' ? document.getElementById('gestalt-hover').textContent : ''));
+      found = await page.evaluate(() => (document.body.dataset.hoverGroup === 'regularity' ? document.getElementById('gestalt-hover').textContent : ''));
     }
-  assert.match(found, /similarity: 24 elements/);
+  assert.match(found, /grid of 4 rows × 6: 24 elements/);
   await page.screenshot({ path: join(shots, 'gestalt-hover.png') });
 });
 

@@ -7,7 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/rasterizer.h"
 #include "formwerk/core/samples.h"
+#include "formwerk/core/sphere_sampling.h"
+#include "formwerk/gestalt/scenes.h"
 
 using namespace formwerk;
 using namespace formwerk::gestalt;
@@ -37,9 +40,29 @@ TEST(GestaltCandidates, EachGroupTypeIsFoundOnAFacade) {
   const ProximityGraph g = proximity_graph(el);
   const std::vector<Candidate> c = candidate_groups(el, g);
   bool window_row = false, window_column = false, all_windows_similar = false, doors_similar = false, doors_row = false,
-       proximity = false;
+       proximity = false, grid = false;
   for (const Candidate& k : c) {
     const auto& m = k.members;
+    if (is_grid(k)) {
+      // The 4 x 3 window grid: one group of two row families, rows of 4 along x (step 2), 3 apart.
+      EXPECT_EQ(m, (std::vector<uint32_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11}));
+      ASSERT_EQ(k.rows.size(), 3u);
+      for (size_t r = 0; r < 3; ++r) EXPECT_EQ(k.rows[r].size(), 4u);
+      const bool along_x = std::fabs(std::fabs(k.lattice[0][0]) - 2) < 1e-3 && std::fabs(std::fabs(k.lattice[1][1]) - 3) < 1e-3;
+      const bool along_y = std::fabs(std::fabs(k.lattice[0][1]) - 3) < 1e-3 && std::fabs(std::fabs(k.lattice[1][0]) - 2) < 1e-3;
+      EXPECT_TRUE(along_x || along_y);
+      EXPECT_TRUE(k.path.empty());
+      ASSERT_EQ(k.ideal.size(), m.size());
+      for (uint32_t e : m) {
+        const Point3* q = ideal_position(k, e);
+        ASSERT_TRUE(q);
+        for (int x = 0; x < 3; ++x) EXPECT_NEAR((*q)[size_t(x)], el[e].centroid[size_t(x)], 1e-4);
+      }
+      EXPECT_FALSE(ideal_position(k, 12));
+      EXPECT_NEAR(k.label_cost, 0.0, 1e-9);
+      grid = true;
+      continue;
+    }
     if (k.type == GroupType::regularity) {
       EXPECT_EQ(k.path.size(), m.size());
       EXPECT_EQ(k.ideal.size(), m.size());
@@ -63,7 +86,17 @@ TEST(GestaltCandidates, EachGroupTypeIsFoundOnAFacade) {
   }
   EXPECT_TRUE(window_row);
   EXPECT_TRUE(window_column);
-  EXPECT_TRUE(all_windows_similar);
+  EXPECT_FALSE(all_windows_similar);  // the windows are a grid instead
+  EXPECT_TRUE(grid);
+  // Without grids the windows are one similarity group.
+  CandidateOptions no_grids;
+  no_grids.min_grid = 0;
+  bool similar = false;
+  for (const Candidate& k : candidate_groups(el, g, no_grids)) {
+    EXPECT_FALSE(is_grid(k));
+    similar = similar || (k.type == GroupType::similarity && k.members.size() == 12 && k.members.back() == 11);
+  }
+  EXPECT_TRUE(similar);
   EXPECT_FALSE(doors_similar);  // the three doors are a regular row instead
   EXPECT_TRUE(doors_row);
   EXPECT_TRUE(proximity);
@@ -87,7 +120,10 @@ TEST(GestaltGrouping, FacadeConjoinsIntoWindowAndDoorGroups) {
       EXPECT_EQ(g.members, (std::vector<uint32_t>{12, 13, 14}));
     }
     if (has_window) {
-      EXPECT_GE(g.members.size(), 3u);
+      // The windows come out as the grid, one group.
+      EXPECT_EQ(g.members.size(), 12u);
+      ASSERT_GE(g.candidate, 0);
+      EXPECT_TRUE(is_grid(r.candidates[size_t(g.candidate)]));
     }
     if (contains(g.members, 15)) {
       EXPECT_EQ(g.members.size(), 1u);
@@ -104,6 +140,19 @@ TEST(GestaltGrouping, FacadeConjoinsIntoWindowAndDoorGroups) {
   EXPECT_EQ(j["groups"].size(), r.groups.size());
   EXPECT_EQ(j["candidates"].size(), r.candidates.size());
   EXPECT_TRUE(j["energy"].is_number());
+  size_t grids = 0;
+  for (const auto& c : j["candidates"])
+    if (c.contains("rows")) {
+      ++grids;
+      EXPECT_EQ(c["type"], "regularity");
+      EXPECT_EQ(c["rows"].size(), 3u);
+    }
+  EXPECT_GE(grids, 1u);
+  for (const auto& g : j["groups"])
+    if (g["members"].size() == 12u) {
+      EXPECT_EQ(g["grid"]["rows"], 3);
+      EXPECT_EQ(g["grid"]["columns"], 4);
+    }
 }
 
 TEST(GestaltGrouping, DeterministicAndRejectsAbsurdOptions) {
@@ -124,6 +173,51 @@ TEST(GestaltGrouping, DeterministicAndRejectsAbsurdOptions) {
   bad = {};
   bad.max_elements = 10;  // the facade has 16
   EXPECT_THROW(group_elements(s, bad), Error);
+}
+
+TEST(GestaltVisibility, DominanceFromCoverageTilesMatchesRenderingEachGroupAlone) {
+  // The temple: convex walls and plates (tiles from their projected hulls), non-convex columns
+  // (shaft and capital: tiles rendered), overlapping in most views. The reference renders every
+  // group alone per view and applies Eq. 5.8-5.10 with the meter's own shown and alone pixels.
+  const GestaltScene t = gestalt_scene("temple");
+  const std::vector<Element> el = scene_elements(t.mesh);
+  VisibilityOptions vo;
+  vo.views = 12;
+  vo.resolution = 128;
+  const VisibilityMeter meter(t.mesh, el, vo);
+  std::vector<Candidate> cands;
+  for (const std::vector<uint32_t>& g : t.truth) {
+    Candidate c;
+    c.members = g;
+    cands.push_back(c);
+  }
+  Candidate mixed;  // walls, columns and plates together
+  mixed.members = {0, 1, 5, 9, 23, 24, 25, 26};
+  cands.push_back(mixed);
+  const std::vector<double> d = meter.dominance(cands), again = meter.dominance(cands);
+  EXPECT_EQ(d, again);  // the tiles are kept
+  std::vector<std::array<double, 3>> dirs = poisson_disk_sphere();
+  dirs.resize(12);
+  const Bounds b = bounds(t.mesh);
+  for (size_t c = 0; c < cands.size(); ++c) {
+    std::vector<uint32_t> idx;
+    for (uint32_t m : cands[c].members)
+      for (uint32_t tri : el[m].triangles)
+        for (int k = 0; k < 3; ++k) idx.push_back(t.mesh.triangles[3 * size_t(tri) + size_t(k)]);
+    const Mesh alone = with_triangles(t.mesh, idx);
+    double tau = 0;
+    for (size_t v = 0; v < dirs.size(); ++v) {
+      RasterOptions ro;
+      ro.width = ro.height = 128;
+      ro.alpha_test = false;
+      ro.coverage_only = true;
+      const double area = double(rasterize(alone, Camera::orthographic_fit(b, dirs[v]), ro).covered_pixels());
+      double sum = 0, shown = 0;
+      for (uint32_t m : cands[c].members) sum += meter.alone_pixels(v, m), shown += meter.shown_pixels(v, m);
+      tau += (sum > 0 ? std::min(1.0, area / sum) : 0.0) * (area > 0 ? std::min(1.0, shown / area) : 0.0) / double(dirs.size());
+    }
+    EXPECT_NEAR(d[c], tau, 0.02) << c;
+  }
 }
 
 namespace {

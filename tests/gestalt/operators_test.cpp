@@ -1,4 +1,6 @@
+#include "formwerk/gestalt/grouping.h"
 #include "formwerk/gestalt/operators.h"
+#include "formwerk/gestalt/scenes.h"
 
 #include <gtest/gtest.h>
 
@@ -65,6 +67,51 @@ TEST(GestaltOperators, EmbracingBoxAndHullReplaceTheGroupByOneClosedShape) {
   }
   EXPECT_THROW(embrace(s, el, {}, EmbraceShape::box), Error);
   EXPECT_THROW(embrace(s, el, {99}, EmbraceShape::box), Error);
+}
+
+TEST(GestaltOperators, AGridIsSummarisedRunByRunAlongItsRows) {
+  // The built-in facade: a 6 x 4 window grid whose bottom row two doors break.
+  const GestaltScene f = gestalt_scene("facade");
+  const GroupingResult r = group_elements(f.mesh);
+  const Candidate* grid = nullptr;
+  for (const Group& g : r.groups)
+    if (g.candidate >= 0 && is_grid(r.candidates[size_t(g.candidate)])) grid = &r.candidates[size_t(g.candidate)];
+  ASSERT_TRUE(grid);
+  EXPECT_EQ(grid->members.size(), 22u);
+  ASSERT_EQ(grid->rows.size(), 4u);
+  SummarizeOptions o;
+  o.count = 3;
+  const Mesh out = summarize(f.mesh, r.elements, *grid, o);
+  check_consistent(out);
+  // Three complete rows of 6 become 3 exemplars each; the bottom row's 4 windows stay.
+  EXPECT_EQ(out.element_names.size(), r.elements.size() - 18 + 9);
+  size_t summaries = 0, bottom = 0;
+  for (const std::string& n : out.element_names) {
+    summaries += n.find("_summary_") != std::string::npos;
+    bottom += n.rfind("window_0_", 0) == 0 && n.find("_summary_") == std::string::npos;
+  }
+  EXPECT_EQ(summaries, 9u);
+  EXPECT_EQ(bottom, 4u);
+  // Each summarised row keeps its extent along x (0 to 11).
+  const std::vector<Element> after = scene_elements(out);
+  double lo = 1e300, hi = -1e300;
+  for (const Element& e : after)
+    if (e.name.find("_summary_") != std::string::npos) lo = std::min(lo, e.bounds.min[0]), hi = std::max(hi, e.bounds.max[0]);
+  EXPECT_NEAR(lo, 0, 1e-3);
+  EXPECT_NEAR(hi, 11, 1e-3);
+  // A hole in the middle of each row of 6: the run of 3 before it keeps 2 exemplars (its length
+  // - 1 at most), the 2 after it stay.
+  Candidate holes = *grid;
+  for (auto& row : holes.rows)
+    if (row.size() == 6) row.erase(row.begin() + 3);
+  EXPECT_EQ(summarize(f.mesh, r.elements, holes, o).element_names.size(), r.elements.size() - 9 + 6);
+  // Without a run of 3 the grid cannot be summarised.
+  for (auto& row : holes.rows) {
+    std::vector<uint32_t> sparse;
+    for (size_t i = 0; i < row.size(); i += 2) sparse.push_back(row[i]);
+    row = sparse;
+  }
+  EXPECT_THROW(summarize(f.mesh, r.elements, holes, o), Error);
 }
 
 TEST(GestaltOperators, SummarizationKeepsTheRowsExtentWithFewerWiderExemplars) {

@@ -103,17 +103,26 @@ TEST(GestaltScenes, GroupingRecoversTheTruth) {
   disturbed.jitter = 0.05;
   disturbed.drop = 0.1;
   disturbed.seed = 3;
-  for (const std::string name : {"facade", "spiral_stair", "city", "truss_bridge", "japanese_house"}) {
+  for (const std::string name : {"facade", "temple", "spiral_stair", "city", "truss_bridge", "japanese_house"}) {
     EXPECT_GE(score(name, {}).truth_f1, 0.9) << name;
     EXPECT_GE(score(name, disturbed).truth_f1, 0.8) << name << " jittered";
   }
-  // The temple: the peristyle and the inner columns come out exactly; the cella walls (two shapes)
-  // and the stylobate plates (three sizes) are not yet found as one group each.
+  // The temple: the peristyle, the inner columns and the stylobate plates (stacked, three sizes:
+  // a proximity group at a finer scale than the graph's median distance) come out exactly; the
+  // cella walls (two shapes that only touch) come out as two pairs.
   const GroupAccuracy t = score("temple", {});
   const GestaltScene s = gestalt_scene("temple");
   for (size_t g = 0; g < s.truth.size(); ++g) {
-    if (s.truth_names[g] == "peristyle" || s.truth_names[g] == "inner_columns") {
+    if (s.truth_names[g] == "peristyle" || s.truth_names[g] == "inner_columns" || s.truth_names[g] == "stylobate") {
       EXPECT_DOUBLE_EQ(t.f1[g], 1.0) << s.truth_names[g];
     }
   }
+  // With the median's scale alone the plates are not found.
+  GroupingOptions one_scale;
+  one_scale.candidates.proximity_scales = 1;
+  const GroupingResult r = group_elements(s.mesh, one_scale);
+  const std::vector<uint32_t> plates{0, 1, 2};
+  for (const Candidate& c : r.candidates) EXPECT_FALSE(c.type == GroupType::proximity && c.members == plates);
+  one_scale.candidates.proximity_scales = 0;
+  EXPECT_THROW(group_elements(s.mesh, one_scale), Error);
 }

@@ -30,6 +30,8 @@ async function main(): Promise<void> {
   fw.evaluateLod(mesh, lod.mesh, { mode: 'opaque' });
   const grouping: Grouping = fw.groupElements(mesh, { neighbours: 4, visibility: false });
   const firstGroup: number[] = grouping.groups[0].members;
+  const gridRows: number | undefined = grouping.groups[0].grid?.rows;
+  const latticeRows: number[][] | undefined = grouping.candidates[0]?.rows;
   // @ts-expect-error visibility is a boolean
   fw.groupElements(mesh, { visibility: 'yes' });
   const session = fw.gestaltSession(mesh, { restarts: 1 });
@@ -43,7 +45,7 @@ async function main(): Promise<void> {
   void operator;
   lod.mesh.delete();
   mesh.delete();
-  void [f1, chain, firstGroup];
+  void [f1, chain, firstGroup, gridRows, latticeRows];
   // @ts-expect-error the file name is required
   fw.loadMesh(new Uint8Array(0));
   // @ts-expect-error quality is a number

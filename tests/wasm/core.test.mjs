@@ -209,7 +209,7 @@ test('automatic abstraction, user direction and view-dependent grouping through 
   vertical.delete();
   // From a camera that sees only the lowest left window, the others count as hidden.
   const seen = fw.gestaltSession(facade, { view: { eye: [0.62, 0.77, 2], target: [0.62, 0.77, 0], fov: 15 } });
-  const windows = seen.grouping().candidates.find((c) => c.type === 'similarity' && c.members.length === 24);
+  const windows = seen.grouping().candidates.find((c) => c.rows && c.members.length === 24);  // the window grid
   assert.ok(windows.dominance < 0.1, `${windows.dominance}`);  // hardly shows from there
   seen.delete();
   assert.throws(() => fw.gestaltSession(facade, { view: { eye: [0, 0, 1] } }), /camera/);

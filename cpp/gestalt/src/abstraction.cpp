@@ -110,15 +110,16 @@ AutoAbstractionResult auto_abstract(const Mesh& scene, const GroupingOptions& go
       Mesh next;
       size_t added = 1;
       try {
-        const bool whole_path = k.type == GroupType::regularity && k.path.size() >= 3 && k.members == grp.members;
+        const bool whole_path = k.type == GroupType::regularity && (k.path.size() >= 3 || is_grid(k)) && k.members == grp.members;
         if (whole_path && thin_and_flat(out.mesh, r.elements, grp.members, o.thin)) {
           s.op = AbstractionOperator::base_shape;
           BaseShapeOptions bo;
           bo.relief = o.relief;
           next = substitute_base_shape(out.mesh, r.elements, grp.members, bo);
         } else if (whole_path) {
-          // The more occluded, the fewer exemplars (Sec. 5.6.3).
-          const size_t m = k.path.size();
+          // The more occluded, the fewer exemplars (Sec. 5.6.3); a grid's per row.
+          size_t m = k.path.size();
+          for (const std::vector<uint32_t>& row : k.rows) m = std::max(m, row.size());
           const double f = o.keep * (0.5 + 0.5 * std::clamp(s.visibility, 0.0, 1.0));
           s.exemplars = std::clamp<size_t>(size_t(std::lround(double(m) * f)), 2, m - 1);
           if (s.exemplars >= m) throw Error("nothing to summarise");

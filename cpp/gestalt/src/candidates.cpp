@@ -59,6 +59,14 @@ bool has_main_axis(const Element& e) { return e.extents[0] > 1.2 * e.extents[1];
 
 }  // namespace
 
+const Point3* ideal_position(const Candidate& c, uint32_t element) {
+  if (c.type != GroupType::regularity) return nullptr;
+  const std::vector<uint32_t>& order = c.rows.empty() ? c.path : c.members;
+  for (size_t i = 0; i < order.size() && i < c.ideal.size(); ++i)
+    if (order[i] == element) return &c.ideal[i];
+  return nullptr;
+}
+
 const char* group_type_name(GroupType t) {
   switch (t) {
     case GroupType::proximity: return "proximity";
@@ -106,6 +114,7 @@ void check_candidate_options(const CandidateOptions& o) {
       !(o.length_tolerance > 0 && o.length_tolerance < 1) || !(o.angle_tolerance > 0 && o.angle_tolerance < 1.6))
     throw Error("grouping thresholds out of range (tp > 0, 0 < ts <= 1, 0 < tl < 1, 0 < ta < pi/2)");
   if (o.min_regular < 3 || o.min_group < 2) throw Error("groups need at least 2 (regular: 3) elements");
+  if (o.proximity_scales < 1 || o.proximity_scales > 16) throw Error("proximity scales must be between 1 and 16");
   if (!(o.max_turn >= 0 && o.max_turn <= 3.15)) throw Error("the largest turning angle must be in [0, pi] radians");
 }
 
@@ -123,31 +132,37 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
     if (seen.insert({int(c.type), c.members}).second) out.push_back(std::move(c));
   };
 
-  // Proximity: connected under edges within tp x the median edge distance.
+  // Proximity: connected under edges within tp x the median edge distance, and at finer scales
+  // (tp x median / 2^k): where large parts dominate the graph's distances (a stylobate under a
+  // colonnade), the median links the whole scene, while elements much nearer to each other than
+  // that (stacked plates) are a group of their own.
   std::vector<double> weights;
   for (const ProximityEdge& e : g.edges) weights.push_back(e.hausdorff);
   if (!weights.empty()) {
     std::nth_element(weights.begin(), weights.begin() + long(weights.size() / 2), weights.end());
-    const double limit = o.proximity_threshold * weights[weights.size() / 2];
-    UnionFind sets(n);
-    for (const ProximityEdge& e : g.edges)
-      if (e.hausdorff <= limit) sets.unite(e.a, e.b);
-    // Components in the order of their smallest element.
-    std::vector<std::vector<uint32_t>> comp;
-    std::map<uint32_t, size_t> index;
-    for (uint32_t i = 0; i < n; ++i) {
-      auto [it, fresh] = index.emplace(sets.find(i), comp.size());
-      if (fresh) comp.emplace_back();
-      comp[it->second].push_back(i);
-    }
-    for (auto& c : comp)
-      if (c.size() >= o.min_group && c.size() < n) {
-        Candidate cand;
-        cand.type = GroupType::proximity;
-        cand.members = c;
-        cand.label_cost = inverse_density(el, c, cache);
-        add(std::move(cand));
+    const double median = weights[weights.size() / 2];
+    for (int level = 0; level < o.proximity_scales; ++level) {
+      const double limit = o.proximity_threshold * median / double(1 << level);
+      UnionFind sets(n);
+      for (const ProximityEdge& e : g.edges)
+        if (e.hausdorff <= limit) sets.unite(e.a, e.b);
+      // Components in the order of their smallest element.
+      std::vector<std::vector<uint32_t>> comp;
+      std::map<uint32_t, size_t> index;
+      for (uint32_t i = 0; i < n; ++i) {
+        auto [it, fresh] = index.emplace(sets.find(i), comp.size());
+        if (fresh) comp.emplace_back();
+        comp[it->second].push_back(i);
       }
+      for (auto& c : comp)
+        if (c.size() >= o.min_group && c.size() < n && !seen.count({int(GroupType::proximity), c})) {
+          Candidate cand;
+          cand.type = GroupType::proximity;
+          cand.members = c;
+          cand.label_cost = inverse_density(el, c, cache);
+          add(std::move(cand));
+        }
+    }
   }
 
   // Similarity: complete linkage under ts (every pair similar), by leader clustering in id order
@@ -366,6 +381,147 @@ std::vector<Candidate> candidate_groups(const std::vector<Element>& el, const Pr
   for (size_t i : kept) {
     if (paths[i].label_cost > 0) paths[i].label_cost *= inverse_density(el, paths[i].path, cache);
     add(std::move(paths[i]));
+  }
+  // Grids: two families of rows (Nan et al.; Sec. 5.3.1). A straight row seeds a lattice: its step
+  // along the row, and from row to row the nearest offset of a parallel row of the same step and
+  // elements (reduced modulo the row step; rows shifted by a fraction of a step do not count).
+  // Every element like the row's lies at a lattice node within tl of a step or is no member; the
+  // grid is the 4-connected set of occupied nodes around the seed row (holes, such as doors in a
+  // window grid, are allowed).
+  if (o.min_grid > 0) {
+    std::vector<size_t> straight;
+    for (size_t i = 0; i < out.size(); ++i)
+      if (out[i].type == GroupType::regularity && out[i].path.size() >= 3 && out[i].mean_turn <= o.angle_tolerance) straight.push_back(i);
+    std::vector<Point3> dir(out.size());
+    for (size_t r : straight) {
+      const Point3 d = sub(out[r].ideal.back(), out[r].ideal.front());
+      const double l = norm(d);
+      dir[r] = l > 0 ? Point3{d[0] / l, d[1] / l, d[2] / l} : Point3{0, 0, 0};
+    }
+    std::vector<Candidate> grids;
+    for (size_t r0 : straight) {
+      const Candidate& seed = out[r0];
+      const Point3 u = dir[r0], o0 = seed.ideal.front();
+      const double step = seed.mean_step;
+      // A row of a grid found already (one of its lattice steps) would find that grid again.
+      bool known = false;
+      for (const Candidate& gr : grids) {
+        bool inside = true;
+        for (uint32_t m : seed.path) inside = inside && std::binary_search(gr.members.begin(), gr.members.end(), m);
+        for (const Point3& l : gr.lattice)
+          known = known || (inside && axis_angle(l, u) <= o.angle_tolerance && std::fabs(norm(l) - step) <= o.length_tolerance * step);
+      }
+      if (known) continue;
+      const uint32_t ref = seed.path.front();
+      auto alike = [&](uint32_t e) { return e == ref || is_similar(e, ref); };
+      Point3 v{0, 0, 0};
+      double best = 1e300;
+      for (size_t r : straight) {
+        if (r == r0 || axis_angle(dir[r], u) > o.angle_tolerance || std::fabs(out[r].mean_step - step) > o.length_tolerance * step ||
+            !alike(out[r].path.front()))
+          continue;
+        for (const Point3& q : out[r].ideal) {
+          const Point3 d = sub(q, o0);
+          const double t = dot(d, u) / step, whole = std::round(t);
+          if (std::fabs(t - whole) > o.length_tolerance) continue;  // a staggered row
+          const Point3 off{d[0] - whole * step * u[0], d[1] - whole * step * u[1], d[2] - whole * step * u[2]};
+          const double l = norm(off);
+          if (l > o.length_tolerance * step && l < best) best = l, v = off;
+        }
+      }
+      if (!(best < 1e300) || angle(v, u) < 0.25 * 3.14159265358979323846) continue;
+      const Point3 a{step * u[0], step * u[1], step * u[2]};
+      const double aa = dot(a, a), ab = dot(a, v), bb = dot(v, v), det = aa * bb - ab * ab;
+      if (!(det > 0)) continue;
+      const double tol = o.length_tolerance * std::min(step, std::sqrt(bb));
+      std::map<std::pair<long, long>, std::pair<double, uint32_t>> node;  // (i, j) -> (residual, element)
+      for (uint32_t e = 0; e < n; ++e) {
+        if (!alike(e)) continue;
+        const Point3 d = sub(el[e].centroid, o0);
+        const double x = (bb * dot(a, d) - ab * dot(v, d)) / det, y = (aa * dot(v, d) - ab * dot(a, d)) / det;
+        const long i = std::lround(x), j = std::lround(y);
+        const Point3 res{d[0] - i * a[0] - j * v[0], d[1] - i * a[1] - j * v[1], d[2] - i * a[2] - j * v[2]};
+        const double r = norm(res);
+        if (r > tol) continue;
+        auto [it, fresh] = node.emplace(std::make_pair(i, j), std::make_pair(r, e));
+        if (!fresh && r < it->second.first) it->second = {r, e};
+      }
+      // The occupied nodes connected to the seed's first element along the lattice axes, across
+      // single holes too (a column of doors does not split a window grid).
+      std::set<std::pair<long, long>> grid;
+      std::vector<std::pair<long, long>> stack{{0, 0}};
+      if (!node.count({0, 0})) continue;
+      while (!stack.empty()) {
+        const auto q = stack.back();
+        stack.pop_back();
+        if (!node.count(q) || !grid.insert(q).second) continue;
+        for (long hop : {1L, 2L})
+          for (const auto& [di, dj] : {std::make_pair(hop, 0L), std::make_pair(-hop, 0L), std::make_pair(0L, hop), std::make_pair(0L, -hop)})
+            stack.push_back({q.first + di, q.second + dj});
+      }
+      // Rows run along the family with the longer rows (a facade's floors rather than its window
+      // columns), whichever row seeded the grid.
+      std::map<long, std::vector<std::pair<long, uint32_t>>> by_row, by_column;
+      for (const auto& q : grid) by_row[q.second].push_back({q.first, node[q].second}), by_column[q.first].push_back({q.second, node[q].second});
+      size_t longest = 0, tallest = 0;
+      for (const auto& [j, row] : by_row) longest = std::max(longest, row.size());
+      for (const auto& [i, column] : by_column) tallest = std::max(tallest, column.size());
+      const bool swap = tallest > longest;
+      if (swap) std::swap(by_row, by_column), std::swap(longest, tallest);
+      if (by_row.size() < 2 || longest < 3 || grid.size() < std::max<size_t>(o.min_grid, 4)) continue;
+      // Least-squares lattice: centroid = origin + i a + j b.
+      double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, R[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+      for (const auto& q : grid) {
+        const double f[3] = {1.0, double(q.first), double(q.second)};
+        const Point3& c = el[node[q].second].centroid;
+        for (int r = 0; r < 3; ++r) {
+          for (int k = 0; k < 3; ++k) M[r][k] += f[r] * f[k];
+          for (int k = 0; k < 3; ++k) R[r][k] += f[r] * c[size_t(k)];
+        }
+      }
+      // Solve M X = R (3 x 3, symmetric positive definite for a 2-D lattice) by Cramer's rule.
+      auto det3 = [](const double m[3][3]) {
+        return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+               m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+      };
+      const double D = det3(M);
+      if (!(std::fabs(D) > 0)) continue;
+      Point3 X[3];  // origin, a, b
+      for (int unknown = 0; unknown < 3; ++unknown)
+        for (int k = 0; k < 3; ++k) {
+          double T[3][3];
+          for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) T[r][c] = c == unknown ? R[r][k] : M[r][c];
+          X[unknown][size_t(k)] = det3(T) / D;
+        }
+      Candidate c;
+      c.type = GroupType::regularity;
+      for (const auto& [j, row] : by_row) {
+        c.rows.emplace_back();
+        for (const auto& [i, e] : row) c.rows.back().push_back(e), c.members.push_back(e);
+      }
+      std::sort(c.members.begin(), c.members.end());
+      std::map<uint32_t, std::pair<long, long>> index_of;
+      for (const auto& q : grid) index_of[node[q].second] = q;
+      std::vector<double> residual;
+      for (uint32_t e : c.members) {
+        const auto [i, j] = index_of[e];
+        Point3 p;
+        for (int k = 0; k < 3; ++k) p[size_t(k)] = X[0][size_t(k)] + double(i) * X[1][size_t(k)] + double(j) * X[2][size_t(k)];
+        c.ideal.push_back(p);
+        residual.push_back(norm(sub(el[e].centroid, p)));
+      }
+      c.lattice = swap ? std::array<Point3, 2>{X[2], X[1]} : std::array<Point3, 2>{X[1], X[2]};
+      c.mean_step = norm(c.lattice[0]);
+      c.mean_turn = 0;
+      double r2 = 0;
+      for (double r : residual) r2 += r * r;
+      r2 /= double(residual.size());
+      c.label_cost = r2 / std::pow(o.length_tolerance * c.mean_step, 2) / double(c.members.size());
+      if (c.label_cost > 0) c.label_cost *= inverse_density(el, c.members, cache);
+      grids.push_back(std::move(c));
+    }
+    for (Candidate& c : grids) add(std::move(c));
   }
   // A regular path says more than a similarity group of the same members (its members are alike
   // and also evenly placed): the similarity duplicate goes, so that the two cannot tie.

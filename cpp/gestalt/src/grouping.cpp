@@ -39,6 +39,10 @@ void check_options(const GroupingOptions& o) {
 }  // namespace
 
 Point3 group_direction(const std::vector<Element>& el, const Candidate& k) {
+  if (is_grid(k)) {
+    const double l = std::sqrt(k.lattice[0][0] * k.lattice[0][0] + k.lattice[0][1] * k.lattice[0][1] + k.lattice[0][2] * k.lattice[0][2]);
+    if (l > 0) return {k.lattice[0][0] / l, k.lattice[0][1] / l, k.lattice[0][2] / l};
+  }
   if (k.type == GroupType::regularity && k.ideal.size() >= 2) {
     Point3 d{k.ideal.back()[0] - k.ideal.front()[0], k.ideal.back()[1] - k.ideal.front()[1], k.ideal.back()[2] - k.ideal.front()[2]};
     const double l = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
@@ -54,6 +58,7 @@ Point3 group_direction(const std::vector<Element>& el, const Candidate& k) {
 }
 
 double group_linearity(const std::vector<Element>& el, const Candidate& k) {
+  if (is_grid(k)) return 0;  // two directions: not line-like
   if (k.type == GroupType::regularity) return std::fabs(k.mean_turn) < 0.05 ? 1.0 : 0.5;  // rows; spirals half
   if (k.members.size() < 2) return 0;
   std::vector<float> pts;
@@ -109,9 +114,9 @@ LabelingProblem grouping_problem(const std::vector<Element>& el, const Proximity
         d = count ? s / double(count) / ts : 0.0;
       } else {
         // Distance to the ideal, perfectly regular position.
-        size_t at = 0;
-        while (at < k.path.size() && k.path[at] != p) ++at;
-        const Point3& q = k.ideal[at];
+        const Point3* ideal = ideal_position(k, p);
+        if (!ideal) throw Error("a regularity group has no ideal position for one of its members");
+        const Point3& q = *ideal;
         double s = 0;
         for (int x = 0; x < 3; ++x) s += (el[p].centroid[x] - q[x]) * (el[p].centroid[x] - q[x]);
         d = std::sqrt(s) / std::max(k.mean_step, 1e-12);
@@ -431,12 +436,23 @@ std::string grouping_json(const GroupingResult& r, int indent) {
                                {"members", k.members},
                                {"label_cost", k.label_cost},
                                {"dominance", k.dominance}});
+    if (is_grid(k)) j["candidates"].back()["rows"] = k.rows;  // a grid: its rows, in lattice order
   }
   j["groups"] = nlohmann::ordered_json::array();
   for (size_t i = 0; i < r.groups.size(); ++i) {
     const Group& g = r.groups[i];
     nlohmann::ordered_json gj = {{"id", i}, {"type", g.candidate < 0 ? "ungrouped" : group_type_name(g.type)}, {"members", g.members}};
     if (g.candidate >= 0) gj["candidate"] = g.candidate;
+    if (g.candidate >= 0 && is_grid(r.candidates[size_t(g.candidate)])) {
+      // The rows with members in the group, and the longest of them.
+      size_t rows = 0, columns = 0;
+      for (const std::vector<uint32_t>& row : r.candidates[size_t(g.candidate)].rows) {
+        size_t in = 0;
+        for (uint32_t m : row) in += std::binary_search(g.members.begin(), g.members.end(), m);
+        rows += in > 0, columns = std::max(columns, in);
+      }
+      gj["grid"] = {{"rows", rows}, {"columns", columns}};
+    }
     j["groups"].push_back(gj);
   }
   j["energy"] = r.energy;

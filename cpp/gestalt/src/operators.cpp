@@ -239,6 +239,43 @@ Replacement embrace_replacement(const Mesh& scene, const std::vector<Element>& e
 }
 
 Replacement summarize_replacement(const Mesh& scene, const std::vector<Element>& el, const Candidate& g, const SummarizeOptions& o) {
+  if (is_grid(g)) {
+    // A grid: each run of a row without holes (members one lattice step apart), of three or more
+    // members, is summarised on its own with the same count (at most its length - 1); shorter
+    // runs stay.
+    check_members(el, g.members);
+    Replacement out;
+    for (const std::vector<uint32_t>& row : g.rows) {
+      std::vector<Point3> at;
+      for (uint32_t m : row) {
+        const Point3* q = ideal_position(g, m);
+        if (!q) throw Error("a grid row member has no lattice position");
+        at.push_back(*q);
+      }
+      for (size_t first = 0; first < row.size();) {
+        size_t last = first + 1;
+        while (last < row.size() && std::fabs(norm(sub(at[last], at[last - 1])) - g.mean_step) <= 0.25 * g.mean_step) ++last;
+        const size_t len = last - first;
+        if (len >= 3) {
+          Candidate k;
+          k.type = GroupType::regularity;
+          k.path.assign(row.begin() + long(first), row.begin() + long(last));
+          k.ideal.assign(at.begin() + long(first), at.begin() + long(last));
+          k.members = k.path;
+          std::sort(k.members.begin(), k.members.end());
+          SummarizeOptions ro = o;
+          if (ro.count) ro.count = std::min(ro.count, len - 1);
+          if (ro.exemplar_scale > double(len)) ro.exemplar_scale = double(len);
+          Replacement r = summarize_replacement(scene, el, k, ro);
+          out.removed.insert(out.removed.end(), r.removed.begin(), r.removed.end());
+          for (auto& part : r.parts) out.parts.push_back(std::move(part));
+        }
+        first = last;
+      }
+    }
+    if (out.removed.empty()) throw Error("the grid has no run of at least 3 elements along a row to summarise");
+    return out;
+  }
   if (g.type != GroupType::regularity || g.path.size() < 3 || g.ideal.size() != g.path.size())
     throw Error("summarization needs a regularity group of at least 3 elements");
   check_members(el, g.path);

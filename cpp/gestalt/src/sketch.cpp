@@ -497,10 +497,15 @@ SketchReading read_sketch(const Mesh& scene, const GroupingResult& g, const Sket
     if (k.type == GroupType::regularity) {
       for (uint32_t m : k.members) fill_polygon(hull, convex_hull(projected[m]));
       std::vector<double> steps;
-      for (size_t i = 1; i < k.path.size(); ++i) {
+      auto step = [&](uint32_t p, uint32_t q) {
         P2 a, b;
-        if (project(g.elements[k.path[i - 1]].centroid, a) && project(g.elements[k.path[i]].centroid, b))
-          steps.push_back(std::hypot(a[0] - b[0], a[1] - b[1]));
+        if (project(g.elements[p].centroid, a) && project(g.elements[q].centroid, b)) steps.push_back(std::hypot(a[0] - b[0], a[1] - b[1]));
+      };
+      for (size_t i = 1; i < k.path.size(); ++i) step(k.path[i - 1], k.path[i]);
+      // A grid: steps along its rows and from row to row (first members), so the closing spans both.
+      for (size_t r = 0; r < k.rows.size(); ++r) {
+        for (size_t i = 1; i < k.rows[r].size(); ++i) step(k.rows[r][i - 1], k.rows[r][i]);
+        if (r > 0) step(k.rows[r - 1].front(), k.rows[r].front());
       }
       if (!steps.empty()) {
         std::nth_element(steps.begin(), steps.begin() + long(steps.size() / 2), steps.end());
@@ -536,7 +541,7 @@ SketchReading read_sketch(const Mesh& scene, const GroupingResult& g, const Sket
   for (const StrokeSet& set : reading.sets) (set.shape == StrokeShape::line ? lines : fills) += 1;
   auto regular = [&](const SketchTarget& t) {
     const Candidate& k = g.candidates[t.candidate];
-    return k.type == GroupType::regularity && k.path.size() >= 3;
+    return k.type == GroupType::regularity && (k.path.size() >= 3 || is_grid(k));
   };
   if (fills && lines) {
     reading.op = SketchOperator::base_shape;
@@ -597,15 +602,21 @@ std::vector<SketchAbstraction> abstract_by_sketch(const Mesh& scene, const Group
     if (seen && a.op != SketchOperator::summarize) continue;
     try {
       if (a.op == SketchOperator::summarize) {
+        // A grid is summarised row by row: its longest row stands for the rows.
+        const std::vector<uint32_t>* line = &k.path;
+        for (const std::vector<uint32_t>& row : k.rows)
+          if (row.size() > line->size()) line = &row;
+        const std::vector<uint32_t>& ref = *line;
+        if (ref.size() < 3) continue;
         SummarizeOptions so;
         so.min_feature = o.min_feature;
-        so.count = std::clamp<size_t>(t.exemplar_sets, 2, k.path.size() - 1);
+        so.count = std::clamp<size_t>(t.exemplar_sets, 2, ref.size() - 1);
         // Closed stroke sets sketch the exemplars' size: their extent along the projected path
         // over a member's.
         bool shapes = true;
         for (const StrokeSet& set : reading.sets) shapes = shapes && set.shape != StrokeShape::line;
         P2 a0, a1;
-        if (shapes && project(k.ideal.front(), a0) && project(k.ideal.back(), a1)) {
+        if (shapes && project(*ideal_position(k, ref.front()), a0) && project(*ideal_position(k, ref.back()), a1)) {
           const double dx = a1[0] - a0[0], dy = a1[1] - a0[1], l = std::hypot(dx, dy);
           if (l > 0) {
             auto along = [&](const std::vector<P2>& pts) {
@@ -614,13 +625,13 @@ std::vector<SketchAbstraction> abstract_by_sketch(const Mesh& scene, const Group
               return hi - lo;
             };
             double member = 0;
-            for (uint32_t m : k.path) {
+            for (uint32_t m : ref) {
               std::vector<P2> pts;
               for (const Point3& q : g.elements[m].hull_points) {
                 P2 p;
                 if (project(q, p)) pts.push_back(p);
               }
-              member += along(pts) / double(k.path.size());
+              member += along(pts) / double(ref.size());
             }
             std::vector<double> ratios;
             for (const StrokeSet& set : reading.sets) {
@@ -631,13 +642,13 @@ std::vector<SketchAbstraction> abstract_by_sketch(const Mesh& scene, const Group
             }
             if (!ratios.empty()) {
               std::nth_element(ratios.begin(), ratios.begin() + long(ratios.size() / 2), ratios.end());
-              so.exemplar_scale = std::clamp(ratios[ratios.size() / 2], 0.25, double(k.path.size()) / double(so.count));
+              so.exemplar_scale = std::clamp(ratios[ratios.size() / 2], 0.25, double(ref.size()) / double(so.count));
             }
           }
         }
         a.exemplars = so.count;
         a.exemplar_scale = so.exemplar_scale;
-        a.members = k.path;
+        a.members = is_grid(k) ? k.members : k.path;
         std::sort(a.members.begin(), a.members.end());
         a.mesh = summarize(scene, g.elements, k, so);
       } else if (a.op == SketchOperator::base_shape) {

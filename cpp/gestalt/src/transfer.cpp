@@ -173,6 +173,12 @@ TransferredAbstraction abstract_with_transfer(const Mesh& scene, const std::vect
       p = map.at(p);
       k.ideal.push_back(el[p].centroid);
     }
+    if (is_grid(k)) {
+      // A grid's rows mapped; its lattice positions are the copies' own centroids.
+      for (std::vector<uint32_t>& row : k.rows)
+        for (uint32_t& p : row) p = map.at(p);
+      for (uint32_t p : k.members) k.ideal.push_back(el[p].centroid);
+    }
     try {
       reps.push_back(replacement(m.members, k));
       out.matches.push_back(std::move(m));

@@ -91,8 +91,14 @@ ViewScore compare(const RasterResult& a, const RasterResult& b) {
 }
 }  // namespace
 
+// Silhouettes need coverage alone (the same samples as a full render, without its depth work).
+static RasterOptions coverage_only(RasterOptions o) {
+  o.coverage_only = true;
+  return o;
+}
+
 ViewScore score_view(const Mesh& reference, const Mesh& test, const Camera& camera, const RasterOptions& raster) {
-  return compare(rasterize(reference, camera, raster), rasterize(test, camera, raster));
+  return compare(rasterize(reference, camera, coverage_only(raster)), rasterize(test, camera, coverage_only(raster)));
 }
 
 Camera evaluation_camera(const Mesh& reference, const std::array<double, 3>& d, double margin) {
@@ -106,8 +112,8 @@ Camera evaluation_camera(const Mesh& reference, const std::array<double, 3>& d, 
 
 std::vector<uint8_t> precision_recall_image(const Mesh& reference, const Mesh& test, const Camera& camera,
                                             const RasterOptions& raster) {
-  RasterResult a = rasterize(reference, camera, raster);
-  RasterResult b = rasterize(test, camera, raster);
+  RasterResult a = rasterize(reference, camera, coverage_only(raster));
+  RasterResult b = rasterize(test, camera, coverage_only(raster));
   std::vector<uint8_t> img(a.coverage.size() * 4, 0);
   for (size_t p = 0; p < a.coverage.size(); ++p) {
     const bool in_ref = a.coverage[p] > 0, in_test = b.coverage[p] > 0;
@@ -130,6 +136,7 @@ static std::vector<SilhouetteReport> score_views(const Mesh& reference, const st
   RasterOptions px;
   px.width = px.height = o.resolution;
   px.alpha_test = o.mode == ReferenceMode::alpha;
+  px.coverage_only = true;
   RasterOptions cov = px;
   cov.width = cov.height = o.coverage_resolution;
   cov.samples_per_axis = o.coverage_samples;

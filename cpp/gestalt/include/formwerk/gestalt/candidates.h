@@ -2,6 +2,7 @@
 // on the proximity graph, each with its label cost (Sec. 5.3.2). Candidates overlap; the
 // conjoining step (grouping.h) picks one group per element.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <map>
 #include <utility>
@@ -19,6 +20,9 @@ struct CandidateOptions {
   // tp: proximity groups are connected under edges whose Hausdorff distance is at most this times
   // the graph's median edge distance.
   double proximity_threshold = 1.0;
+  // Proximity groups are also taken at finer scales, tp / 2, tp / 4, ...: this many scales in all
+  // (1 = the threshold alone).
+  int proximity_scales = 3;
   // ts: elements are similar when their shape distance (elements.h) is below this.
   double similarity_threshold = 0.06;
   // tl: along a regular path every step length is within this fraction of the path's mean step.
@@ -30,6 +34,9 @@ struct CandidateOptions {
   // grid, do not continue one pattern.
   double max_turn = 0.8;
   size_t min_regular = 3;  // elements of a regularity group, at least
+  // Grids: two or more parallel rows of similar elements at equal steps whose rows are evenly
+  // offset, with at least this many members (and three along a row). 0 = no grids.
+  size_t min_grid = 6;
   size_t min_group = 2;    // elements of a proximity or similarity group, at least
 };
 
@@ -38,8 +45,14 @@ struct Candidate {
   std::vector<uint32_t> members;  // element ids, ascending
   // Regularity groups: members in path order, the perfectly regular positions (mean step and mean
   // turn from the first element) and the path's statistics.
+  // Grids (two families of straight rows, Sec. 5.3.1) are regularity groups too: their `rows`
+  // (members in lattice order, row by row along the first family; a row may have holes), `path`
+  // empty, `ideal` the lattice positions in `members` order, `lattice` the two step vectors
+  // (along a row, from row to row), mean_step the length of the first.
   std::vector<uint32_t> path;
   std::vector<Point3> ideal;
+  std::vector<std::vector<uint32_t>> rows;
+  std::array<Point3, 2> lattice{};
   double mean_step = 0;           // mesh units
   double mean_turn = 0;           // radians
   double label_cost = 0;          // h_l of Sec. 5.3.2 (normalised, see candidates.cpp)
@@ -56,6 +69,13 @@ struct CandidateCache {
   std::vector<std::vector<std::pair<uint32_t, double>>> shape_near;  // per class: (class, d), ascending
   std::map<std::vector<uint32_t>, double> hull_volume;             // sorted members -> volume
 };
+
+// A grid: a regularity group of rows (see Candidate).
+inline bool is_grid(const Candidate& c) { return c.type == GroupType::regularity && !c.rows.empty(); }
+
+// The perfectly regular position of a regularity group's member (path or grid), or null for an
+// element that is not one of its members or a group of another type.
+const Point3* ideal_position(const Candidate& c, uint32_t element);
 
 // Deterministic; candidates with the same type and members are reported once, and a regularity
 // path contained in a longer one is dropped. Throws formwerk::Error for absurd thresholds or a

@@ -59,8 +59,11 @@ struct SummarizeOptions {
 
 // Visual summarization of a regularity group: fewer exemplars spaced evenly along the group's
 // path, each a copy of the member nearest to its place, scaled along the path direction so the
-// group keeps its extent (or by exemplar_scale, spread over the same extent). Throws formwerk::Error for a group that is not a regularity group with a
-// path of at least 3 elements, or a count not below the group's size.
+// group keeps its extent (or by exemplar_scale, spread over the same extent). A grid has each run
+// of a row without holes (3 or more members one lattice step apart) summarised so, with `count`
+// exemplars per run (at most its length - 1); shorter runs stay. Throws formwerk::Error for a
+// group that is not a regularity group with a path of at least 3 elements or a grid with such a
+// run, or a count not below the path's size.
 Mesh summarize(const Mesh& scene, const std::vector<Element>& elements, const Candidate& group,
                const SummarizeOptions& options = {});
 

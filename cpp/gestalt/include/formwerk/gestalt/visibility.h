@@ -36,9 +36,11 @@ struct Visibility {
 class VisibilityMeter {
  public:
   // Throws formwerk::Error for absurd options or elements that do not belong to the scene. The
-  // scene and elements must outlive the meter.
+  // elements must outlive the meter (the scene is read only while it is made).
   VisibilityMeter(const Mesh& scene, const std::vector<Element>& elements, const VisibilityOptions& options = {});
   const std::vector<double>& element_visibility() const { return element_; }
+  // tau-bar per candidate from the scene's renders alone (rho x sigma = the pixels where a member
+  // is in front over the sum of the members' projected areas; see measure_visibility).
   std::vector<double> dominance(const std::vector<Candidate>& candidates) const;
   size_t views() const { return cameras_.size(); }
   // In view v: the pixels where element e is front-most, and its projected area alone (pixels;
@@ -47,7 +49,6 @@ class VisibilityMeter {
   double alone_pixels(size_t view, uint32_t element) const { return alone_[view * elements_.size() + element]; }
 
  private:
-  const Mesh& scene_;
   const std::vector<Element>& elements_;
   VisibilityOptions options_;
   std::vector<Camera> cameras_;  // one per view
@@ -59,8 +60,9 @@ class VisibilityMeter {
 };
 
 // Elements' projected areas come from their faces (half the sum of |area x normal . view| for a
-// closed element, the full sum for an open one); the group's from a render of the group alone,
-// cropped to it at the same pixel size; what is visible from one render of the whole scene per view.
+// closed element, the full sum for an open one); what is visible from one render of the whole scene
+// per view. The group's own projected area cancels in rho x sigma (Eq. 5.8 x 5.9), so it is not
+// rendered: tau = visible group pixels / sum of the members' projected areas.
 // Throws formwerk::Error for absurd options or elements that do not belong to the scene.
 Visibility measure_visibility(const Mesh& scene, const std::vector<Element>& elements,
                               const std::vector<Candidate>& candidates, const VisibilityOptions& options = {});
