@@ -28,6 +28,9 @@
 #include "formwerk/gestalt/grouping.h"
 #include "formwerk/gestalt/operators.h"
 #include "formwerk/gestalt/scenes.h"
+#include "formwerk/stylize/analysis.h"
+#include "formwerk/stylize/patterns.h"
+#include "formwerk/stylize/segments.h"
 #include "formwerk/gestalt/sketch.h"
 #include "formwerk/lod/baselines.h"
 #include "formwerk/lod/billboard_cloud.h"
@@ -119,6 +122,19 @@ Usage:
                                           truss_bridge, japanese_house (740 elements)
       --truth T.json                      write its ground-truth groups
       --jitter F --drop F --seed S        move repeated elements by up to F x pitch, drop a fraction of them
+  formwerk stylize-analyze IN [--json]    stylization analysis (thesis chapter 4), JSON per segment (the file's
+                                          elements, else connected components; open ones alpha-wrapped): RANSAC
+                                          fits of box, ellipsoid and cone (errors, frames), PCA, proposed
+                                          primitive counts per axis, three ranked fill-pattern suggestions
+      --components                        one segment per connected component
+      --threshold T --seed S              RANSAC consensus distance (fraction of the diagonal, 0.01), seed
+  formwerk stylize IN -o OUT.glb [--segment ID --pattern NAME [--param k=v]...]... [--auto]
+                                          fill segments with patterns clipped to their volume; other segments
+                                          stay. Patterns built so far: parallel_planes, crossed_planes,
+                                          orthogonal_planes. --param count=N (per family, 0 = proposed),
+                                          spacing=D (mesh units), thickness=F (of the diagonal, 0.03),
+                                          orientation=R (radians about the main axis), seed=S.
+                                          --auto: each other segment gets its first suggestion that is built
   formwerk --help | --version
 
 Readers: .obj .ply .stl .off .gltf .glb   Writers: .glb .gltf .obj .stl
@@ -693,6 +709,153 @@ int cmd_abstract(int argc, char** argv) {
   return 0;
 }
 
+stylize::AnalysisOptions analysis_options(const Args& a) {
+  stylize::AnalysisOptions o;
+  o.threshold = number_option(a, "--threshold", o.threshold);
+  const double seed = number_option(a, "--seed", 1);
+  if (!(seed >= 0 && seed < 9e15) || seed != std::floor(seed)) throw Error("--seed must be a whole number >= 0");
+  o.seed = uint64_t(seed);
+  return o;
+}
+
+int cmd_stylize_analyze(int argc, char** argv) {
+  Args a = parse(argc, argv, 2, {"--threshold", "--seed"}, {"--json", "--components"});
+  if (a.positional.size() != 1) throw Error("usage: formwerk stylize-analyze IN [--json] [--components] [--threshold T] [--seed S]");
+  const Mesh model = read_mesh_file(a.positional[0]);
+  stylize::SegmentOptions so;
+  so.connected_components = a.options.count("--components") > 0;
+  progress("segments");
+  const std::vector<stylize::Segment> segs = stylize::model_segments(model, so);
+  const stylize::AnalysisOptions ao = analysis_options(a);
+  nlohmann::ordered_json j;
+  j["segments"] = nlohmann::ordered_json::array();
+  for (const stylize::Segment& s : segs) {
+    progress("analysing " + s.name);
+    nlohmann::ordered_json e = {{"id", s.id}, {"name", s.name}, {"triangles", s.triangles.size()}, {"wrapped", s.wrapped}};
+    const nlohmann::ordered_json analysis = nlohmann::ordered_json::parse(stylize::analysis_json(stylize::analyze_segment(s.solid, ao)));
+    for (const auto& [k, v] : analysis.items()) e[k] = v;
+    j["segments"].push_back(e);
+  }
+  std::printf("%s\n", j.dump(1).c_str());
+  return 0;
+}
+
+// formwerk stylize IN -o OUT [--segment ID --pattern NAME [--param k=v]...]... [--auto]: groups of
+// options per segment, so parsed by hand.
+int cmd_stylize(int argc, char** argv) {
+  struct Request {
+    long segment = -1;
+    std::string pattern;
+    stylize::PatternOptions options;
+  };
+  std::vector<Request> requests;
+  std::string in, out;
+  bool automatic = false, components = false;
+  Args common;
+  auto need = [&](int& i, const std::string& flag) -> std::string {
+    if (i + 1 >= argc) throw Error("option " + flag + " needs a value");
+    return argv[++i];
+  };
+  for (int i = 2; i < argc; ++i) {
+    const std::string s = argv[i];
+    if (s == "-o") out = need(i, s);
+    else if (s == "--auto") automatic = true;
+    else if (s == "--components") components = true;
+    else if (s == "--threshold" || s == "--seed") common.options[s] = need(i, s);
+    else if (s == "--segment") {
+      const std::string v = need(i, s);
+      char* end = nullptr;
+      const long id = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || id < 0) throw Error("--segment needs a segment id (stylize-analyze lists them), got '" + v + "'");
+      requests.push_back({id, "", {}});
+    } else if (s == "--pattern") {
+      if (requests.empty()) throw Error("--pattern belongs to a --segment ID before it");
+      requests.back().pattern = need(i, s);
+    } else if (s == "--param") {
+      if (requests.empty()) throw Error("--param belongs to a --segment ID before it");
+      const std::string kv = need(i, s);
+      const size_t eq = kv.find('=');
+      if (eq == std::string::npos) throw Error("--param needs key=value, got '" + kv + "'");
+      const std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
+      char* end = nullptr;
+      const double x = std::strtod(val.c_str(), &end);
+      if (val.empty() || *end != '\0' || !std::isfinite(x)) throw Error("--param " + key + " needs a number, got '" + val + "'");
+      stylize::PatternOptions& po = requests.back().options;
+      if (key == "count") {
+        if (x != std::floor(x) || x < 0 || x > 256) throw Error("--param count must be a whole number in [0, 256]");
+        po.count = int(x);
+      } else if (key == "spacing") po.spacing = x;
+      else if (key == "thickness") po.thickness = x;
+      else if (key == "orientation") po.orientation = x;
+      else if (key == "seed") {
+        if (x != std::floor(x) || x < 0 || x >= 9e15) throw Error("--param seed must be a whole number >= 0");
+        po.seed = uint64_t(x);
+      } else throw Error("unknown pattern parameter '" + key + "' (count, spacing, thickness, orientation, seed)");
+    } else if (!s.empty() && s[0] == '-') throw Error("unknown option '" + s + "' (see formwerk --help)");
+    else if (in.empty()) in = s;
+    else throw Error("formwerk stylize takes one input file");
+  }
+  if (in.empty() || out.empty() || (requests.empty() && !automatic))
+    throw Error("usage: formwerk stylize IN -o OUT.glb [--segment ID --pattern NAME [--param k=v]...]... [--auto]");
+  for (const Request& r : requests)
+    if (r.pattern.empty()) throw Error("--segment " + std::to_string(r.segment) + " needs a --pattern NAME");
+  const Mesh model = read_mesh_file(in);
+  stylize::SegmentOptions so;
+  so.connected_components = components;
+  progress("segments");
+  const std::vector<stylize::Segment> segs = stylize::model_segments(model, so);
+  for (const Request& r : requests)
+    if (size_t(r.segment) >= segs.size())
+      throw Error("there is no segment " + std::to_string(r.segment) + " (the model has " + std::to_string(segs.size()) + ")");
+  const stylize::AnalysisOptions ao = analysis_options(common);
+  std::vector<const Request*> chosen(segs.size(), nullptr);
+  for (const Request& r : requests) chosen[size_t(r.segment)] = &r;
+  Mesh result;
+  nlohmann::ordered_json report = nlohmann::ordered_json::array();
+  std::vector<Request> automatic_requests(segs.size());
+  for (const stylize::Segment& seg : segs) {
+    const Request* r = chosen[seg.id];
+    nlohmann::ordered_json e = {{"id", seg.id}, {"name", seg.name}};
+    stylize::SegmentAnalysis an;
+    if (r || automatic) {
+      progress("analysing " + seg.name);
+      an = stylize::analyze_segment(seg.solid, ao);
+    }
+    if (!r && automatic) {
+      // The first suggestion that is built (the rest are still to come).
+      for (stylize::PatternKind k : an.suggestions)
+        if (stylize::pattern_available(k)) {
+          automatic_requests[seg.id] = {long(seg.id), stylize::pattern_name(k), {}};
+          r = &automatic_requests[seg.id];
+          break;
+        }
+      e["suggestions"] = nlohmann::ordered_json::array();
+      for (stylize::PatternKind k : an.suggestions) e["suggestions"].push_back(stylize::pattern_name(k));
+    }
+    if (!r) {
+      std::vector<uint32_t> idx;
+      for (uint32_t t : seg.triangles)
+        for (int k = 0; k < 3; ++k) idx.push_back(model.triangles[3 * size_t(t) + size_t(k)]);
+      Mesh part = with_triangles(model, idx);  // the segment as it was, one element
+      part.element_names = {seg.name};
+      part.element_ids.assign(part.triangle_count(), 0);
+      append(result, part);
+      e["pattern"] = nullptr;
+    } else {
+      progress("stylizing " + seg.name + " with " + r->pattern);
+      const Mesh parts = stylize::apply_pattern(seg.solid, an, stylize::pattern_from_name(r->pattern), r->options, seg.name);
+      append(result, parts);
+      e["pattern"] = r->pattern;
+      e["parts"] = parts.element_names.size();
+    }
+    report.push_back(e);
+  }
+  write_mesh_file(result, out);
+  nlohmann::ordered_json j = {{"segments", report}, {"elements", result.element_names.size()}, {"triangles", result.triangle_count()}};
+  std::printf("%s\n", j.dump().c_str());
+  return 0;
+}
+
 int cmd_gestalt_scene(int argc, char** argv) {
   Args a = parse(argc, argv, 2, {"-o", "--truth", "--jitter", "--drop", "--seed"}, {});
   if (a.positional.size() != 1 || !a.options.count("-o"))
@@ -745,6 +908,8 @@ int main(int argc, char** argv) {
     if (cmd == "gestalt") return cmd_gestalt(argc, argv);
     if (cmd == "gestalt-scene") return cmd_gestalt_scene(argc, argv);
     if (cmd == "abstract") return cmd_abstract(argc, argv);
+    if (cmd == "stylize-analyze") return cmd_stylize_analyze(argc, argv);
+    if (cmd == "stylize") return cmd_stylize(argc, argv);
     throw Error("unknown command '" + cmd + "' (see formwerk --help)");
   } catch (const Error& e) {
     std::cerr << "formwerk: " << e.what() << std::endl;

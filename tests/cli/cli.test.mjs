@@ -371,6 +371,31 @@ test('abstract --auto reaches a target element count; --direction turns the grid
   const noTarget = run('abstract', facade, '--auto', '-o', join(dir, 'x.glb'));
   assert.equal(noTarget.code, 2);
   assert.match(noTarget.err, /--target-elements/);
+  // --keep: the window grid is summarised row by row, keeping that share of each row of 6.
+  const kept = (k) => {
+    json('abstract', facade, '--auto', '--target-elements', '20', '--keep', k, '-o', join(dir, 'facade-keep.glb'), '--report', report);
+    return JSON.parse(readFileSync(report, 'utf8')).steps[0];
+  };
+  const few = kept('0.3'), many = kept('0.9');
+  assert.equal(few.operator, 'summarize');
+  assert.equal(few.members.length, 24);
+  assert.ok(few.exemplars < many.exemplars, `${few.exemplars} ${many.exemplars}`);
+  const badKeep = run('abstract', facade, '--auto', '--target-elements', '20', '--keep', '2', '-o', join(dir, 'x.glb'));
+  assert.equal(badKeep.code, 2);
+  assert.match(badKeep.err, /kept fraction/);
+});
+
+test('abstract --operator alpha takes the ball radius --alpha', () => {
+  const stair = join(dir, 'stair-alpha.glb');
+  assert.equal(run('gestalt-scene', 'spiral_stair', '-o', stair).code, 0);
+  const steps = json('gestalt', stair).groups.find((g) => g.type === 'regularity' && g.members.length === 24);
+  const tris = (...extra) => json('abstract', stair, '--group', `${steps.id}`, '--operator', 'alpha', ...extra, '-o', join(dir, 'stair-alpha-out.glb')).triangles;
+  const tight = tris('--alpha', '0.5'), loose = tris('--alpha', '100'), fitted = tris();
+  assert.notEqual(tight, loose);  // a smaller ball follows the helix more closely
+  assert.ok(fitted > 0);
+  const bad = run('abstract', stair, '--group', `${steps.id}`, '--operator', 'alpha', '--alpha', '-1', '-o', join(dir, 'x.glb'));
+  assert.equal(bad.code, 2);
+  assert.match(bad.err, /alpha radius/);
 });
 
 test('bad input exits with code 2 and one line on stderr, never a crash', () => {
@@ -439,4 +464,43 @@ test('outputs are written atomically: a failed write leaves no file behind', () 
   assert.equal(r.code, 2);
   assert.match(r.err, /cannot write/);
   assert.deepEqual(readdirSync(dir).filter((f) => f.includes('tmp-formwerk')), []);
+});
+
+test('stylize-analyze and stylize: box-like facade parts get planes, clipped inside each segment', () => {
+  const facade = join(dir, 'stylize-facade.glb');
+  assert.equal(run('sample', 'facade', '-o', facade).code, 0);
+  const a = json('stylize-analyze', facade, '--json');
+  assert.equal(a.segments.length, 26);
+  const wall = a.segments.find((s) => s.name === 'wall');
+  assert.equal(wall.primitive, 'box');
+  assert.ok(wall.fits.box.rms < wall.fits.ellipsoid.rms);
+  assert.equal(wall.suggestions.length, 3);
+  assert.ok(wall.suggestions[0].endsWith('planes'), wall.suggestions.join());
+  // One segment with crossed planes, the others as they were.
+  const out = join(dir, 'stylized.glb');
+  const r = json('stylize', facade, '-o', out, '--segment', `${wall.id}`, '--pattern', 'crossed_planes', '--param', 'count=4', '--param', 'thickness=0.02');
+  const wallReport = r.segments.find((s) => s.id === wall.id);
+  assert.equal(wallReport.pattern, 'crossed_planes');
+  const info = json('info', out);
+  assert.equal(info.elements.length, 25 + wallReport.parts);
+  assert.ok(info.elements.some((e) => e.name === 'wall_crossed_planes_0'));
+  assert.ok(info.bounds.max.every((x, i) => x <= json('info', facade).bounds.max[i] + 1e-4));
+  // --auto: every segment gets its first built suggestion.
+  const auto = json('stylize', facade, '-o', join(dir, 'stylized-auto.glb'), '--auto');
+  assert.ok(auto.segments.every((s) => s.pattern === s.suggestions.find((p) => p.endsWith('planes'))), JSON.stringify(auto.segments[0]));
+  // Bad requests: a clear message and exit code 2, nothing written.
+  for (const [args, message] of [
+    [['--segment', '99', '--pattern', 'crossed_planes'], /no segment 99/],
+    [['--segment', '0', '--pattern', 'rings'], /not built yet/],
+    [['--segment', '0', '--pattern', 'zigzag'], /unknown fill pattern/],
+    [['--segment', '0', '--pattern', 'parallel_planes', '--param', 'spacing=0.00001'], /more than 256/],
+    [['--segment', '0', '--pattern', 'parallel_planes', '--param', 'thickness=0'], /thickness/],
+    [['--segment', '0', '--param', 'count=2'], /needs a --pattern/],
+    [[], /usage/],
+  ]) {
+    const bad = run('stylize', facade, '-o', join(dir, 'x-stylized.glb'), ...args);
+    assert.equal(bad.code, 2, args.join(' '));
+    assert.match(bad.err, message);
+  }
+  assert.equal(existsSync(join(dir, 'x-stylized.glb')), false);
 });

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include "formwerk/core/error.h"
@@ -7,6 +8,7 @@
 #include "formwerk/core/random.h"
 #include "formwerk/core/samples.h"
 #include "formwerk/core/sphere_sampling.h"
+#include "formwerk/core/surface_sampling.h"
 #include "test_util.h"
 
 using namespace formwerk;
@@ -166,4 +168,30 @@ TEST(Parallel, EveryItemRunsOnceAndErrorsReachTheCaller) {
   size_t serial = 0;
   parallel_for(10, [&](size_t i) { serial += i; }, 1);  // one thread: plain loop
   EXPECT_EQ(serial, 45u);
+}
+
+TEST(SurfaceSampling, PointsLieOnTheirTrianglesAndTheStreamIsUnchanged) {
+  const Mesh box = make_box({0, 0, 0}, {2, 1, 3});
+  Random a(5), b(5);
+  std::vector<uint32_t> tri;
+  const auto with = sample_surface(box, {}, 200, a, &tri);
+  const auto without = sample_surface(box, {}, 200, b);
+  EXPECT_EQ(with, without);  // asking for the triangles does not change the samples
+  ASSERT_EQ(tri.size(), 200u);
+  for (size_t i = 0; i < with.size(); ++i) {
+    // On the triangle's plane and inside its bounds.
+    const uint32_t t = tri[i];
+    std::array<double, 3> p[3];
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) p[k][size_t(c)] = box.positions[3 * size_t(box.triangles[3 * size_t(t) + size_t(k)]) + size_t(c)];
+    const std::array<double, 3> u{p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]}, v{p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+    const std::array<double, 3> n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    double d = 0;
+    for (int c = 0; c < 3; ++c) d += n[size_t(c)] * (with[i][size_t(c)] - p[0][size_t(c)]);
+    EXPECT_NEAR(d, 0, 1e-9);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_GE(with[i][size_t(c)], std::min({p[0][size_t(c)], p[1][size_t(c)], p[2][size_t(c)]}) - 1e-9);
+      EXPECT_LE(with[i][size_t(c)], std::max({p[0][size_t(c)], p[1][size_t(c)], p[2][size_t(c)]}) + 1e-9);
+    }
+  }
 }

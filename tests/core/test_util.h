@@ -43,6 +43,13 @@ inline Mesh half_transparent_quad(float size = 4.f, float x0 = 0.f, float y0 = 0
   return m;
 }
 
+// The indices of all of a mesh's triangles (0, 1, ..., n - 1).
+inline std::vector<uint32_t> all_triangles(const Mesh& m) {
+  std::vector<uint32_t> t(m.triangle_count());
+  for (size_t i = 0; i < t.size(); ++i) t[i] = uint32_t(i);
+  return t;
+}
+
 // Closed, consistently oriented tetrahedron with 4 shared vertices.
 inline Mesh tetrahedron() {
   Mesh m;

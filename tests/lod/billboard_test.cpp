@@ -10,11 +10,6 @@ using namespace formwerk::lod;
 using namespace formwerk::test;
 
 namespace {
-std::vector<uint32_t> all_triangles(const Mesh& m) {
-  std::vector<uint32_t> t(m.triangle_count());
-  for (size_t i = 0; i < t.size(); ++i) t[i] = uint32_t(i);
-  return t;
-}
 // Small quads ("leaves") at random positions and in-plane rotations in the plane through the
 // origin with unit normal n.
 Mesh planar_cluster(const Point3& n, int count, Random& rng) {

@@ -8,7 +8,7 @@
 namespace formwerk {
 
 std::vector<std::array<double, 3>> sample_surface(const Mesh& mesh, const std::vector<uint32_t>& triangles, size_t count,
-                                                  Random& rng) {
+                                                  Random& rng, std::vector<uint32_t>* sampled_triangles) {
   std::vector<uint32_t> all;
   const std::vector<uint32_t>* tris = &triangles;
   if (triangles.empty()) {
@@ -27,10 +27,12 @@ std::vector<std::array<double, 3>> sample_surface(const Mesh& mesh, const std::v
   if (!(total > 0)) throw Error("cannot sample a surface without area");
   std::vector<std::array<double, 3>> out;
   out.reserve(count);
+  if (sampled_triangles) sampled_triangles->clear();
   for (size_t i = 0; i < count; ++i) {
     const double r = rng.uniform() * total;
     const size_t k = std::min(size_t(std::upper_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin()), tris->size() - 1);
     const uint32_t t = (*tris)[k];
+    if (sampled_triangles) sampled_triangles->push_back(t);
     // Uniform barycentric coordinates (square-root warp).
     const double s = std::sqrt(rng.uniform()), u = rng.uniform();
     const double w0 = 1 - s, w1 = s * (1 - u), w2 = s * u;

@@ -1,0 +1,41 @@
+// Segments of a model for stylization (thesis Sec. 4.3): the parts a fill pattern is applied to,
+// each with a closed solid that volume operations (clipping, inside tests) can rely on.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "formwerk/core/mesh.h"
+
+namespace formwerk::stylize {
+
+struct SegmentOptions {
+  bool connected_components = false;  // one segment per connected component instead of per element
+  // Segments that are not closed, manifold and consistently oriented (polygon soups, open shells)
+  // are replaced by their alpha wrap (CGAL Alpha_wrap_3): a closed, manifold surface around them.
+  double wrap_alpha = 0.02;   // the wrap's ball radius, fraction of the segment's bounding-box diagonal
+  double wrap_offset = 0.002; // the wrap's distance from the input, fraction of the diagonal
+};
+
+struct Segment {
+  uint32_t id = 0;                  // index in the model's segment list
+  std::string name;                 // the element's name, or "component_N" / "selection"
+  std::vector<uint32_t> triangles;  // into the model (triangles with area)
+  Mesh solid;                       // closed, manifold, outward-oriented: the triangles welded, or
+                                    // their alpha wrap; one element named like the segment
+  bool wrapped = false;             // the solid is an alpha wrap
+};
+
+// One segment per element of the model when it has several (else per connected component, or
+// always with connected_components). Throws formwerk::Error for an empty model or absurd options.
+std::vector<Segment> model_segments(const Mesh& model, const SegmentOptions& options = {});
+
+// A segment of the given triangles (a user's selection of several elements as one segment).
+// Throws formwerk::Error for an empty or out-of-range selection or one without area.
+Segment make_segment(const Mesh& model, const std::vector<uint32_t>& triangles, const std::string& name,
+                     const SegmentOptions& options = {});
+
+// Signed volume of a closed mesh (positive when oriented outward), mesh units^3.
+double signed_volume(const Mesh& mesh);
+
+}  // namespace formwerk::stylize

@@ -1,0 +1,127 @@
+// Segments and their solids (thesis Sec. 4.3). Open segments are wrapped with CGAL's Alpha_wrap_3
+// (Portaneri et al., "Alpha Wrapping with an Offset", SIGGRAPH 2022).
+#include "formwerk/stylize/segments.h"
+
+#include <CGAL/alpha_wrap_3.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+
+#include "formwerk/core/error.h"
+#include "formwerk/core/repair.h"
+#include "surface_mesh.h"
+
+namespace formwerk::stylize {
+
+namespace {
+
+using K = Kernel;
+
+Mesh alpha_wrap(const Mesh& part, double alpha, double offset) {
+  std::vector<K::Point_3> pts;
+  for (size_t v = 0; v < part.vertex_count(); ++v) pts.emplace_back(part.positions[3 * v], part.positions[3 * v + 1], part.positions[3 * v + 2]);
+  std::vector<std::array<size_t, 3>> faces;
+  for (size_t t = 0; t < part.triangle_count(); ++t)
+    faces.push_back({part.triangles[3 * t], part.triangles[3 * t + 1], part.triangles[3 * t + 2]});
+  SurfaceMesh wrap;
+  CGAL::alpha_wrap_3(pts, faces, alpha, offset, wrap);
+  Mesh out;
+  append_surface_mesh(out, wrap);
+  return out;
+}
+
+}  // namespace
+
+double signed_volume(const Mesh& m) {
+  double v = 0;
+  for (size_t t = 0; t < m.triangle_count(); ++t) {
+    const float* a = &m.positions[3 * size_t(m.triangles[3 * t])];
+    const float* b = &m.positions[3 * size_t(m.triangles[3 * t + 1])];
+    const float* c = &m.positions[3 * size_t(m.triangles[3 * t + 2])];
+    v += double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) - double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
+         double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0]);
+  }
+  return v / 6.0;
+}
+
+Segment make_segment(const Mesh& model, const std::vector<uint32_t>& triangles, const std::string& name, const SegmentOptions& o) {
+  if (!(o.wrap_alpha > 0 && o.wrap_alpha <= 1) || !(o.wrap_offset > 0 && o.wrap_offset <= 1))
+    throw Error("the wrap's alpha and offset must be in (0, 1] of the segment's size");
+  Segment s;
+  s.name = name;
+  for (uint32_t t : triangles) {
+    if (t >= model.triangle_count()) throw Error("a segment refers to a triangle outside the model");
+    if (triangle_area(model, t) > 0) s.triangles.push_back(t);
+  }
+  if (s.triangles.empty()) throw Error("the segment '" + name + "' is empty (no triangle with area)");
+  std::vector<uint32_t> idx;
+  for (uint32_t t : s.triangles)
+    for (int k = 0; k < 3; ++k) idx.push_back(model.triangles[3 * size_t(t) + size_t(k)]);
+  Mesh part = with_triangles(model, idx);
+  part.normals.clear();
+  part.uvs.clear();
+  part.element_ids.clear();
+  part.material_ids.clear();
+  part.materials.clear();
+  part.textures.clear();
+  part.element_names.clear();
+  RepairOptions ro;
+  ro.keep_attribute_seams = false;
+  const RepairReport rep = repair(part, ro);
+  const double diag = bounds(part).diagonal();
+  if (!(diag > 0)) throw Error("the segment '" + name + "' has no extent");
+  if (rep.after.closed && rep.after.oriented && std::fabs(signed_volume(part)) > 1e-12 * diag * diag * diag) {
+    if (signed_volume(part) < 0)
+      for (size_t t = 0; t < part.triangle_count(); ++t) std::swap(part.triangles[3 * t + 1], part.triangles[3 * t + 2]);
+    s.solid = std::move(part);
+  } else {
+    // A wrap that encloses little more than twice its offset times the input's area is a shell
+    // around an open surface (the ball went through a hole): wrap again with twice the ball, up
+    // to a third of the diagonal, until it closes over the hole and encloses a volume.
+    double area = 0;
+    for (size_t t = 0; t < part.triangle_count(); ++t) area += triangle_area(part, t);
+    const double offset = o.wrap_offset * diag;
+    for (double alpha = o.wrap_alpha * diag;; alpha *= 2) {
+      s.solid = alpha_wrap(part, alpha, offset);
+      if (std::fabs(signed_volume(s.solid)) > 8 * offset * area || alpha * 2 > diag / 3) break;
+    }
+    s.wrapped = true;
+    if (s.solid.triangles.empty()) throw Error("the segment '" + name + "' could not be wrapped into a closed surface");
+    if (signed_volume(s.solid) < 0)
+      for (size_t t = 0; t < s.solid.triangle_count(); ++t) std::swap(s.solid.triangles[3 * t + 1], s.solid.triangles[3 * t + 2]);
+  }
+  s.solid.element_names = {name};
+  return s;
+}
+
+std::vector<Segment> model_segments(const Mesh& model, const SegmentOptions& o) {
+  check_consistent(model);
+  if (model.triangles.empty()) throw Error("the model is empty");
+  std::vector<uint32_t> with_area;
+  for (size_t t = 0; t < model.triangle_count(); ++t)
+    if (triangle_area(model, t) > 0) with_area.push_back(uint32_t(t));
+  if (with_area.empty()) throw Error("the model has no triangle with area");
+  std::vector<std::vector<uint32_t>> groups;
+  std::vector<std::string> names;
+  std::map<uint32_t, std::vector<uint32_t>> by_element;
+  for (uint32_t t : with_area) by_element[model.element_of(t)].push_back(t);
+  if (!o.connected_components && by_element.size() > 1) {
+    for (auto& [e, tris] : by_element) {
+      groups.push_back(std::move(tris));
+      names.push_back(e < model.element_names.size() ? model.element_names[e] : "element_" + std::to_string(e));
+    }
+  } else {
+    groups = connected_components(model, with_area);
+    for (size_t i = 0; i < groups.size(); ++i) names.push_back("component_" + std::to_string(i));
+  }
+  std::vector<Segment> out;
+  for (size_t i = 0; i < groups.size(); ++i) {
+    out.push_back(make_segment(model, groups[i], names[i], o));
+    out.back().id = uint32_t(i);
+  }
+  return out;
+}
+
+}  // namespace formwerk::stylize

@@ -1,0 +1,136 @@
+#include "formwerk/stylize/patterns.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "formwerk/core/aabb_tree.h"
+#include "formwerk/core/error.h"
+#include "formwerk/core/repair.h"
+#include "formwerk/core/samples.h"
+#include "formwerk/stylize/analysis.h"
+#include "formwerk/stylize/segments.h"
+#include "core/test_util.h"
+
+using namespace formwerk;
+using namespace formwerk::stylize;
+using formwerk::test::all_triangles;
+
+namespace {
+
+
+// Every vertex of the parts inside the solid or within `tol` of its surface.
+void expect_inside(const Mesh& parts, const Mesh& solid, double tol) {
+  const AabbTree tree(solid);
+  for (size_t v = 0; v < parts.vertex_count(); ++v) {
+    const std::array<double, 3> p{parts.positions[3 * v], parts.positions[3 * v + 1], parts.positions[3 * v + 2]};
+    EXPECT_TRUE(tree.inside(p) || tree.closest_point(p).distance <= tol) << v;
+  }
+}
+
+// Each element of the mesh closed and with volume.
+void expect_closed_parts(const Mesh& m) {
+  for (uint32_t e = 0; e < m.element_names.size(); ++e) {
+    const Mesh part = extract_element(m, e);
+    EXPECT_TRUE(validate(part).closed) << m.element_names[e];
+    EXPECT_GT(signed_volume(part), 0) << m.element_names[e];
+  }
+}
+
+}  // namespace
+
+TEST(StylizePatterns, ParallelPlanesAreSlabsAcrossTheMainAxis) {
+  // A tower 1 x 6 x 1: the main axis is y; 6 slabs across it, each 1 x t x 1.
+  const Mesh tower = make_box({0, 0, 0}, {1, 6, 1});
+  const Segment s = make_segment(tower, all_triangles(tower), "tower");
+  EXPECT_FALSE(s.wrapped);
+  const SegmentAnalysis a = analyze_segment(s.solid);
+  PatternOptions o;
+  o.count = 6;
+  o.thickness = 0.02;
+  const Mesh out = apply_pattern(s.solid, a, PatternKind::parallel_planes, o, "tower");
+  ASSERT_EQ(out.element_names.size(), 6u);
+  EXPECT_EQ(out.element_names[0], "tower_parallel_planes_0");
+  expect_closed_parts(out);
+  expect_inside(out, s.solid, 1e-4);
+  const double t = 0.02 * bounds(tower).diagonal();
+  for (uint32_t e = 0; e < 6; ++e) {
+    const Bounds b = bounds(extract_element(out, e));
+    EXPECT_NEAR(b.max[1] - b.min[1], t, 1e-4);
+    EXPECT_NEAR(b.max[0] - b.min[0], 1, 1e-4);  // the silhouette is kept
+    EXPECT_NEAR(0.5 * (b.min[1] + b.max[1]), 0.5 + e, 1e-3);  // evenly spread, centred
+    EXPECT_NEAR(signed_volume(extract_element(out, e)), t, 1e-3);
+  }
+  // A spacing instead of a count: 6 / 1.5 = 4 slabs.
+  o = {};
+  o.spacing = 1.5;
+  EXPECT_EQ(apply_pattern(s.solid, a, PatternKind::parallel_planes, o).element_names.size(), 4u);
+}
+
+TEST(StylizePatterns, CrossedAndOrthogonalPlanesCutAllFamiliesInsideACurvedSolid) {
+  const Mesh ball = make_uv_sphere(1, 32, 16);
+  const Segment s = make_segment(ball, all_triangles(ball), "ball");
+  const SegmentAnalysis a = analyze_segment(s.solid);
+  PatternOptions o;
+  o.count = 3;
+  const Mesh crossed = apply_pattern(s.solid, a, PatternKind::crossed_planes, o);
+  EXPECT_EQ(crossed.element_names.size(), 6u);
+  const Mesh three = apply_pattern(s.solid, a, PatternKind::orthogonal_planes, o);
+  EXPECT_EQ(three.element_names.size(), 9u);
+  expect_closed_parts(three);
+  expect_inside(three, s.solid, 1e-4);
+  // Turning the families about the main axis changes the second family's slabs, not the first's.
+  o.orientation = 0.5;
+  const Mesh turned = apply_pattern(s.solid, a, PatternKind::crossed_planes, o);
+  EXPECT_NE(bounds(extract_element(turned, 4)).min, bounds(extract_element(crossed, 4)).min);
+}
+
+TEST(StylizePatterns, APolygonSoupIsWrappedThenStylized) {
+  // A box with one face missing (open) and its triangles unwelded: not a solid until wrapped.
+  Mesh soup = make_box({0, 0, 0}, {3, 1, 1});
+  soup.triangles.resize(soup.triangles.size() - 6);
+  Mesh loose;
+  for (size_t t = 0; t < soup.triangle_count(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = soup.triangles[3 * t + size_t(k)];
+      loose.positions.insert(loose.positions.end(), {soup.positions[3 * v], soup.positions[3 * v + 1], soup.positions[3 * v + 2]});
+      loose.triangles.push_back(uint32_t(loose.triangles.size()));
+    }
+  }
+  const Segment s = make_segment(loose, all_triangles(loose), "soup");
+  EXPECT_TRUE(s.wrapped);
+  EXPECT_TRUE(validate(s.solid).closed);
+  EXPECT_GT(signed_volume(s.solid), 2.5);
+  const Mesh out = apply_pattern(s.solid, analyze_segment(s.solid), PatternKind::parallel_planes);
+  EXPECT_GE(out.element_names.size(), 2u);
+  expect_closed_parts(out);
+}
+
+TEST(StylizePatterns, SegmentsFollowTheModelsElementsAndBadInputIsRejected) {
+  Mesh model = make_box({0, 0, 0}, {1, 1, 1});
+  append(model, make_box({2, 0, 0}, {3, 2, 1}));
+  const std::vector<Segment> segs = model_segments(model);
+  ASSERT_EQ(segs.size(), 2u);
+  EXPECT_EQ(segs[1].id, 1u);
+  EXPECT_NEAR(signed_volume(segs[1].solid), 2, 1e-5);
+  SegmentOptions by_component;
+  by_component.connected_components = true;
+  EXPECT_EQ(model_segments(model, by_component).size(), 2u);
+  EXPECT_THROW(model_segments(Mesh{}), Error);
+  EXPECT_THROW(make_segment(model, {}, "none"), Error);
+  EXPECT_THROW(make_segment(model, {999}, "outside"), Error);
+  const SegmentAnalysis a = analyze_segment(segs[0].solid);
+  PatternOptions o;
+  o.thickness = 0;
+  EXPECT_THROW(apply_pattern(segs[0].solid, a, PatternKind::parallel_planes, o), Error);
+  o = {};
+  o.spacing = -1;
+  EXPECT_THROW(apply_pattern(segs[0].solid, a, PatternKind::parallel_planes, o), Error);
+  o = {};
+  o.spacing = 1e-4;  // 10,000 slabs
+  EXPECT_THROW(apply_pattern(segs[0].solid, a, PatternKind::parallel_planes, o), Error);
+  EXPECT_THROW(apply_pattern(segs[0].solid, a, PatternKind::voronoi), Error);  // not built yet
+  EXPECT_FALSE(pattern_available(PatternKind::voronoi));
+  EXPECT_EQ(pattern_from_name("crossed_planes"), PatternKind::crossed_planes);
+  EXPECT_THROW(pattern_from_name("zigzag"), Error);
+}
