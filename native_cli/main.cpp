@@ -31,6 +31,7 @@
 #include "formwerk/stylize/analysis.h"
 #include "formwerk/stylize/patterns.h"
 #include "formwerk/stylize/segments.h"
+#include "formwerk/stylize/stylizer.h"
 #include "formwerk/gestalt/sketch.h"
 #include "formwerk/lod/baselines.h"
 #include "formwerk/lod/billboard_cloud.h"
@@ -725,18 +726,11 @@ int cmd_stylize_analyze(int argc, char** argv) {
   stylize::SegmentOptions so;
   so.connected_components = a.options.count("--components") > 0;
   progress("segments");
-  const std::vector<stylize::Segment> segs = stylize::model_segments(model, so);
-  const stylize::AnalysisOptions ao = analysis_options(a);
-  nlohmann::ordered_json j;
-  j["segments"] = nlohmann::ordered_json::array();
-  for (const stylize::Segment& s : segs) {
-    progress("analysing " + s.name);
-    nlohmann::ordered_json e = {{"id", s.id}, {"name", s.name}, {"triangles", s.triangles.size()}, {"wrapped", s.wrapped}};
-    const nlohmann::ordered_json analysis = nlohmann::ordered_json::parse(stylize::analysis_json(stylize::analyze_segment(s.solid, ao)));
-    for (const auto& [k, v] : analysis.items()) e[k] = v;
-    j["segments"].push_back(e);
-  }
-  std::printf("%s\n", j.dump(1).c_str());
+  stylize::Stylizer st(model, so, analysis_options(a));
+  std::vector<size_t> all;
+  for (size_t i = 0; i < st.segments().size(); ++i) all.push_back(i);
+  progress("analysing " + std::to_string(all.size()) + " segments");
+  std::printf("%s\n", stylize::segments_json(st, all, 1).c_str());
   return 0;
 }
 
@@ -803,54 +797,40 @@ int cmd_stylize(int argc, char** argv) {
   stylize::SegmentOptions so;
   so.connected_components = components;
   progress("segments");
-  const std::vector<stylize::Segment> segs = stylize::model_segments(model, so);
-  for (const Request& r : requests)
-    if (size_t(r.segment) >= segs.size())
-      throw Error("there is no segment " + std::to_string(r.segment) + " (the model has " + std::to_string(segs.size()) + ")");
-  const stylize::AnalysisOptions ao = analysis_options(common);
-  std::vector<const Request*> chosen(segs.size(), nullptr);
-  for (const Request& r : requests) chosen[size_t(r.segment)] = &r;
-  Mesh result;
+  stylize::Stylizer st(model, so, analysis_options(common));
+  std::vector<stylize::SegmentStyle> styles;
+  std::vector<uint8_t> styled(st.segments().size(), 0);
+  for (const Request& r : requests) {
+    if (size_t(r.segment) >= st.segments().size())
+      throw Error("there is no segment " + std::to_string(r.segment) + " (the model has " + std::to_string(st.segments().size()) + ")");
+    styles.push_back({uint32_t(r.segment), stylize::pattern_from_name(r.pattern), r.options});
+    styled[size_t(r.segment)] = 1;
+  }
+  if (automatic) {
+    progress("analysing " + std::to_string(st.segments().size()) + " segments");
+    for (const stylize::SegmentStyle& a : st.automatic_styles())
+      if (!styled[a.segment]) styles.push_back(a);
+  }
+  progress("stylizing " + std::to_string(styles.size()) + " segments");
+  const Mesh result = st.apply(styles);
+  write_mesh_file(result, out);
   nlohmann::ordered_json report = nlohmann::ordered_json::array();
-  std::vector<Request> automatic_requests(segs.size());
-  for (const stylize::Segment& seg : segs) {
-    const Request* r = chosen[seg.id];
-    nlohmann::ordered_json e = {{"id", seg.id}, {"name", seg.name}};
-    stylize::SegmentAnalysis an;
-    if (r || automatic) {
-      progress("analysing " + seg.name);
-      an = stylize::analyze_segment(seg.solid, ao);
-    }
-    if (!r && automatic) {
-      // The first suggestion that is built (the rest are still to come).
-      for (stylize::PatternKind k : an.suggestions)
-        if (stylize::pattern_available(k)) {
-          automatic_requests[seg.id] = {long(seg.id), stylize::pattern_name(k), {}};
-          r = &automatic_requests[seg.id];
-          break;
-        }
+  for (const stylize::Segment& seg : st.segments()) {
+    nlohmann::ordered_json e = {{"id", seg.id}, {"name", seg.name}, {"pattern", nullptr}};
+    for (const stylize::SegmentStyle& x : styles)
+      if (x.segment == seg.id) e["pattern"] = stylize::pattern_name(x.pattern);
+    if (automatic) {
       e["suggestions"] = nlohmann::ordered_json::array();
-      for (stylize::PatternKind k : an.suggestions) e["suggestions"].push_back(stylize::pattern_name(k));
+      for (stylize::PatternKind k : st.analysis(seg.id).suggestions) e["suggestions"].push_back(stylize::pattern_name(k));
     }
-    if (!r) {
-      std::vector<uint32_t> idx;
-      for (uint32_t t : seg.triangles)
-        for (int k = 0; k < 3; ++k) idx.push_back(model.triangles[3 * size_t(t) + size_t(k)]);
-      Mesh part = with_triangles(model, idx);  // the segment as it was, one element
-      part.element_names = {seg.name};
-      part.element_ids.assign(part.triangle_count(), 0);
-      append(result, part);
-      e["pattern"] = nullptr;
-    } else {
-      progress("stylizing " + seg.name + " with " + r->pattern);
-      const Mesh parts = stylize::apply_pattern(seg.solid, an, stylize::pattern_from_name(r->pattern), r->options, seg.name);
-      append(result, parts);
-      e["pattern"] = r->pattern;
-      e["parts"] = parts.element_names.size();
+    if (!e["pattern"].is_null()) {
+      size_t parts = 0;
+      const std::string prefix = seg.name + "_" + e["pattern"].get<std::string>() + "_";
+      for (const std::string& n : result.element_names) parts += n.rfind(prefix, 0) == 0;
+      e["parts"] = parts;
     }
     report.push_back(e);
   }
-  write_mesh_file(result, out);
   nlohmann::ordered_json j = {{"segments", report}, {"elements", result.element_names.size()}, {"triangles", result.triangle_count()}};
   std::printf("%s\n", j.dump().c_str());
   return 0;

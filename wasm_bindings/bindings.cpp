@@ -18,6 +18,7 @@
 #include "formwerk/gestalt/sketch.h"
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
+#include "formwerk/stylize/stylizer.h"
 
 #include <nlohmann/json.hpp>
 
@@ -374,6 +375,73 @@ GestaltHandle* gestalt_session(const MeshHandle& m, const std::string& options_j
   });
 }
 
+// A model's stylization (thesis chapter 4): segments made once, analyses on first use, patterns
+// applied as often as the user changes them.
+class StylizeHandle {
+ public:
+  StylizeHandle(const formwerk::Mesh& model, const formwerk::stylize::SegmentOptions& so, const formwerk::stylize::AnalysisOptions& ao)
+      : stylizer_(model, so, ao) {}
+  size_t segment_count() const { return stylizer_.segments().size(); }
+  // The analyses of the segments listed (a JSON array of ids; empty = all).
+  std::string analysis(const std::string& ids_json) {
+    return guarded([&] {
+      const nlohmann::json j = nlohmann::json::parse(ids_json, nullptr, false);
+      if (j.is_discarded() || !j.is_array()) throw formwerk::Error("segment ids must be a JSON array");
+      std::vector<size_t> ids;
+      for (const auto& x : j) ids.push_back(x.get<size_t>());
+      if (ids.empty())
+        for (size_t i = 0; i < stylizer_.segments().size(); ++i) ids.push_back(i);
+      return formwerk::stylize::segments_json(stylizer_, ids);
+    });
+  }
+  val triangle_segments() {
+    scratch_ = stylizer_.triangle_segments();
+    return val(typed_memory_view(scratch_.size(), scratch_.data()));
+  }
+  // styles: [{segment, pattern, count?, spacing?, thickness?, orientation?, seed?}]; "auto" as the
+  // whole string: every segment's first built suggestion.
+  MeshHandle* apply(const std::string& styles_json) {
+    return guarded([&] {
+      std::vector<formwerk::stylize::SegmentStyle> styles;
+      if (styles_json == "\"auto\"") {
+        styles = stylizer_.automatic_styles();
+      } else {
+        const nlohmann::json j = nlohmann::json::parse(styles_json, nullptr, false);
+        if (j.is_discarded() || !j.is_array()) throw formwerk::Error("styles must be a JSON array of {segment, pattern, ...}");
+        for (const auto& x : j) {
+          if (!x.is_object() || !x.contains("segment") || !x.contains("pattern")) throw formwerk::Error("a style needs a segment and a pattern");
+          formwerk::stylize::SegmentStyle st;
+          st.segment = x["segment"].get<uint32_t>();
+          st.pattern = formwerk::stylize::pattern_from_name(x["pattern"].get<std::string>());
+          st.options.count = option(x, "count", st.options.count);
+          st.options.spacing = option(x, "spacing", st.options.spacing);
+          st.options.thickness = option(x, "thickness", st.options.thickness);
+          st.options.orientation = option(x, "orientation", st.options.orientation);
+          st.options.seed = option(x, "seed", st.options.seed);
+          styles.push_back(st);
+        }
+      }
+      return new MeshHandle(stylizer_.apply(styles));
+    });
+  }
+
+ private:
+  formwerk::stylize::Stylizer stylizer_;
+  std::vector<int32_t> scratch_;
+};
+
+StylizeHandle* stylize_session(const MeshHandle& m, const std::string& options_json) {
+  return guarded([&] {
+    const nlohmann::json j = parse_options(options_json);
+    formwerk::stylize::SegmentOptions so;
+    so.connected_components = option(j, "components", false);
+    formwerk::stylize::AnalysisOptions ao;
+    ao.threshold = option(j, "threshold", ao.threshold);
+    ao.seed = option(j, "seed", ao.seed);
+    return new StylizeHandle(m.mesh(), so, ao);
+  });
+}
+
 // RGBA8 precision/recall picture (resolution x resolution) from the view direction (dx, dy, dz).
 val lod_overlay(const MeshHandle& reference, const MeshHandle& test, double dx, double dy, double dz, int resolution,
                 bool alpha) {
@@ -457,4 +525,10 @@ EMSCRIPTEN_BINDINGS(formwerk) {
       .function("count", &SketchResultHandle::count)
       .function("takeMesh", &SketchResultHandle::take_mesh, allow_raw_pointers());
   function("gestaltSession", &gestalt_session, allow_raw_pointers());
+  class_<StylizeHandle>("StylizeSession")
+      .function("segmentCount", &StylizeHandle::segment_count)
+      .function("analysis", &StylizeHandle::analysis)
+      .function("triangleSegments", &StylizeHandle::triangle_segments)
+      .function("apply", &StylizeHandle::apply, allow_raw_pointers());
+  function("stylizeSession", &stylize_session, allow_raw_pointers());
 }

@@ -238,6 +238,61 @@ export declare class GestaltSession {
   delete(): void;
 }
 
+export type FillPattern = 'parallel_planes' | 'crossed_planes' | 'orthogonal_planes' | 'tubes' | 'rings' | 'spheres' | 'spirals' |
+  'random_splines' | 'space_colonization' | 'voronoi';
+
+export interface PrimitiveFit {
+  found: boolean;
+  /** Share of the samples within the consensus threshold. */
+  inliers: number;
+  /** RMS distance of all samples to the primitive, fraction of the bounding-box diagonal. */
+  rms: number;
+  center?: number[]; apex?: number[]; axes?: number[][];
+  half_extents?: number[]; radii?: number[]; half_angle?: number; base_height?: number;
+}
+
+export interface SegmentAnalysis {
+  id: number;
+  name: string;
+  triangles: number;
+  /** The segment was open and its solid is an alpha wrap. */
+  wrapped: boolean;
+  primitive: 'box' | 'ellipsoid' | 'cone' | 'none';
+  fits: { box: PrimitiveFit; ellipsoid: PrimitiveFit; cone: PrimitiveFit };
+  pca: { mean: number[]; axes: number[][]; eigenvalues: number[] };
+  extent: number[];
+  diagonal: number;
+  counts: number[];
+  suggestions: FillPattern[];
+  /** Per suggestion: whether it is built yet. */
+  available: boolean[];
+}
+
+export interface SegmentStyle {
+  segment: number;
+  pattern: FillPattern;
+  /** Primitives per family; 0 = the analysis's proposal. */
+  count?: number;
+  /** Mesh units; > 0 overrides count. */
+  spacing?: number;
+  /** Fraction of the segment's bounding-box diagonal (default 0.03). */
+  thickness?: number;
+  /** Radians about the main axis. */
+  orientation?: number;
+  seed?: number;
+}
+
+export declare class StylizeSession {
+  private constructor();
+  segmentCount(): number;
+  /** All segments when no ids are given. Throws Error for an id out of range or a flat segment. */
+  analysis(ids?: number[]): SegmentAnalysis[];
+  triangleSegments(): Int32Array;
+  /** Throws Error for a pattern not built yet, a segment styled twice or absurd options. The mesh must be deleted. */
+  apply(styles: 'auto' | SegmentStyle[]): FormwerkMesh;
+  delete(): void;
+}
+
 export declare class FormwerkMesh {
   private constructor();
   readonly vertexCount: number;
@@ -272,6 +327,8 @@ export declare class Formwerk {
   groupElements(mesh: FormwerkMesh, options?: GroupingOptions): Grouping;
   /** The grouping kept for sketches; delete() it when done. */
   gestaltSession(mesh: FormwerkMesh, options?: GroupingOptions): GestaltSession;
+  /** Stylization of the mesh's segments (thesis chapter 4); delete() it when done. */
+  stylizeSession(mesh: FormwerkMesh, options?: { components?: boolean; threshold?: number; seed?: number }): StylizeSession;
   /** Screen-coverage hints: one per level, finest first, decreasing in [0, 1]. */
   lodChainGLB(levels: FormwerkMesh[], screenCoverage: number[]): Uint8Array;
 }

@@ -157,6 +157,37 @@ export class GestaltSession {
   }
 }
 
+export class StylizeSession {
+  constructor(handle) {
+    this._h = handle;
+  }
+  _handle() {
+    if (!this._h) throw new Error('this stylize session has been deleted');
+    return this._h;
+  }
+  /** Number of segments (the model's elements, else connected components). */
+  segmentCount() { return this._handle().segmentCount(); }
+  /**
+   * Analyses (thesis Sec. 4.4) of the listed segments (all when none are given): primitive fits,
+   * PCA, proposed counts, three ranked suggestions and whether each is built yet.
+   */
+  analysis(ids = []) { return JSON.parse(this._handle().analysis(JSON.stringify(ids))).segments; }
+  /** Per triangle of the model its segment (-1 for triangles without area). */
+  triangleSegments() { return this._handle().triangleSegments().slice(); }
+  /**
+   * The model with the styled segments replaced by their fill patterns and the others kept; the
+   * caller deletes the mesh. 'auto' styles every segment with its first built suggestion.
+   * @param {'auto' | {segment: number, pattern: string, count?: number, spacing?: number, thickness?: number, orientation?: number, seed?: number}[]} styles
+   */
+  apply(styles) { return new FormwerkMesh(this._handle().apply(JSON.stringify(styles))); }
+  delete() {
+    if (this._h) {
+      this._h.delete();
+      this._h = null;
+    }
+  }
+}
+
 export class Formwerk {
   constructor(module) {
     this.module = module;
@@ -218,6 +249,13 @@ export class Formwerk {
   /** The same grouping kept as a session for sketches (same options); delete it when done. */
   gestaltSession(mesh, options = {}) {
     return new GestaltSession(this.module.gestaltSession(mesh._handle(), JSON.stringify(options)));
+  }
+  /**
+   * Stylization (thesis chapter 4) of a model's segments; delete() the session when done.
+   * @param {{components?: boolean, threshold?: number, seed?: number}} [options]
+   */
+  stylizeSession(mesh, options = {}) {
+    return new StylizeSession(this.module.stylizeSession(mesh._handle(), JSON.stringify(options)));
   }
   /**
    * Precision/recall picture of one orthographic view (thesis Fig. 3.3): RGBA8, light grey true

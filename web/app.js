@@ -36,6 +36,7 @@ $('cancel-button').addEventListener('click', async () => {
   client.restart();
   clearLods();  // the restarted worker no longer holds the levels
   clearGestalt();  // nor the grouping, the gallery or the history
+  clearStylize();  // nor the styles
   resetSketchState();
   if (currentSource) {
     try {
@@ -131,9 +132,10 @@ function buildModel(result) {
   return { mesh, faceElement: g.faceElement, faceTriangle: g.faceTriangle, index: g.indices, geometry: g, info: result.info, name: result.name, highlight: null };
 }
 
-function showModel(result, { keepView = false } = {}) {
+function showModel(result, { keepView = false, keepStyles = false } = {}) {
   clearLods();
   clearGestalt();
+  if (!keepStyles) clearStylize();
   if (model) {
     scene.remove(model.mesh);
     model.mesh.geometry.dispose();
@@ -178,6 +180,7 @@ renderer.domElement.addEventListener('pointerup', (e) => {
   const hit = raycaster.intersectObject(model.mesh, false)[0];
   if (hit) selectElement(model.faceElement[hit.faceIndex]);
   else selectElement(-1);
+  if (hit && stylize && !$('stylize-segment').closest('.tab-panel').hidden) pickSegment(model.geometry.elementNames[model.faceElement[hit.faceIndex]]);
 });
 
 function clearHighlight() {
@@ -756,6 +759,143 @@ renderer.domElement.addEventListener('pointermove', (e) => {
   document.body.dataset.hoverGroup = gestalt.result.groups[g].type;
   document.querySelector(`#gestalt-groups li[data-group="${g}"]`)?.classList.add('hover');
 });
+
+// ---- Stylize tab ---------------------------------------------------------------------------------
+const PATTERNS = ['parallel_planes', 'crossed_planes', 'orthogonal_planes', 'tubes', 'rings', 'spheres', 'spirals',
+  'random_splines', 'space_colonization', 'voronoi'];
+const BUILT = new Set(['parallel_planes', 'crossed_planes', 'orthogonal_planes']);
+const patternLabel = (p) => p.replace(/_/g, ' ');
+let stylize = null; // {segments: analyses, styles: Map(segment id -> style), selected: id}
+
+function clearStylize() {
+  stylize = null;
+  $('stylize-segment').replaceChildren();
+  $('stylize-suggestions').replaceChildren();
+  $('stylize-summary').textContent = '';
+  $('stylize-result').textContent = '';
+  $('stylize-fit').textContent = 'Click the model or choose a segment.';
+  for (const id of ['stylize-segment', 'stylize-pattern', 'stylize-count', 'stylize-thickness', 'stylize-orientation', 'stylize-auto', 'stylize-unstyle'])
+    $(id).disabled = true;
+  document.body.dataset.stylizeSegments = '';
+  document.body.dataset.stylizeStyled = '0';
+}
+
+$('stylize-pattern').replaceChildren(...PATTERNS.map((p) => Object.assign(document.createElement('option'), {
+  value: p, textContent: patternLabel(p) + (BUILT.has(p) ? '' : ' (to come)'), disabled: !BUILT.has(p) })));
+
+$('stylize-run').addEventListener('click', async () => {
+  try {
+    const { segments } = await client.call('stylizeAnalyze');
+    stylize = { segments, styles: new Map(), selected: -1 };
+    const kinds = {};
+    for (const s of segments) kinds[s.primitive] = (kinds[s.primitive] || 0) + 1;
+    $('stylize-summary').textContent = `${segments.length} segment${segments.length === 1 ? '' : 's'}: ` +
+      Object.entries(kinds).map(([k, n]) => `${n} ${k === 'none' ? 'irregular' : k + '-like'}`).join(', ') + '.';
+    $('stylize-segment').replaceChildren(...segments.map((s) => Object.assign(document.createElement('option'), { value: String(s.id), textContent: s.name })));
+    for (const id of ['stylize-segment', 'stylize-auto']) $(id).disabled = false;
+    document.body.dataset.stylizeSegments = String(segments.length);
+    chooseSegment(segments[0].id);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});
+
+// The segment a picked element belongs to: its own name, or a part "<segment>_<pattern>_<i>".
+function pickSegment(elementName) {
+  if (!stylize || !elementName) return;
+  const s = stylize.segments.find((x) => x.name === elementName) ||
+    stylize.segments.find((x) => PATTERNS.some((p) => elementName.startsWith(`${x.name}_${p}_`)));
+  if (s) chooseSegment(s.id);
+}
+
+function chooseSegment(id) {
+  const s = stylize.segments[id];
+  stylize.selected = id;
+  $('stylize-segment').value = String(id);
+  document.body.dataset.stylizeSelected = s.name;
+  const fit = s.primitive === 'none' ? 'no primitive fits (irregular)'
+    : `${s.primitive}-like (RMS ${(100 * s.fits[s.primitive].rms).toFixed(1)}% of its size, ${(100 * s.fits[s.primitive].inliers).toFixed(0)}% within the threshold)`;
+  $('stylize-fit').textContent = `${s.name}: ${fit}; proposed ${s.counts.join(' × ')} primitives along its axes.`;
+  $('stylize-suggestions').replaceChildren(...s.suggestions.map((p, i) => {
+    const b = document.createElement('button');
+    b.textContent = `${i + 1}. ${patternLabel(p)}`;
+    b.dataset.pattern = p;
+    b.disabled = !s.available[i];
+    b.title = s.available[i] ? `Fill ${s.name} with ${patternLabel(p)}` : `${patternLabel(p)}: not built yet`;
+    b.addEventListener('click', () => setStyle(id, { pattern: p }));
+    return b;
+  }));
+  const style = stylize.styles.get(id);
+  for (const c of ['stylize-pattern', 'stylize-count', 'stylize-thickness', 'stylize-orientation']) $(c).disabled = false;
+  $('stylize-unstyle').disabled = !style;
+  $('stylize-pattern').value = style?.pattern || (s.suggestions.find((p, i) => s.available[i]) || 'parallel_planes');
+  $('stylize-count').value = String(style?.count ?? 0);
+  $('stylize-thickness').value = String(style?.thickness ?? 0.03);
+  $('stylize-orientation').value = String(Math.round((style?.orientation ?? 0) * 180 / Math.PI));
+  showSliderValues();
+}
+$('stylize-segment').addEventListener('change', () => chooseSegment(Number($('stylize-segment').value)));
+
+function showSliderValues() {
+  const n = Number($('stylize-count').value);
+  $('stylize-count-value').textContent = n ? String(n) : 'proposed';
+  $('stylize-thickness-value').textContent = `${(100 * Number($('stylize-thickness').value)).toFixed(1)}%`;
+  $('stylize-orientation-value').textContent = `${$('stylize-orientation').value}°`;
+}
+
+// The chosen segment's style from the controls (a pattern given replaces the selector's).
+function setStyle(id, { pattern } = {}) {
+  if (pattern) $('stylize-pattern').value = pattern;
+  stylize.styles.set(id, { segment: id, pattern: $('stylize-pattern').value, count: Number($('stylize-count').value),
+    thickness: Number($('stylize-thickness').value), orientation: Number($('stylize-orientation').value) * Math.PI / 180 });
+  return applyStyles();
+}
+
+let styleTimer = null;
+for (const id of ['stylize-count', 'stylize-thickness', 'stylize-orientation']) {
+  $(id).addEventListener('input', () => {
+    showSliderValues();
+    if (!stylize || !stylize.styles.has(stylize.selected)) return;
+    clearTimeout(styleTimer);
+    styleTimer = setTimeout(() => setStyle(stylize.selected), 250);  // live, once the slider rests
+  });
+}
+$('stylize-pattern').addEventListener('change', () => { if (stylize && stylize.selected >= 0) setStyle(stylize.selected); });
+
+async function applyStyles() {
+  const styles = [...stylize.styles.values()];
+  try {
+    const result = await client.call('stylizeApply', { styles });
+    currentSource = { kind: 'file', name: `${(model?.name || 'model').replace(/\.[^.]+$/, '')}.glb`, bytes: result.glb.buffer.slice(0) };
+    showModel(result, { keepView: true, keepStyles: true });
+    $('gestalt-undo').disabled = result.history.undo === 0;
+    $('gestalt-redo').disabled = result.history.redo === 0;
+    document.body.dataset.history = `${result.history.undo}/${result.history.redo}`;
+    $('stylize-result').textContent = styles.length
+      ? `${styles.length} segment${styles.length === 1 ? '' : 's'} styled: ${result.geometry.elementNames.length} parts and segments.`
+      : 'No styles: the model as it was.';
+    $('stylize-unstyle').disabled = !stylize.styles.has(stylize.selected);
+    document.body.dataset.stylizeStyled = String(styles.length);
+  } catch (e) {
+    if (!e.cancelled) {
+      stylize.styles.delete(stylize.selected);  // the refused style is not kept
+      showError(e.message);
+    }
+  }
+}
+
+$('stylize-auto').addEventListener('click', () => {
+  for (const s of stylize.segments) {
+    const i = s.available.indexOf(true);
+    if (i >= 0) stylize.styles.set(s.id, { segment: s.id, pattern: s.suggestions[i] });
+  }
+  return applyStyles();
+});
+$('stylize-unstyle').addEventListener('click', () => {
+  stylize.styles.delete(stylize.selected);
+  return applyStyles();
+});
+$('stylize-export-stl').addEventListener('click', () => downloadCurrent('stl'));
 
 // ---- LoD tab -------------------------------------------------------------------------------------
 let lods = []; // [{model, stats, f1}] per level, finest first

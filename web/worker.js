@@ -14,6 +14,8 @@ let session = null; // GestaltSession of the current model (after 'gestalt')
 let sourceSession = null; // the session the current gallery came from (for transfer)
 let gallery = []; // FormwerkMesh per alternative of the last sketch (one of them may be current)
 const undoStack = [], redoStack = []; // earlier / undone models (FormwerkMesh), newest last
+let styleSession = null; // StylizeSession of the model the styles apply to (it keeps its own copy)
+let styled = null; // the model the last styles made (current while they are shown)
 
 function owned(mesh) {
   return mesh === current || undoStack.includes(mesh) || redoStack.includes(mesh);
@@ -27,6 +29,11 @@ function clearGallery() {
 function clearSession() {
   if (session !== sourceSession) session?.delete();
   session = null;
+}
+function clearStyles() {
+  styleSession?.delete();
+  styleSession = null;
+  styled = null;
 }
 function clearHistory() {
   for (const m of [...undoStack, ...redoStack]) if (m !== current) m.delete();
@@ -88,6 +95,7 @@ function geometryMessage(mesh, name) {
 function replaceCurrent(mesh, name) {
   clearLevels();
   clearSession();
+  clearStyles();
   const old = current;
   current = null;
   clearGallery();
@@ -99,9 +107,10 @@ function replaceCurrent(mesh, name) {
 
 // The current model becomes `mesh` by an edit (an abstraction, undo, redo): no deletion, the caller
 // keeps the old one in the history.
-function editCurrent(mesh) {
+function editCurrent(mesh, { keepStyles = false } = {}) {
   clearLevels();
   clearSession();
+  if (!keepStyles) clearStyles();  // another edit, undo or redo: styles start again from an analysis
   current = mesh;
 }
 
@@ -276,6 +285,36 @@ const ops = {
     gallery.push(mesh);  // owned like an alternative, so undo and later sketches treat it alike
     editCurrent(mesh);
     return editMessage({ report });
+  },
+  // Stylization: the segments' analyses (suggestions, fits) and each triangle's segment.
+  async stylizeAnalyze(_, progress) {
+    const fw = await formwerkReady;
+    if (!current) throw new Error('there is no model to stylize');
+    progress('analysing the segments of ' + currentName);
+    clearStyles();
+    styleSession = fw.stylizeSession(current);
+    const segments = styleSession.analysis();
+    const triangleSegments = styleSession.triangleSegments();
+    return { value: { segments, triangleSegments }, transfer: [triangleSegments.buffer] };
+  },
+  // The analysed model with these styles ([] = none) becomes the current model. The first styles
+  // push the model on the undo stack; changing them replaces the styled model instead.
+  async stylizeApply({ styles }, progress) {
+    if (!styleSession) throw new Error('analyse the segments first');
+    progress(`stylizing ${styles.length} segment${styles.length === 1 ? '' : 's'}`);
+    const mesh = styleSession.apply(styles);
+    if (styled && current === styled) {
+      const old = current;
+      editCurrent(mesh, { keepStyles: true });
+      if (!owned(old)) old.delete();
+    } else {
+      undoStack.push(current);
+      for (const r of redoStack) r.delete();
+      redoStack.length = 0;
+      editCurrent(mesh, { keepStyles: true });
+    }
+    styled = mesh;
+    return editMessage({});
   },
   async undo() {
     if (!undoStack.length) throw new Error('nothing to undo');

@@ -487,6 +487,40 @@ test('a direction stroke turns the window grid into columns, a cut halves them, 
   assert.equal(await page.evaluate(() => document.body.dataset.elements), '26');
 });
 
+test('the Stylize tab analyses the facade, applies a suggested plane pattern to the wall, tunes it and removes it', async () => {
+  await page.selectOption('#sample-select', 'facade');
+  await page.waitForFunction(() => document.body.dataset.model === 'facade' && document.body.dataset.elements === '26', null, { timeout: 20000 });
+  await page.click('.tabs button[data-tab="stylize"]');
+  await page.evaluate(() => window.formwerkView.front());
+  await page.waitForTimeout(300);
+  await page.click('#stylize-run');
+  await page.waitForFunction(() => document.body.dataset.stylizeSegments === '26', null, { timeout: 60000 });
+  assert.match(await page.textContent('#stylize-summary'), /26 segments: 26 box-like/);
+  // Click the wall (between the windows): it becomes the chosen segment.
+  const at = await page.evaluate(() => window.formwerkView.project(1.1, 1.25, 0.5));
+  await page.mouse.click(at.x, at.y);
+  await page.waitForFunction(() => document.body.dataset.stylizeSelected === 'wall', null, { timeout: 5000 });
+  const suggestions = await page.$$eval('#stylize-suggestions button', (bs) => bs.map((b) => [b.dataset.pattern, b.disabled]));
+  assert.equal(suggestions.length, 3);
+  assert.ok(suggestions[0][0].endsWith('planes') && !suggestions[0][1], JSON.stringify(suggestions));
+  const before = await page.locator('#viewport canvas').screenshot();
+  await page.click('#stylize-suggestions button[data-pattern="' + suggestions[0][0] + '"]');
+  await page.waitForFunction(() => document.body.dataset.stylizeStyled === '1', null, { timeout: 30000 });
+  const parts = Number(await page.evaluate(() => document.body.dataset.elements));
+  assert.ok(parts > 26, `${parts} elements`);  // the wall became several slabs
+  await page.waitForTimeout(400);
+  const after = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'stylize.png') });
+  assert.ok(await pixelChange(before, after) > 0.01);
+  // A thicker slab from the slider (live), then the style removed: the model as it was.
+  await page.fill('#stylize-count', '3');
+  await page.dispatchEvent('#stylize-count', 'input');
+  await page.waitForFunction((n) => Number(document.body.dataset.elements) === 25 + 3, parts, { timeout: 30000 });
+  await page.click('#stylize-unstyle');
+  await page.waitForFunction(() => document.body.dataset.stylizeStyled === '0' && document.body.dataset.elements === '26', null, { timeout: 30000 });
+  // A pattern still to come cannot be chosen.
+  assert.equal(await page.$eval('#stylize-pattern option[value="voronoi"]', (o) => o.disabled), true);
+});
+
 test('no script errors were logged', () => {
   assert.deepEqual(consoleErrors, []);
 });

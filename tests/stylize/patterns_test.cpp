@@ -10,6 +10,7 @@
 #include "formwerk/core/samples.h"
 #include "formwerk/stylize/analysis.h"
 #include "formwerk/stylize/segments.h"
+#include "formwerk/stylize/stylizer.h"
 #include "core/test_util.h"
 
 using namespace formwerk;
@@ -133,4 +134,30 @@ TEST(StylizePatterns, SegmentsFollowTheModelsElementsAndBadInputIsRejected) {
   EXPECT_FALSE(pattern_available(PatternKind::voronoi));
   EXPECT_EQ(pattern_from_name("crossed_planes"), PatternKind::crossed_planes);
   EXPECT_THROW(pattern_from_name("zigzag"), Error);
+}
+
+TEST(StylizePatterns, AStylizerReplacesTheStyledSegmentsAndKeepsTheRest) {
+  Mesh model = make_box({0, 0, 0}, {1, 5, 1});  // a tower
+  append(model, make_uv_sphere(0.8f, 24, 12));  // a ball beside it (moved below)
+  for (size_t v = 24; v < model.vertex_count(); ++v) model.positions[3 * v] += 4;
+  Stylizer st(model);
+  ASSERT_EQ(st.segments().size(), 2u);
+  const std::vector<int32_t> ts = st.triangle_segments();
+  EXPECT_EQ(ts.front(), 0);
+  EXPECT_EQ(ts.back(), 1);
+  PatternOptions o;
+  o.count = 5;
+  const Mesh out = st.apply({{0, PatternKind::parallel_planes, o}});
+  ASSERT_EQ(out.element_names.size(), 6u);  // 5 slabs + the ball as it was
+  EXPECT_EQ(out.element_names.back(), st.segments()[1].name);
+  EXPECT_EQ(extract_element(out, 5).triangle_count(), st.segments()[1].triangles.size());
+  EXPECT_THROW(st.apply({{0, PatternKind::parallel_planes, o}, {0, PatternKind::crossed_planes, o}}), Error);
+  EXPECT_THROW(st.apply({{7, PatternKind::parallel_planes, o}}), Error);
+  // Automatic: the tower gets planes; the ball's suggestions (rings, spirals, spheres) are not
+  // built yet, so it is left out.
+  const std::vector<SegmentStyle> a = st.automatic_styles();
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0].segment, 0u);
+  EXPECT_EQ(a[0].pattern, PatternKind::parallel_planes);
+  EXPECT_EQ(&st.analysis(0), &st.analysis(0));  // made once
 }

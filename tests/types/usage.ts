@@ -1,6 +1,6 @@
 // Compile-only check of the hand-written declarations (tsc --noEmit --strict): every API call a web
 // page makes must type-check, and misuse must not (see the @ts-expect-error lines).
-import { createFormwerk, Formwerk, FormwerkMesh, Grouping, LodStats, MeshInfo, MeshGeometry, TetStats } from '../../wasm_bindings/formwerk.js';
+import { createFormwerk, Formwerk, FormwerkMesh, Grouping, LodStats, MeshInfo, MeshGeometry, SegmentAnalysis, TetStats } from '../../wasm_bindings/formwerk.js';
 
 async function main(): Promise<void> {
   const fw: Formwerk = await createFormwerk({ wasmBinary: new Uint8Array(0) });
@@ -45,6 +45,14 @@ async function main(): Promise<void> {
   void operator;
   lod.mesh.delete();
   mesh.delete();
+  const styling = fw.stylizeSession(mesh, { components: false });
+  const first: SegmentAnalysis = styling.analysis([0])[0];
+  const styled = styling.apply([{ segment: 0, pattern: first.suggestions[0], count: 4 }]);
+  styled.delete();
+  styling.apply('auto').delete();
+  // @ts-expect-error patterns are named
+  styling.apply([{ segment: 0, pattern: 'zigzag' }]);
+  styling.delete();
   void [f1, chain, firstGroup, gridRows, latticeRows];
   // @ts-expect-error the file name is required
   fw.loadMesh(new Uint8Array(0));

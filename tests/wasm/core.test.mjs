@@ -235,3 +235,33 @@ test('Gestalt grouping through wasm matches the CLI and groups the facade window
   assert.throws(() => fw.groupElements(facade, { similarity: 3 }), /threshold/);
   facade.delete();
 });
+
+test('stylization through wasm: analyses, suggestions, planes clipped into a segment, automatic styles', () => {
+  const facade = fw.sample('facade');
+  const st = fw.stylizeSession(facade);
+  assert.equal(st.segmentCount(), 26);
+  const [wall] = st.analysis([0]);
+  assert.equal(wall.name, 'wall');
+  assert.equal(wall.primitive, 'box');
+  assert.equal(wall.suggestions.length, 3);
+  assert.deepEqual(wall.available, wall.suggestions.map((p) => p.endsWith('planes')));
+  const segs = st.triangleSegments();
+  assert.equal(segs.length, facade.triangleCount);
+  assert.equal(segs[0], 0);
+  const out = st.apply([{ segment: 0, pattern: 'parallel_planes', count: 5, thickness: 0.02 }]);
+  const names = out.elementNames();
+  assert.equal(names.length, 25 + 5);
+  assert.ok(names.includes('wall_parallel_planes_4'));
+  assert.equal(out.info().closed, true);  // every part is a closed solid
+  out.delete();
+  const auto = st.apply('auto');
+  assert.ok(auto.elementNames().length > 26);
+  auto.delete();
+  assert.throws(() => st.apply([{ segment: 0, pattern: 'rings' }]), /not built yet/);
+  assert.throws(() => st.apply([{ segment: 99, pattern: 'parallel_planes' }]), /no segment 99/);
+  assert.throws(() => st.apply([{ segment: 0, pattern: 'parallel_planes', thickness: 0 }]), /thickness/);
+  assert.throws(() => st.analysis([40]), /no segment 40/);
+  st.delete();
+  assert.throws(() => st.segmentCount(), /deleted/);
+  facade.delete();
+});

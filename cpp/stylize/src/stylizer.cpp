@@ -1,0 +1,117 @@
+#include "formwerk/stylize/stylizer.h"
+
+#include <array>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "formwerk/core/error.h"
+
+namespace formwerk::stylize {
+
+Stylizer::Stylizer(const Mesh& model, const SegmentOptions& so, const AnalysisOptions& ao)
+    : model_(model), analysis_options_(ao), segments_(model_segments(model, so)) {
+  analyses_.resize(segments_.size());
+}
+
+const SegmentAnalysis& Stylizer::analysis(size_t i) {
+  if (i >= segments_.size())
+    throw Error("there is no segment " + std::to_string(i) + " (the model has " + std::to_string(segments_.size()) + ")");
+  if (!analyses_[i]) analyses_[i] = std::make_unique<SegmentAnalysis>(analyze_segment(segments_[i].solid, analysis_options_));
+  return *analyses_[i];
+}
+
+std::vector<int32_t> Stylizer::triangle_segments() const {
+  std::vector<int32_t> out(model_.triangle_count(), -1);
+  for (const Segment& s : segments_)
+    for (uint32_t t : s.triangles) out[t] = int32_t(s.id);
+  return out;
+}
+
+namespace {
+
+// The parts as a viewer shows them: every triangle its own corners with its face normal (crisp
+// slab edges), in the segment's material.
+Mesh shaded_parts(const Mesh& parts, const Mesh& model, const Segment& s) {
+  Mesh out;
+  out.element_names = parts.element_names;
+  for (size_t t = 0; t < parts.triangle_count(); ++t) {
+    std::array<float, 3> p[3];
+    for (int k = 0; k < 3; ++k) p[k] = parts.vertex(parts.triangles[3 * t + size_t(k)]);
+    const double u[3] = {double(p[1][0]) - p[0][0], double(p[1][1]) - p[0][1], double(p[1][2]) - p[0][2]};
+    const double v[3] = {double(p[2][0]) - p[0][0], double(p[2][1]) - p[0][1], double(p[2][2]) - p[0][2]};
+    double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (double& x : n) x = l > 0 ? x / l : 0.0;
+    for (int k = 0; k < 3; ++k) {
+      out.triangles.push_back(uint32_t(out.vertex_count()));
+      out.positions.insert(out.positions.end(), p[k].begin(), p[k].end());
+      out.normals.insert(out.normals.end(), {float(n[0]), float(n[1]), float(n[2])});
+    }
+    out.element_ids.push_back(parts.element_of(t));
+  }
+  if (!model.materials.empty()) {
+    const uint32_t m = model.material_of(s.triangles.front());
+    Material mat = model.materials[m];
+    mat.base_color_texture = -1;  // the parts have no texture coordinates
+    out.materials = {mat};
+    out.material_ids.assign(out.triangle_count(), 0);
+  }
+  return out;
+}
+
+}  // namespace
+
+Mesh Stylizer::apply(const std::vector<SegmentStyle>& styles) {
+  std::vector<const SegmentStyle*> chosen(segments_.size(), nullptr);
+  for (const SegmentStyle& st : styles) {
+    if (st.segment >= segments_.size())
+      throw Error("there is no segment " + std::to_string(st.segment) + " (the model has " + std::to_string(segments_.size()) + ")");
+    if (chosen[st.segment]) throw Error("segment " + std::to_string(st.segment) + " is styled twice");
+    chosen[st.segment] = &st;
+  }
+  Mesh out;
+  for (const Segment& s : segments_) {
+    if (const SegmentStyle* st = chosen[s.id]) {
+      append(out, shaded_parts(apply_pattern(s.solid, analysis(s.id), st->pattern, st->options, s.name), model_, s));
+      continue;
+    }
+    std::vector<uint32_t> idx;
+    for (uint32_t t : s.triangles)
+      for (int k = 0; k < 3; ++k) idx.push_back(model_.triangles[3 * size_t(t) + size_t(k)]);
+    Mesh part = with_triangles(model_, idx);  // the segment as it was, one element
+    part.element_names = {s.name};
+    part.element_ids.assign(part.triangle_count(), 0);
+    if (part.normals.empty()) part.normals = compute_vertex_normals(part);  // as the parts have them
+    append(out, part);
+  }
+  return out;
+}
+
+std::vector<SegmentStyle> Stylizer::automatic_styles() {
+  std::vector<SegmentStyle> out;
+  for (const Segment& s : segments_)
+    for (PatternKind k : analysis(s.id).suggestions)
+      if (pattern_available(k)) {
+        out.push_back({s.id, k, {}});
+        break;
+      }
+  return out;
+}
+
+std::string segments_json(Stylizer& st, const std::vector<size_t>& which, int indent) {
+  nlohmann::ordered_json j;
+  j["segments"] = nlohmann::ordered_json::array();
+  for (size_t i : which) {
+    const SegmentAnalysis& a = st.analysis(i);
+    const Segment& s = st.segments()[i];
+    nlohmann::ordered_json e = {{"id", s.id}, {"name", s.name}, {"triangles", s.triangles.size()}, {"wrapped", s.wrapped}};
+    const nlohmann::ordered_json an = nlohmann::ordered_json::parse(analysis_json(a));
+    for (const auto& [k, v] : an.items()) e[k] = v;
+    e["available"] = nlohmann::ordered_json::array();
+    for (PatternKind k : a.suggestions) e["available"].push_back(pattern_available(k));
+    j["segments"].push_back(e);
+  }
+  return j.dump(indent);
+}
+
+}  // namespace formwerk::stylize
