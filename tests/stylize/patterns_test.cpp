@@ -20,6 +20,8 @@ using formwerk::test::all_triangles;
 namespace {
 
 
+Segment whole_segment(const Mesh& m, const std::string& name) { return make_segment(m, all_triangles(m), name); }
+
 // Every vertex of the parts inside the solid or within `tol` of its surface.
 void expect_inside(const Mesh& parts, const Mesh& solid, double tol) {
   const AabbTree tree(solid);
@@ -43,7 +45,7 @@ void expect_closed_parts(const Mesh& m) {
 TEST(StylizePatterns, ParallelPlanesAreSlabsAcrossTheMainAxis) {
   // A tower 1 x 6 x 1: the main axis is y; 6 slabs across it, each 1 x t x 1.
   const Mesh tower = make_box({0, 0, 0}, {1, 6, 1});
-  const Segment s = make_segment(tower, all_triangles(tower), "tower");
+  const Segment s = whole_segment(tower, "tower");
   EXPECT_FALSE(s.wrapped);
   const SegmentAnalysis a = analyze_segment(s.solid);
   PatternOptions o;
@@ -70,7 +72,7 @@ TEST(StylizePatterns, ParallelPlanesAreSlabsAcrossTheMainAxis) {
 
 TEST(StylizePatterns, CrossedAndOrthogonalPlanesCutAllFamiliesInsideACurvedSolid) {
   const Mesh ball = make_uv_sphere(1, 32, 16);
-  const Segment s = make_segment(ball, all_triangles(ball), "ball");
+  const Segment s = whole_segment(ball, "ball");
   const SegmentAnalysis a = analyze_segment(s.solid);
   PatternOptions o;
   o.count = 3;
@@ -98,7 +100,7 @@ TEST(StylizePatterns, APolygonSoupIsWrappedThenStylized) {
       loose.triangles.push_back(uint32_t(loose.triangles.size()));
     }
   }
-  const Segment s = make_segment(loose, all_triangles(loose), "soup");
+  const Segment s = whole_segment(loose, "soup");
   EXPECT_TRUE(s.wrapped);
   EXPECT_TRUE(validate(s.solid).closed);
   EXPECT_GT(signed_volume(s.solid), 2.5);
@@ -153,11 +155,50 @@ TEST(StylizePatterns, AStylizerReplacesTheStyledSegmentsAndKeepsTheRest) {
   EXPECT_EQ(extract_element(out, 5).triangle_count(), st.segments()[1].triangles.size());
   EXPECT_THROW(st.apply({{0, PatternKind::parallel_planes, o}, {0, PatternKind::crossed_planes, o}}), Error);
   EXPECT_THROW(st.apply({{7, PatternKind::parallel_planes, o}}), Error);
-  // Automatic: the tower gets planes; the ball's suggestions (rings, spirals, spheres) are not
-  // built yet, so it is left out.
+  // Automatic: the tower gets planes; the ball its first built suggestion (rings and spirals are
+  // still to come: spheres).
   const std::vector<SegmentStyle> a = st.automatic_styles();
-  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(a.size(), 2u);
   EXPECT_EQ(a[0].segment, 0u);
   EXPECT_EQ(a[0].pattern, PatternKind::parallel_planes);
+  EXPECT_EQ(a[1].pattern, PatternKind::spheres);
   EXPECT_EQ(&st.analysis(0), &st.analysis(0));  // made once
+}
+
+TEST(StylizePatterns, TubesRunAlongTheMainAxisAndSpheresAreCutToTheSurface) {
+  // A column 1 x 5 x 1: 2 x 2 tubes along y, each cut to the column's length.
+  const Mesh column = make_box({0, 0, 0}, {1, 5, 1});
+  const Segment s = whole_segment(column, "column");
+  const SegmentAnalysis a = analyze_segment(s.solid);
+  PatternOptions o;
+  o.count = 2;
+  o.thickness = 0.03;
+  const Mesh tubes = apply_pattern(s.solid, a, PatternKind::tubes, o, "column");
+  ASSERT_EQ(tubes.element_names.size(), 4u);
+  expect_closed_parts(tubes);
+  expect_inside(tubes, s.solid, 1e-4);
+  for (uint32_t e = 0; e < 4; ++e) {
+    const Bounds b = bounds(extract_element(tubes, e));
+    EXPECT_NEAR(b.max[1] - b.min[1], 5, 1e-3);  // the segment cuts the tubes' ends
+    EXPECT_NEAR(b.max[0] - b.min[0], 2 * 0.03 * bounds(column).diagonal(), 0.02);
+  }
+  // Spheres on a 2 x 3 x 2 lattice in a 2 x 3 x 2 box, each 0.9 of the unit spacing across: whole.
+  const Mesh block = make_box({0, 0, 0}, {2, 3, 2});
+  const Segment b = whole_segment(block, "block");
+  const SegmentAnalysis ab = analyze_segment(b.solid);
+  o.count = 0;
+  o.spacing = 1;
+  const Mesh balls = apply_pattern(b.solid, ab, PatternKind::spheres, o);
+  ASSERT_EQ(balls.element_names.size(), 12u);
+  expect_closed_parts(balls);
+  const double whole = signed_volume(make_uv_sphere(0.45f, 24, 12));
+  for (uint32_t e = 0; e < balls.element_names.size(); ++e) EXPECT_NEAR(signed_volume(extract_element(balls, e)), whole, 1e-3 * whole);
+  // Moved by half a spacing the outer spheres stick out and are cut to caps inside the block.
+  Mesh shifted = make_box({0.5f, 0, 0}, {2.5f, 3, 2});
+  const Segment c = whole_segment(shifted, "shifted");
+  PatternOptions p;
+  p.count = 3;
+  const Mesh caps = apply_pattern(c.solid, analyze_segment(c.solid), PatternKind::spheres, p);
+  expect_closed_parts(caps);
+  expect_inside(caps, c.solid, 1e-4);
 }

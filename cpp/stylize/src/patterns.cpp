@@ -5,11 +5,15 @@
 #include "formwerk/stylize/patterns.h"
 
 #include <CGAL/Polygon_mesh_processing/clip.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/repair.h"
+#include "formwerk/core/samples.h"
 #include "formwerk/stylize/analysis.h"
 #include "surface_mesh.h"
 
@@ -31,6 +35,44 @@ SM slab(const SM& solid, const V3& n, double lo, double hi) {
   if (piece.number_of_faces() == 0) return piece;
   PMP::clip(piece, K::Plane_3(-n[0], -n[1], -n[2], lo), CGAL::parameters::clip_volume(true));
   return piece;
+}
+
+// A closed primitive from the core's samples, welded into a surface mesh.
+SM primitive_surface(Mesh m) {
+  m.normals.clear();
+  m.uvs.clear();
+  RepairOptions ro;
+  ro.keep_attribute_seams = false;
+  repair(m, ro);
+  return to_surface_mesh(m);
+}
+
+// Primitives (disjoint closed meshes, one surface) intersected with the solid, one part per piece.
+// One corefinement for all of them (batched: fewer exact fallbacks, above all in wasm).
+void clip_to_solid(const SM& solid, SM primitives, Mesh& out, const std::string& prefix, size_t& part) {
+  SM inside = solid;
+  if (!PMP::corefine_and_compute_intersection(primitives, inside, inside))
+    throw Error("the pattern's primitives could not be intersected with the segment (a self-intersecting solid?)");
+  std::vector<SM> pieces;
+  PMP::split_connected_components(inside, pieces);
+  for (const SM& piece : pieces)
+    if (piece.number_of_faces() >= 4 && CGAL::is_closed(piece)) append_surface_mesh(out, piece, prefix + std::to_string(part++));
+}
+
+// A point plus multiples of the unit vectors.
+V3 at(const V3& o, const V3& a, double x, const V3& b, double y, const V3& c, double z) {
+  return {o[0] + x * a[0] + y * b[0] + z * c[0], o[1] + x * a[1] + y * b[1] + z * c[1], o[2] + x * a[2] + y * b[2] + z * c[2]};
+}
+
+// Centres of `count` primitives spread evenly over [lo, hi] (or `spacing` apart), centred.
+std::vector<double> spread(double lo, double hi, int count, double spacing) {
+  const double length = hi - lo;
+  if (spacing > 0) count = std::max(1, int(std::floor(length / spacing)));
+  if (count > 256) throw Error("the spacing gives more than 256 primitives in a family");
+  const double pitch = spacing > 0 ? spacing : length / count;
+  std::vector<double> out;
+  for (int i = 0; i < count; ++i) out.push_back(lo + 0.5 * (length - pitch * (count - 1)) + i * pitch);
+  return out;
 }
 
 }  // namespace
@@ -60,7 +102,8 @@ PatternKind pattern_from_name(const std::string& name) {
 }
 
 bool pattern_available(PatternKind k) {
-  return k == PatternKind::parallel_planes || k == PatternKind::crossed_planes || k == PatternKind::orthogonal_planes;
+  return k == PatternKind::parallel_planes || k == PatternKind::crossed_planes || k == PatternKind::orthogonal_planes ||
+         k == PatternKind::tubes || k == PatternKind::spheres;
 }
 
 Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind, const PatternOptions& o, const std::string& name) {
@@ -88,25 +131,59 @@ Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind
   const double t = o.thickness * a.diagonal;
   Mesh out;
   size_t part = 0;
-  for (const auto& [n, axis] : families) {
-    double lo = 1e300, hi = -1e300;
-    for (size_t v = 0; v < solid.vertex_count(); ++v) {
-      const double x = dot(n, V3{solid.positions[3 * v], solid.positions[3 * v + 1], solid.positions[3 * v + 2]});
-      lo = std::min(lo, x), hi = std::max(hi, x);
+  const std::string prefix = name + "_" + pattern_name(kind) + "_";
+  // The solid's extent along the three (turned) axes.
+  const std::array<V3, 3> frame{e0, e1, e2};
+  std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (size_t v = 0; v < solid.vertex_count(); ++v)
+    for (int k = 0; k < 3; ++k) {
+      const double x = dot(frame[size_t(k)], V3{solid.positions[3 * v], solid.positions[3 * v + 1], solid.positions[3 * v + 2]});
+      lo[size_t(k)] = std::min(lo[size_t(k)], x), hi[size_t(k)] = std::max(hi[size_t(k)], x);
     }
-    const double length = hi - lo;
-    int count = o.count > 0 ? o.count : a.counts[size_t(axis)];
-    if (o.spacing > 0) count = std::max(1, int(std::floor(length / o.spacing)));
-    if (count > 256) throw Error("the spacing gives more than 256 primitives in a family");
-    const double pitch = o.spacing > 0 ? o.spacing : length / count;
-    const double first = lo + 0.5 * (length - pitch * (count - 1));  // centred in the extent
-    for (int i = 0; i < count; ++i) {
-      const double d = first + i * pitch;
+  auto count_along = [&](int k) { return o.count > 0 ? o.count : a.counts[size_t(k)]; };
+  if (kind == PatternKind::tubes) {
+    // Cylinders along the main axis on a grid over the cross-section, a little longer than the
+    // segment, diameter 2 x thickness; the segment cuts their ends to its surface.
+    const std::vector<double> u = spread(lo[1], hi[1], count_along(1), o.spacing), w = spread(lo[2], hi[2], count_along(2), o.spacing);
+    const double pad = 0.02 * a.diagonal, r = t;
+    Mesh tubes;
+    for (double y : u)
+      for (double z : w) {
+        const V3 p0 = at({0, 0, 0}, e0, lo[0] - pad, e1, y, e2, z), p1 = at({0, 0, 0}, e0, hi[0] + pad, e1, y, e2, z);
+        append(tubes, make_tube({float(p0[0]), float(p0[1]), float(p0[2])}, {float(p1[0]), float(p1[1]), float(p1[2])}, float(r), float(r), 24));
+      }
+    clip_to_solid(sm, primitive_surface(tubes), out, prefix, part);
+  } else if (kind == PatternKind::spheres) {
+    // Spheres on a lattice over the segment's extent, 0.9 of the spacing across; those at the
+    // surface are cut to caps (hemispheres where the surface passes their centres; Fig. 4.9).
+    std::array<std::vector<double>, 3> centres;
+    double pitch = 1e300;
+    for (int k = 0; k < 3; ++k) {
+      centres[size_t(k)] = spread(lo[size_t(k)], hi[size_t(k)], count_along(k), o.spacing);
+      const double p = centres[size_t(k)].size() > 1 ? centres[size_t(k)][1] - centres[size_t(k)][0] : hi[size_t(k)] - lo[size_t(k)];
+      pitch = std::min(pitch, p);
+    }
+    if (centres[0].size() * centres[1].size() * centres[2].size() > 4096) throw Error("the spheres pattern would place more than 4096 spheres");
+    const float r = float(0.45 * pitch);
+    Mesh spheres;
+    for (double x : centres[0])
+      for (double y : centres[1])
+        for (double z : centres[2]) {
+          Mesh b = make_uv_sphere(r, 24, 12);
+          const V3 p = at({0, 0, 0}, e0, x, e1, y, e2, z);
+          for (size_t v = 0; v < b.vertex_count(); ++v)
+            for (int d = 0; d < 3; ++d) b.positions[3 * v + size_t(d)] += float(p[size_t(d)]);
+          append(spheres, b);
+        }
+    clip_to_solid(sm, primitive_surface(spheres), out, prefix, part);
+  }
+  if (kind == PatternKind::tubes || kind == PatternKind::spheres) families.clear();
+  for (const auto& [n, axis] : families)
+    for (double d : spread(lo[size_t(axis)], hi[size_t(axis)], count_along(axis), o.spacing)) {
       SM piece = slab(sm, n, d - t / 2, d + t / 2);
       if (piece.number_of_faces() == 0) continue;
-      append_surface_mesh(out, piece, name + "_" + pattern_name(kind) + "_" + std::to_string(part++));
+      append_surface_mesh(out, piece, prefix + std::to_string(part++));
     }
-  }
   if (out.triangles.empty()) throw Error(std::string("the ") + pattern_name(kind) + " pattern leaves the segment '" + name + "' empty");
   return out;
 }
