@@ -29,6 +29,7 @@
 #include "formwerk/gestalt/operators.h"
 #include "formwerk/gestalt/scenes.h"
 #include "formwerk/stylize/analysis.h"
+#include "formwerk/stylize/evaluation.h"
 #include "formwerk/stylize/patterns.h"
 #include "formwerk/stylize/segments.h"
 #include "formwerk/stylize/stylizer.h"
@@ -137,6 +138,8 @@ Usage:
                                           diagonal, 0.03: slab thickness, tube radius), orientation=R
                                           (radians about the main axis), seed=S.
                                           --auto: each other segment gets its first suggestion that is built
+      --evaluate                          per styled segment: the pattern's time, silhouette F1 against the
+                                          segment (24 views, 256^2), the largest distance outside it
   formwerk --help | --version
 
 Readers: .obj .ply .stl .off .gltf .glb   Writers: .glb .gltf .obj .stl
@@ -745,7 +748,7 @@ int cmd_stylize(int argc, char** argv) {
   };
   std::vector<Request> requests;
   std::string in, out;
-  bool automatic = false, components = false;
+  bool automatic = false, components = false, evaluate = false;
   Args common;
   auto need = [&](int& i, const std::string& flag) -> std::string {
     if (i + 1 >= argc) throw Error("option " + flag + " needs a value");
@@ -755,6 +758,7 @@ int cmd_stylize(int argc, char** argv) {
     const std::string s = argv[i];
     if (s == "-o") out = need(i, s);
     else if (s == "--auto") automatic = true;
+    else if (s == "--evaluate") evaluate = true;
     else if (s == "--components") components = true;
     else if (s == "--threshold" || s == "--seed") common.options[s] = need(i, s);
     else if (s == "--segment") {
@@ -829,6 +833,22 @@ int cmd_stylize(int argc, char** argv) {
       const std::string prefix = seg.name + "_" + e["pattern"].get<std::string>() + "_";
       for (const std::string& n : result.element_names) parts += n.rfind(prefix, 0) == 0;
       e["parts"] = parts;
+    }
+    if (evaluate && !e["pattern"].is_null()) {
+      // The pattern alone, timed, and its fidelity: silhouette F1 against the segment, and how far
+      // any vertex lies outside it.
+      for (const stylize::SegmentStyle& x : styles)
+        if (x.segment == seg.id) {
+          progress("evaluating " + seg.name);
+          const auto t0 = std::chrono::steady_clock::now();
+          const Mesh parts = stylize::apply_pattern(seg.solid, st.analysis(seg.id), x.pattern, x.options, seg.name);
+          e["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          const stylize::StylizationFidelity f = stylize::stylization_fidelity(seg.solid, parts);
+          e["segment_triangles"] = seg.solid.triangle_count();
+          e["silhouette_f1"] = f.silhouette_f1;
+          e["silhouette_f1_min"] = f.silhouette_f1_min;
+          e["outside"] = f.outside;
+        }
     }
     report.push_back(e);
   }

@@ -485,6 +485,12 @@ test('stylize-analyze and stylize: box-like facade parts get planes, clipped ins
   assert.equal(info.elements.length, 25 + wallReport.parts);
   assert.ok(info.elements.some((e) => e.name === 'wall_crossed_planes_0'));
   assert.ok(info.bounds.max.every((x, i) => x <= json('info', facade).bounds.max[i] + 1e-4));
+  // --evaluate: the pattern's time and fidelity (silhouette F1 against the segment, nothing outside).
+  const ev = json('stylize', facade, '-o', join(dir, 'stylized-ev.glb'), '--segment', `${wall.id}`, '--pattern', 'orthogonal_planes', '--evaluate');
+  const w = ev.segments.find((x) => x.id === wall.id);
+  assert.ok(w.silhouette_f1 > 0.5 && w.silhouette_f1 <= 1 && w.silhouette_f1_min <= w.silhouette_f1, JSON.stringify(w));
+  assert.ok(w.outside <= 0.005 && w.seconds > 0, JSON.stringify(w));
+  assert.equal(ev.segments.find((x) => x.id !== wall.id).silhouette_f1, undefined);  // only styled segments
   // --auto: every segment gets its first built suggestion.
   const auto = json('stylize', facade, '-o', join(dir, 'stylized-auto.glb'), '--auto');
   assert.ok(auto.segments.every((s) => s.pattern === s.suggestions.find((p) => p.endsWith('planes'))), JSON.stringify(auto.segments[0]));

@@ -117,13 +117,22 @@ Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind
   const SM sm = to_surface_mesh(solid);
   if (!CGAL::is_closed(sm)) throw Error("the segment's solid is not closed");
   // Families: normals along the PCA axes, the second and third turned about the main axis.
-  const V3& e0 = a.pca.axes[0];
-  V3 e1 = a.pca.axes[1], e2 = a.pca.axes[2];
+  V3 e0 = a.pca.axes[0], e1 = a.pca.axes[1], e2 = a.pca.axes[2];
   const double c = std::cos(o.orientation), s = std::sin(o.orientation);
   for (int d = 0; d < 3; ++d) {
     const double x = e1[size_t(d)], y = e2[size_t(d)];
     e1[size_t(d)] = c * x + s * y, e2[size_t(d)] = -s * x + c * y;
   }
+  // Axes within 1e-9 of a coordinate axis are snapped onto it: PCA leaves an axis-aligned part's
+  // axes tilted by ~1e-13, and planes that nearly parallel its faces' edges make the clips fall
+  // back to exact arithmetic more often (twice the time natively on a subdivided box).
+  for (V3* e : {&e0, &e1, &e2}) {
+    for (double& x : *e)
+      if (std::fabs(x) < 1e-9) x = 0;
+    const double l = std::sqrt(dot(*e, *e));
+    for (double& x : *e) x /= l;
+  }
+
   std::vector<std::pair<V3, int>> families;  // normal, axis index (for the proposed count)
   families.push_back({e0, 0});
   if (kind != PatternKind::parallel_planes) families.push_back({e1, 1});
