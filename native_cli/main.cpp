@@ -133,7 +133,7 @@ Usage:
   formwerk stylize IN -o OUT.glb [--segment ID --pattern NAME [--param k=v]...]... [--auto]
                                           fill segments with patterns clipped to their volume; other segments
                                           stay. Patterns built so far: parallel_planes, crossed_planes,
-                                          orthogonal_planes, tubes, spheres. --param count=N (per family or
+                                          orthogonal_planes, tubes, rings, spheres. --param count=N (per family or
                                           axis, 0 = proposed), spacing=D (mesh units), thickness=F (of the
                                           diagonal, 0.03: slab thickness, tube radius), orientation=R
                                           (radians about the main axis), seed=S.

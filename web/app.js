@@ -763,7 +763,7 @@ renderer.domElement.addEventListener('pointermove', (e) => {
 // ---- Stylize tab ---------------------------------------------------------------------------------
 const PATTERNS = ['parallel_planes', 'crossed_planes', 'orthogonal_planes', 'tubes', 'rings', 'spheres', 'spirals',
   'random_splines', 'space_colonization', 'voronoi'];
-const BUILT = new Set(['parallel_planes', 'crossed_planes', 'orthogonal_planes', 'tubes', 'spheres']);
+const BUILT = new Set(['parallel_planes', 'crossed_planes', 'orthogonal_planes', 'tubes', 'rings', 'spheres']);
 const patternLabel = (p) => p.replace(/_/g, ' ');
 let stylize = null; // {segments: analyses, styles: Map(segment id -> style), selected: id}
 

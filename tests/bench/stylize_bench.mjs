@@ -68,7 +68,7 @@ function box() {
 }
 const obj = ({ v, f }) => `o segment\n${v.map((p) => `v ${p.join(' ')}`).join('\n')}\n${f.map((t) => `f ${t.join(' ')}`).join('\n')}\n`;
 
-const patterns = ['parallel_planes', 'crossed_planes', 'orthogonal_planes', 'tubes', 'spheres'];
+const patterns = ['parallel_planes', 'crossed_planes', 'orthogonal_planes', 'tubes', 'rings', 'spheres'];
 const results = [];
 for (const [name, shape] of [['ellipsoid', ellipsoid()], ['box', box()]]) {
   const file = join(work, `${name}.obj`);

@@ -497,7 +497,7 @@ test('stylize-analyze and stylize: box-like facade parts get planes, clipped ins
   // Bad requests: a clear message and exit code 2, nothing written.
   for (const [args, message] of [
     [['--segment', '99', '--pattern', 'crossed_planes'], /no segment 99/],
-    [['--segment', '0', '--pattern', 'rings'], /not built yet/],
+    [['--segment', '0', '--pattern', 'spirals'], /not built yet/],
     [['--segment', '0', '--pattern', 'zigzag'], /unknown fill pattern/],
     [['--segment', '0', '--pattern', 'parallel_planes', '--param', 'spacing=0.00001'], /more than 256/],
     [['--segment', '0', '--pattern', 'parallel_planes', '--param', 'thickness=0'], /thickness/],

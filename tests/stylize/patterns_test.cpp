@@ -155,13 +155,12 @@ TEST(StylizePatterns, AStylizerReplacesTheStyledSegmentsAndKeepsTheRest) {
   EXPECT_EQ(extract_element(out, 5).triangle_count(), st.segments()[1].triangles.size());
   EXPECT_THROW(st.apply({{0, PatternKind::parallel_planes, o}, {0, PatternKind::crossed_planes, o}}), Error);
   EXPECT_THROW(st.apply({{7, PatternKind::parallel_planes, o}}), Error);
-  // Automatic: the tower gets planes; the ball its first built suggestion (rings and spirals are
-  // still to come: spheres).
+  // Automatic: the tower gets planes, the ball its first suggestion, rings.
   const std::vector<SegmentStyle> a = st.automatic_styles();
   ASSERT_EQ(a.size(), 2u);
   EXPECT_EQ(a[0].segment, 0u);
   EXPECT_EQ(a[0].pattern, PatternKind::parallel_planes);
-  EXPECT_EQ(a[1].pattern, PatternKind::spheres);
+  EXPECT_EQ(a[1].pattern, PatternKind::rings);
   EXPECT_EQ(&st.analysis(0), &st.analysis(0));  // made once
 }
 
@@ -201,4 +200,28 @@ TEST(StylizePatterns, TubesRunAlongTheMainAxisAndSpheresAreCutToTheSurface) {
   const Mesh caps = apply_pattern(c.solid, analyze_segment(c.solid), PatternKind::spheres, p);
   expect_closed_parts(caps);
   expect_inside(caps, c.solid, 1e-4);
+}
+
+TEST(StylizePatterns, RingsAreHollowBandsAcrossTheMainAxis) {
+  // An ellipsoid 3 x 1 x 1 (main axis x): 5 bands of a shell, each around the axis, not through it.
+  Mesh egg = make_uv_sphere(1, 48, 24);
+  for (size_t v = 0; v < egg.vertex_count(); ++v) egg.positions[3 * v] *= 3;
+  const Segment s = whole_segment(egg, "egg");
+  const SegmentAnalysis a = analyze_segment(s.solid);
+  PatternOptions o;
+  o.count = 5;
+  const Mesh rings = apply_pattern(s.solid, a, PatternKind::rings, o, "egg");
+  ASSERT_EQ(rings.element_names.size(), 5u);
+  expect_closed_parts(rings);
+  expect_inside(rings, s.solid, 1e-4);
+  for (uint32_t e = 0; e < 5; ++e) {
+    const Mesh band = extract_element(rings, e);
+    const Bounds b = bounds(band);
+    const double x = 0.5 * (b.min[0] + b.max[0]);
+    EXPECT_FALSE(AabbTree(band).inside({x, 0, 0})) << e;  // hollow: the axis runs through the hole
+    EXPECT_GT(b.max[1] - b.min[1], 0.5);                  // but it spans the cross-section
+  }
+  // Thicker than the segment is wide: a clear error.
+  o.thickness = 0.5;
+  EXPECT_THROW(apply_pattern(s.solid, a, PatternKind::rings, o), Error);
 }

@@ -257,7 +257,7 @@ test('stylization through wasm: analyses, suggestions, planes clipped into a seg
   const auto = st.apply('auto');
   assert.ok(auto.elementNames().length > 26);
   auto.delete();
-  assert.throws(() => st.apply([{ segment: 0, pattern: 'rings' }]), /not built yet/);
+  assert.throws(() => st.apply([{ segment: 0, pattern: 'spirals' }]), /not built yet/);
   assert.throws(() => st.apply([{ segment: 99, pattern: 'parallel_planes' }]), /no segment 99/);
   assert.throws(() => st.apply([{ segment: 0, pattern: 'parallel_planes', thickness: 0 }]), /thickness/);
   assert.throws(() => st.analysis([40]), /no segment 40/);

@@ -103,7 +103,7 @@ PatternKind pattern_from_name(const std::string& name) {
 
 bool pattern_available(PatternKind k) {
   return k == PatternKind::parallel_planes || k == PatternKind::crossed_planes || k == PatternKind::orthogonal_planes ||
-         k == PatternKind::tubes || k == PatternKind::spheres;
+         k == PatternKind::tubes || k == PatternKind::spheres || k == PatternKind::rings;
 }
 
 Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind, const PatternOptions& o, const std::string& name) {
@@ -185,6 +185,41 @@ Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind
           append(spheres, b);
         }
     clip_to_solid(sm, primitive_surface(spheres), out, prefix, part);
+  }
+  if (kind == PatternKind::rings) {
+    // Bands of a shell across the main axis: the solid minus a copy shrunk towards its main axis
+    // (radially by the thickness at its widest, and a little along the axis so the copy stays
+    // inside at the ends), cut by two planes per band.
+    V3 mid{0, 0, 0};
+    for (int k = 0; k < 3; ++k) mid = at(mid, frame[size_t(k)], 0.5 * (lo[size_t(k)] + hi[size_t(k)]), {0, 0, 0}, 0, {0, 0, 0}, 0);
+    double radius = 0;
+    for (size_t v = 0; v < solid.vertex_count(); ++v) {
+      const V3 d{solid.positions[3 * v] - mid[0], solid.positions[3 * v + 1] - mid[1], solid.positions[3 * v + 2] - mid[2]};
+      const double h = dot(d, e0);
+      radius = std::max(radius, std::sqrt(std::max(0.0, dot(d, d) - h * h)));
+    }
+    if (!(radius > t)) throw Error("the segment '" + name + "' is too thin for rings of this thickness");
+    const double radial = 1 - t / radius, along = 1 - t / std::max(hi[0] - lo[0], 1e-300);
+    SM inner = sm;
+    for (auto v : inner.vertices()) {
+      const K::Point_3& p = inner.point(v);
+      const V3 d{p.x() - mid[0], p.y() - mid[1], p.z() - mid[2]};
+      const double h = dot(d, e0);
+      const V3 r{d[0] - h * e0[0], d[1] - h * e0[1], d[2] - h * e0[2]};
+      inner.point(v) = K::Point_3(mid[0] + along * h * e0[0] + radial * r[0], mid[1] + along * h * e0[1] + radial * r[1],
+                                  mid[2] + along * h * e0[2] + radial * r[2]);
+    }
+    SM shell = sm;
+    if (!PMP::corefine_and_compute_difference(shell, inner, shell))
+      throw Error("the rings' shell could not be made (a self-intersecting solid?)");
+    for (double d : spread(lo[0], hi[0], count_along(0), o.spacing)) {
+      SM piece = slab(shell, e0, d - t / 2, d + t / 2);
+      std::vector<SM> bands;
+      PMP::split_connected_components(piece, bands);
+      for (const SM& band : bands)
+        if (band.number_of_faces() >= 4 && CGAL::is_closed(band)) append_surface_mesh(out, band, prefix + std::to_string(part++));
+    }
+    families.clear();
   }
   if (kind == PatternKind::tubes || kind == PatternKind::spheres) families.clear();
   for (const auto& [n, axis] : families)

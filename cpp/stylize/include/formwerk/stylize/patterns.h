@@ -1,7 +1,7 @@
 // Fill patterns (thesis Sec. 4.2, Fig. 4.4, and Sec. 4.5): primitives placed along a segment's main
 // axes and clipped against its volume, so the stylized part keeps the segment's silhouette. Built
 // so far: the plane patterns (slabs cut by two planes each), tubes and spheres (one corefinement
-// of all primitives with the solid).
+// of all primitives with the solid), rings (bands cut from a shell).
 #pragma once
 #include <cstdint>
 #include <string>
@@ -36,7 +36,8 @@ struct PatternOptions {
   int count = 0;          // primitives per family; 0 = the analysis's proposal for that axis
   double spacing = 0;     // distance between primitives' centres, mesh units; > 0 overrides count
   double thickness = 0.03;// fraction of the segment's bounding-box diagonal: a slab's thickness
-                          // (planes), a tube's radius; spheres are 0.9 of their spacing across
+                          // (planes; a ring's width and its shell's thickness at the widest), a
+                          // tube's radius; spheres are 0.9 of their spacing across
   double orientation = 0; // rotation of the families about the main axis, radians
   uint64_t seed = 1;      // for the random patterns
 };
