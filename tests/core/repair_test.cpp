@@ -149,3 +149,33 @@ TEST(Repair, ConnectedComponentsOfATriangleSubset) {
   EXPECT_EQ(triangle_vertices(m, {4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15}, &weld).size(), 8u);
   EXPECT_THROW(triangle_vertices(m, {16}), Error);
 }
+
+TEST(Repair, ElementOrComponentGroupsFollowTheFileThenTheConnectivity) {
+  // Four boxes, each appended as its own element (two named "left", two "right").
+  Mesh m;
+  for (int i = 0; i < 4; ++i) {
+    Mesh b = make_box({float(2 * i), 0, 0}, {float(2 * i + 1), 1, 1});
+    b.element_ids.assign(b.triangle_count(), 0);
+    b.element_names = {i < 2 ? "left" : "right"};
+    append(m, b);
+  }
+  const TriangleGroups e = element_or_component_groups(m);
+  ASSERT_EQ(e.triangles.size(), 4u);  // append keeps each box's own element
+  TriangleGroups by_name;
+  {
+    Mesh named = m;
+    for (size_t t = 0; t < named.triangle_count(); ++t) named.element_ids[t] = t < 24 ? 0 : 1;
+    named.element_names = {"left", "right"};
+    by_name = element_or_component_groups(named);
+    ASSERT_EQ(by_name.triangles.size(), 2u);
+    EXPECT_EQ(by_name.names, (std::vector<std::string>{"left", "right"}));
+    EXPECT_EQ(by_name.triangles[0].size(), 24u);
+    const TriangleGroups parts = element_or_component_groups(named, true);
+    ASSERT_EQ(parts.triangles.size(), 4u);
+    EXPECT_EQ(parts.names[3], "component_3");
+  }
+  Mesh flat;
+  flat.positions = {0, 0, 0, 1, 0, 0, 2, 0, 0};
+  flat.triangles = {0, 1, 2};
+  EXPECT_TRUE(element_or_component_groups(flat).triangles.empty());
+}

@@ -330,4 +330,25 @@ size_t segment_connected_components(Mesh& mesh, const std::string& prefix) {
   return mesh.element_names.size();
 }
 
+TriangleGroups element_or_component_groups(const Mesh& mesh, bool components) {
+  std::vector<uint32_t> with_area;
+  for (size_t t = 0; t < mesh.triangle_count(); ++t)
+    if (triangle_area(mesh, t) > 0) with_area.push_back(uint32_t(t));
+  TriangleGroups g;
+  if (with_area.empty()) return g;
+  // In the file's element order (ids ascending), whatever order its triangles come in.
+  std::map<uint32_t, std::vector<uint32_t>> by_element;
+  for (uint32_t t : with_area) by_element[mesh.element_of(t)].push_back(t);
+  if (!components && by_element.size() > 1) {
+    for (auto& [e, tris] : by_element) {
+      g.triangles.push_back(std::move(tris));
+      g.names.push_back(e < mesh.element_names.size() ? mesh.element_names[e] : "element_" + std::to_string(e));
+    }
+  } else {
+    g.triangles = connected_components(mesh, with_area);
+    for (size_t i = 0; i < g.triangles.size(); ++i) g.names.push_back("component_" + std::to_string(i));
+  }
+  return g;
+}
+
 }  // namespace formwerk

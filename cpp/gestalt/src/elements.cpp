@@ -80,34 +80,11 @@ std::vector<Element> scene_elements(const Mesh& scene, const ElementOptions& o) 
   if (o.d2_samples < 2 || o.d2_samples > 100000) throw Error("D2 samples must be between 2 and 100000");
   if (o.d2_pairs < kQuantiles || o.d2_pairs > 10000000) throw Error("D2 pairs must be between 64 and 10M");
   if (!(o.thickness >= 0) || !(o.thickness < 1)) throw Error("the open-element thickness must be in [0, 1) of the scene size");
-  std::vector<uint32_t> with_area;
-  for (size_t t = 0; t < scene.triangle_count(); ++t)
-    if (triangle_area(scene, t) > 0) with_area.push_back(uint32_t(t));
-  if (with_area.empty()) throw Error("the scene has no triangle with area");
-
   // Named elements, else connected components.
-  std::vector<std::vector<uint32_t>> groups;
-  std::vector<std::string> names;
-  size_t used_elements = 0;
-  {
-    std::vector<uint8_t> seen(std::max<size_t>(1, scene.element_names.size()), 0);
-    for (uint32_t t : with_area) {
-      const uint32_t e = scene.element_of(t);
-      if (e < seen.size() && !seen[e]) seen[e] = 1, ++used_elements;
-    }
-  }
-  if (used_elements > 1) {
-    // In the file's element order (ids ascending), whatever order its triangles come in.
-    std::map<uint32_t, std::vector<uint32_t>> by_element;
-    for (uint32_t t : with_area) by_element[scene.element_of(t)].push_back(t);
-    for (auto& [e, tris] : by_element) {
-      groups.push_back(std::move(tris));
-      names.push_back(e < scene.element_names.size() ? scene.element_names[e] : "element_" + std::to_string(e));
-    }
-  } else {
-    groups = connected_components(scene, with_area);
-    for (size_t i = 0; i < groups.size(); ++i) names.push_back("component_" + std::to_string(i));
-  }
+  TriangleGroups parts = element_or_component_groups(scene);
+  if (parts.triangles.empty()) throw Error("the scene has no triangle with area");
+  std::vector<std::vector<uint32_t>>& groups = parts.triangles;
+  const std::vector<std::string>& names = parts.names;
 
   const std::vector<uint32_t> weld = exact_weld_map(scene);
   const double diag = bounds(scene).diagonal();

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 
 #include "formwerk/core/error.h"
 #include "formwerk/core/repair.h"
@@ -99,23 +98,10 @@ Segment make_segment(const Mesh& model, const std::vector<uint32_t>& triangles, 
 std::vector<Segment> model_segments(const Mesh& model, const SegmentOptions& o) {
   check_consistent(model);
   if (model.triangles.empty()) throw Error("the model is empty");
-  std::vector<uint32_t> with_area;
-  for (size_t t = 0; t < model.triangle_count(); ++t)
-    if (triangle_area(model, t) > 0) with_area.push_back(uint32_t(t));
-  if (with_area.empty()) throw Error("the model has no triangle with area");
-  std::vector<std::vector<uint32_t>> groups;
-  std::vector<std::string> names;
-  std::map<uint32_t, std::vector<uint32_t>> by_element;
-  for (uint32_t t : with_area) by_element[model.element_of(t)].push_back(t);
-  if (!o.connected_components && by_element.size() > 1) {
-    for (auto& [e, tris] : by_element) {
-      groups.push_back(std::move(tris));
-      names.push_back(e < model.element_names.size() ? model.element_names[e] : "element_" + std::to_string(e));
-    }
-  } else {
-    groups = connected_components(model, with_area);
-    for (size_t i = 0; i < groups.size(); ++i) names.push_back("component_" + std::to_string(i));
-  }
+  TriangleGroups g = element_or_component_groups(model, o.connected_components);
+  if (g.triangles.empty()) throw Error("the model has no triangle with area");
+  const std::vector<std::vector<uint32_t>>& groups = g.triangles;
+  const std::vector<std::string>& names = g.names;
   std::vector<Segment> out;
   for (size_t i = 0; i < groups.size(); ++i) {
     out.push_back(make_segment(model, groups[i], names[i], o));

@@ -1,6 +1,7 @@
 // Validation and repair of triangle meshes: welding, degenerate/duplicate removal, manifoldness.
 #pragma once
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "formwerk/core/mesh.h"
@@ -53,6 +54,15 @@ size_t segment_connected_components(Mesh& mesh, const std::string& prefix = "com
 // The given triangles grouped into connected components (sharing a vertex position), each list in
 // the order the triangles were given, components ordered by their first triangle.
 std::vector<std::vector<uint32_t>> connected_components(const Mesh& mesh, const std::vector<uint32_t>& triangles);
+
+// The parts a module works on: the triangles with area grouped by element (ascending element ids,
+// named as the file names them) when more than one element has area, else (or always, with
+// `components`) by connected component, named "component_N". Empty for a mesh without area.
+struct TriangleGroups {
+  std::vector<std::vector<uint32_t>> triangles;  // per group, into the mesh
+  std::vector<std::string> names;                // per group
+};
+TriangleGroups element_or_component_groups(const Mesh& mesh, bool components = false);
 
 // The distinct vertices used by the given triangles, sorted; with `weld` (e.g. exact_weld_map) the
 // welded representatives. Throws formwerk::Error for a triangle index out of range.
