@@ -47,8 +47,18 @@ if(EMSCRIPTEN)
     endif()
   endforeach()
   target_include_directories(formwerk_thirdparty SYSTEM INTERFACE ${_sysinc})
-  target_compile_definitions(formwerk_thirdparty INTERFACE CGAL_ALWAYS_ROUND_TO_NEAREST CGAL_DISABLE_GMP
-    CGAL_EIGEN3_ENABLED)
+  target_compile_definitions(formwerk_thirdparty INTERFACE CGAL_ALWAYS_ROUND_TO_NEAREST CGAL_EIGEN3_ENABLED)
+  # GMP and MPFR built for wasm (scripts/build-wasm-deps): CGAL's exact fallbacks use them, as
+  # natively. Without them CGAL falls back to Boost's cpp_int, 50x slower than native and worse in
+  # exact constructions.
+  set(FORMWERK_WASM_DEPS ${CMAKE_SOURCE_DIR}/.deps/wasm CACHE PATH "GMP and MPFR built for wasm")
+  if(EXISTS ${FORMWERK_WASM_DEPS}/lib/libgmp.a AND EXISTS ${FORMWERK_WASM_DEPS}/lib/libmpfr.a)
+    target_include_directories(formwerk_thirdparty SYSTEM INTERFACE ${FORMWERK_WASM_DEPS}/include)
+    target_link_libraries(formwerk_thirdparty INTERFACE ${FORMWERK_WASM_DEPS}/lib/libmpfr.a ${FORMWERK_WASM_DEPS}/lib/libgmp.a)
+  else()
+    message(WARNING "GMP/MPFR for wasm not found in ${FORMWERK_WASM_DEPS} (run scripts/build-wasm-deps): slow exact arithmetic")
+    target_compile_definitions(formwerk_thirdparty INTERFACE CGAL_DISABLE_GMP)
+  endif()
   # CGAL and TetGen need exceptions; Emscripten disables catching them by default. Native wasm
   # exceptions are smaller and faster than the JS-based ones (Chrome 95+, Firefox 100+, Safari 15.2+,
   # Node 17+).

@@ -56,7 +56,8 @@ Usage:
       --quality Q                         radius-edge ratio bound (default 2.0; 0 = off; >= 1.0)
       --max-volume V                      largest tet volume in mesh units^3 (default: unbounded)
       -o OUT                              write the tets (.vtk) or their boundary surface (.glb .gltf .obj .stl)
-  formwerk sample NAME -o OUT             write a built-in sample (tree, conifer, facade, temple, torus)
+  formwerk sample NAME -o OUT             write a built-in sample (tree, conifer, facade, temple, torus,
+                                          vase, tower, house, toy)
       --seed N --leaves N --depth N       tree and conifer: generator seed, leaf quads (0..500000), branch
       --leaf-size F --height H            levels (1..5), leaf length / tree height, height in mesh units
   formwerk lod IN -o OUT_DIR [options]    adaptive billboard clouds (thesis chapter 3): OUT_DIR/lod1.glb ...
@@ -131,13 +132,22 @@ Usage:
       --components                        one segment per connected component
       --threshold T --seed S              RANSAC consensus distance (fraction of the diagonal, 0.01), seed
   formwerk stylize IN -o OUT.glb [--segment ID --pattern NAME [--param k=v]...]... [--auto]
-                                          fill segments with patterns clipped to their volume; other segments
-                                          stay. Patterns built so far: parallel_planes, crossed_planes,
-                                          orthogonal_planes, tubes, rings, spheres. --param count=N (per family or
-                                          axis, 0 = proposed), spacing=D (mesh units), thickness=F (of the
-                                          diagonal, 0.03: slab thickness, tube radius), orientation=R
-                                          (radians about the main axis), seed=S.
-                                          --auto: each other segment gets its first suggestion that is built
+                                          fill segments with patterns; other segments stay. Clipped to the
+                                          volume: parallel_planes, crossed_planes, orthogonal_planes, tubes,
+                                          rings, spheres; grown inside it: spirals, random_splines,
+                                          space_colonization, voronoi. --param count=N (per family or axis,
+                                          0 = proposed; splines: strands, spirals: turns, space colonization:
+                                          attractors, voronoi: seeds), spacing=D (mesh units), thickness=F
+                                          (of the diagonal, 0.03: slab thickness, tube radius, strand
+                                          diameter), orientation=R (radians about the main axis), seed=S,
+                                          band=E (growth seeds' depth band, of the largest side, 0.01),
+                                          growth_step=F influence_radius=F kill_distance=F (space
+                                          colonization, of the diagonal: 0.015, 0.2, 0.03).
+                                          --auto: each other segment gets its first suggestion
+      --stl OUT.stl                       also the assembly for 3D printing: all parts and unstyled segments
+                                          as one watertight, manifold union, with a printability report
+      --print-size MM                     the model's longest side when printed (default 100)
+      --printer-resolution MM             the thinnest wall the printer makes (default 0.4)
       --evaluate                          per styled segment: the pattern's time, silhouette F1 against the
                                           segment (24 views, 256^2), the largest distance outside it
   formwerk --help | --version
@@ -747,8 +757,9 @@ int cmd_stylize(int argc, char** argv) {
     stylize::PatternOptions options;
   };
   std::vector<Request> requests;
-  std::string in, out;
+  std::string in, out, stl;
   bool automatic = false, components = false, evaluate = false;
+  stylize::PrintOptions print;
   Args common;
   auto need = [&](int& i, const std::string& flag) -> std::string {
     if (i + 1 >= argc) throw Error("option " + flag + " needs a value");
@@ -756,7 +767,17 @@ int cmd_stylize(int argc, char** argv) {
   };
   for (int i = 2; i < argc; ++i) {
     const std::string s = argv[i];
+    auto millimetres = [&](const std::string& flag) {
+      const std::string v = need(i, flag);
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(x > 0) || !std::isfinite(x)) throw Error(flag + " needs a length in mm > 0, got '" + v + "'");
+      return x;
+    };
     if (s == "-o") out = need(i, s);
+    else if (s == "--stl") stl = need(i, s);
+    else if (s == "--print-size") print.print_size = millimetres(s);
+    else if (s == "--printer-resolution") print.resolution = millimetres(s);
     else if (s == "--auto") automatic = true;
     else if (s == "--evaluate") evaluate = true;
     else if (s == "--components") components = true;
@@ -781,15 +802,21 @@ int cmd_stylize(int argc, char** argv) {
       if (val.empty() || *end != '\0' || !std::isfinite(x)) throw Error("--param " + key + " needs a number, got '" + val + "'");
       stylize::PatternOptions& po = requests.back().options;
       if (key == "count") {
-        if (x != std::floor(x) || x < 0 || x > 256) throw Error("--param count must be a whole number in [0, 256]");
+        if (x != std::floor(x) || x < 0 || x > 4096) throw Error("--param count must be a whole number in [0, 4096]");
         po.count = int(x);
       } else if (key == "spacing") po.spacing = x;
       else if (key == "thickness") po.thickness = x;
       else if (key == "orientation") po.orientation = x;
+      else if (key == "band") po.band = x;
+      else if (key == "growth_step") po.growth_step = x;
+      else if (key == "influence_radius") po.influence_radius = x;
+      else if (key == "kill_distance") po.kill_distance = x;
       else if (key == "seed") {
         if (x != std::floor(x) || x < 0 || x >= 9e15) throw Error("--param seed must be a whole number >= 0");
         po.seed = uint64_t(x);
-      } else throw Error("unknown pattern parameter '" + key + "' (count, spacing, thickness, orientation, seed)");
+      } else
+        throw Error("unknown pattern parameter '" + key +
+                    "' (count, spacing, thickness, orientation, seed, band, growth_step, influence_radius, kill_distance)");
     } else if (!s.empty() && s[0] == '-') throw Error("unknown option '" + s + "' (see formwerk --help)");
     else if (in.empty()) in = s;
     else throw Error("formwerk stylize takes one input file");
@@ -853,6 +880,13 @@ int cmd_stylize(int argc, char** argv) {
     report.push_back(e);
   }
   nlohmann::ordered_json j = {{"segments", report}, {"elements", result.element_names.size()}, {"triangles", result.triangle_count()}};
+  if (!stl.empty()) {
+    // The assembly for printing: every part and unstyled segment as one watertight solid.
+    progress("assembling the printable union");
+    const Mesh solid = st.printable(styles);
+    write_mesh_file(solid, stl);
+    j["print"] = nlohmann::ordered_json::parse(stylize::print_report_json(stylize::print_report(solid, print)));
+  }
   std::printf("%s\n", j.dump().c_str());
   return 0;
 }

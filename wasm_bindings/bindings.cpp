@@ -398,36 +398,56 @@ class StylizeHandle {
     scratch_ = stylizer_.triangle_segments();
     return val(typed_memory_view(scratch_.size(), scratch_.data()));
   }
-  // styles: [{segment, pattern, count?, spacing?, thickness?, orientation?, seed?}]; "auto" as the
-  // whole string: every segment's first built suggestion.
+  // styles: [{segment, pattern, count?, spacing?, thickness?, orientation?, seed?, band?,
+  // growth_step?, influence_radius?, kill_distance?}]; "auto" as the whole string: every
+  // segment's first suggestion.
   MeshHandle* apply(const std::string& styles_json) {
+    return guarded([&] { return new MeshHandle(stylizer_.apply(styles(styles_json))); });
+  }
+  // The assembly for 3D printing (one watertight union) and its report as JSON; the report is
+  // read with printReport() after this call.
+  MeshHandle* printable(const std::string& styles_json, const std::string& print_json) {
     return guarded([&] {
-      std::vector<formwerk::stylize::SegmentStyle> styles;
-      if (styles_json == "\"auto\"") {
-        styles = stylizer_.automatic_styles();
-      } else {
-        const nlohmann::json j = nlohmann::json::parse(styles_json, nullptr, false);
-        if (j.is_discarded() || !j.is_array()) throw formwerk::Error("styles must be a JSON array of {segment, pattern, ...}");
-        for (const auto& x : j) {
-          if (!x.is_object() || !x.contains("segment") || !x.contains("pattern")) throw formwerk::Error("a style needs a segment and a pattern");
-          formwerk::stylize::SegmentStyle st;
-          st.segment = x["segment"].get<uint32_t>();
-          st.pattern = formwerk::stylize::pattern_from_name(x["pattern"].get<std::string>());
-          st.options.count = option(x, "count", st.options.count);
-          st.options.spacing = option(x, "spacing", st.options.spacing);
-          st.options.thickness = option(x, "thickness", st.options.thickness);
-          st.options.orientation = option(x, "orientation", st.options.orientation);
-          st.options.seed = option(x, "seed", st.options.seed);
-          styles.push_back(st);
-        }
-      }
-      return new MeshHandle(stylizer_.apply(styles));
+      const nlohmann::json j = parse_options(print_json);
+      formwerk::stylize::PrintOptions po;
+      po.print_size = option(j, "printSize", po.print_size);
+      po.resolution = option(j, "resolution", po.resolution);
+      formwerk::Mesh solid = stylizer_.printable(styles(styles_json));
+      report_ = formwerk::stylize::print_report_json(formwerk::stylize::print_report(solid, po));
+      return new MeshHandle(std::move(solid));
     });
+  }
+  std::string print_report() const { return report_; }
+
+  std::vector<formwerk::stylize::SegmentStyle> styles(const std::string& styles_json) {
+    std::vector<formwerk::stylize::SegmentStyle> out;
+    if (styles_json == "\"auto\"") return stylizer_.automatic_styles();
+    const nlohmann::json j = nlohmann::json::parse(styles_json, nullptr, false);
+    if (j.is_discarded() || !j.is_array()) throw formwerk::Error("styles must be a JSON array of {segment, pattern, ...}");
+    for (const auto& x : j) {
+      if (!x.is_object() || !x.contains("segment") || !x.contains("pattern")) throw formwerk::Error("a style needs a segment and a pattern");
+      formwerk::stylize::SegmentStyle st;
+      st.segment = x["segment"].get<uint32_t>();
+      st.pattern = formwerk::stylize::pattern_from_name(x["pattern"].get<std::string>());
+      formwerk::stylize::PatternOptions& o = st.options;
+      o.count = option(x, "count", o.count);
+      o.spacing = option(x, "spacing", o.spacing);
+      o.thickness = option(x, "thickness", o.thickness);
+      o.orientation = option(x, "orientation", o.orientation);
+      o.seed = option(x, "seed", o.seed);
+      o.band = option(x, "band", o.band);
+      o.growth_step = option(x, "growth_step", o.growth_step);
+      o.influence_radius = option(x, "influence_radius", o.influence_radius);
+      o.kill_distance = option(x, "kill_distance", o.kill_distance);
+      out.push_back(st);
+    }
+    return out;
   }
 
  private:
   formwerk::stylize::Stylizer stylizer_;
   std::vector<int32_t> scratch_;
+  std::string report_;
 };
 
 StylizeHandle* stylize_session(const MeshHandle& m, const std::string& options_json) {
@@ -529,6 +549,8 @@ EMSCRIPTEN_BINDINGS(formwerk) {
       .function("segmentCount", &StylizeHandle::segment_count)
       .function("analysis", &StylizeHandle::analysis)
       .function("triangleSegments", &StylizeHandle::triangle_segments)
-      .function("apply", &StylizeHandle::apply, allow_raw_pointers());
+      .function("apply", &StylizeHandle::apply, allow_raw_pointers())
+      .function("printable", &StylizeHandle::printable, allow_raw_pointers())
+      .function("printReport", &StylizeHandle::print_report);
   function("stylizeSession", &stylize_session, allow_raw_pointers());
 }

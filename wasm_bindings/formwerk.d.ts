@@ -263,23 +263,44 @@ export interface SegmentAnalysis {
   extent: number[];
   diagonal: number;
   counts: number[];
+  /** Three ranked fill patterns, best first. */
   suggestions: FillPattern[];
-  /** Per suggestion: whether it is built yet. */
-  available: boolean[];
 }
 
 export interface SegmentStyle {
   segment: number;
   pattern: FillPattern;
-  /** Primitives per family; 0 = the analysis's proposal. */
+  /** Primitives per family; 0 = the analysis's proposal. Splines: strands; spirals: turns; space colonization: attractors; voronoi: seeds (up to 4096). */
   count?: number;
-  /** Mesh units; > 0 overrides count. */
+  /** Mesh units; > 0 overrides count (spirals: between turns; voronoi: cell size). */
   spacing?: number;
-  /** Fraction of the segment's bounding-box diagonal (default 0.03). */
+  /** Fraction of the segment's bounding-box diagonal (default 0.03); growth patterns: strand diameter. */
   thickness?: number;
   /** Radians about the main axis. */
   orientation?: number;
   seed?: number;
+  /** Growth patterns: depth band of the seeds below the strands, fraction of the largest side (0.01). */
+  band?: number;
+  /** Space colonization, fractions of the diagonal: node length (0.015), attraction radius (0.2), kill distance (0.03). */
+  growth_step?: number;
+  influence_radius?: number;
+  kill_distance?: number;
+}
+
+export interface PrintReport {
+  printable: boolean;
+  closed: boolean;
+  manifold: boolean;
+  self_intersecting: boolean;
+  triangles: number;
+  /** Connected shells, voids included. */
+  components: number;
+  voids: number;
+  volume: number;
+  mm_per_unit: number;
+  min_thickness_mm: number;
+  thickness_p01_mm: number;
+  thin_fraction: number;
 }
 
 export declare class StylizeSession {
@@ -288,8 +309,10 @@ export declare class StylizeSession {
   /** All segments when no ids are given. Throws Error for an id out of range or a flat segment. */
   analysis(ids?: number[]): SegmentAnalysis[];
   triangleSegments(): Int32Array;
-  /** Throws Error for a pattern not built yet, a segment styled twice or absurd options. The mesh must be deleted. */
+  /** Throws Error for a segment styled twice, absurd options or a segment too thin for the pattern. The mesh must be deleted. */
   apply(styles: 'auto' | SegmentStyle[]): FormwerkMesh;
+  /** Throws Error for parts that cannot be united (open, self-intersecting). The mesh must be deleted. */
+  printable(styles: 'auto' | SegmentStyle[], options?: { printSize?: number; resolution?: number }): { mesh: FormwerkMesh; report: PrintReport };
   delete(): void;
 }
 

@@ -169,17 +169,26 @@ export class StylizeSession {
   segmentCount() { return this._handle().segmentCount(); }
   /**
    * Analyses (thesis Sec. 4.4) of the listed segments (all when none are given): primitive fits,
-   * PCA, proposed counts, three ranked suggestions and whether each is built yet.
+   * PCA, proposed counts and three ranked suggestions.
    */
   analysis(ids = []) { return JSON.parse(this._handle().analysis(JSON.stringify(ids))).segments; }
   /** Per triangle of the model its segment (-1 for triangles without area). */
   triangleSegments() { return this._handle().triangleSegments().slice(); }
   /**
    * The model with the styled segments replaced by their fill patterns and the others kept; the
-   * caller deletes the mesh. 'auto' styles every segment with its first built suggestion.
-   * @param {'auto' | {segment: number, pattern: string, count?: number, spacing?: number, thickness?: number, orientation?: number, seed?: number}[]} styles
+   * caller deletes the mesh. 'auto' styles every segment with its first suggestion.
+   * @param {'auto' | {segment: number, pattern: string, count?: number, spacing?: number, thickness?: number, orientation?: number, seed?: number, band?: number, growth_step?: number, influence_radius?: number, kill_distance?: number}[]} styles
    */
   apply(styles) { return new FormwerkMesh(this._handle().apply(JSON.stringify(styles))); }
+  /**
+   * The assembly for 3D printing: styled parts and unstyled segments as one watertight union,
+   * with its printability report (closed, manifold, self-intersections, wall thickness in mm at
+   * `printSize` mm for the longest side against the printer's `resolution` in mm).
+   */
+  printable(styles, options = {}) {
+    const mesh = new FormwerkMesh(this._handle().printable(JSON.stringify(styles), JSON.stringify(options)));
+    return { mesh, report: JSON.parse(this._handle().printReport()) };
+  }
   delete() {
     if (this._h) {
       this._h.delete();

@@ -763,7 +763,6 @@ renderer.domElement.addEventListener('pointermove', (e) => {
 // ---- Stylize tab ---------------------------------------------------------------------------------
 const PATTERNS = ['parallel_planes', 'crossed_planes', 'orthogonal_planes', 'tubes', 'rings', 'spheres', 'spirals',
   'random_splines', 'space_colonization', 'voronoi'];
-const BUILT = new Set(['parallel_planes', 'crossed_planes', 'orthogonal_planes', 'tubes', 'rings', 'spheres']);
 const patternLabel = (p) => p.replace(/_/g, ' ');
 let stylize = null; // {segments: analyses, styles: Map(segment id -> style), selected: id}
 
@@ -781,7 +780,7 @@ function clearStylize() {
 }
 
 $('stylize-pattern').replaceChildren(...PATTERNS.map((p) => Object.assign(document.createElement('option'), {
-  value: p, textContent: patternLabel(p) + (BUILT.has(p) ? '' : ' (to come)'), disabled: !BUILT.has(p) })));
+  value: p, textContent: patternLabel(p) })));
 
 $('stylize-run').addEventListener('click', async () => {
   try {
@@ -820,25 +819,31 @@ function chooseSegment(id) {
     const b = document.createElement('button');
     b.textContent = `${i + 1}. ${patternLabel(p)}`;
     b.dataset.pattern = p;
-    b.disabled = !s.available[i];
-    b.title = s.available[i] ? `Fill ${s.name} with ${patternLabel(p)}` : `${patternLabel(p)}: not built yet`;
+    b.title = `Fill ${s.name} with ${patternLabel(p)}`;
     b.addEventListener('click', () => setStyle(id, { pattern: p }));
     return b;
   }));
   const style = stylize.styles.get(id);
   for (const c of ['stylize-pattern', 'stylize-count', 'stylize-thickness', 'stylize-orientation']) $(c).disabled = false;
   $('stylize-unstyle').disabled = !style;
-  $('stylize-pattern').value = style?.pattern || (s.suggestions.find((p, i) => s.available[i]) || 'parallel_planes');
-  $('stylize-count').value = String(style?.count ?? 0);
+  $('stylize-pattern').value = style?.pattern || s.suggestions[0];
+  $('stylize-count').value = String(['space_colonization', 'voronoi'].includes(style?.pattern) ? Math.round((style?.count ?? 0) / 25) : (style?.count ?? 0));
   $('stylize-thickness').value = String(style?.thickness ?? 0.03);
   $('stylize-orientation').value = String(Math.round((style?.orientation ?? 0) * 180 / Math.PI));
   showSliderValues();
 }
 $('stylize-segment').addEventListener('change', () => chooseSegment(Number($('stylize-segment').value)));
 
+// The count slider's meaning per pattern: primitives per family, strands, turns; for the
+// seed-point patterns (attractors, Voronoi seeds) it steps by 25.
+const COUNT_UNITS = { random_splines: 'strands', spirals: 'turns', space_colonization: 'attractors', voronoi: 'seeds' };
+function countFromSlider() {
+  const n = Number($('stylize-count').value), p = $('stylize-pattern').value;
+  return p === 'space_colonization' || p === 'voronoi' ? 25 * n : n;
+}
 function showSliderValues() {
-  const n = Number($('stylize-count').value);
-  $('stylize-count-value').textContent = n ? String(n) : 'proposed';
+  const n = countFromSlider(), unit = COUNT_UNITS[$('stylize-pattern').value];
+  $('stylize-count-value').textContent = n ? `${n}${unit ? ' ' + unit : ''}` : 'proposed';
   $('stylize-thickness-value').textContent = `${(100 * Number($('stylize-thickness').value)).toFixed(1)}%`;
   $('stylize-orientation-value').textContent = `${$('stylize-orientation').value}°`;
 }
@@ -846,7 +851,7 @@ function showSliderValues() {
 // The chosen segment's style from the controls (a pattern given replaces the selector's).
 function setStyle(id, { pattern } = {}) {
   if (pattern) $('stylize-pattern').value = pattern;
-  stylize.styles.set(id, { segment: id, pattern: $('stylize-pattern').value, count: Number($('stylize-count').value),
+  stylize.styles.set(id, { segment: id, pattern: $('stylize-pattern').value, count: countFromSlider(),
     thickness: Number($('stylize-thickness').value), orientation: Number($('stylize-orientation').value) * Math.PI / 180 });
   return applyStyles();
 }
@@ -860,7 +865,10 @@ for (const id of ['stylize-count', 'stylize-thickness', 'stylize-orientation']) 
     styleTimer = setTimeout(() => setStyle(stylize.selected), 250);  // live, once the slider rests
   });
 }
-$('stylize-pattern').addEventListener('change', () => { if (stylize && stylize.selected >= 0) setStyle(stylize.selected); });
+$('stylize-pattern').addEventListener('change', () => {
+  showSliderValues();
+  if (stylize && stylize.selected >= 0) setStyle(stylize.selected);
+});
 
 async function applyStyles() {
   const styles = [...stylize.styles.values()];
@@ -886,8 +894,7 @@ async function applyStyles() {
 
 $('stylize-auto').addEventListener('click', () => {
   for (const s of stylize.segments) {
-    const i = s.available.indexOf(true);
-    if (i >= 0) stylize.styles.set(s.id, { segment: s.id, pattern: s.suggestions[i] });
+    stylize.styles.set(s.id, { segment: s.id, pattern: s.suggestions[0] });
   }
   return applyStyles();
 });
@@ -895,7 +902,25 @@ $('stylize-unstyle').addEventListener('click', () => {
   stylize.styles.delete(stylize.selected);
   return applyStyles();
 });
-$('stylize-export-stl').addEventListener('click', () => downloadCurrent('stl'));
+// STL for 3D printing: once the segments are analysed, every styled part and unstyled segment
+// united into one watertight solid, with the printability report; else the model as it is.
+$('stylize-export-stl').addEventListener('click', async () => {
+  if (!stylize.segments.length) return downloadCurrent('stl');
+  try {
+    const base = (model?.name || 'model').replace(/\.[^.]+$/, '');
+    const { bytes, fileName, report: r } = await client.call('stylizePrint', {
+      styles: [...stylize.styles.values()], fileName: `${base}-print.stl`, printSize: 100, resolution: 0.4 });
+    downloadBytes(bytes, fileName);
+    $('stylize-result').textContent = `Printable STL: ${r.printable ? 'ready to print' : 'check before printing'} — ` +
+      `${r.closed ? 'closed' : 'not closed'}, ${r.manifold ? 'manifold' : 'not manifold'}, ` +
+      `${r.self_intersecting ? 'self-intersecting' : 'no self-intersections'}, ${r.components} shell${r.components === 1 ? '' : 's'}` +
+      `${r.voids ? ` (${r.voids} enclosed voids)` : ''}; at 100 mm the thinnest walls are ${r.thickness_p01_mm.toFixed(2)} mm ` +
+      `(1st percentile; ${(100 * r.thin_fraction).toFixed(1)}% below a 0.4 mm printer).`;
+    document.body.dataset.stylizePrintable = String(r.printable);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});
 
 // ---- LoD tab -------------------------------------------------------------------------------------
 let lods = []; // [{model, stats, f1}] per level, finest first

@@ -316,6 +316,18 @@ const ops = {
     styled = mesh;
     return editMessage({});
   },
+  // The styled model as one watertight union for 3D printing: an STL and its printability report.
+  async stylizePrint({ styles, fileName, printSize, resolution }, progress) {
+    if (!styleSession) throw new Error('analyse the segments first');
+    progress('uniting the parts for printing');
+    const { mesh, report } = styleSession.printable(styles, { printSize, resolution });
+    try {
+      const bytes = mesh.export(fileName);
+      return { value: { bytes, fileName, report }, transfer: [bytes.buffer] };
+    } finally {
+      mesh.delete();
+    }
+  },
   async undo() {
     if (!undoStack.length) throw new Error('nothing to undo');
     redoStack.push(current);

@@ -1,10 +1,10 @@
 #!/usr/bin/env node
-// Stylization benchmark (thesis chapter 4; the issue's targets): every fill pattern built so far on
+// Stylization benchmark (thesis chapter 4; the issue's targets): every fill pattern on
 // two segments of about 20k triangles (an ellipsoid and a subdivided box), timed natively (the
 // CLI's --evaluate: the pattern alone) and in wasm under Node (best of two applications), with
 // each result's silhouette F1 against the segment (24 views, 256^2) and the largest distance of a
 // vertex outside it (fraction of the diagonal; the goal is within 0.5%). Prints JSON.
-//   node tests/bench/stylize_bench.mjs [--out FILE]
+//   node tests/bench/stylize_bench.mjs [--out FILE] [--patterns a,b,...]
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync, renameSync } from 'node:fs';
 import { createRequire } from 'node:module';
@@ -68,7 +68,10 @@ function box() {
 }
 const obj = ({ v, f }) => `o segment\n${v.map((p) => `v ${p.join(' ')}`).join('\n')}\n${f.map((t) => `f ${t.join(' ')}`).join('\n')}\n`;
 
-const patterns = ['parallel_planes', 'crossed_planes', 'orthogonal_planes', 'tubes', 'rings', 'spheres'];
+const all = ['parallel_planes', 'crossed_planes', 'orthogonal_planes', 'tubes', 'rings', 'spheres', 'spirals', 'random_splines',
+  'space_colonization', 'voronoi'];
+const patternsIndex = args.indexOf('--patterns');
+const patterns = patternsIndex >= 0 ? args[patternsIndex + 1].split(',') : all;
 const results = [];
 for (const [name, shape] of [['ellipsoid', ellipsoid()], ['box', box()]]) {
   const file = join(work, `${name}.obj`);
@@ -82,7 +85,8 @@ for (const [name, shape] of [['ellipsoid', ellipsoid()], ['box', box()]]) {
     let wasm = Infinity;
     for (let i = 0; i < 2; ++i) {
       const t0 = performance.now();
-      session.apply([{ segment: 0, pattern }]).delete();
+      // A new seed each time: the session caches a segment's parts for an unchanged style.
+      session.apply([{ segment: 0, pattern, seed: 1000 + i }]).delete();
       wasm = Math.min(wasm, (performance.now() - t0) / 1000);
     }
     const row = { segment: name, triangles: native.segment_triangles, primitive: analysis.primitive, pattern, parts: native.parts,

@@ -491,13 +491,32 @@ test('stylize-analyze and stylize: box-like facade parts get planes, clipped ins
   assert.ok(w.silhouette_f1 > 0.5 && w.silhouette_f1 <= 1 && w.silhouette_f1_min <= w.silhouette_f1, JSON.stringify(w));
   assert.ok(w.outside <= 0.005 && w.seconds > 0, JSON.stringify(w));
   assert.equal(ev.segments.find((x) => x.id !== wall.id).silhouette_f1, undefined);  // only styled segments
-  // --auto: every segment gets its first built suggestion.
+  // --auto: every segment gets its first suggestion.
   const auto = json('stylize', facade, '-o', join(dir, 'stylized-auto.glb'), '--auto');
-  assert.ok(auto.segments.every((s) => s.pattern === s.suggestions.find((p) => p.endsWith('planes'))), JSON.stringify(auto.segments[0]));
+  assert.ok(auto.segments.every((s) => s.pattern === s.suggestions[0]), JSON.stringify(auto.segments[0]));
+  // A growth pattern, grown inside the wall: nothing outside it.
+  const sp = json('stylize', facade, '-o', join(dir, 'stylized-spiral.glb'), '--segment', `${wall.id}`, '--pattern', 'voronoi',
+    '--param', 'count=40', '--param', 'thickness=0.01', '--evaluate');
+  const v = sp.segments.find((x) => x.id === wall.id);
+  assert.ok(v.parts === 1 && v.outside <= 0.005 && v.silhouette_f1 > 0.3, JSON.stringify(v));
+  // --stl: the printable assembly (crossed slabs through a tower, united) and its report.
+  const tower = join(dir, 'tower.obj');
+  writeFileSync(tower, 'v 0 0 0\nv 1 0 0\nv 1 4 0\nv 0 4 0\nv 0 0 1\nv 1 0 1\nv 1 4 1\nv 0 4 1\n' +
+    'f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n');
+  const stl = join(dir, 'print.stl');
+  const pr = json('stylize', tower, '-o', join(dir, 'stylized-print.glb'), '--segment', '0', '--pattern', 'crossed_planes',
+    '--param', 'count=3', '--stl', stl, '--print-size', '150', '--printer-resolution', '0.2');
+  assert.ok(pr.print.printable && pr.print.closed && pr.print.manifold && !pr.print.self_intersecting, JSON.stringify(pr.print));
+  assert.equal(pr.print.components, 1);
+  assert.ok(Math.abs(pr.print.mm_per_unit - 150 / 4) < 1e-6 && pr.print.min_thickness_mm > 1, JSON.stringify(pr.print));
+  const printed = json('info', stl);
+  assert.equal(printed.closed, true);
+  assert.equal(printed.manifold, true);
   // Bad requests: a clear message and exit code 2, nothing written.
   for (const [args, message] of [
     [['--segment', '99', '--pattern', 'crossed_planes'], /no segment 99/],
-    [['--segment', '0', '--pattern', 'spirals'], /not built yet/],
+    [['--segment', '0', '--pattern', 'voronoi', '--param', 'band=-1'], /band/],
+    [['--segment', '0', '--pattern', 'crossed_planes', '--print-size', '0'], /--print-size/],
     [['--segment', '0', '--pattern', 'zigzag'], /unknown fill pattern/],
     [['--segment', '0', '--pattern', 'parallel_planes', '--param', 'spacing=0.00001'], /more than 256/],
     [['--segment', '0', '--pattern', 'parallel_planes', '--param', 'thickness=0'], /thickness/],

@@ -5,6 +5,20 @@
 using namespace formwerk;
 using namespace formwerk::test;
 
+namespace {
+// Six times the signed volume (positive for an outward closed mesh).
+double six_times_volume(const Mesh& m) {
+  double vol6 = 0;
+  for (size_t t = 0; t < m.triangle_count(); ++t) {
+    const float* a = &m.positions[3 * m.triangles[3 * t]];
+    const float* b = &m.positions[3 * m.triangles[3 * t + 1]];
+    const float* c = &m.positions[3 * m.triangles[3 * t + 2]];
+    vol6 += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+  }
+  return vol6;
+}
+}  // namespace
+
 TEST(Samples, EverySampleIsConsistentAndNamed) {
   for (const std::string& name : sample_names()) {
     Mesh m = make_sample(name);
@@ -26,14 +40,7 @@ TEST(Samples, PrimitivesAreClosedAndOutwardOriented) {
     EXPECT_TRUE(IsClosedManifold(welded));
     EXPECT_TRUE(validate(welded).oriented);
     // Outward: signed volume positive.
-    double vol6 = 0;
-    for (size_t t = 0; t < welded.triangle_count(); ++t) {
-      const float* a = &welded.positions[3 * welded.triangles[3 * t]];
-      const float* b = &welded.positions[3 * welded.triangles[3 * t + 1]];
-      const float* c = &welded.positions[3 * welded.triangles[3 * t + 2]];
-      vol6 += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
-    }
-    EXPECT_GT(vol6, 0);
+    EXPECT_GT(six_times_volume(welded), 0);
   }
 }
 
@@ -55,4 +62,20 @@ TEST(Samples, FacadeHasAGridOfWindows) {
   size_t columns = 0;
   for (const auto& n : t.element_names) columns += n.rfind("column_", 0) == 0;
   EXPECT_EQ(columns, 16u);
+}
+
+TEST(Samples, TheStylizationSamplesAreClosedOutwardParts) {
+  // The vase, tower, house and toy: every element a closed, outward solid (segments to fill).
+  for (const char* name : {"vase", "tower", "house", "toy"}) {
+    const Mesh m = make_sample(name);
+    EXPECT_GE(m.element_count(), std::string(name) == "vase" ? 1u : 6u) << name;
+    for (uint32_t e = 0; e < m.element_names.size(); ++e) {
+      Mesh part = extract_element(m, e);
+      RepairOptions o;
+      o.keep_attribute_seams = false;
+      repair(part, o);
+      EXPECT_TRUE(IsClosedManifold(part)) << name << " " << m.element_names[e];
+      EXPECT_GT(six_times_volume(part), 0) << name << " " << m.element_names[e];
+    }
+  }
 }

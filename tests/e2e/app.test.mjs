@@ -515,10 +515,24 @@ test('the Stylize tab analyses the facade, applies a suggested plane pattern to 
   await page.fill('#stylize-count', '3');
   await page.dispatchEvent('#stylize-count', 'input');
   await page.waitForFunction((n) => Number(document.body.dataset.elements) === 25 + 3, parts, { timeout: 30000 });
+  // The printable STL: the slabs, windows and cornice as one union, with its report.
+  const download = page.waitForEvent('download', { timeout: 120000 });
+  await page.click('#stylize-export-stl');
+  const file = await download;
+  assert.match(file.suggestedFilename(), /-print\.stl$/);
+  await page.waitForFunction(() => document.body.dataset.stylizePrintable !== undefined, null, { timeout: 10000 });
+  assert.match(await page.textContent('#stylize-result'), /Printable STL: .*closed/);
   await page.click('#stylize-unstyle');
   await page.waitForFunction(() => document.body.dataset.stylizeStyled === '0' && document.body.dataset.elements === '26', null, { timeout: 30000 });
-  // A pattern still to come cannot be chosen.
-  assert.equal(await page.$eval('#stylize-pattern option[value="voronoi"]', (o) => o.disabled), true);
+  // A growth pattern from the selector: Voronoi struts grown inside the wall.
+  await page.mouse.click(at.x, at.y);
+  await page.waitForFunction(() => document.body.dataset.stylizeSelected === 'wall', null, { timeout: 5000 });
+  await page.selectOption('#stylize-pattern', 'voronoi');
+  await page.waitForFunction(() => document.body.dataset.stylizeStyled === '1', null, { timeout: 60000 });
+  assert.match(await page.textContent('#stylize-count-value'), /proposed|seeds/);
+  await page.waitForTimeout(400);
+  const grown = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'stylize-voronoi.png') });
+  assert.ok(await pixelChange(before, grown) > 0.01);
 });
 
 test('no script errors were logged', () => {

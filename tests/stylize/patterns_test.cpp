@@ -132,8 +132,6 @@ TEST(StylizePatterns, SegmentsFollowTheModelsElementsAndBadInputIsRejected) {
   o = {};
   o.spacing = 1e-4;  // 10,000 slabs
   EXPECT_THROW(apply_pattern(segs[0].solid, a, PatternKind::parallel_planes, o), Error);
-  EXPECT_THROW(apply_pattern(segs[0].solid, a, PatternKind::voronoi), Error);  // not built yet
-  EXPECT_FALSE(pattern_available(PatternKind::voronoi));
   EXPECT_EQ(pattern_from_name("crossed_planes"), PatternKind::crossed_planes);
   EXPECT_THROW(pattern_from_name("zigzag"), Error);
 }

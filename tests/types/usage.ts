@@ -50,6 +50,11 @@ async function main(): Promise<void> {
   const styled = styling.apply([{ segment: 0, pattern: first.suggestions[0], count: 4 }]);
   styled.delete();
   styling.apply('auto').delete();
+  styling.apply([{ segment: 0, pattern: 'space_colonization', count: 300, growth_step: 0.02, influence_radius: 0.2, kill_distance: 0.03, band: 0.02 }]).delete();
+  const printed = styling.printable([{ segment: 0, pattern: 'voronoi', thickness: 0.02 }], { printSize: 120, resolution: 0.4 });
+  const printable: boolean = printed.report.printable && printed.report.voids >= 0;
+  printed.mesh.delete();
+  void printable;
   // @ts-expect-error patterns are named
   styling.apply([{ segment: 0, pattern: 'zigzag' }]);
   styling.delete();

@@ -244,7 +244,7 @@ test('stylization through wasm: analyses, suggestions, planes clipped into a seg
   assert.equal(wall.name, 'wall');
   assert.equal(wall.primitive, 'box');
   assert.equal(wall.suggestions.length, 3);
-  assert.deepEqual(wall.available, wall.suggestions.map((p) => p.endsWith('planes')));
+  assert.ok(wall.suggestions[0].endsWith('planes'));
   const segs = st.triangleSegments();
   assert.equal(segs.length, facade.triangleCount);
   assert.equal(segs[0], 0);
@@ -257,7 +257,20 @@ test('stylization through wasm: analyses, suggestions, planes clipped into a seg
   const auto = st.apply('auto');
   assert.ok(auto.elementNames().length > 26);
   auto.delete();
-  assert.throws(() => st.apply([{ segment: 0, pattern: 'spirals' }]), /not built yet/);
+  // A growth pattern with the growth options, and the printable assembly of a tower's slabs.
+  const grown = st.apply([{ segment: 0, pattern: 'space_colonization', count: 200, growth_step: 0.02, band: 0.02 }]);
+  assert.ok(grown.elementNames().includes('wall_space_colonization_0'));
+  grown.delete();
+  assert.throws(() => st.apply([{ segment: 0, pattern: 'voronoi', band: -1 }]), /band/);
+  const towerMesh = fw.loadMesh(new TextEncoder().encode('v 0 0 0\nv 1 0 0\nv 1 4 0\nv 0 4 0\nv 0 0 1\nv 1 0 1\nv 1 4 1\nv 0 4 1\n' +
+    'f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n'), 'tower.obj');
+  const tower = fw.stylizeSession(towerMesh);
+  towerMesh.delete();
+  const { mesh: print, report } = tower.printable([{ segment: 0, pattern: 'crossed_planes', count: 3 }], { printSize: 150 });
+  assert.ok(report.closed && report.manifold && report.triangles === print.triangleCount, JSON.stringify(report));
+  assert.ok(report.mm_per_unit > 0 && report.min_thickness_mm > 0, JSON.stringify(report));
+  print.delete();
+  tower.delete();
   assert.throws(() => st.apply([{ segment: 99, pattern: 'parallel_planes' }]), /no segment 99/);
   assert.throws(() => st.apply([{ segment: 0, pattern: 'parallel_planes', thickness: 0 }]), /thickness/);
   assert.throws(() => st.analysis([40]), /no segment 40/);

@@ -15,6 +15,7 @@
 #include "formwerk/core/repair.h"
 #include "formwerk/core/samples.h"
 #include "formwerk/stylize/analysis.h"
+#include "growth_patterns.h"
 #include "surface_mesh.h"
 
 namespace formwerk::stylize {
@@ -24,9 +25,7 @@ namespace {
 using K = Kernel;
 using SM = SurfaceMesh;
 namespace PMP = CGAL::Polygon_mesh_processing;
-using V3 = std::array<double, 3>;
-
-double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+using V3 = Vec3;
 
 // The solid between the planes n.x = lo and n.x = hi (n unit).
 SM slab(const SM& solid, const V3& n, double lo, double hi) {
@@ -101,17 +100,19 @@ PatternKind pattern_from_name(const std::string& name) {
   throw Error("unknown fill pattern '" + name + "' (" + all + ")");
 }
 
-bool pattern_available(PatternKind k) {
-  return k == PatternKind::parallel_planes || k == PatternKind::crossed_planes || k == PatternKind::orthogonal_planes ||
-         k == PatternKind::tubes || k == PatternKind::spheres || k == PatternKind::rings;
+bool is_growth_pattern(PatternKind k) {
+  return k == PatternKind::spirals || k == PatternKind::random_splines || k == PatternKind::space_colonization ||
+         k == PatternKind::voronoi;
 }
 
 Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind, const PatternOptions& o, const std::string& name) {
-  if (o.count < 0 || o.count > 256) throw Error("a pattern has between 1 and 256 primitives per family (0 = proposed)");
+  const int max_count = kind == PatternKind::space_colonization || kind == PatternKind::voronoi ? 4096 : 256;
+  if (o.count < 0 || o.count > max_count)
+    throw Error(std::string("the ") + pattern_name(kind) + " pattern's count must be between 1 and " + std::to_string(max_count) +
+                " (0 = proposed)");
   if (!(o.spacing >= 0) || !std::isfinite(o.spacing)) throw Error("the pattern spacing must be >= 0 (0 = from the count)");
   if (!(o.thickness > 0 && o.thickness < 1)) throw Error("the pattern thickness must be in (0, 1) of the segment's size");
   if (!std::isfinite(o.orientation)) throw Error("the pattern orientation must be finite");
-  if (!pattern_available(kind)) throw Error(std::string("the ") + pattern_name(kind) + " pattern is not built yet");
   check_consistent(solid);
   if (solid.triangles.empty() || !(a.diagonal > 0)) throw Error("the segment is empty");
   const SM sm = to_surface_mesh(solid);
@@ -150,6 +151,12 @@ Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind
       lo[size_t(k)] = std::min(lo[size_t(k)], x), hi[size_t(k)] = std::max(hi[size_t(k)], x);
     }
   auto count_along = [&](int k) { return o.count > 0 ? o.count : a.counts[size_t(k)]; };
+  if (is_growth_pattern(kind)) {
+    PatternFrame f;
+    f.axes = frame;
+    f.lo = lo, f.hi = hi;
+    return growth_pattern(solid, a, f, kind, o, prefix);
+  }
   if (kind == PatternKind::tubes) {
     // Cylinders along the main axis on a grid over the cross-section, a little longer than the
     // segment, diameter 2 x thickness; the segment cuts their ends to its surface.

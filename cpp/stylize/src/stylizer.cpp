@@ -11,6 +11,23 @@ namespace formwerk::stylize {
 Stylizer::Stylizer(const Mesh& model, const SegmentOptions& so, const AnalysisOptions& ao)
     : model_(model), analysis_options_(ao), segments_(model_segments(model, so)) {
   analyses_.resize(segments_.size());
+  parts_.resize(segments_.size());
+}
+
+const Mesh& Stylizer::parts(const SegmentStyle& st) {
+  std::unique_ptr<Parts>& cached = parts_[st.segment];
+  const PatternOptions& a = st.options;
+  auto same = [&](const PatternOptions& b) {
+    return a.count == b.count && a.spacing == b.spacing && a.thickness == b.thickness && a.orientation == b.orientation &&
+           a.seed == b.seed && a.band == b.band && a.growth_step == b.growth_step && a.influence_radius == b.influence_radius &&
+           a.kill_distance == b.kill_distance;
+  };
+  if (!cached || cached->pattern != st.pattern || !same(cached->options)) {
+    const Segment& s = segments_[st.segment];
+    Mesh m = apply_pattern(s.solid, analysis(s.id), st.pattern, st.options, s.name);
+    cached = std::make_unique<Parts>(Parts{st.pattern, st.options, std::move(m)});
+  }
+  return cached->parts;
 }
 
 const SegmentAnalysis& Stylizer::analysis(size_t i) {
@@ -61,7 +78,7 @@ Mesh shaded_parts(const Mesh& parts, const Mesh& model, const Segment& s) {
 
 }  // namespace
 
-Mesh Stylizer::apply(const std::vector<SegmentStyle>& styles) {
+std::vector<const SegmentStyle*> Stylizer::chosen_styles(const std::vector<SegmentStyle>& styles) const {
   std::vector<const SegmentStyle*> chosen(segments_.size(), nullptr);
   for (const SegmentStyle& st : styles) {
     if (st.segment >= segments_.size())
@@ -69,10 +86,15 @@ Mesh Stylizer::apply(const std::vector<SegmentStyle>& styles) {
     if (chosen[st.segment]) throw Error("segment " + std::to_string(st.segment) + " is styled twice");
     chosen[st.segment] = &st;
   }
+  return chosen;
+}
+
+Mesh Stylizer::apply(const std::vector<SegmentStyle>& styles) {
+  const std::vector<const SegmentStyle*> chosen = chosen_styles(styles);
   Mesh out;
   for (const Segment& s : segments_) {
     if (const SegmentStyle* st = chosen[s.id]) {
-      append(out, shaded_parts(apply_pattern(s.solid, analysis(s.id), st->pattern, st->options, s.name), model_, s));
+      append(out, shaded_parts(parts(*st), model_, s));
       continue;
     }
     std::vector<uint32_t> idx;
@@ -87,14 +109,17 @@ Mesh Stylizer::apply(const std::vector<SegmentStyle>& styles) {
   return out;
 }
 
+Mesh Stylizer::printable(const std::vector<SegmentStyle>& styles) {
+  const std::vector<const SegmentStyle*> chosen = chosen_styles(styles);
+  Mesh all;
+  for (const Segment& s : segments_) append(all, chosen[s.id] ? parts(*chosen[s.id]) : s.solid);
+  return printable_union(all);
+}
+
 std::vector<SegmentStyle> Stylizer::automatic_styles() {
   std::vector<SegmentStyle> out;
   for (const Segment& s : segments_)
-    for (PatternKind k : analysis(s.id).suggestions)
-      if (pattern_available(k)) {
-        out.push_back({s.id, k, {}});
-        break;
-      }
+    out.push_back({s.id, analysis(s.id).suggestions[0], {}});
   return out;
 }
 
@@ -107,8 +132,6 @@ std::string segments_json(Stylizer& st, const std::vector<size_t>& which, int in
     nlohmann::ordered_json e = {{"id", s.id}, {"name", s.name}, {"triangles", s.triangles.size()}, {"wrapped", s.wrapped}};
     const nlohmann::ordered_json an = nlohmann::ordered_json::parse(analysis_json(a));
     for (const auto& [k, v] : an.items()) e[k] = v;
-    e["available"] = nlohmann::ordered_json::array();
-    for (PatternKind k : a.suggestions) e["available"].push_back(pattern_available(k));
     j["segments"].push_back(e);
   }
   return j.dump(indent);

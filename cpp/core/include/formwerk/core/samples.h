@@ -12,7 +12,10 @@ namespace formwerk {
 // quads); "conifer": likewise with needle sprays;
 // "facade": a building block with a grid of window elements;
 // "temple": a stylobate, a row of column elements and a roof;
-// "torus": one closed torus.
+// "torus": one closed torus;
+// for stylization (thesis chapter 4), every element a closed solid: "vase" (a surface of
+// revolution), "tower" (Empire-State-like setbacks and a spire), "house" (gable roof, windows,
+// door, chimney), "toy" (a wooden animal on wheels, Fig. 4.1).
 std::vector<std::string> sample_names();
 // Throws formwerk::Error for an unknown name. Deterministic.
 Mesh make_sample(const std::string& name);

@@ -1,7 +1,8 @@
 // Fill patterns (thesis Sec. 4.2, Fig. 4.4, and Sec. 4.5): primitives placed along a segment's main
-// axes and clipped against its volume, so the stylized part keeps the segment's silhouette. Built
-// so far: the plane patterns (slabs cut by two planes each), tubes and spheres (one corefinement
-// of all primitives with the solid), rings (bands cut from a shell).
+// axes and clipped against its volume, so the stylized part keeps the segment's silhouette: the
+// plane patterns (slabs cut by two planes each), tubes and spheres (one corefinement of all
+// primitives with the solid), rings (bands cut from a shell); and growth patterns built inside the
+// volume from its distance field (spirals, random splines, space colonization, Voronoi struts).
 #pragma once
 #include <cstdint>
 #include <string>
@@ -29,24 +30,40 @@ enum class PatternKind {
 const char* pattern_name(PatternKind kind);
 // Throws formwerk::Error naming the patterns for an unknown name.
 PatternKind pattern_from_name(const std::string& name);
-// Whether apply_pattern builds this pattern yet (the others are on the way; see README).
-bool pattern_available(PatternKind kind);
+// Spirals, random splines, space colonization and Voronoi: built inside the volume from its
+// distance field (Sec. 4.5.1-4.5.2) rather than clipped.
+bool is_growth_pattern(PatternKind kind);
 
 struct PatternOptions {
-  int count = 0;          // primitives per family; 0 = the analysis's proposal for that axis
+  // Primitives per family; 0 = the analysis's proposal for that axis. For the growth patterns:
+  // random_splines: strands (0 = the proposal along the main axis, at least 3); spirals: turns
+  // (0 = the proposal along the main axis); space_colonization: attractors (0 = 600);
+  // voronoi: seeds (0 = one per spacing^2 of surface, spacing 0 = a tenth of the diagonal).
+  int count = 0;
   double spacing = 0;     // distance between primitives' centres, mesh units; > 0 overrides count
+                          // (spirals: the distance between turns; voronoi: the cell size)
   double thickness = 0.03;// fraction of the segment's bounding-box diagonal: a slab's thickness
                           // (planes; a ring's width and its shell's thickness at the widest), a
-                          // tube's radius; spheres are 0.9 of their spacing across
-  double orientation = 0; // rotation of the families about the main axis, radians
+                          // tube's radius; spheres are 0.9 of their spacing across; the growth
+                          // patterns' strand diameter (space_colonization: at the root)
+  double orientation = 0; // rotation of the families about the main axis, radians (spirals: the
+                          // start angle)
   uint64_t seed = 1;      // for the random patterns
+  // Growth patterns (Sec. 4.5.1-4.5.2): seeds, attractors and spline points lie inside the segment
+  // within this band below the strands' surface (the thesis's epsilon; fraction of the segment's
+  // largest bounding-box side, as the thesis normalises models to the unit cube).
+  double band = 0.01;
+  // Space colonization (Runions et al. 2007), fractions of the bounding-box diagonal.
+  double growth_step = 0.015;     // length of a new branch node
+  double influence_radius = 0.2;  // attractors farther from every node do not pull
+  double kill_distance = 0.03;    // attractors this close to a node are reached and removed
 };
 
 // The pattern's parts inside the segment: closed meshes (one element each, named
 // "<segment>_<pattern>_<i>"), every vertex on the segment's surface or inside it. The solid must
 // be closed and outward (Segment::solid); the analysis is that of the same solid. Throws
-// formwerk::Error for absurd options (count above 256, negative or zero spacing or thickness), a
-// pattern that is not built yet, or a segment the pattern leaves empty.
+// formwerk::Error for absurd options (count above 256, or 4096 for space colonization and Voronoi;
+// negative spacing; zero thickness), or a segment the pattern leaves empty or that is too thin.
 Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& analysis, PatternKind kind, const PatternOptions& options = {},
                    const std::string& name = "segment");
 

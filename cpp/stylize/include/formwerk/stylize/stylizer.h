@@ -10,6 +10,7 @@
 #include "formwerk/core/mesh.h"
 #include "formwerk/stylize/analysis.h"
 #include "formwerk/stylize/patterns.h"
+#include "formwerk/stylize/printing.h"
 #include "formwerk/stylize/segments.h"
 
 namespace formwerk::stylize {
@@ -33,7 +34,10 @@ class Stylizer {
   // it was (one element per segment or part). Throws formwerk::Error for a segment out of range or
   // styled twice, or anything apply_pattern refuses.
   Mesh apply(const std::vector<SegmentStyle>& styles);
-  // Every segment's first suggestion that apply_pattern builds (segments without one are left out).
+  // The assembly for 3D printing: the styled segments' parts and the other segments' solids as one
+  // watertight, manifold surface (printable_union). Throws like apply and printable_union.
+  Mesh printable(const std::vector<SegmentStyle>& styles);
+  // Every segment's first suggestion, with the analysis's defaults.
   std::vector<SegmentStyle> automatic_styles();
 
  private:
@@ -41,10 +45,21 @@ class Stylizer {
   AnalysisOptions analysis_options_;
   std::vector<Segment> segments_;
   std::vector<std::unique_ptr<SegmentAnalysis>> analyses_;
+  // Per segment: the last pattern applied to it and its parts (a slider moved on one segment
+  // recomputes that segment only).
+  struct Parts {
+    PatternKind pattern;
+    PatternOptions options;
+    Mesh parts;
+  };
+  std::vector<std::unique_ptr<Parts>> parts_;
+  const Mesh& parts(const SegmentStyle& style);
+  // Per segment: its style, or null; throws for a segment out of range or styled twice.
+  std::vector<const SegmentStyle*> chosen_styles(const std::vector<SegmentStyle>& styles) const;
 };
 
 // The analyses of the given segments as JSON: {"segments": [{id, name, triangles, wrapped,
-// primitive, fits, pca, extent, diagonal, counts, suggestions, available}]}.
+// primitive, fits, pca, extent, diagonal, counts, suggestions}]}.
 std::string segments_json(Stylizer& stylizer, const std::vector<size_t>& segments, int indent = -1);
 
 }  // namespace formwerk::stylize
