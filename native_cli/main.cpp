@@ -130,6 +130,7 @@ Usage:
                                           fits of box, ellipsoid and cone (errors, frames), PCA, proposed
                                           primitive counts per axis, three ranked fill-pattern suggestions
       --components                        one segment per connected component
+      --lobes N                           a tree crown's leaves as N lobes, each wrapped into a segment
       --threshold T --seed S              RANSAC consensus distance (fraction of the diagonal, 0.01), seed
   formwerk stylize IN -o OUT.glb [--segment ID --pattern NAME [--param k=v]...]... [--auto]
                                           fill segments with patterns; other segments stay. Clipped to the
@@ -733,12 +734,21 @@ stylize::AnalysisOptions analysis_options(const Args& a) {
   return o;
 }
 
+// --lobes N: a tree crown's leaves as N lobes (0 = off).
+int lobes_option(const Args& a) {
+  const double x = number_option(a, "--lobes", 0);
+  if (x != std::floor(x) || x < 0 || x > 64) throw Error("--lobes must be a whole number in [0, 64]");
+  return int(x);
+}
+
 int cmd_stylize_analyze(int argc, char** argv) {
-  Args a = parse(argc, argv, 2, {"--threshold", "--seed"}, {"--json", "--components"});
-  if (a.positional.size() != 1) throw Error("usage: formwerk stylize-analyze IN [--json] [--components] [--threshold T] [--seed S]");
+  Args a = parse(argc, argv, 2, {"--threshold", "--seed", "--lobes"}, {"--json", "--components"});
+  if (a.positional.size() != 1)
+    throw Error("usage: formwerk stylize-analyze IN [--json] [--components] [--lobes N] [--threshold T] [--seed S]");
   const Mesh model = read_mesh_file(a.positional[0]);
   stylize::SegmentOptions so;
   so.connected_components = a.options.count("--components") > 0;
+  so.crown_lobes = lobes_option(a);
   progress("segments");
   stylize::Stylizer st(model, so, analysis_options(a));
   std::vector<size_t> all;
@@ -781,6 +791,7 @@ int cmd_stylize(int argc, char** argv) {
     else if (s == "--auto") automatic = true;
     else if (s == "--evaluate") evaluate = true;
     else if (s == "--components") components = true;
+    else if (s == "--lobes") common.options[s] = need(i, s);
     else if (s == "--threshold" || s == "--seed") common.options[s] = need(i, s);
     else if (s == "--segment") {
       const std::string v = need(i, s);
@@ -828,6 +839,7 @@ int cmd_stylize(int argc, char** argv) {
   const Mesh model = read_mesh_file(in);
   stylize::SegmentOptions so;
   so.connected_components = components;
+  so.crown_lobes = lobes_option(common);
   progress("segments");
   stylize::Stylizer st(model, so, analysis_options(common));
   std::vector<stylize::SegmentStyle> styles;

@@ -455,6 +455,7 @@ StylizeHandle* stylize_session(const MeshHandle& m, const std::string& options_j
     const nlohmann::json j = parse_options(options_json);
     formwerk::stylize::SegmentOptions so;
     so.connected_components = option(j, "components", false);
+    so.crown_lobes = option(j, "lobes", 0);
     formwerk::stylize::AnalysisOptions ao;
     ao.threshold = option(j, "threshold", ao.threshold);
     ao.seed = option(j, "seed", ao.seed);

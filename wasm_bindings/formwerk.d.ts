@@ -351,7 +351,8 @@ export declare class Formwerk {
   /** The grouping kept for sketches; delete() it when done. */
   gestaltSession(mesh: FormwerkMesh, options?: GroupingOptions): GestaltSession;
   /** Stylization of the mesh's segments (thesis chapter 4); delete() it when done. */
-  stylizeSession(mesh: FormwerkMesh, options?: { components?: boolean; threshold?: number; seed?: number }): StylizeSession;
+  /** lobes: a tree crown's leaves as this many wrapped lobe segments (0 = off). */
+  stylizeSession(mesh: FormwerkMesh, options?: { components?: boolean; lobes?: number; threshold?: number; seed?: number }): StylizeSession;
   /** Screen-coverage hints: one per level, finest first, decreasing in [0, 1]. */
   lodChainGLB(levels: FormwerkMesh[], screenCoverage: number[]): Uint8Array;
 }

@@ -3,6 +3,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { WorkerClient } from './worker_client.js';
+import { RENDER_STYLES, applyRenderStyle } from './render_styles.js';
 
 const $ = (id) => document.getElementById(id);
 const SUPPORTED = ['obj', 'ply', 'stl', 'off', 'gltf', 'glb'];
@@ -137,6 +138,7 @@ function showModel(result, { keepView = false, keepStyles = false } = {}) {
   clearGestalt();
   if (!keepStyles) clearStylize();
   if (model) {
+    model.renderStyle?.restore();
     scene.remove(model.mesh);
     model.mesh.geometry.dispose();
     for (const m of model.mesh.material) { m.map?.dispose(); m.dispose(); }
@@ -144,6 +146,7 @@ function showModel(result, { keepView = false, keepStyles = false } = {}) {
   }
   model = buildModel(result);
   scene.add(model.mesh);
+  showRenderStyle();
   if (!keepView) fitView();
   document.body.dataset.elements = String(result.geometry.elementNames.length);
   renderInfo();
@@ -263,7 +266,7 @@ document.querySelectorAll('.tabs button').forEach((b) => b.addEventListener('cli
 }));
 
 function downloadBytes(bytes, fileName) {
-  const types = { glb: 'model/gltf-binary', stl: 'model/stl', obj: 'model/obj', gltf: 'model/gltf+json' };
+  const types = { glb: 'model/gltf-binary', stl: 'model/stl', obj: 'model/obj', gltf: 'model/gltf+json', png: 'image/png' };
   const type = types[fileName.split('.').pop().toLowerCase()] || 'application/octet-stream';
   const url = URL.createObjectURL(new Blob([bytes], { type }));
   const a = Object.assign(document.createElement('a'), { href: url, download: fileName });
@@ -329,6 +332,7 @@ $('fit-button').addEventListener('click', fitView);
 $('wireframe-toggle').addEventListener('change', (e) => {
   wireframe = e.target.checked;
   if (model) for (const m of model.mesh.material) m.wireframe = wireframe;
+  if (model) for (const m of model.mesh.userData.shadedMaterials ?? []) m.wireframe = wireframe;
 });
 // Downloads the current model (as the worker holds it, edits included) in the given format.
 async function downloadCurrent(extension) {
@@ -784,7 +788,7 @@ $('stylize-pattern').replaceChildren(...PATTERNS.map((p) => Object.assign(docume
 
 $('stylize-run').addEventListener('click', async () => {
   try {
-    const { segments } = await client.call('stylizeAnalyze');
+    const { segments } = await client.call('stylizeAnalyze', { lobes: Math.max(0, Math.min(64, Math.round(Number($('stylize-lobes').value) || 0))) });
     stylize = { segments, styles: new Map(), selected: -1 };
     const kinds = {};
     for (const s of segments) kinds[s.primitive] = (kinds[s.primitive] || 0) + 1;
@@ -922,6 +926,27 @@ $('stylize-export-stl').addEventListener('click', async () => {
   }
 });
 
+// ---- render styles (thesis Sec. 4.6) ----------------------------------------------------------
+$('render-style').replaceChildren(...Object.entries(RENDER_STYLES).map(([value, textContent]) =>
+  Object.assign(document.createElement('option'), { value, textContent })));
+function showRenderStyle() {
+  if (!model) return;
+  model.renderStyle?.restore();
+  model.mesh.userData.shadedMaterials = model.mesh.material;
+  model.renderStyle = applyRenderStyle(model.mesh, $('render-style').value, { wireframe });
+  document.body.dataset.renderStyle = $('render-style').value;
+}
+$('render-style').addEventListener('change', showRenderStyle);
+// The view as it is on screen (the canvas keeps its drawing buffer).
+$('export-png').addEventListener('click', () => {
+  renderer.render(scene, camera);
+  renderer.domElement.toBlob(async (blob) => {
+    if (!blob) return showError('the view could not be captured');
+    const base = (model?.name || 'view').replace(/\.[^.]+$/, '');
+    downloadBytes(new Uint8Array(await blob.arrayBuffer()), `${base}-${$('render-style').value}.png`);
+  }, 'image/png');
+});
+
 // ---- LoD tab -------------------------------------------------------------------------------------
 let lods = []; // [{model, stats, f1}] per level, finest first
 
@@ -1052,7 +1077,7 @@ let forest = null;
 const LEVEL_TINTS = [0xffffff, 0xff6060, 0x60ff60, 0x6080ff, 0xffff60, 0xff60ff];
 
 function forestMaterials(m, level, tint) {
-  return m.mesh.material.map((mat) => {
+  return (m.mesh.userData.shadedMaterials ?? m.mesh.material).map((mat) => {
     const c = mat.clone();
     if (tint) c.color.multiply(new THREE.Color(LEVEL_TINTS[level % LEVEL_TINTS.length]));
     return c;

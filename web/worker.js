@@ -287,12 +287,12 @@ const ops = {
     return editMessage({ report });
   },
   // Stylization: the segments' analyses (suggestions, fits) and each triangle's segment.
-  async stylizeAnalyze(_, progress) {
+  async stylizeAnalyze({ lobes = 0 } = {}, progress) {
     const fw = await formwerkReady;
     if (!current) throw new Error('there is no model to stylize');
     progress('analysing the segments of ' + currentName);
     clearStyles();
-    styleSession = fw.stylizeSession(current);
+    styleSession = fw.stylizeSession(current, { lobes });
     const segments = styleSession.analysis();
     const triangleSegments = styleSession.triangleSegments();
     return { value: { segments, triangleSegments }, transfer: [triangleSegments.buffer] };

@@ -512,6 +512,15 @@ test('stylize-analyze and stylize: box-like facade parts get planes, clipped ins
   const printed = json('info', stl);
   assert.equal(printed.closed, true);
   assert.equal(printed.manifold, true);
+  // A tree's crown as lobes: leaves clustered, each lobe a wrapped segment.
+  const tree = join(dir, 'lobes-tree.glb');
+  assert.equal(run('sample', 'tree', '-o', tree).code, 0);
+  const lobes = json('stylize-analyze', tree, '--lobes', '3', '--json');
+  assert.deepEqual(lobes.segments.map((x) => x.name), ['trunk', 'branches', 'lobe_0', 'lobe_1', 'lobe_2']);
+  assert.ok(lobes.segments.slice(2).every((x) => x.wrapped), JSON.stringify(lobes.segments[2]));
+  const noLobes = run('stylize-analyze', tree, '--lobes', '-1');
+  assert.equal(noLobes.code, 2);
+  assert.match(noLobes.err, /--lobes/);
   // Bad requests: a clear message and exit code 2, nothing written.
   for (const [args, message] of [
     [['--segment', '99', '--pattern', 'crossed_planes'], /no segment 99/],

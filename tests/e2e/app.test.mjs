@@ -535,6 +535,42 @@ test('the Stylize tab analyses the facade, applies a suggested plane pattern to 
   assert.ok(await pixelChange(before, grown) > 0.01);
 });
 
+test('render styles (toon, hatching, outlines) change the view and the view exports as PNG', async () => {
+  await page.selectOption('#sample-select', 'toy');
+  await page.waitForFunction(() => document.body.dataset.model === 'toy', null, { timeout: 20000 });
+  await page.click('.tabs button[data-tab="stylize"]');
+  await page.waitForTimeout(400);
+  const shaded = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'render-shaded.png') });
+  const dark = async (png) => page.evaluate(async (b64) => {
+    const px = await window.decodePng(b64);
+    let n = 0;
+    for (let i = 0; i < px.length; i += 4) if (px[i] < 40 && px[i + 1] < 40 && px[i + 2] < 40) ++n;
+    return n / (px.length / 4);
+  }, png.toString('base64'));
+  const darkShaded = await dark(shaded);
+  for (const style of ['toon', 'hatching', 'outlines']) {
+    await page.selectOption('#render-style', style);
+    await page.waitForFunction((s) => document.body.dataset.renderStyle === s, style, { timeout: 5000 });
+    await page.waitForTimeout(300);
+    const shot = await page.locator('#viewport canvas').screenshot({ path: join(shots, `render-${style}.png`) });
+    assert.ok(await pixelChange(shaded, shot) > 0.01, style);
+    // Ink: silhouettes (all three) and hatching lines add near-black pixels.
+    assert.ok(await dark(shot) > darkShaded + 0.002, `${style}: ${await dark(shot)} vs ${darkShaded}`);
+  }
+  const download = page.waitForEvent('download');
+  await page.click('#export-png');
+  const file = await download;
+  assert.match(file.suggestedFilename(), /^toy-outlines\.png$/);
+  const bytes = readFileSync(await file.path());
+  assert.deepEqual([...bytes.subarray(1, 4)], [0x50, 0x4e, 0x47]);  // "PNG"
+  // The style stays for the next model and goes back to shaded.
+  await page.selectOption('#sample-select', 'vase');
+  await page.waitForFunction(() => document.body.dataset.model === 'vase', null, { timeout: 20000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.renderStyle), 'outlines');
+  await page.selectOption('#render-style', 'shaded');
+  await page.waitForFunction(() => document.body.dataset.renderStyle === 'shaded', null, { timeout: 5000 });
+});
+
 test('no script errors were logged', () => {
   assert.deepEqual(consoleErrors, []);
 });

@@ -235,3 +235,35 @@ TEST(StylizePrinting, ThinWallsAndOpenPartsAreReported) {
   bad.print_size = 0;
   EXPECT_THROW(print_report(plate, bad), Error);
 }
+
+TEST(StylizeSegments, ATreeCrownBecomesLobesOfWrappedLeaves) {
+  Mesh tree = make_sample("tree");
+  SegmentOptions o;
+  o.crown_lobes = 5;
+  const std::vector<Segment> segs = model_segments(tree, o);
+  ASSERT_EQ(segs.size(), 2u + 5u);  // trunk, branches and five lobes
+  EXPECT_EQ(segs[0].name, "trunk");
+  size_t leaf_triangles = 0;
+  const uint32_t leaves = uint32_t(std::find(tree.element_names.begin(), tree.element_names.end(), "leaves") - tree.element_names.begin());
+  for (size_t t = 0; t < tree.triangle_count(); ++t) leaf_triangles += tree.element_ids[t] == leaves && triangle_area(tree, t) > 0;
+  size_t in_lobes = 0;
+  for (size_t i = 2; i < segs.size(); ++i) {
+    EXPECT_EQ(segs[i].name, "lobe_" + std::to_string(i - 2));
+    EXPECT_TRUE(segs[i].wrapped);  // leaf quads are open: each lobe is a closed wrap around them
+    EXPECT_TRUE(validate(segs[i].solid).closed);
+    EXPECT_GT(signed_volume(segs[i].solid), 0);
+    in_lobes += segs[i].triangles.size();
+    for (uint32_t t : segs[i].triangles) EXPECT_EQ(tree.element_ids[t], leaves);
+  }
+  EXPECT_EQ(in_lobes, leaf_triangles);  // every leaf in exactly one lobe
+  // Lobes are compact: each lobe's extent well below the crown's.
+  const double crown = bounds(tree).diagonal();
+  for (size_t i = 2; i < segs.size(); ++i) EXPECT_LT(bounds(segs[i].solid).diagonal(), 0.8 * crown);
+  // A lobe analyses and takes a growth pattern.
+  const SegmentAnalysis a = analyze_segment(segs[2].solid);
+  EXPECT_FALSE(apply_pattern(segs[2].solid, a, PatternKind::random_splines, {}, "lobe").triangles.empty());
+  o.crown_lobes = -1;
+  EXPECT_THROW(model_segments(tree, o), Error);
+  o.crown_lobes = 3;
+  EXPECT_THROW(model_segments(make_box({0, 0, 0}, {1, 1, 1}), o), Error);  // no leaves
+}

@@ -45,7 +45,7 @@ async function main(): Promise<void> {
   void operator;
   lod.mesh.delete();
   mesh.delete();
-  const styling = fw.stylizeSession(mesh, { components: false });
+  const styling = fw.stylizeSession(mesh, { components: false, lobes: 0 });
   const first: SegmentAnalysis = styling.analysis([0])[0];
   const styled = styling.apply([{ segment: 0, pattern: first.suggestions[0], count: 4 }]);
   styled.delete();

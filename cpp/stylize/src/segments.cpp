@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/random.h"
 #include "formwerk/core/repair.h"
 #include "surface_mesh.h"
 
@@ -95,13 +97,102 @@ Segment make_segment(const Mesh& model, const std::vector<uint32_t>& triangles, 
   return s;
 }
 
+namespace {
+
+bool leaf_like(std::string name) {
+  for (char& ch : name) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  for (const char* w : {"leaf", "leaves", "foliage", "needle", "crown"})
+    if (name.find(w) != std::string::npos) return true;
+  return false;
+}
+
+// The leaves (whole leaves: connected components) clustered into k lobes by k-means on their
+// centres (k-means++ seeding from the project's generator, then Lloyd steps).
+std::vector<std::vector<uint32_t>> crown_lobes(const Mesh& model, const std::vector<uint32_t>& leaf_triangles, int k, uint64_t seed) {
+  const std::vector<std::vector<uint32_t>> leaves = connected_components(model, leaf_triangles);
+  if (leaves.size() < size_t(k)) throw Error("the crown has " + std::to_string(leaves.size()) + " leaves, fewer than " + std::to_string(k) + " lobes");
+  std::vector<std::array<double, 3>> centre(leaves.size());
+  for (size_t i = 0; i < leaves.size(); ++i) {
+    const Bounds b = bounds(model, leaves[i]);
+    centre[i] = b.center();
+  }
+  auto d2 = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
+  };
+  Random rng(seed);
+  std::vector<std::array<double, 3>> means{centre[rng.below(centre.size())]};
+  std::vector<double> nearest(centre.size(), 1e300);
+  while (means.size() < size_t(k)) {
+    double total = 0;
+    for (size_t i = 0; i < centre.size(); ++i) total += (nearest[i] = std::min(nearest[i], d2(centre[i], means.back())));
+    double pick = rng.uniform() * total;
+    size_t chosen = 0;
+    for (; chosen + 1 < centre.size() && pick > nearest[chosen]; ++chosen) pick -= nearest[chosen];
+    means.push_back(centre[chosen]);
+  }
+  std::vector<size_t> label(centre.size(), 0);
+  for (int step = 0; step < 30; ++step) {
+    bool moved = false;
+    for (size_t i = 0; i < centre.size(); ++i) {
+      size_t best = 0;
+      for (size_t m = 1; m < means.size(); ++m)
+        if (d2(centre[i], means[m]) < d2(centre[i], means[best])) best = m;
+      moved |= best != label[i];
+      label[i] = best;
+    }
+    std::vector<std::array<double, 4>> sum(means.size(), {0, 0, 0, 0});
+    for (size_t i = 0; i < centre.size(); ++i)
+      for (int c = 0; c < 3; ++c) sum[label[i]][size_t(c)] += centre[i][size_t(c)], sum[label[i]][3] += c == 0;
+    for (size_t m = 0; m < means.size(); ++m)
+      if (sum[m][3] > 0) means[m] = {sum[m][0] / sum[m][3], sum[m][1] / sum[m][3], sum[m][2] / sum[m][3]};
+    if (!moved && step > 0) break;
+  }
+  std::vector<std::vector<uint32_t>> lobes(means.size());
+  for (size_t i = 0; i < leaves.size(); ++i) lobes[label[i]].insert(lobes[label[i]].end(), leaves[i].begin(), leaves[i].end());
+  lobes.erase(std::remove_if(lobes.begin(), lobes.end(), [](const std::vector<uint32_t>& l) { return l.empty(); }), lobes.end());
+  return lobes;
+}
+
+}  // namespace
+
 std::vector<Segment> model_segments(const Mesh& model, const SegmentOptions& o) {
   check_consistent(model);
   if (model.triangles.empty()) throw Error("the model is empty");
+  if (o.crown_lobes < 0 || o.crown_lobes > 64) throw Error("crown lobes must be between 0 (off) and 64");
   TriangleGroups g = element_or_component_groups(model, o.connected_components);
   if (g.triangles.empty()) throw Error("the model has no triangle with area");
-  const std::vector<std::vector<uint32_t>>& groups = g.triangles;
-  const std::vector<std::string>& names = g.names;
+  std::vector<std::vector<uint32_t>> groups = g.triangles;
+  std::vector<std::string> names = g.names;
+  if (o.crown_lobes > 0) {
+    // The leaves out of their groups, then back as lobes.
+    std::vector<uint32_t> leaves;
+    std::vector<std::vector<uint32_t>> kept_groups;
+    std::vector<std::string> kept_names;
+    const bool named = std::any_of(names.begin(), names.end(), leaf_like);
+    const double small = 0.05 * bounds(model).diagonal();
+    for (size_t i = 0; i < groups.size(); ++i) {
+      if (named && leaf_like(names[i])) {
+        leaves.insert(leaves.end(), groups[i].begin(), groups[i].end());
+        continue;
+      }
+      if (!named) {
+        std::vector<uint32_t> rest;
+        for (const auto& c : connected_components(model, groups[i])) {
+          std::vector<uint32_t>& into = bounds(model, c).diagonal() < small ? leaves : rest;
+          into.insert(into.end(), c.begin(), c.end());
+        }
+        if (rest.empty()) continue;
+        groups[i] = rest;
+      }
+      kept_groups.push_back(groups[i]);
+      kept_names.push_back(names[i]);
+    }
+    if (leaves.empty()) throw Error("crown lobes need leaves (elements named like leaves, or small separate parts)");
+    const auto lobes = crown_lobes(model, leaves, o.crown_lobes, o.seed);
+    groups = std::move(kept_groups);
+    names = std::move(kept_names);
+    for (size_t l = 0; l < lobes.size(); ++l) groups.push_back(lobes[l]), names.push_back("lobe_" + std::to_string(l));
+  }
   std::vector<Segment> out;
   for (size_t i = 0; i < groups.size(); ++i) {
     out.push_back(make_segment(model, groups[i], names[i], o));

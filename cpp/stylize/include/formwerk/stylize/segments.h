@@ -15,11 +15,17 @@ struct SegmentOptions {
   // are replaced by their alpha wrap (CGAL Alpha_wrap_3): a closed, manifold surface around them.
   double wrap_alpha = 0.02;   // the wrap's ball radius, fraction of the segment's bounding-box diagonal
   double wrap_offset = 0.002; // the wrap's distance from the input, fraction of the diagonal
+  // Tree crowns (Sec. 4.6, Fig. 4.13): the leaves clustered into this many lobes (k-means on the
+  // leaves' centres, seeded), each lobe one segment, wrapped into a closed blob; 0 = off. Leaves:
+  // the elements named like leaves (leaf, leaves, foliage, needle, crown), else the connected
+  // components smaller than 5% of the model's bounding-box diagonal.
+  int crown_lobes = 0;
+  uint64_t seed = 1;  // for the lobes' clustering
 };
 
 struct Segment {
   uint32_t id = 0;                  // index in the model's segment list
-  std::string name;                 // the element's name, or "component_N" / "selection"
+  std::string name;                 // the element's name, or "component_N" / "selection" / "lobe_N"
   std::vector<uint32_t> triangles;  // into the model (triangles with area)
   Mesh solid;                       // closed, manifold, outward-oriented: the triangles welded, or
                                     // their alpha wrap; one element named like the segment
@@ -27,7 +33,9 @@ struct Segment {
 };
 
 // One segment per element of the model when it has several (else per connected component, or
-// always with connected_components). Throws formwerk::Error for an empty model or absurd options.
+// always with connected_components); with crown_lobes, the leaves' lobes instead of the leaves.
+// Throws formwerk::Error for an empty model, absurd options, or lobes asked of a model without
+// leaves.
 std::vector<Segment> model_segments(const Mesh& model, const SegmentOptions& options = {});
 
 // A segment of the given triangles (a user's selection of several elements as one segment).
