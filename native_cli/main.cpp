@@ -9,6 +9,7 @@
 #include <cstring>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -31,6 +32,7 @@
 #include "formwerk/stylize/analysis.h"
 #include "formwerk/stylize/evaluation.h"
 #include "formwerk/stylize/patterns.h"
+#include "formwerk/stylize/repetition.h"
 #include "formwerk/stylize/segments.h"
 #include "formwerk/stylize/stylizer.h"
 #include "formwerk/gestalt/sketch.h"
@@ -151,6 +153,14 @@ Usage:
       --printer-resolution MM             the thinnest wall the printer makes (default 0.4)
       --evaluate                          per styled segment: the pattern's time, silhouette F1 against the
                                           segment (24 views, 256^2), the largest distance outside it
+      --align "x,y,z;x,y,z;..."           (per --segment, repeatable) a stroke along a sharp edge of the
+                                          model: the plane pattern's next family follows the repetition it
+                                          marks (floors, window columns: its axis, origin and spacing)
+  formwerk stylize-features IN [--stroke "x,y,z;x,y,z;..."]...
+                                          semantic features (thesis Sec. 4.4.2): sharp edges (normals over
+                                          80 degrees apart) chained into straight paths, and per stroke the
+                                          regularly spaced copies of the sharp path it follows, as JSON
+      --sharp-angle DEG --min-copies N    the sharp-edge angle (80), the copies a repetition needs (3)
   formwerk --help | --version
 
 Readers: .obj .ply .stl .off .gltf .glb   Writers: .glb .gltf .obj .stl
@@ -741,6 +751,72 @@ int lobes_option(const Args& a) {
   return int(x);
 }
 
+// A stroke on the surface: "x,y,z;x,y,z;..." (mesh units, in drawing order).
+std::vector<std::array<double, 3>> parse_stroke(const std::string& text) {
+  std::vector<std::array<double, 3>> out;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = std::min(text.find(';', start), text.size());
+    const std::string point = text.substr(start, end - start);
+    std::array<double, 3> p{};
+    const char* c = point.c_str();
+    for (int k = 0; k < 3; ++k) {
+      char* next = nullptr;
+      p[size_t(k)] = std::strtod(c, &next);
+      if (next == c || !std::isfinite(p[size_t(k)]) || (k < 2 && *next != ',') || (k == 2 && *next != '\0'))
+        throw Error("a stroke is points 'x,y,z;x,y,z;...', got '" + point + "'");
+      c = next + (k < 2);
+    }
+    out.push_back(p);
+    start = end + 1;
+  }
+  if (out.size() < 2) throw Error("a stroke needs at least two points 'x,y,z;x,y,z'");
+  return out;
+}
+
+// formwerk stylize-features IN [--stroke S]...: sharp edges and the repetitions strokes mark.
+int cmd_stylize_features(int argc, char** argv) {
+  std::string in;
+  std::vector<std::string> strokes;
+  stylize::RepetitionOptions ro;
+  for (int i = 2; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw Error("option " + s + " needs a value");
+      return argv[++i];
+    };
+    auto number = [&]() {
+      const std::string v = value();
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !std::isfinite(x)) throw Error(s + " needs a number, got '" + v + "'");
+      return x;
+    };
+    if (s == "--stroke") strokes.push_back(value());
+    else if (s == "--sharp-angle") ro.sharp.angle = number();
+    else if (s == "--min-copies") {
+      const double x = number();
+      if (x != std::floor(x) || x < 2 || x > 1000) throw Error("--min-copies must be a whole number in [2, 1000]");
+      ro.min_copies = int(x);
+    } else if (!s.empty() && s[0] == '-') throw Error("unknown option '" + s + "' (see formwerk --help)");
+    else if (in.empty()) in = s;
+    else throw Error("formwerk stylize-features takes one input file");
+  }
+  if (in.empty()) throw Error("usage: formwerk stylize-features IN [--stroke x,y,z;x,y,z;...]... [--sharp-angle DEG] [--min-copies N]");
+  std::vector<std::vector<std::array<double, 3>>> parsed;
+  for (const std::string& st : strokes) parsed.push_back(parse_stroke(st));
+  const Mesh model = read_mesh_file(in);
+  progress("sharp edges");
+  const stylize::SharpEdges sharp = stylize::sharp_edges(model, ro.sharp);
+  nlohmann::ordered_json j = {{"sharp_edges", sharp.edges.size()}, {"paths", sharp.paths.size()}};
+  j["repetitions"] = nlohmann::ordered_json::array();
+  for (const auto& st : parsed)
+    j["repetitions"].push_back(nlohmann::ordered_json::parse(
+        stylize::repetition_json(stylize::detect_repetition(model, sharp, st, ro), sharp)));
+  std::printf("%s\n", j.dump().c_str());
+  return 0;
+}
+
 int cmd_stylize_analyze(int argc, char** argv) {
   Args a = parse(argc, argv, 2, {"--threshold", "--seed", "--lobes"}, {"--json", "--components"});
   if (a.positional.size() != 1)
@@ -765,6 +841,7 @@ int cmd_stylize(int argc, char** argv) {
     long segment = -1;
     std::string pattern;
     stylize::PatternOptions options;
+    std::vector<std::string> align;  // strokes whose repetitions the plane families follow
   };
   std::vector<Request> requests;
   std::string in, out, stl;
@@ -798,10 +875,13 @@ int cmd_stylize(int argc, char** argv) {
       char* end = nullptr;
       const long id = std::strtol(v.c_str(), &end, 10);
       if (v.empty() || *end != '\0' || id < 0) throw Error("--segment needs a segment id (stylize-analyze lists them), got '" + v + "'");
-      requests.push_back({id, "", {}});
+      requests.push_back({id, "", {}, {}});
     } else if (s == "--pattern") {
       if (requests.empty()) throw Error("--pattern belongs to a --segment ID before it");
       requests.back().pattern = need(i, s);
+    } else if (s == "--align") {
+      if (requests.empty()) throw Error("--align belongs to a --segment ID before it");
+      requests.back().align.push_back(need(i, s));
     } else if (s == "--param") {
       if (requests.empty()) throw Error("--param belongs to a --segment ID before it");
       const std::string kv = need(i, s);
@@ -836,7 +916,23 @@ int cmd_stylize(int argc, char** argv) {
     throw Error("usage: formwerk stylize IN -o OUT.glb [--segment ID --pattern NAME [--param k=v]...]... [--auto]");
   for (const Request& r : requests)
     if (r.pattern.empty()) throw Error("--segment " + std::to_string(r.segment) + " needs a --pattern NAME");
+  std::vector<std::vector<std::vector<std::array<double, 3>>>> align_strokes;
+  for (const Request& r : requests) {
+    align_strokes.emplace_back();
+    for (const std::string& st : r.align) align_strokes.back().push_back(parse_stroke(st));
+  }
   const Mesh model = read_mesh_file(in);
+  // Plane families aligned to the repetitions the strokes mark (Sec. 4.4.2).
+  std::unique_ptr<stylize::SharpEdges> sharp;
+  for (size_t q = 0; q < requests.size(); ++q)
+    for (const auto& st : align_strokes[q]) {
+      if (!sharp) {
+        progress("sharp edges");
+        sharp = std::make_unique<stylize::SharpEdges>(stylize::sharp_edges(model));
+      }
+      const stylize::Repetition rep = stylize::detect_repetition(model, *sharp, st);
+      requests[q].options.families.push_back({rep.axis, rep.origin, rep.spacing});
+    }
   stylize::SegmentOptions so;
   so.connected_components = components;
   so.crown_lobes = lobes_option(common);
@@ -957,6 +1053,7 @@ int main(int argc, char** argv) {
     if (cmd == "abstract") return cmd_abstract(argc, argv);
     if (cmd == "stylize-analyze") return cmd_stylize_analyze(argc, argv);
     if (cmd == "stylize") return cmd_stylize(argc, argv);
+    if (cmd == "stylize-features") return cmd_stylize_features(argc, argv);
     throw Error("unknown command '" + cmd + "' (see formwerk --help)");
   } catch (const Error& e) {
     std::cerr << "formwerk: " << e.what() << std::endl;

@@ -10,7 +10,8 @@ target_link_libraries(lod_tests PRIVATE lod formwerk_warnings GTest::gtest GTest
 add_executable(gestalt_tests gestalt/label_costs_test.cpp gestalt/elements_test.cpp gestalt/grouping_test.cpp gestalt/scenes_test.cpp gestalt/operators_test.cpp gestalt/sketch_test.cpp gestalt/abstraction_test.cpp gestalt/transfer_test.cpp)
 target_include_directories(gestalt_tests PRIVATE .)
 target_link_libraries(gestalt_tests PRIVATE gestalt formwerk_warnings GTest::gtest GTest::gtest_main)
-add_executable(stylize_tests stylize/analysis_test.cpp stylize/patterns_test.cpp stylize/growth_patterns_test.cpp)
+add_executable(stylize_tests stylize/analysis_test.cpp stylize/patterns_test.cpp stylize/growth_patterns_test.cpp
+  stylize/repetition_test.cpp)
 target_include_directories(stylize_tests PRIVATE .)
 target_link_libraries(stylize_tests PRIVATE stylize formwerk_warnings GTest::gtest GTest::gtest_main)
 

@@ -512,6 +512,23 @@ test('stylize-analyze and stylize: box-like facade parts get planes, clipped ins
   const printed = json('info', stl);
   assert.equal(printed.closed, true);
   assert.equal(printed.manifold, true);
+  // Semantic features (Sec. 4.4.2): two strokes along window edges find the window rows (floors, 1 m
+  // apart) and columns (0.95 m apart); --align puts the wall's crossed planes on them.
+  const rowStroke = '0.37,0.45,0.62;0.6,0.452,0.62;0.88,0.45,0.62';
+  const colStroke = '0.35,0.5,0.62;0.351,0.8,0.62;0.35,1.05,0.62';
+  const feat = json('stylize-features', facade, '--stroke', rowStroke, '--stroke', colStroke);
+  assert.ok(feat.sharp_edges > 0 && feat.paths > 0);
+  const [rows, cols] = feat.repetitions;
+  assert.ok(Math.abs(rows.spacing - 1) < 1e-3 && rows.count === 4 && Math.abs(rows.axis[1]) > 0.999, JSON.stringify(rows.positions));
+  assert.ok(Math.abs(cols.spacing - 0.95) < 1e-3 && cols.count === 6, JSON.stringify(cols.positions));
+  assert.ok(rows.edges.length >= 8 && rows.edges[0].length === 6);
+  const aligned = json('stylize', facade, '-o', join(dir, 'stylized-aligned.glb'), '--segment', `${wall.id}`, '--pattern', 'crossed_planes',
+    '--align', rowStroke, '--align', colStroke, '--param', 'thickness=0.01');
+  assert.equal(aligned.segments.find((x) => x.id === wall.id).parts, 5 + 6);  // 0.45 .. 4.45 m, 0.35 .. 5.1 m
+  const lost = run('stylize-features', facade, '--stroke', '3,2.2,0.5;3.2,2.2,0.5');
+  assert.equal(lost.code, 2);
+  assert.match(lost.err, /no sharp edge follows the stroke/);
+  assert.match(run('stylize-features', facade, '--stroke', '1,2').err, /x,y,z/);
   // A tree's crown as lobes: leaves clustered, each lobe a wrapped segment.
   const tree = join(dir, 'lobes-tree.glb');
   assert.equal(run('sample', 'tree', '-o', tree).code, 0);

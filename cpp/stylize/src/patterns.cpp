@@ -74,6 +74,17 @@ std::vector<double> spread(double lo, double hi, int count, double spacing) {
   return out;
 }
 
+// An aligned family's slab centres over [lo, hi] (the extent along its normal), slabs of
+// thickness t that reach into it.
+std::vector<double> lattice(const PlaneFamily& f, double lo, double hi, double t) {
+  const double origin = f.origin;
+  if (!(f.spacing > 0)) return {origin};
+  if ((hi - lo) / f.spacing > 256) throw Error("the aligned family's spacing gives more than 256 slabs");
+  std::vector<double> out;
+  for (double k = std::ceil((lo - t / 2 - origin) / f.spacing); origin + k * f.spacing < hi + t / 2; k += 1) out.push_back(origin + k * f.spacing);
+  return out;
+}
+
 }  // namespace
 
 const char* pattern_name(PatternKind k) {
@@ -134,6 +145,37 @@ Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind
     for (double& x : *e) x /= l;
   }
 
+  const bool plane_kind = kind == PatternKind::parallel_planes || kind == PatternKind::crossed_planes || kind == PatternKind::orthogonal_planes;
+  if (plane_kind && !o.families.empty()) {
+    // Aligned families first; the rest from the analysis's axes, the most orthogonal first,
+    // made orthogonal to those before them (Gram-Schmidt).
+    std::vector<V3> chosen;
+    for (const PlaneFamily& f : o.families) {
+      if (chosen.size() == 3) break;
+      if (!std::isfinite(f.origin) || !(f.spacing >= 0) || !std::isfinite(f.spacing))
+        throw Error("an aligned plane family needs a finite origin and a spacing >= 0");
+      V3 n = unit(f.normal);
+      if (!(norm(n) > 0.5)) throw Error("an aligned plane family's normal must be a non-zero vector");
+      for (const V3& prev : chosen)
+        if (std::fabs(dot(prev, n)) > 0.98) throw Error("two aligned plane families are (nearly) parallel");
+      chosen.push_back(n);
+    }
+    std::vector<V3> rest{e0, e1, e2};
+    while (chosen.size() < 3) {
+      size_t pick = 0;
+      double least = 1e300;
+      for (size_t i = 0; i < rest.size(); ++i) {
+        double along = 0;
+        for (const V3& prev : chosen) along += std::fabs(dot(rest[i], prev));
+        if (along < least) least = along, pick = i;
+      }
+      V3 v = rest[pick];
+      rest.erase(rest.begin() + long(pick));
+      for (const V3& prev : chosen) v = sub(v, mul(prev, dot(v, prev)));
+      chosen.push_back(unit(v));
+    }
+    e0 = chosen[0], e1 = chosen[1], e2 = chosen[2];
+  }
   std::vector<std::pair<V3, int>> families;  // normal, axis index (for the proposed count)
   families.push_back({e0, 0});
   if (kind != PatternKind::parallel_planes) families.push_back({e1, 1});
@@ -230,7 +272,8 @@ Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind
   }
   if (kind == PatternKind::tubes || kind == PatternKind::spheres) families.clear();
   for (const auto& [n, axis] : families)
-    for (double d : spread(lo[size_t(axis)], hi[size_t(axis)], count_along(axis), o.spacing)) {
+    for (double d : size_t(axis) < o.families.size() ? lattice(o.families[size_t(axis)], lo[size_t(axis)], hi[size_t(axis)], t)
+                                                      : spread(lo[size_t(axis)], hi[size_t(axis)], count_along(axis), o.spacing)) {
       SM piece = slab(sm, n, d - t / 2, d + t / 2);
       if (piece.number_of_faces() == 0) continue;
       append_surface_mesh(out, piece, prefix + std::to_string(part++));

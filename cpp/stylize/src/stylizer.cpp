@@ -1,5 +1,7 @@
 #include "formwerk/stylize/stylizer.h"
 
+#include <algorithm>
+
 #include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -20,7 +22,10 @@ const Mesh& Stylizer::parts(const SegmentStyle& st) {
   auto same = [&](const PatternOptions& b) {
     return a.count == b.count && a.spacing == b.spacing && a.thickness == b.thickness && a.orientation == b.orientation &&
            a.seed == b.seed && a.band == b.band && a.growth_step == b.growth_step && a.influence_radius == b.influence_radius &&
-           a.kill_distance == b.kill_distance;
+           a.kill_distance == b.kill_distance && a.families.size() == b.families.size() &&
+           std::equal(a.families.begin(), a.families.end(), b.families.begin(), [](const PlaneFamily& x, const PlaneFamily& y) {
+             return x.normal == y.normal && x.origin == y.origin && x.spacing == y.spacing;
+           });
   };
   if (!cached || cached->pattern != st.pattern || !same(cached->options)) {
     const Segment& s = segments_[st.segment];

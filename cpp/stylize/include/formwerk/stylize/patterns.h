@@ -4,6 +4,7 @@
 // primitives with the solid), rings (bands cut from a shell); and growth patterns built inside the
 // volume from its distance field (spirals, random splines, space colonization, Voronoi struts).
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,6 +35,13 @@ PatternKind pattern_from_name(const std::string& name);
 // distance field (Sec. 4.5.1-4.5.2) rather than clipped.
 bool is_growth_pattern(PatternKind kind);
 
+// A plane family aligned to a semantic feature (Sec. 4.4.2; a Repetition's axis, origin and spacing).
+struct PlaneFamily {
+  std::array<double, 3> normal{0, 1, 0};  // the slabs lie across it (normalised on use)
+  double origin = 0;                      // normal . x of one slab's middle, mesh units
+  double spacing = 0;                     // between slabs, mesh units; 0 = the one slab at origin
+};
+
 struct PatternOptions {
   // Primitives per family; 0 = the analysis's proposal for that axis. For the growth patterns:
   // random_splines: strands (0 = the proposal along the main axis, at least 3); spirals: turns
@@ -57,6 +65,11 @@ struct PatternOptions {
   double growth_step = 0.015;     // length of a new branch node
   double influence_radius = 0.2;  // attractors farther from every node do not pull
   double kill_distance = 0.03;    // attractors this close to a node are reached and removed
+  // Plane patterns only: families aligned to repetitions the user stroked (floors, window
+  // columns). The i-th replaces the pattern's i-th family (its axis, count and spacing): slabs at
+  // origin + k spacing over the segment's extent. Families the pattern has beyond these follow
+  // the analysis's axes, made orthogonal to the aligned ones. Extra families are ignored.
+  std::vector<PlaneFamily> families;
 };
 
 // The pattern's parts inside the segment: closed meshes (one element each, named
