@@ -133,6 +133,8 @@ Usage:
                                           primitive counts per axis, three ranked fill-pattern suggestions
       --components                        one segment per connected component
       --lobes N                           a tree crown's leaves as N lobes, each wrapped into a segment
+      --sdf K                             automatic segmentation: each element split into parts of similar
+                                          shape diameter (CGAL SDF, K levels, graph cut), holes filled
       --threshold T --seed S              RANSAC consensus distance (fraction of the diagonal, 0.01), seed
   formwerk stylize IN -o OUT.glb [--segment ID --pattern NAME [--param k=v]...]... [--auto]
                                           fill segments with patterns; other segments stay. Clipped to the
@@ -817,14 +819,22 @@ int cmd_stylize_features(int argc, char** argv) {
   return 0;
 }
 
+// --sdf K: each element split by CGAL's SDF segmentation into K levels (0 = off).
+int sdf_option(const Args& a) {
+  const double x = number_option(a, "--sdf", 0);
+  if (x != std::floor(x) || x < 0 || x > 16) throw Error("--sdf must be a whole number in [0, 16]");
+  return int(x);
+}
+
 int cmd_stylize_analyze(int argc, char** argv) {
-  Args a = parse(argc, argv, 2, {"--threshold", "--seed", "--lobes"}, {"--json", "--components"});
+  Args a = parse(argc, argv, 2, {"--threshold", "--seed", "--lobes", "--sdf"}, {"--json", "--components"});
   if (a.positional.size() != 1)
-    throw Error("usage: formwerk stylize-analyze IN [--json] [--components] [--lobes N] [--threshold T] [--seed S]");
+    throw Error("usage: formwerk stylize-analyze IN [--json] [--components] [--lobes N] [--sdf K] [--threshold T] [--seed S]");
   const Mesh model = read_mesh_file(a.positional[0]);
   stylize::SegmentOptions so;
   so.connected_components = a.options.count("--components") > 0;
   so.crown_lobes = lobes_option(a);
+  so.sdf_clusters = sdf_option(a);
   progress("segments");
   stylize::Stylizer st(model, so, analysis_options(a));
   std::vector<size_t> all;
@@ -868,7 +878,7 @@ int cmd_stylize(int argc, char** argv) {
     else if (s == "--auto") automatic = true;
     else if (s == "--evaluate") evaluate = true;
     else if (s == "--components") components = true;
-    else if (s == "--lobes") common.options[s] = need(i, s);
+    else if (s == "--lobes" || s == "--sdf") common.options[s] = need(i, s);
     else if (s == "--threshold" || s == "--seed") common.options[s] = need(i, s);
     else if (s == "--segment") {
       const std::string v = need(i, s);
@@ -936,6 +946,7 @@ int cmd_stylize(int argc, char** argv) {
   stylize::SegmentOptions so;
   so.connected_components = components;
   so.crown_lobes = lobes_option(common);
+  so.sdf_clusters = sdf_option(common);
   progress("segments");
   stylize::Stylizer st(model, so, analysis_options(common));
   std::vector<stylize::SegmentStyle> styles;

@@ -18,6 +18,7 @@
 #include "formwerk/gestalt/sketch.h"
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
+#include "formwerk/stylize/repetition.h"
 #include "formwerk/stylize/stylizer.h"
 
 #include <nlohmann/json.hpp>
@@ -418,6 +419,29 @@ class StylizeHandle {
     });
   }
   std::string print_report() const { return report_; }
+  // The repetition a stroke on the model marks (Sec. 4.4.2): stroke_json [[x,y,z], ...]; options
+  // {sharpAngle?, minCopies?}. The sharp edges are found once per angle.
+  std::string repetition(const std::string& stroke_json, const std::string& options_json) {
+    return guarded([&] {
+      const nlohmann::json j = parse_options(options_json);
+      formwerk::stylize::RepetitionOptions ro;
+      ro.sharp.angle = option(j, "sharpAngle", ro.sharp.angle);
+      ro.min_copies = option(j, "minCopies", ro.min_copies);
+      const nlohmann::json s = nlohmann::json::parse(stroke_json, nullptr, false);
+      if (s.is_discarded() || !s.is_array()) throw formwerk::Error("a stroke must be a JSON array of [x, y, z] points");
+      std::vector<std::array<double, 3>> stroke;
+      for (const auto& p : s) {
+        if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
+          throw formwerk::Error("a stroke's points must be [x, y, z] numbers");
+        stroke.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+      }
+      if (!sharp_ || sharp_angle_ != ro.sharp.angle) {
+        sharp_ = std::make_unique<formwerk::stylize::SharpEdges>(formwerk::stylize::sharp_edges(stylizer_.model(), ro.sharp));
+        sharp_angle_ = ro.sharp.angle;
+      }
+      return formwerk::stylize::repetition_json(formwerk::stylize::detect_repetition(stylizer_.model(), *sharp_, stroke, ro), *sharp_);
+    });
+  }
 
   std::vector<formwerk::stylize::SegmentStyle> styles(const std::string& styles_json) {
     std::vector<formwerk::stylize::SegmentStyle> out;
@@ -439,6 +463,18 @@ class StylizeHandle {
       o.growth_step = option(x, "growth_step", o.growth_step);
       o.influence_radius = option(x, "influence_radius", o.influence_radius);
       o.kill_distance = option(x, "kill_distance", o.kill_distance);
+      if (x.contains("families")) {
+        if (!x["families"].is_array()) throw formwerk::Error("a style's families must be an array of {normal, origin, spacing}");
+        for (const auto& f : x["families"]) {
+          if (!f.is_object() || !f.contains("normal") || !f["normal"].is_array() || f["normal"].size() != 3)
+            throw formwerk::Error("an aligned plane family needs a normal [x, y, z]");
+          formwerk::stylize::PlaneFamily pf;
+          for (size_t k = 0; k < 3; ++k) pf.normal[k] = f["normal"][k].get<double>();
+          pf.origin = option(f, "origin", 0.0);
+          pf.spacing = option(f, "spacing", 0.0);
+          o.families.push_back(pf);
+        }
+      }
       out.push_back(st);
     }
     return out;
@@ -448,6 +484,8 @@ class StylizeHandle {
   formwerk::stylize::Stylizer stylizer_;
   std::vector<int32_t> scratch_;
   std::string report_;
+  std::unique_ptr<formwerk::stylize::SharpEdges> sharp_;
+  double sharp_angle_ = 0;
 };
 
 StylizeHandle* stylize_session(const MeshHandle& m, const std::string& options_json) {
@@ -456,6 +494,8 @@ StylizeHandle* stylize_session(const MeshHandle& m, const std::string& options_j
     formwerk::stylize::SegmentOptions so;
     so.connected_components = option(j, "components", false);
     so.crown_lobes = option(j, "lobes", 0);
+    so.sdf_clusters = option(j, "sdfClusters", 0);
+    so.sdf_smoothing = option(j, "sdfSmoothing", so.sdf_smoothing);
     formwerk::stylize::AnalysisOptions ao;
     ao.threshold = option(j, "threshold", ao.threshold);
     ao.seed = option(j, "seed", ao.seed);
@@ -552,6 +592,7 @@ EMSCRIPTEN_BINDINGS(formwerk) {
       .function("triangleSegments", &StylizeHandle::triangle_segments)
       .function("apply", &StylizeHandle::apply, allow_raw_pointers())
       .function("printable", &StylizeHandle::printable, allow_raw_pointers())
-      .function("printReport", &StylizeHandle::print_report);
+      .function("printReport", &StylizeHandle::print_report)
+      .function("repetition", &StylizeHandle::repetition);
   function("stylizeSession", &stylize_session, allow_raw_pointers());
 }

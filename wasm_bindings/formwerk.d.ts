@@ -285,6 +285,21 @@ export interface SegmentStyle {
   growth_step?: number;
   influence_radius?: number;
   kill_distance?: number;
+  /** Plane patterns: families aligned to stroked repetitions (a Repetition's axis as normal, origin, spacing), replacing the first families. */
+  families?: { normal: [number, number, number]; origin: number; spacing: number }[];
+}
+
+/** A repetition of the sharp edge path a stroke follows (thesis Sec. 4.4.2). Mesh units. */
+export interface Repetition {
+  direction: [number, number, number];
+  normal: [number, number, number];
+  axis: [number, number, number];
+  spacing: number;
+  origin: number;
+  positions: number[];
+  count: number;
+  /** The copies' sharp edges, [x0, y0, z0, x1, y1, z1] each. */
+  edges: number[][];
 }
 
 export interface PrintReport {
@@ -313,6 +328,8 @@ export declare class StylizeSession {
   apply(styles: 'auto' | SegmentStyle[]): FormwerkMesh;
   /** Throws Error for parts that cannot be united (open, self-intersecting). The mesh must be deleted. */
   printable(styles: 'auto' | SegmentStyle[], options?: { printSize?: number; resolution?: number }): { mesh: FormwerkMesh; report: PrintReport };
+  /** Throws Error for a stroke along no sharp edge, or one without regularly spaced copies. */
+  repetition(stroke: [number, number, number][], options?: { sharpAngle?: number; minCopies?: number }): Repetition;
   delete(): void;
 }
 
@@ -352,7 +369,8 @@ export declare class Formwerk {
   gestaltSession(mesh: FormwerkMesh, options?: GroupingOptions): GestaltSession;
   /** Stylization of the mesh's segments (thesis chapter 4); delete() it when done. */
   /** lobes: a tree crown's leaves as this many wrapped lobe segments (0 = off). */
-  stylizeSession(mesh: FormwerkMesh, options?: { components?: boolean; lobes?: number; threshold?: number; seed?: number }): StylizeSession;
+  /** sdfClusters: automatic segmentation, each element split into parts by shape diameter (0 = off, up to 16). */
+  stylizeSession(mesh: FormwerkMesh, options?: { components?: boolean; lobes?: number; sdfClusters?: number; sdfSmoothing?: number; threshold?: number; seed?: number }): StylizeSession;
   /** Screen-coverage hints: one per level, finest first, decreasing in [0, 1]. */
   lodChainGLB(levels: FormwerkMesh[], screenCoverage: number[]): Uint8Array;
 }

@@ -177,7 +177,7 @@ export class StylizeSession {
   /**
    * The model with the styled segments replaced by their fill patterns and the others kept; the
    * caller deletes the mesh. 'auto' styles every segment with its first suggestion.
-   * @param {'auto' | {segment: number, pattern: string, count?: number, spacing?: number, thickness?: number, orientation?: number, seed?: number, band?: number, growth_step?: number, influence_radius?: number, kill_distance?: number}[]} styles
+   * @param {'auto' | {segment: number, pattern: string, count?: number, spacing?: number, thickness?: number, orientation?: number, seed?: number, band?: number, growth_step?: number, influence_radius?: number, kill_distance?: number, families?: {normal: number[], origin: number, spacing: number}[]}[]} styles
    */
   apply(styles) { return new FormwerkMesh(this._handle().apply(JSON.stringify(styles))); }
   /**
@@ -189,6 +189,14 @@ export class StylizeSession {
     const mesh = new FormwerkMesh(this._handle().printable(JSON.stringify(styles), JSON.stringify(options)));
     return { mesh, report: JSON.parse(this._handle().printReport()) };
   }
+  /**
+   * The repetition a stroke on the surface marks (thesis Sec. 4.4.2): the regularly spaced copies
+   * of the sharp edge path it follows. Its axis, origin and spacing align a plane family
+   * (a style's `families`).
+   * @param {number[][]} stroke points [x, y, z] on the surface, in drawing order
+   * @param {{sharpAngle?: number, minCopies?: number}} options
+   */
+  repetition(stroke, options = {}) { return JSON.parse(this._handle().repetition(JSON.stringify(stroke), JSON.stringify(options))); }
   delete() {
     if (this._h) {
       this._h.delete();

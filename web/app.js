@@ -316,6 +316,7 @@ async function loadSample(name) {
     currentSource = { kind: 'sample', name };
     resetSketchState();
     showModel(result);
+    $('stylize-lobes').value = name === 'crown' ? '4' : '0';  // the crown sample is stylized as lobes
   } catch (e) {
     if (!e.cancelled) showError(e.message);
   }
@@ -768,9 +769,12 @@ renderer.domElement.addEventListener('pointermove', (e) => {
 const PATTERNS = ['parallel_planes', 'crossed_planes', 'orthogonal_planes', 'tubes', 'rings', 'spheres', 'spirals',
   'random_splines', 'space_colonization', 'voronoi'];
 const patternLabel = (p) => p.replace(/_/g, ' ');
-let stylize = null; // {segments: analyses, styles: Map(segment id -> style), selected: id}
+let stylize = null; // {segments: analyses, styles: Map(segment id -> style), selected: id, aligned: Map(id -> families)}
+const PLANE_PATTERNS = ['parallel_planes', 'crossed_planes', 'orthogonal_planes'];
 
 function clearStylize() {
+  setSurfaceStrokeMode(false);
+  clearFeatureLines();
   stylize = null;
   $('stylize-segment').replaceChildren();
   $('stylize-suggestions').replaceChildren();
@@ -781,21 +785,131 @@ function clearStylize() {
     $(id).disabled = true;
   document.body.dataset.stylizeSegments = '';
   document.body.dataset.stylizeStyled = '0';
+  $('stylize-stroke-mode').disabled = true;
+  $('stylize-strokes-clear').disabled = true;
+  document.body.dataset.stylizeAligned = '0';
 }
+
+// ---- strokes on the surface (Sec. 4.4.2): a repeated edge the plane patterns align to --------------
+let surfaceStroke = null; // {points: [[x, y, z]], line} while drawing
+let strokeMode = false;
+let featureLines = null; // the detected copies' sharp edges, drawn over the model
+function clearFeatureLines() {
+  if (!featureLines) return;
+  scene.remove(featureLines);
+  featureLines.geometry.dispose();
+  featureLines.material.dispose();
+  featureLines = null;
+}
+function setSurfaceStrokeMode(on) {
+  strokeMode = on;
+  $('stylize-stroke-mode').setAttribute('aria-pressed', String(on));
+  controls.enabled = !on && !layerMode;
+  document.body.dataset.strokeMode = on ? 'surface' : '';
+}
+function surfacePoint(e) {
+  const rect = renderer.domElement.getBoundingClientRect();
+  const ndc = new THREE.Vector2(((e.clientX - rect.left) / rect.width) * 2 - 1, -((e.clientY - rect.top) / rect.height) * 2 + 1);
+  raycaster.setFromCamera(ndc, camera);
+  const hit = model && raycaster.intersectObject(model.mesh, false)[0];
+  return hit ? model.mesh.worldToLocal(hit.point.clone()) : null;
+}
+function drawStrokeLine() {
+  const g = new THREE.BufferGeometry().setFromPoints(surfaceStroke.points.map((p) => model.mesh.localToWorld(new THREE.Vector3(...p))));
+  if (surfaceStroke.line) {
+    surfaceStroke.line.geometry.dispose();
+    surfaceStroke.line.geometry = g;
+  } else {
+    surfaceStroke.line = new THREE.Line(g, new THREE.LineBasicMaterial({ color: 0xe8a33d, depthTest: false }));
+    surfaceStroke.line.renderOrder = 10;
+    scene.add(surfaceStroke.line);
+  }
+}
+function endSurfaceStroke() {
+  if (!surfaceStroke) return null;
+  const done = surfaceStroke;
+  surfaceStroke = null;
+  if (done.line) {
+    scene.remove(done.line);
+    done.line.geometry.dispose();
+    done.line.material.dispose();
+  }
+  return done.points;
+}
+$('stylize-stroke-mode').addEventListener('click', () => setSurfaceStrokeMode(!strokeMode));
+renderer.domElement.addEventListener('pointerdown', (e) => {
+  if (!strokeMode || !stylize) return;
+  const p = surfacePoint(e);
+  if (!p) return;
+  renderer.domElement.setPointerCapture(e.pointerId);
+  surfaceStroke = { points: [[p.x, p.y, p.z]], line: null };
+});
+renderer.domElement.addEventListener('pointermove', (e) => {
+  if (!surfaceStroke) return;
+  const p = surfacePoint(e);
+  if (!p) return;
+  surfaceStroke.points.push([p.x, p.y, p.z]);
+  drawStrokeLine();
+});
+renderer.domElement.addEventListener('pointerup', async () => {
+  const points = endSurfaceStroke();
+  if (!points) return;
+  if (points.length < 2) return showError('Draw the stroke along an edge of the surface (it left the model).');
+  const id = stylize.selected;
+  try {
+    const rep = await client.call('stylizeRepetition', { stroke: points });
+    const families = stylize.aligned.get(id) || [];
+    if (families.length === 3) families.shift();  // a plane pattern has at most three families
+    families.push({ normal: rep.axis, origin: rep.origin, spacing: rep.spacing, count: rep.count });
+    stylize.aligned.set(id, families);
+    showFeatureLines(rep.edges);
+    showAlignment(id);
+    // A plane pattern with a family per stroke (the one chosen, if it has enough families).
+    const current = stylize.styles.get(id)?.pattern;
+    const keep = PLANE_PATTERNS.indexOf(current) >= families.length - 1;
+    await setStyle(id, { pattern: keep ? current : PLANE_PATTERNS[families.length - 1] });
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});
+function showFeatureLines(edges) {
+  clearFeatureLines();
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.Float32BufferAttribute(edges.flat(), 3));
+  featureLines = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: 0x3d7be8, depthTest: false }));
+  featureLines.renderOrder = 9;
+  featureLines.applyMatrix4(model.mesh.matrixWorld);
+  scene.add(featureLines);
+}
+function showAlignment(id) {
+  const families = stylize?.aligned.get(id) || [];
+  $('stylize-strokes-clear').disabled = !families.length;
+  document.body.dataset.stylizeAligned = String(families.length);
+  $('stylize-aligned').textContent = families.length
+    ? 'Planes aligned to ' + families.map((f) => `${f.count} edges ${f.spacing.toPrecision(3)} apart`).join(' and ') + '.'
+    : 'Plane patterns follow the segment\'s axes; draw along a repeated edge to align them.';
+}
+$('stylize-strokes-clear').addEventListener('click', () => {
+  stylize.aligned.delete(stylize.selected);
+  clearFeatureLines();
+  showAlignment(stylize.selected);
+  if (stylize.styles.has(stylize.selected)) setStyle(stylize.selected);
+});
 
 $('stylize-pattern').replaceChildren(...PATTERNS.map((p) => Object.assign(document.createElement('option'), {
   value: p, textContent: patternLabel(p) })));
 
 $('stylize-run').addEventListener('click', async () => {
   try {
-    const { segments } = await client.call('stylizeAnalyze', { lobes: Math.max(0, Math.min(64, Math.round(Number($('stylize-lobes').value) || 0))) });
-    stylize = { segments, styles: new Map(), selected: -1 };
+    const { segments } = await client.call('stylizeAnalyze', { lobes: Math.max(0, Math.min(64, Math.round(Number($('stylize-lobes').value) || 0))),
+      sdfClusters: Math.max(0, Math.min(16, Math.round(Number($('stylize-sdf').value) || 0))) });
+    stylize = { segments, styles: new Map(), selected: -1, aligned: new Map() };
     const kinds = {};
     for (const s of segments) kinds[s.primitive] = (kinds[s.primitive] || 0) + 1;
     $('stylize-summary').textContent = `${segments.length} segment${segments.length === 1 ? '' : 's'}: ` +
       Object.entries(kinds).map(([k, n]) => `${n} ${k === 'none' ? 'irregular' : k + '-like'}`).join(', ') + '.';
     $('stylize-segment').replaceChildren(...segments.map((s) => Object.assign(document.createElement('option'), { value: String(s.id), textContent: s.name })));
-    for (const id of ['stylize-segment', 'stylize-auto']) $(id).disabled = false;
+    for (const id of ['stylize-segment', 'stylize-auto', 'stylize-stroke-mode']) $(id).disabled = false;
     document.body.dataset.stylizeSegments = String(segments.length);
     chooseSegment(segments[0].id);
   } catch (e) {
@@ -835,6 +949,7 @@ function chooseSegment(id) {
   $('stylize-thickness').value = String(style?.thickness ?? 0.03);
   $('stylize-orientation').value = String(Math.round((style?.orientation ?? 0) * 180 / Math.PI));
   showSliderValues();
+  showAlignment(id);
 }
 $('stylize-segment').addEventListener('change', () => chooseSegment(Number($('stylize-segment').value)));
 
@@ -855,8 +970,12 @@ function showSliderValues() {
 // The chosen segment's style from the controls (a pattern given replaces the selector's).
 function setStyle(id, { pattern } = {}) {
   if (pattern) $('stylize-pattern').value = pattern;
-  stylize.styles.set(id, { segment: id, pattern: $('stylize-pattern').value, count: countFromSlider(),
-    thickness: Number($('stylize-thickness').value), orientation: Number($('stylize-orientation').value) * Math.PI / 180 });
+  const style = { segment: id, pattern: $('stylize-pattern').value, count: countFromSlider(),
+    thickness: Number($('stylize-thickness').value), orientation: Number($('stylize-orientation').value) * Math.PI / 180 };
+  const families = stylize.aligned.get(id);
+  if (families?.length && PLANE_PATTERNS.includes(style.pattern))
+    style.families = families.map(({ normal, origin, spacing }) => ({ normal, origin, spacing }));
+  stylize.styles.set(id, style);
   return applyStyles();
 }
 
@@ -912,14 +1031,17 @@ $('stylize-export-stl').addEventListener('click', async () => {
   if (!stylize.segments.length) return downloadCurrent('stl');
   try {
     const base = (model?.name || 'model').replace(/\.[^.]+$/, '');
+    const printSize = Number($('stylize-print-size').value), resolution = Number($('stylize-print-resolution').value);
+    if (!(printSize > 0 && printSize <= 10000)) return showError('The print size must be between 0 and 10000 mm.');
+    if (!(resolution > 0 && resolution <= 10)) return showError('The printer resolution must be between 0 and 10 mm.');
     const { bytes, fileName, report: r } = await client.call('stylizePrint', {
-      styles: [...stylize.styles.values()], fileName: `${base}-print.stl`, printSize: 100, resolution: 0.4 });
+      styles: [...stylize.styles.values()], fileName: `${base}-print.stl`, printSize, resolution });
     downloadBytes(bytes, fileName);
     $('stylize-result').textContent = `Printable STL: ${r.printable ? 'ready to print' : 'check before printing'} — ` +
       `${r.closed ? 'closed' : 'not closed'}, ${r.manifold ? 'manifold' : 'not manifold'}, ` +
       `${r.self_intersecting ? 'self-intersecting' : 'no self-intersections'}, ${r.components} shell${r.components === 1 ? '' : 's'}` +
-      `${r.voids ? ` (${r.voids} enclosed voids)` : ''}; at 100 mm the thinnest walls are ${r.thickness_p01_mm.toFixed(2)} mm ` +
-      `(1st percentile; ${(100 * r.thin_fraction).toFixed(1)}% below a 0.4 mm printer).`;
+      `${r.voids ? ` (${r.voids} enclosed voids)` : ''}; at ${printSize} mm the thinnest walls are ${r.thickness_p01_mm.toFixed(2)} mm ` +
+      `(1st percentile; ${(100 * r.thin_fraction).toFixed(1)}% below a ${resolution} mm printer).`;
     document.body.dataset.stylizePrintable = String(r.printable);
   } catch (e) {
     if (!e.cancelled) showError(e.message);

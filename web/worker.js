@@ -287,12 +287,12 @@ const ops = {
     return editMessage({ report });
   },
   // Stylization: the segments' analyses (suggestions, fits) and each triangle's segment.
-  async stylizeAnalyze({ lobes = 0 } = {}, progress) {
+  async stylizeAnalyze({ lobes = 0, sdfClusters = 0 } = {}, progress) {
     const fw = await formwerkReady;
     if (!current) throw new Error('there is no model to stylize');
     progress('analysing the segments of ' + currentName);
     clearStyles();
-    styleSession = fw.stylizeSession(current, { lobes });
+    styleSession = fw.stylizeSession(current, { lobes, sdfClusters });
     const segments = styleSession.analysis();
     const triangleSegments = styleSession.triangleSegments();
     return { value: { segments, triangleSegments }, transfer: [triangleSegments.buffer] };
@@ -315,6 +315,12 @@ const ops = {
     }
     styled = mesh;
     return editMessage({});
+  },
+  // The repetition a stroke on the analysed model marks (sharp edge paths, Sec. 4.4.2).
+  async stylizeRepetition({ stroke }, progress) {
+    if (!styleSession) throw new Error('analyse the segments first');
+    progress('finding the repetition of the stroked edge');
+    return { value: styleSession.repetition(stroke) };
   },
   // The styled model as one watertight union for 3D printing: an STL and its printability report.
   async stylizePrint({ styles, fileName, printSize, resolution }, progress) {

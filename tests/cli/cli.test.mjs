@@ -529,6 +529,13 @@ test('stylize-analyze and stylize: box-like facade parts get planes, clipped ins
   assert.equal(lost.code, 2);
   assert.match(lost.err, /no sharp edge follows the stroke/);
   assert.match(run('stylize-features', facade, '--stroke', '1,2').err, /x,y,z/);
+  // Automatic segmentation: the vase (one welded surface) split by shape diameter, holes filled.
+  const vase = join(dir, 'sdf-vase.glb');
+  assert.equal(run('sample', 'vase', '-o', vase).code, 0);
+  const sdf = json('stylize-analyze', vase, '--sdf', '3', '--json');
+  assert.ok(sdf.segments.length >= 2 && sdf.segments.every((x) => !x.wrapped && /_part_\d+$/.test(x.name)), JSON.stringify(sdf.segments.map((x) => x.name)));
+  assert.equal(json('stylize-analyze', vase, '--json').segments.length, 1);
+  assert.match(run('stylize-analyze', vase, '--sdf', '40').err, /--sdf/);
   // A tree's crown as lobes: leaves clustered, each lobe a wrapped segment.
   const tree = join(dir, 'lobes-tree.glb');
   assert.equal(run('sample', 'tree', '-o', tree).code, 0);

@@ -487,7 +487,10 @@ test('a direction stroke turns the window grid into columns, a cut halves them, 
   assert.equal(await page.evaluate(() => document.body.dataset.elements), '26');
 });
 
-test('the Stylize tab analyses the facade, applies a suggested plane pattern to the wall, tunes it and removes it', async () => {
+// A fresh facade sample in the Stylize tab, seen from the front, its 26 segments analysed.
+async function analysedFacade() {
+  await page.selectOption('#sample-select', 'vase');  // a fresh facade, whatever was shown before
+  await page.waitForFunction(() => document.body.dataset.model === 'vase', null, { timeout: 20000 });
   await page.selectOption('#sample-select', 'facade');
   await page.waitForFunction(() => document.body.dataset.model === 'facade' && document.body.dataset.elements === '26', null, { timeout: 20000 });
   await page.click('.tabs button[data-tab="stylize"]');
@@ -495,6 +498,10 @@ test('the Stylize tab analyses the facade, applies a suggested plane pattern to 
   await page.waitForTimeout(300);
   await page.click('#stylize-run');
   await page.waitForFunction(() => document.body.dataset.stylizeSegments === '26', null, { timeout: 60000 });
+}
+
+test('the Stylize tab analyses the facade, applies a suggested plane pattern to the wall, tunes it and removes it', async () => {
+  await analysedFacade();
   assert.match(await page.textContent('#stylize-summary'), /26 segments: 26 box-like/);
   // Click the wall (between the windows): it becomes the chosen segment.
   const at = await page.evaluate(() => window.formwerkView.project(1.1, 1.25, 0.5));
@@ -533,6 +540,52 @@ test('the Stylize tab analyses the facade, applies a suggested plane pattern to 
   await page.waitForTimeout(400);
   const grown = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'stylize-voronoi.png') });
   assert.ok(await pixelChange(before, grown) > 0.01);
+});
+
+test('the Stylize tab aligns the wall\'s planes to the window rows and columns from two strokes drawn on the surface', async () => {
+  await analysedFacade();
+  const wall = await page.evaluate(() => window.formwerkView.project(1.1, 1.25, 0.5));
+  await page.mouse.click(wall.x, wall.y);
+  await page.waitForFunction(() => document.body.dataset.stylizeSelected === 'wall', null, { timeout: 5000 });
+  await page.click('#stylize-stroke-mode');
+  assert.equal(await page.evaluate(() => document.body.dataset.strokeMode), 'surface');
+  // A stroke drawn along points on the surface (model coordinates), in steps like a hand.
+  const drawStroke = async (from, to) => {
+    const pts = [];
+    for (let i = 0; i <= 10; ++i) pts.push(await page.evaluate(([p, q, t]) => window.formwerkView.project(
+      p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]), p[2] + t * (q[2] - p[2])), [from, to, i / 10]));
+    await page.mouse.move(pts[0].x, pts[0].y);
+    await page.mouse.down();
+    for (const p of pts.slice(1)) await page.mouse.move(p.x, p.y, { steps: 2 });
+    await page.mouse.up();
+  };
+  // On the plain wall between windows the stroke follows no edge: a readable message, nothing styled.
+  await drawStroke([3.0, 2.2, 0.5], [3.2, 2.2, 0.5]);
+  await page.waitForFunction(() => /no sharp edge follows the stroke/.test(document.body.dataset.error || ''), null, { timeout: 10000 }).catch(async (e) => {
+    throw new Error(`${e.message}: ${JSON.stringify(await page.evaluate(() => ({ ...document.body.dataset })))}`);
+  });
+  assert.equal(await page.evaluate(() => document.body.dataset.stylizeAligned), '0');
+  await page.click('#error-close');
+  // Along the lowest window's bottom edge (a floor line), then up its left side (a column).
+  await drawStroke([0.38, 0.46, 0.62], [0.87, 0.46, 0.62]);
+  await page.waitForFunction(() => document.body.dataset.stylizeAligned === '1' && document.body.dataset.stylizeStyled === '1', null, { timeout: 30000 });
+  assert.match(await page.textContent('#stylize-aligned'), /4 edges 1\.00 apart/);
+  assert.equal(await page.inputValue('#stylize-pattern'), 'parallel_planes');
+  assert.equal(await page.evaluate(() => document.body.dataset.elements), String(25 + 5));  // slabs at the rows, 1 m apart
+  await drawStroke([0.36, 0.5, 0.62], [0.36, 1.05, 0.62]);
+  // Columns at 0.35 + 0.95 k, k = 0 .. 5, and k = 6 (6.05 m) whose slab, 3% of the diagonal thick,
+  // still reaches 6 cm into the wall.
+  await page.waitForFunction(() => document.body.dataset.stylizeAligned === '2' && document.body.dataset.elements === String(25 + 5 + 7),
+    null, { timeout: 30000 }).catch(async (e) => {
+    throw new Error(`${e.message}: ${JSON.stringify(await page.evaluate(() => ({ ...document.body.dataset, aligned: document.querySelector('#stylize-aligned').textContent })))}`);
+  });
+  assert.equal(await page.inputValue('#stylize-pattern'), 'crossed_planes');
+  assert.match(await page.textContent('#stylize-aligned'), /6 edges 0\.950 apart/);
+  await page.click('#stylize-stroke-mode');
+  await page.waitForTimeout(400);
+  await page.locator('#viewport canvas').screenshot({ path: join(shots, 'stylize-aligned.png') });
+  await page.click('#stylize-strokes-clear');
+  await page.waitForFunction(() => document.body.dataset.stylizeAligned === '0' && document.body.dataset.elements !== String(36), null, { timeout: 30000 });
 });
 
 test('render styles (toon, hatching, outlines) change the view and the view exports as PNG', async () => {

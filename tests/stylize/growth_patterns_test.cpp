@@ -216,6 +216,19 @@ TEST(StylizePrinting, TheUnionOfOverlappingPartsIsOneWatertightSolid) {
   EXPECT_TRUE(rc.closed && rc.manifold && !rc.self_intersecting);
   EXPECT_EQ(rc.components, 1u);
   EXPECT_LT(signed_volume(crossed), 4.0);
+  // Plane lattices through curved solids (a vase, a torus, turned): cut exactly for printing, they
+  // stay closed, manifold and free of self-intersections after rounding to float.
+  for (const auto& [solid, kind] : {std::pair{vase(), PatternKind::orthogonal_planes}, std::pair{vase(), PatternKind::crossed_planes},
+                                    std::pair{make_torus(1.f, 0.35f, 64, 32), PatternKind::orthogonal_planes}}) {
+    Stylizer curved(solid);
+    PatternOptions turned;
+    turned.orientation = 0.4;
+    const Mesh lattice = curved.printable({{0, kind, turned}});
+    const PrintReport rl = print_report(lattice);
+    EXPECT_TRUE(rl.closed && rl.manifold && !rl.self_intersecting) << pattern_name(kind);
+    EXPECT_GT(rl.volume, 0);
+    EXPECT_LT(rl.volume, signed_volume(curved.segments()[0].solid));
+  }
 }
 
 TEST(StylizePrinting, ThinWallsAndOpenPartsAreReported) {
@@ -237,7 +250,7 @@ TEST(StylizePrinting, ThinWallsAndOpenPartsAreReported) {
 }
 
 TEST(StylizeSegments, ATreeCrownBecomesLobesOfWrappedLeaves) {
-  Mesh tree = make_sample("tree");
+  Mesh tree = make_sample("crown");
   SegmentOptions o;
   o.crown_lobes = 5;
   const std::vector<Segment> segs = model_segments(tree, o);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "formwerk/core/aabb_tree.h"
@@ -40,7 +41,70 @@ void expect_closed_parts(const Mesh& m) {
   }
 }
 
+// A dumbbell as one welded, closed surface of revolution about y: bulbs of radius 0.5 at y = 0.5
+// and 2.5 joined by a neck of radius 0.12.
+Mesh dumbbell() {
+  const double pi = 3.14159265358979323846;
+  auto radius = [&](double y) {
+    const double bulb = std::max(0.0, 0.25 - std::min((y - 0.5) * (y - 0.5), (y - 2.5) * (y - 2.5)));
+    return std::max(std::sqrt(bulb), (y > 0.45 && y < 2.55) ? 0.12 : 0.0);
+  };
+  Mesh m;
+  const int rings = 120, sides = 32;
+  for (int i = 1; i < rings; ++i)
+    for (int k = 0; k < sides; ++k) {
+      const double y = 3.0 * i / rings, a = 2 * pi * k / sides, r = std::max(radius(y), 0.02);
+      m.positions.insert(m.positions.end(), {float(r * std::cos(a)), float(y), float(r * std::sin(a))});
+    }
+  const uint32_t bottom = uint32_t(m.vertex_count()), top = bottom + 1;
+  m.positions.insert(m.positions.end(), {0, 0, 0, 0, 3, 0});
+  auto at = [&](int i, int k) { return uint32_t((i - 1) * sides + (k % sides)); };
+  for (int k = 0; k < sides; ++k) {
+    m.triangles.insert(m.triangles.end(), {bottom, at(1, k), at(1, k + 1)});
+    for (int i = 1; i + 1 < rings; ++i)
+      m.triangles.insert(m.triangles.end(), {at(i, k), at(i + 1, k), at(i + 1, k + 1), at(i, k), at(i + 1, k + 1), at(i, k + 1)});
+    m.triangles.insert(m.triangles.end(), {top, at(rings - 1, k + 1), at(rings - 1, k)});
+  }
+  return m;
+}
+
 }  // namespace
+
+TEST(StylizePatterns, SdfSegmentationSplitsAWeldedMeshIntoItsParts) {
+  const Mesh m = dumbbell();
+  ASSERT_TRUE(validate(m).closed);
+  EXPECT_EQ(model_segments(m).size(), 1u);  // one element, one component
+  SegmentOptions o;
+  o.sdf_clusters = 3;
+  const std::vector<Segment> segs = model_segments(m, o);
+  ASSERT_GE(segs.size(), 3u);
+  // The segment of the triangle nearest a point on the surface.
+  const AabbTree tree(m);
+  auto segment_at = [&](std::array<double, 3> p) {
+    const uint32_t t = tree.closest_point(p).triangle;
+    for (const Segment& s : segs)
+      if (std::find(s.triangles.begin(), s.triangles.end(), t) != s.triangles.end()) return int(s.id);
+    return -1;
+  };
+  const int bulb1 = segment_at({0.5, 0.5, 0}), neck = segment_at({0.12, 1.5, 0}), bulb2 = segment_at({0.5, 2.5, 0});
+  EXPECT_GE(neck, 0);
+  EXPECT_NE(bulb1, neck);
+  EXPECT_NE(bulb2, neck);
+  size_t triangles = 0;
+  for (const Segment& s : segs) {
+    triangles += s.triangles.size();
+    EXPECT_EQ(s.name.rfind("component_0_part_", 0), 0u) << s.name;
+    EXPECT_TRUE(validate(s.solid).closed) << s.name;
+    EXPECT_GT(signed_volume(s.solid), 0) << s.name;
+  }
+  EXPECT_EQ(triangles, m.triangle_count());  // every triangle in exactly one part
+  // Deterministic.
+  const std::vector<Segment> again = model_segments(m, o);
+  ASSERT_EQ(again.size(), segs.size());
+  for (size_t i = 0; i < segs.size(); ++i) EXPECT_EQ(again[i].triangles, segs[i].triangles);
+  o.sdf_clusters = 99;
+  EXPECT_THROW(model_segments(m, o), Error);
+}
 
 TEST(StylizePatterns, ParallelPlanesAreSlabsAcrossTheMainAxis) {
   // A tower 1 x 6 x 1: the main axis is y; 6 slabs across it, each 1 x t x 1.
@@ -100,6 +164,14 @@ TEST(StylizePatterns, APolygonSoupIsWrappedThenStylized) {
       loose.triangles.push_back(uint32_t(loose.triangles.size()));
     }
   }
+  // Welded, it is a box with a hole: the hole is filled, and the solid is the box itself.
+  const Segment open_box = whole_segment(loose, "open_box");
+  EXPECT_FALSE(open_box.wrapped);
+  EXPECT_TRUE(validate(open_box.solid).closed);
+  EXPECT_NEAR(signed_volume(open_box.solid), 3.0, 1e-4);
+  // Its faces pulled a millimetre apart (a soup that does not weld): wrapped.
+  for (size_t t = 0; t < loose.triangle_count(); ++t)
+    for (int k = 0; k < 3; ++k) loose.positions[9 * t + 3 * size_t(k) + t % 3] += 0.001f * float(1 + t % 2);
   const Segment s = whole_segment(loose, "soup");
   EXPECT_TRUE(s.wrapped);
   EXPECT_TRUE(validate(s.solid).closed);

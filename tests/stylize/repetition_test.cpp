@@ -127,6 +127,9 @@ TEST(Repetition, RefusesStrokesWithoutARepeatedEdge) {
   const SharpEdges sharp = sharp_edges(facade);
   // In the middle of a wall, far from any edge.
   EXPECT_THROW(detect_repetition(facade, sharp, stroke({2.0, 0.5, 0}, {2.2, 0.5, 0}, 0)), Error);
+  // Close to a window's upper edge but beyond its end, on the wall between two windows.
+  EXPECT_THROW(detect_repetition(facade, sharp, stroke({0.91, 0.8, 0}, {0.99, 0.8, 0}, 0)), Error);
+  EXPECT_NO_THROW(detect_repetition(facade, sharp, stroke({0.81, 0.8, 0}, {0.89, 0.8, 0}, 0)));
   // Along a box's long front edge: only the other long edge of that face is like it, and two
   // copies are no rhythm unless two are enough.
   Mesh box = make_box({0, 0, 0}, {2, 1, 1});

@@ -271,6 +271,26 @@ test('stylization through wasm: analyses, suggestions, planes clipped into a seg
   assert.ok(report.mm_per_unit > 0 && report.min_thickness_mm > 0, JSON.stringify(report));
   print.delete();
   tower.delete();
+  // Semantic features: a stroke along a window's lower edge finds the window rows, and the wall's
+  // planes follow them.
+  const rows = st.repetition([[0.37, 0.45, 0.62], [0.6, 0.451, 0.62], [0.88, 0.45, 0.62]]);
+  assert.ok(Math.abs(rows.spacing - 1) < 1e-3 && rows.count === 4 && rows.edges.length >= 8, JSON.stringify(rows.positions));
+  const aligned = st.apply([{ segment: 0, pattern: 'parallel_planes', thickness: 0.01,
+    families: [{ normal: rows.axis, origin: rows.origin, spacing: rows.spacing }] }]);
+  assert.equal(aligned.elementNames().length, 25 + 5);  // slabs at 0.45 .. 4.45
+  aligned.delete();
+  assert.throws(() => st.repetition([[3, 2.2, 0.5], [3.2, 2.2, 0.5]]), /no sharp edge follows the stroke/);
+  assert.throws(() => st.repetition([[1, 2]]), /\[x, y, z\]/);
+  // Automatic segmentation (SDF) of the vase, one welded surface: the bulb and the neck apart,
+  // each part's cut filled into a closed solid.
+  const vase = fw.sample('vase');
+  const parts = fw.stylizeSession(vase, { sdfClusters: 3 });
+  assert.ok(parts.segmentCount() >= 2, `${parts.segmentCount()} parts`);
+  const analysed = parts.analysis();
+  assert.ok(analysed.every((x) => !x.wrapped && /_part_\d+$/.test(x.name)), JSON.stringify(analysed.map((x) => x.name)));
+  assert.equal(analysed.reduce((n, x) => n + x.triangles, 0), vase.triangleCount);
+  parts.delete();
+  vase.delete();
   assert.throws(() => st.apply([{ segment: 99, pattern: 'parallel_planes' }]), /no segment 99/);
   assert.throws(() => st.apply([{ segment: 0, pattern: 'parallel_planes', thickness: 0 }]), /thickness/);
   assert.throws(() => st.analysis([40]), /no segment 40/);

@@ -378,7 +378,9 @@ TreeOptions tree_sample_options(TreeSpecies species) {
   return o;
 }
 
-std::vector<std::string> sample_names() { return {"tree", "conifer", "facade", "temple", "torus", "vase", "tower", "house", "toy"}; }
+std::vector<std::string> sample_names() {
+  return {"tree", "conifer", "facade", "temple", "torus", "vase", "tower", "house", "toy", "crown"};
+}
 
 Mesh make_sample(const std::string& name) {
   if (name == "tree") return generate_tree(tree_sample_options(TreeSpecies::broadleaf));
@@ -389,6 +391,16 @@ Mesh make_sample(const std::string& name) {
   if (name == "tower") return make_tower();
   if (name == "house") return make_house();
   if (name == "toy") return make_toy();
+  if (name == "crown") {
+    // A small broadleaf tree whose crown is stylized as lobes (thesis Fig. 4.13): a short trunk,
+    // three branch levels and dense leaves.
+    TreeOptions o = tree_sample_options(TreeSpecies::broadleaf);
+    o.seed = 3;
+    o.height = 6.0f;
+    o.leaf_count = 3000;
+    o.leaf_size = 0.06f;
+    return generate_tree(o);
+  }
   if (name == "torus") {
     Mesh t = make_torus(1.f, 0.35f, 64, 32);
     Material m{"clay"};

@@ -467,7 +467,12 @@ Mesh voronoi(Context& c, const std::string& prefix) {
       const double t = double(k) / pieces;
       curve.push_back(k == 0 ? inner[i] : k == pieces ? inner[j] : add(mul(nodes[i], 1 - t), mul(nodes[j], t)));
     }
-    append(out, strand(c, curve, std::vector<double>(curve.size(), c.r), sides));
+    // Thinner at the ends, inside the joints: a strut as thick as its joint would touch the
+    // joint's sphere along a circle, and the union of tangent surfaces leaves slivers that do not
+    // survive rounding to float.
+    std::vector<double> radii(curve.size(), c.r);
+    radii.front() = radii.back() = 0.85 * c.r;
+    append(out, strand(c, curve, radii, sides));
     used[i] = used[j] = 1;
   }
   for (size_t i = 0; i < nodes.size(); ++i) {

@@ -16,6 +16,7 @@
 #include "formwerk/core/samples.h"
 #include "formwerk/stylize/analysis.h"
 #include "growth_patterns.h"
+#include "plane_slabs.h"
 #include "surface_mesh.h"
 
 namespace formwerk::stylize {
@@ -116,7 +117,7 @@ bool is_growth_pattern(PatternKind k) {
          k == PatternKind::voronoi;
 }
 
-Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind, const PatternOptions& o, const std::string& name) {
+PatternFrame pattern_frame(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind, const PatternOptions& o) {
   const int max_count = kind == PatternKind::space_colonization || kind == PatternKind::voronoi ? 4096 : 256;
   if (o.count < 0 || o.count > max_count)
     throw Error(std::string("the ") + pattern_name(kind) + " pattern's count must be between 1 and " + std::to_string(max_count) +
@@ -126,8 +127,6 @@ Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind
   if (!std::isfinite(o.orientation)) throw Error("the pattern orientation must be finite");
   check_consistent(solid);
   if (solid.triangles.empty() || !(a.diagonal > 0)) throw Error("the segment is empty");
-  const SM sm = to_surface_mesh(solid);
-  if (!CGAL::is_closed(sm)) throw Error("the segment's solid is not closed");
   // Families: normals along the PCA axes, the second and third turned about the main axis.
   V3 e0 = a.pca.axes[0], e1 = a.pca.axes[1], e2 = a.pca.axes[2];
   const double c = std::cos(o.orientation), s = std::sin(o.orientation);
@@ -176,29 +175,51 @@ Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind
     }
     e0 = chosen[0], e1 = chosen[1], e2 = chosen[2];
   }
-  std::vector<std::pair<V3, int>> families;  // normal, axis index (for the proposed count)
-  families.push_back({e0, 0});
-  if (kind != PatternKind::parallel_planes) families.push_back({e1, 1});
-  if (kind == PatternKind::orthogonal_planes) families.push_back({e2, 2});
+  PatternFrame f;
+  f.axes = {e0, e1, e2};
+  for (int k = 0; k < 3; ++k) f.lo[size_t(k)] = 1e300, f.hi[size_t(k)] = -1e300;
+  for (size_t v = 0; v < solid.vertex_count(); ++v)
+    for (int k = 0; k < 3; ++k) {
+      const double x = dot(f.axes[size_t(k)], V3{solid.positions[3 * v], solid.positions[3 * v + 1], solid.positions[3 * v + 2]});
+      f.lo[size_t(k)] = std::min(f.lo[size_t(k)], x), f.hi[size_t(k)] = std::max(f.hi[size_t(k)], x);
+    }
+  return f;
+}
+
+bool is_plane_pattern(PatternKind k) {
+  return k == PatternKind::parallel_planes || k == PatternKind::crossed_planes || k == PatternKind::orthogonal_planes;
+}
+
+std::vector<Slab> plane_slabs(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind, const PatternOptions& o, PatternFrame* frame) {
+  if (!is_plane_pattern(kind)) throw Error(std::string("the ") + pattern_name(kind) + " pattern is not a plane pattern");
+  const PatternFrame f = pattern_frame(solid, a, kind, o);
+  if (frame) *frame = f;
+  const int families = kind == PatternKind::parallel_planes ? 1 : kind == PatternKind::crossed_planes ? 2 : 3;
+  const double t = o.thickness * a.diagonal;
+  std::vector<Slab> out;
+  for (int k = 0; k < families; ++k) {
+    const size_t axis = size_t(k);
+    const std::vector<double> centres = axis < o.families.size() ? lattice(o.families[axis], f.lo[axis], f.hi[axis], t)
+                                                                 : spread(f.lo[axis], f.hi[axis], o.count > 0 ? o.count : a.counts[axis], o.spacing);
+    for (double d : centres) out.push_back({f.axes[axis], d - t / 2, d + t / 2});
+  }
+  return out;
+}
+
+Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind, const PatternOptions& o, const std::string& name) {
+  const PatternFrame pf = pattern_frame(solid, a, kind, o);
+  const SM sm = to_surface_mesh(solid);
+  if (!CGAL::is_closed(sm)) throw Error("the segment's solid is not closed");
+  const V3 e0 = pf.axes[0], e1 = pf.axes[1], e2 = pf.axes[2];
   const double t = o.thickness * a.diagonal;
   Mesh out;
   size_t part = 0;
   const std::string prefix = name + "_" + pattern_name(kind) + "_";
-  // The solid's extent along the three (turned) axes.
-  const std::array<V3, 3> frame{e0, e1, e2};
-  std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (size_t v = 0; v < solid.vertex_count(); ++v)
-    for (int k = 0; k < 3; ++k) {
-      const double x = dot(frame[size_t(k)], V3{solid.positions[3 * v], solid.positions[3 * v + 1], solid.positions[3 * v + 2]});
-      lo[size_t(k)] = std::min(lo[size_t(k)], x), hi[size_t(k)] = std::max(hi[size_t(k)], x);
-    }
+  const std::array<V3, 3>& frame = pf.axes;
+  const std::array<double, 3>& lo = pf.lo;
+  const std::array<double, 3>& hi = pf.hi;
   auto count_along = [&](int k) { return o.count > 0 ? o.count : a.counts[size_t(k)]; };
-  if (is_growth_pattern(kind)) {
-    PatternFrame f;
-    f.axes = frame;
-    f.lo = lo, f.hi = hi;
-    return growth_pattern(solid, a, f, kind, o, prefix);
-  }
+  if (is_growth_pattern(kind)) return growth_pattern(solid, a, pf, kind, o, prefix);
   if (kind == PatternKind::tubes) {
     // Cylinders along the main axis on a grid over the cross-section, a little longer than the
     // segment, diameter 2 x thickness; the segment cuts their ends to its surface.
@@ -268,13 +289,10 @@ Mesh apply_pattern(const Mesh& solid, const SegmentAnalysis& a, PatternKind kind
       for (const SM& band : bands)
         if (band.number_of_faces() >= 4 && CGAL::is_closed(band)) append_surface_mesh(out, band, prefix + std::to_string(part++));
     }
-    families.clear();
   }
-  if (kind == PatternKind::tubes || kind == PatternKind::spheres) families.clear();
-  for (const auto& [n, axis] : families)
-    for (double d : size_t(axis) < o.families.size() ? lattice(o.families[size_t(axis)], lo[size_t(axis)], hi[size_t(axis)], t)
-                                                      : spread(lo[size_t(axis)], hi[size_t(axis)], count_along(axis), o.spacing)) {
-      SM piece = slab(sm, n, d - t / 2, d + t / 2);
+  if (is_plane_pattern(kind))
+    for (const Slab& b : plane_slabs(solid, a, kind, o)) {
+      SM piece = slab(sm, b.normal, b.lo, b.hi);
       if (piece.number_of_faces() == 0) continue;
       append_surface_mesh(out, piece, prefix + std::to_string(part++));
     }

@@ -1,9 +1,18 @@
+// GCC sees a maybe-uninitialised temporary inside CGAL's self-intersection test on exact meshes
+// (a false positive, at instantiation, so for the whole file).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include "formwerk/stylize/printing.h"
 
+#include <CGAL/Polygon_mesh_processing/clip.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/bbox.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
+#include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
 #include <algorithm>
@@ -19,32 +28,16 @@
 #include "formwerk/core/surface_sampling.h"
 #include "formwerk/core/union_find.h"
 #include "formwerk/stylize/segments.h"
+#include "printing_internal.h"
 #include "surface_mesh.h"
 #include "vec3.h"
 
 namespace formwerk::stylize {
 
 namespace PMP = CGAL::Polygon_mesh_processing;
-// Unions with exact constructions: with rounded intersection points an intermediate union can
-// intersect itself, which the next corefinement does not survive.
-using Exact = CGAL::Exact_predicates_exact_constructions_kernel;
-using ExactMesh = CGAL::Surface_mesh<Exact::Point_3>;
 
 namespace {
-ExactMesh to_exact(const SurfaceMesh& sm) {
-  ExactMesh out;
-  std::map<SurfaceMesh::Vertex_index, ExactMesh::Vertex_index> map;
-  for (auto v : sm.vertices()) {
-    const Kernel::Point_3& p = sm.point(v);
-    map[v] = out.add_vertex(Exact::Point_3(p.x(), p.y(), p.z()));
-  }
-  for (auto f : sm.faces()) {
-    std::vector<ExactMesh::Vertex_index> poly;
-    for (auto v : CGAL::vertices_around_face(sm.halfedge(f), sm)) poly.push_back(map[v]);
-    out.add_face(poly);
-  }
-  return out;
-}
+// Rounds exact points to doubles.
 SurfaceMesh to_inexact(const ExactMesh& sm) {
   SurfaceMesh out;
   std::map<ExactMesh::Vertex_index, SurfaceMesh::Vertex_index> map;
@@ -61,9 +54,95 @@ SurfaceMesh to_inexact(const ExactMesh& sm) {
 }
 }  // namespace
 
-Mesh printable_union(const Mesh& parts) {
+ExactMesh to_exact(const SurfaceMesh& sm) {
+  ExactMesh out;
+  std::map<SurfaceMesh::Vertex_index, ExactMesh::Vertex_index> map;
+  for (auto v : sm.vertices()) {
+    const Kernel::Point_3& p = sm.point(v);
+    map[v] = out.add_vertex(Exact::Point_3(p.x(), p.y(), p.z()));
+  }
+  for (auto f : sm.faces()) {
+    std::vector<ExactMesh::Vertex_index> poly;
+    for (auto v : CGAL::vertices_around_face(sm.halfedge(f), sm)) poly.push_back(map[v]);
+    out.add_face(poly);
+  }
+  return out;
+}
+
+ExactMesh exact_slabs(const Mesh& solid, const std::vector<Slab>& slabs, const PatternFrame& f) {
+  if (slabs.empty()) throw Error("the plane pattern leaves the segment empty");
+  const Bounds sb = bounds(solid);
+  const double pad = 0.01 * sb.diagonal();
+  std::vector<ExactMesh> boxes;
+  for (const Slab& b : slabs) {
+    // The slab's normal and the two frame axes least along it bound a parallelepiped.
+    std::array<size_t, 3> ax{0, 1, 2};
+    std::sort(ax.begin(), ax.end(), [&](size_t x, size_t y) { return std::fabs(dot(f.axes[x], b.normal)) > std::fabs(dot(f.axes[y], b.normal)); });
+    const Vec3 r0 = b.normal, r1 = f.axes[ax[1]], r2 = f.axes[ax[2]];
+    const double det = dot(r0, cross(r1, r2));
+    if (!(std::fabs(det) > 1e-6)) throw Error("the plane pattern's families are (nearly) parallel");
+    // x with r0.x = s0, r1.x = s1, r2.x = s2 (Cramer's rule).
+    auto corner = [&](double s0, double s1, double s2) {
+      const Vec3 x = mul(add(add(mul(cross(r1, r2), s0), mul(cross(r2, r0), s1)), mul(cross(r0, r1), s2)), 1 / det);
+      return Exact::Point_3(x[0], x[1], x[2]);
+    };
+    const double lo1 = f.lo[ax[1]] - pad, hi1 = f.hi[ax[1]] + pad, lo2 = f.lo[ax[2]] - pad, hi2 = f.hi[ax[2]] + pad;
+    ExactMesh box;
+    std::array<ExactMesh::Vertex_index, 8> v;
+    for (int k = 0; k < 8; ++k) v[size_t(k)] = box.add_vertex(corner(k & 1 ? b.hi : b.lo, k & 2 ? hi1 : lo1, k & 4 ? hi2 : lo2));
+    // Faces outward for a right-handed (r0, r1, r2); reversed below otherwise.
+    const int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    for (const auto& q : quads) {
+      if (det > 0) {
+        box.add_face(v[size_t(q[0])], v[size_t(q[1])], v[size_t(q[2])]);
+        box.add_face(v[size_t(q[0])], v[size_t(q[2])], v[size_t(q[3])]);
+      } else {
+        box.add_face(v[size_t(q[0])], v[size_t(q[2])], v[size_t(q[1])]);
+        box.add_face(v[size_t(q[0])], v[size_t(q[3])], v[size_t(q[2])]);
+      }
+    }
+    boxes.push_back(std::move(box));
+  }
+  ExactMesh lattice = unite(std::move(boxes));
+  ExactMesh inside = to_exact(to_surface_mesh(solid));
+  ExactMesh out;
+  bool ok = false;
+  try {
+    ok = PMP::corefine_and_compute_intersection(lattice, inside, out);
+  } catch (const std::exception& ex) {
+    throw Error(std::string("the plane pattern could not be cut from the segment: ") + ex.what());
+  }
+  if (!ok || out.number_of_faces() == 0) throw Error("the plane pattern could not be cut from the segment");
+  return out;
+}
+
+ExactMesh unite(std::vector<ExactMesh> level) {
+  while (level.size() > 1) {
+    std::vector<ExactMesh> next;
+    for (size_t i = 0; i + 1 < level.size(); i += 2) {
+      ExactMesh& x = level[i];
+      ExactMesh& y = level[i + 1];
+      ExactMesh u;
+      bool ok = false;
+      try {
+        ok = PMP::corefine_and_compute_union(x, y, u);
+      } catch (const std::exception& ex) {
+        throw Error(std::string("the parts' union could not be computed: ") + ex.what());
+      }
+      if (!ok) throw Error("the parts' union could not be computed (touching parts whose union is not a manifold surface)");
+      next.push_back(std::move(u));
+    }
+    if (level.size() % 2) next.push_back(std::move(level.back()));
+    level = std::move(next);
+  }
+  return std::move(level.front());
+}
+
+Mesh printable_union(const Mesh& parts) { return printable_union_with(parts, {}); }
+
+Mesh printable_union_with(const Mesh& parts, std::vector<ExactMesh> exact_parts) {
   check_consistent(parts);
-  if (parts.triangles.empty()) throw Error("there is nothing to print (an empty model)");
+  if (parts.triangles.empty() && exact_parts.empty()) throw Error("there is nothing to print (an empty model)");
   // Pieces: per element (parts may touch or overlap one another), triangles connected across
   // edges (`by_index`: through shared vertex indices, then welded each on its own, as the growth
   // patterns build their strands and joints; else welded as a whole, as files store faces with
@@ -115,78 +194,131 @@ Mesh printable_union(const Mesh& parts) {
     if (signed_volume(piece) < 0)
       for (size_t t = 0; t < piece.triangle_count(); ++t) std::swap(piece.triangles[3 * t + 1], piece.triangles[3 * t + 2]);
     solids.push_back(to_surface_mesh(piece));
-    if (PMP::does_self_intersect(solids.back()))
-      throw Error("part " + std::to_string(index) + " intersects itself (a strand bent too sharply?): it cannot be printed as a solid");
+    if (PMP::does_self_intersect(solids.back())) {
+      // A strand bent more sharply than its radius folds over, one crossing itself overlaps, a cap
+      // cut with rounded arithmetic can cross its neighbour: the surface refined along its own
+      // intersections, exactly, and the patches inside the solid removed (CGAL autorefinement).
+      // The repair must keep the solid (outward; overlaps counted twice in the signed volume go,
+      // so it may shrink, but not to less than half); else the faces involved
+      // are removed and the holes filled smoothly (CGAL's self-intersection repair), and then
+      // refined again.
+      const double volume = signed_volume(piece);
+      auto kept = [&](const ExactMesh& m) {
+        if (!CGAL::is_closed(m) || m.number_of_faces() == 0) return false;
+        const double got = CGAL::to_double(PMP::volume(m));
+        return got >= 0.5 * volume && got <= 1.01 * volume && PMP::is_outward_oriented(m);
+      };
+      auto refine = [](ExactMesh& m) {
+        try {
+          return PMP::experimental::autorefine_and_remove_self_intersections(m);
+        } catch (const std::exception&) {
+          return false;
+        }
+      };
+      ExactMesh fixed = to_exact(solids.back());
+      if (!refine(fixed) || !kept(fixed)) {
+        SurfaceMesh local = solids.back();
+        bool repaired = false;
+        try {
+          repaired = PMP::experimental::remove_self_intersections(local);
+        } catch (const std::exception&) {
+          repaired = false;
+        }
+        fixed = to_exact(local);
+        if (!(repaired && CGAL::is_closed(local) && !PMP::does_self_intersect(local)) && !(refine(fixed) && kept(fixed)))
+          throw Error("part " + std::to_string(index) +
+                      " intersects itself beyond repair (a strand bent too sharply?): it cannot be printed as a solid");
+        if (!kept(fixed))
+          throw Error("part " + std::to_string(index) +
+                      " intersects itself beyond repair (a strand bent too sharply?): it cannot be printed as a solid");
+      }
+      solids.pop_back();
+      exact_parts.push_back(std::move(fixed));
+    }
     ++index;
   }
-  if (solids.empty()) throw Error("there is nothing to print (no part has area)");
+  if (solids.empty() && exact_parts.empty()) throw Error("there is nothing to print (no part has area)");
   // A balanced tree of corefinement unions (exact predicates, coplanar faces included), neighbours
   // along the longest axis first so that every union stays local.
-  const Bounds b = bounds(parts);
+  std::vector<ExactMesh> exact = std::move(exact_parts);
+  for (const SurfaceMesh& sm : solids) exact.push_back(to_exact(sm));
+  Bounds b = bounds(parts);
+  for (const ExactMesh& m : exact) {
+    const auto box = PMP::bbox(m);
+    for (int k = 0; k < 3; ++k) {
+      b.min[size_t(k)] = b.empty ? box.min(k) : std::min(b.min[size_t(k)], box.min(k));
+      b.max[size_t(k)] = b.empty ? box.max(k) : std::max(b.max[size_t(k)], box.max(k));
+    }
+    b.empty = false;
+  }
   const auto e = b.extent();
   const int axis = e[0] >= e[1] && e[0] >= e[2] ? 0 : e[1] >= e[2] ? 1 : 2;
-  auto centre = [&](const ExactMesh& sm) {
-    const auto box = CGAL::Polygon_mesh_processing::bbox(sm);
-    return 0.5 * (box.min(axis) + box.max(axis));
-  };
   std::vector<std::pair<double, size_t>> order;
-  for (size_t i = 0; i < solids.size(); ++i) order.push_back({centre(to_exact(solids[i])), i});
-  std::sort(order.begin(), order.end());
-  std::vector<ExactMesh> level;
-  for (const auto& [c, i] : order) level.push_back(to_exact(solids[i]));
-  while (level.size() > 1) {
-    std::vector<ExactMesh> next;
-    for (size_t i = 0; i + 1 < level.size(); i += 2) {
-      ExactMesh& x = level[i];
-      ExactMesh& y = level[i + 1];
-      ExactMesh u;
-      bool ok = false;
-      try {
-        ok = PMP::corefine_and_compute_union(x, y, u);
-      } catch (const std::exception& ex) {
-        throw Error(std::string("the parts' union could not be computed: ") + ex.what());
-      }
-      if (!ok) throw Error("the parts' union could not be computed (touching parts whose union is not a manifold surface)");
-      next.push_back(std::move(u));
-    }
-    if (level.size() % 2) next.push_back(std::move(level.back()));
-    level = std::move(next);
+  for (size_t i = 0; i < exact.size(); ++i) {
+    const auto box = PMP::bbox(exact[i]);
+    order.push_back({0.5 * (box.min(axis) + box.max(axis)), i});
   }
-  SurfaceMesh all = to_inexact(level.front());
-  // The union is clean in double precision, but STL (and the Mesh) hold floats: intersection
-  // curves leave needles and caps whose corners round onto each other or flip. So: collapse
-  // almost degenerate faces (edges up to 1e-4 of the diagonal), round to float, remove the faces
-  // that rounding made degenerate, and repair what still intersects.
-  const double diagonal = b.diagonal();
-  auto round_to_float = [](SurfaceMesh& sm) {
-    for (auto v : sm.vertices()) {
-      const Kernel::Point_3 p = sm.point(v);
-      sm.point(v) = Kernel::Point_3(double(float(p.x())), double(float(p.y())), double(float(p.z())));
+  std::stable_sort(order.begin(), order.end());
+  std::vector<ExactMesh> level;
+  for (const auto& [c, i] : order) level.push_back(std::move(exact[i]));
+  ExactMesh united = unite(std::move(level));
+  return round_for_print(united, b.diagonal());
+}
+
+Mesh round_for_print(const ExactMesh& exact, double diagonal) {
+  // The union is exact, but STL (and the Mesh) hold floats: intersection curves leave needles and
+  // caps whose corners round onto each other or flip, and distinct vertices can round onto one
+  // point. So, in rounds: round to float and weld what lands on one point, and accept the result
+  // when it is closed, manifold and free of self-intersections; else collapse almost degenerate
+  // faces (edges up to 1e-6 .. 1e-3 of the diagonal), and refine exactly along what the rounding
+  // made intersect, removing the patches that end up inside (CGAL autorefinement), and again.
+  auto rounded_mesh = [](const SurfaceMesh& sm) {
+    Mesh m;
+    append_surface_mesh(m, sm, "print");
+    RepairOptions weld;
+    weld.keep_attribute_seams = false;
+    repair(m, weld);
+    return m;
+  };
+  auto clean = [](const Mesh& m) {
+    const ValidationReport v = validate(m);
+    if (!v.closed || !v.manifold || !v.oriented) return false;
+    try {
+      return !PMP::does_self_intersect(to_surface_mesh(m));
+    } catch (const Error&) {
+      return false;
     }
   };
-  // Rounded as it is if that stays clean; else after collapsing needles and caps in double
-  // precision with growing collapse lengths (1e-6 .. 1e-3 of the diagonal).
-  for (int pass = 0; pass < 5; ++pass) {
-    if (pass > 0) {
-      const double collapse = std::pow(10.0, pass - 7) * diagonal;
-      PMP::experimental::remove_almost_degenerate_faces(all, std::cos((176.0 - 4 * pass) / 180 * 3.14159265358979),
-                                                        std::max(20.0, 1000.0 / std::pow(4.0, pass)), collapse);
-      all.collect_garbage();
+  SurfaceMesh current = to_inexact(exact);
+  Mesh best = rounded_mesh(current);
+  for (int round = 1; round <= 4 && !clean(best); ++round) {
+    const double collapse = std::pow(10.0, round - 7) * diagonal;
+    PMP::experimental::remove_almost_degenerate_faces(current, std::cos((176.0 - 4 * round) / 180 * 3.14159265358979),
+                                                      std::max(20.0, 1000.0 / std::pow(4.0, round)), collapse);
+    current.collect_garbage();
+    Mesh candidate = rounded_mesh(current);
+    if (!clean(candidate)) {
+      // Refine the rounded surface along its own intersections.
+      try {
+        SurfaceMesh on_floats = to_surface_mesh(candidate);
+        ExactMesh refined = to_exact(on_floats);
+        const double before = signed_volume(candidate);
+        if (PMP::experimental::autorefine_and_remove_self_intersections(refined) && CGAL::is_closed(refined)) {
+          Mesh repaired = rounded_mesh(to_inexact(refined));
+          // Only local repairs: the refinement must keep the solid (it drops whole shells when
+          // the rounded surface is not consistently oriented).
+          if (std::fabs(signed_volume(repaired) - before) <= 1e-3 * std::fabs(before)) {
+            current = to_inexact(refined);
+            candidate = std::move(repaired);
+          }
+        }
+      } catch (const std::exception&) {
+        // not a manifold surface after welding: try the next collapse length
+      }
     }
-    SurfaceMesh rounded = all;
-    round_to_float(rounded);
-    PMP::remove_degenerate_edges(rounded);
-    PMP::remove_degenerate_faces(rounded);
-    rounded.collect_garbage();
-    const bool clean = CGAL::is_closed(rounded) && !PMP::does_self_intersect(rounded);
-    if (clean || pass == 4) {
-      all = std::move(rounded);
-      break;
-    }
+    best = std::move(candidate);
   }
-  Mesh out;
-  append_surface_mesh(out, all, "print");
-  return out;
+  return best;
 }
 
 PrintReport print_report(const Mesh& surface, const PrintOptions& o) {

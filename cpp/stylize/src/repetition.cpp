@@ -56,7 +56,10 @@ SharpEdges sharp_edges(const Mesh& model, const SharpEdgeOptions& o) {
     bool sharp = faces.size() == 1;
     for (size_t i = 0; i < faces.size() && !sharp; ++i)
       for (size_t j = i + 1; j < faces.size() && !sharp; ++j) sharp = dot(normal[faces[i]], normal[faces[j]]) < cos_sharp;
-    if (sharp) out.edges.push_back({edge.first, edge.second});
+    if (sharp) {
+      out.edges.push_back({edge.first, edge.second});
+      out.normals.push_back({normal[faces.front()], normal[faces.size() > 1 ? faces[1] : faces.front()]});
+    }
   }
   // Chains: from the longest unvisited edge, extend each end by the straightest unvisited sharp
   // edge within the straightness angle.
@@ -134,9 +137,15 @@ Repetition detect_repetition(const Mesh& model, const SharpEdges& sharp, const s
   for (size_t i = 0; i < sharp.paths.size(); ++i) {
     const SharpPath& p = sharp.paths[i];
     if (std::fabs(dot(p.direction, d0)) < cos_tol) continue;
+    // Along the path: most of the stroke's points project onto it, and they lie near it.
     double near = 0;
-    for (const auto& q : stroke) near += segment_distance(q, p.start, p.end) / double(stroke.size());
-    if (near > o.stroke_distance * diagonal) continue;
+    size_t beside = 0;
+    for (const auto& q : stroke) {
+      near += segment_distance(q, p.start, p.end) / double(stroke.size());
+      const double t = dot(sub(q, p.start), p.direction);
+      beside += t >= 0 && t <= p.length;
+    }
+    if (near > std::min(o.stroke_distance * diagonal, 0.25 * stroke_length) || 2 * beside < stroke.size()) continue;
     const double score = near / diagonal + 0.05 * std::fabs(std::log(p.length / stroke_length));
     if (score < best) best = score, anchor = int(i);
   }
@@ -147,83 +156,104 @@ Repetition detect_repetition(const Mesh& model, const SharpEdges& sharp, const s
   Repetition r;
   r.stroked_path = uint32_t(anchor);
   r.direction = dot(stroked.direction, d0) >= 0 ? stroked.direction : mul(stroked.direction, -1);
-  // The facade under the stroke: the normal of the surface nearest the stroke's middle.
-  const AabbTree tree(model);
-  const ClosestPoint c = tree.closest_point(mid);
-  const uint32_t* tri = &model.triangles[3 * size_t(c.triangle)];
-  auto corner = [&](int k) {
-    const auto q = model.vertex(tri[k]);
-    return Vec3{q[0], q[1], q[2]};
-  };
-  Vec3 n = unit(cross(sub(corner(1), corner(0)), sub(corner(2), corner(0))));
-  n = unit(sub(n, mul(r.direction, dot(n, r.direction))));
-  if (!(norm(n) > 0)) throw Error("the stroke runs along the surface's normal; draw it on the surface");
-  r.normal = n;
-  r.axis = unit(cross(n, r.direction));
   const Vec3 anchor_mid = mul(add(stroked.start, stroked.end), 0.5);
-  // Copies: same orientation, similar length, on the same facade; their offsets across the stroke.
-  std::vector<std::pair<double, uint32_t>> offsets;
-  for (size_t i = 0; i < sharp.paths.size(); ++i) {
-    const SharpPath& p = sharp.paths[i];
-    if (std::fabs(dot(p.direction, r.direction)) < cos_tol) continue;
-    if (std::fabs(p.length - stroked.length) > o.length_tolerance * stroked.length) continue;
-    const Vec3 m = sub(mul(add(p.start, p.end), 0.5), anchor_mid);
-    if (std::fabs(dot(m, n)) > o.facade_tolerance * diagonal) continue;
-    offsets.push_back({dot(m, r.axis), uint32_t(i)});
-  }
-  std::sort(offsets.begin(), offsets.end());
   const double tol = o.spacing_tolerance * diagonal;
-  // Distinct offsets (copies within the tolerance are one row: windows side by side, a box's front
-  // and back edge).
-  std::vector<std::pair<double, std::vector<uint32_t>>> rows;
-  for (const auto& [x, i] : offsets) {
-    if (rows.empty() || x - rows.back().first > tol) rows.push_back({x, {}});
-    rows.back().second.push_back(i);
+  // The facade under the stroke: the surface nearest the stroke's middle, or one of the stroked
+  // edge's two faces (at an edge the nearest face is either); the one whose copies run longest.
+  std::vector<Vec3> facades;
+  {
+    const AabbTree tree(model);
+    const ClosestPoint c = tree.closest_point(mid);
+    const uint32_t* tri = &model.triangles[3 * size_t(c.triangle)];
+    auto corner = [&](int k) {
+      const auto q = model.vertex(tri[k]);
+      return Vec3{q[0], q[1], q[2]};
+    };
+    facades.push_back(unit(cross(sub(corner(1), corner(0)), sub(corner(2), corner(0)))));
+    for (const auto& fn : sharp.normals[stroked.edges.front()]) facades.push_back(fn);
   }
-  // The longest evenly spaced run through the stroked row (offset 0): every candidate spacing is
-  // the offset of another row; a run continues while a row lies within the tolerance of the next
-  // multiple.
-  double h_tol = tol;  // per candidate spacing: at most a tenth of it
-  auto row_near = [&](double x) {
-    int found = -1;
-    double d = h_tol;
-    for (size_t i = 0; i < rows.size(); ++i)
-      if (std::fabs(rows[i].first - x) <= d) d = std::fabs(rows[i].first - x), found = int(i);
-    return found;
+  struct Run {
+    Vec3 normal, axis;
+    std::vector<std::pair<double, std::vector<uint32_t>>> rows;  // offset, paths
+    std::vector<std::pair<int, int>> members;                     // (multiple, row)
+    double spacing = 0;
   };
-  std::vector<std::pair<int, int>> best_run;  // (multiple, row)
-  double best_spacing = 0;
-  for (const auto& row : rows) {
-    const double h = std::fabs(row.first);
-    if (h <= tol) continue;
-    h_tol = std::min(tol, 0.1 * h);
-    std::vector<std::pair<int, int>> run;
-    for (int dir : {-1, 1})
-      for (int k = dir == -1 ? 0 : 1;; k += dir) {
-        const int i = row_near(k * h);
-        if (i < 0) break;
-        run.push_back({k, i});
-      }
-    if (run.size() > best_run.size() || (run.size() == best_run.size() && h < best_spacing))
-      best_run = run, best_spacing = h;
+  auto run_across = [&](Vec3 n) {
+    Run out;
+    n = unit(sub(n, mul(r.direction, dot(n, r.direction))));
+    if (!(norm(n) > 0.5)) return out;
+    out.normal = n;
+    out.axis = unit(cross(n, r.direction));
+    // Copies: same orientation, similar length, on the same facade; their offsets across the stroke.
+    std::vector<std::pair<double, uint32_t>> offsets;
+    for (size_t i = 0; i < sharp.paths.size(); ++i) {
+      const SharpPath& p = sharp.paths[i];
+      if (std::fabs(dot(p.direction, r.direction)) < cos_tol) continue;
+      if (std::fabs(p.length - stroked.length) > o.length_tolerance * stroked.length) continue;
+      const Vec3 m = sub(mul(add(p.start, p.end), 0.5), anchor_mid);
+      if (std::fabs(dot(m, n)) > o.facade_tolerance * diagonal) continue;
+      offsets.push_back({dot(m, out.axis), uint32_t(i)});
+    }
+    std::sort(offsets.begin(), offsets.end());
+    // Distinct offsets (copies within the tolerance are one row: windows side by side, a box's
+    // front and back edge).
+    auto& rows = out.rows;
+    for (const auto& [x, i] : offsets) {
+      if (rows.empty() || x - rows.back().first > tol) rows.push_back({x, {}});
+      rows.back().second.push_back(i);
+    }
+    // The longest evenly spaced run through the stroked row (offset 0): every candidate spacing
+    // is the offset of another row; a run continues while a row lies within the tolerance (at
+    // most a tenth of the spacing) of the next multiple.
+    for (const auto& row : rows) {
+      const double h = std::fabs(row.first);
+      if (h <= tol) continue;
+      const double h_tol = std::min(tol, 0.1 * h);
+      auto row_near = [&](double x) {
+        int found = -1;
+        double d = h_tol;
+        for (size_t i = 0; i < rows.size(); ++i)
+          if (std::fabs(rows[i].first - x) <= d) d = std::fabs(rows[i].first - x), found = int(i);
+        return found;
+      };
+      std::vector<std::pair<int, int>> run;
+      for (int dir : {-1, 1})
+        for (int k = dir == -1 ? 0 : 1;; k += dir) {
+          const int i = row_near(k * h);
+          if (i < 0) break;
+          run.push_back({k, i});
+        }
+      if (run.size() > out.members.size() || (run.size() == out.members.size() && h < out.spacing))
+        out.members = run, out.spacing = h;
+    }
+    return out;
+  };
+  Run chosen;
+  size_t most_rows = 0;
+  for (const Vec3& n : facades) {
+    Run run = run_across(n);
+    most_rows = std::max(most_rows, run.rows.size());
+    if (run.members.size() > chosen.members.size()) chosen = std::move(run);
   }
-  if (best_run.size() < size_t(o.min_copies))
-    throw Error("found no regularly spaced copies of the stroked edge (" + std::to_string(rows.size()) +
+  if (chosen.members.size() < size_t(o.min_copies))
+    throw Error("found no regularly spaced copies of the stroked edge (" + std::to_string(most_rows) +
                 " rows of similar edges on this facade)");
+  r.normal = chosen.normal;
+  r.axis = chosen.axis;
   // Least squares: offset = a + k h over the run.
   double sk = 0, sx = 0, skk = 0, skx = 0;
-  for (const auto& [k, i] : best_run) {
-    const double x = rows[size_t(i)].first;
+  for (const auto& [k, i] : chosen.members) {
+    const double x = chosen.rows[size_t(i)].first;
     sk += k, sx += x, skk += double(k) * k, skx += k * x;
   }
-  const double m = double(best_run.size());
+  const double m = double(chosen.members.size());
   const double h = (m * skx - sk * sx) / (m * skk - sk * sk), a = (sx - h * sk) / m;
   const double base = dot(anchor_mid, r.axis);
   r.spacing = std::fabs(h);
   r.origin = base + a;
-  for (const auto& [k, i] : best_run) {
+  for (const auto& [k, i] : chosen.members) {
     r.positions.push_back(base + a + k * h);
-    for (uint32_t p : rows[size_t(i)].second) r.paths.push_back(p);
+    for (uint32_t p : chosen.rows[size_t(i)].second) r.paths.push_back(p);
   }
   std::sort(r.positions.begin(), r.positions.end());
   std::sort(r.paths.begin(), r.paths.end());

@@ -3,11 +3,16 @@
 #include "formwerk/stylize/segments.h"
 
 #include <CGAL/alpha_wrap_3.h>
+#include <CGAL/mesh_segmentation.h>
+#include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <map>
 
 #include "formwerk/core/error.h"
 #include "formwerk/core/random.h"
@@ -30,6 +35,33 @@ Mesh alpha_wrap(const Mesh& part, double alpha, double offset) {
   CGAL::alpha_wrap_3(pts, faces, alpha, offset, wrap);
   Mesh out;
   append_surface_mesh(out, wrap);
+  return out;
+}
+
+// An open but otherwise manifold, oriented surface with its holes filled (CGAL's hole
+// triangulation, refined to the surrounding density), when that gives a closed surface without
+// self-intersections that encloses more than a thousandth of its box: a part cut from a closed
+// mesh (an SDF segment), a shell missing a face. Empty otherwise.
+Mesh fill_holes(const Mesh& part) {
+  SurfaceMesh sm;
+  try {
+    sm = to_surface_mesh(part);
+  } catch (const Error&) {
+    return {};
+  }
+  std::vector<SurfaceMesh::Halfedge_index> borders;
+  CGAL::Polygon_mesh_processing::extract_boundary_cycles(sm, std::back_inserter(borders));
+  if (borders.empty() || borders.size() > 64) return {};
+  for (auto h : borders) {
+    std::vector<SurfaceMesh::Face_index> faces;
+    std::vector<SurfaceMesh::Vertex_index> vertices;
+    CGAL::Polygon_mesh_processing::triangulate_and_refine_hole(sm, h, std::back_inserter(faces), std::back_inserter(vertices));
+  }
+  if (!CGAL::is_closed(sm) || CGAL::Polygon_mesh_processing::does_self_intersect(sm)) return {};
+  Mesh out;
+  append_surface_mesh(out, sm);
+  const auto e = bounds(out).extent();
+  if (!(std::fabs(signed_volume(out)) > 1e-3 * e[0] * e[1] * e[2])) return {};
   return out;
 }
 
@@ -77,6 +109,10 @@ Segment make_segment(const Mesh& model, const std::vector<uint32_t>& triangles, 
     if (signed_volume(part) < 0)
       for (size_t t = 0; t < part.triangle_count(); ++t) std::swap(part.triangles[3 * t + 1], part.triangles[3 * t + 2]);
     s.solid = std::move(part);
+  } else if (Mesh filled = rep.after.oriented && rep.after.manifold ? fill_holes(part) : Mesh{}; !filled.triangles.empty()) {
+    if (signed_volume(filled) < 0)
+      for (size_t t = 0; t < filled.triangle_count(); ++t) std::swap(filled.triangles[3 * t + 1], filled.triangles[3 * t + 2]);
+    s.solid = std::move(filled);
   } else {
     // A wrap that encloses little more than twice its offset times the input's area is a shell
     // around an open surface (the ball went through a hole): wrap again with twice the ball, up
@@ -153,6 +189,44 @@ std::vector<std::vector<uint32_t>> crown_lobes(const Mesh& model, const std::vec
   return lobes;
 }
 
+// A group of triangles split by CGAL's SDF segmentation; the group itself when it is small or not
+// a manifold surface (welded by position).
+std::vector<std::vector<uint32_t>> sdf_parts(const Mesh& model, const std::vector<uint32_t>& group, int clusters, double smoothing) {
+  if (group.size() < 64) return {group};
+  SurfaceMesh sm;
+  std::map<std::array<float, 3>, SurfaceMesh::Vertex_index> weld;
+  std::vector<uint32_t> face_triangle;
+  for (uint32_t t : group) {
+    std::array<SurfaceMesh::Vertex_index, 3> v;
+    for (int k = 0; k < 3; ++k) {
+      const auto p = model.vertex(model.triangles[3 * size_t(t) + size_t(k)]);
+      const std::array<float, 3> key{float(p[0]), float(p[1]), float(p[2])};
+      auto it = weld.find(key);
+      if (it == weld.end()) it = weld.emplace(key, sm.add_vertex(Kernel::Point_3(key[0], key[1], key[2]))).first;
+      v[size_t(k)] = it->second;
+    }
+    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;
+    if (sm.add_face(v[0], v[1], v[2]) == SurfaceMesh::null_face()) return {group};  // not a manifold surface
+    face_triangle.push_back(t);
+  }
+  if (sm.number_of_faces() < 64) return {group};
+  auto sdf = sm.add_property_map<SurfaceMesh::Face_index, double>("f:sdf", 0).first;
+  CGAL::sdf_values(sm, sdf);
+  auto ids = sm.add_property_map<SurfaceMesh::Face_index, std::size_t>("f:segment", 0).first;
+  const std::size_t n = CGAL::segmentation_from_sdf_values(sm, sdf, ids, std::size_t(clusters), smoothing);
+  std::vector<std::vector<uint32_t>> parts(n);
+  for (auto f : sm.faces()) parts[ids[f]].push_back(face_triangle[size_t(f)]);
+  parts.erase(std::remove_if(parts.begin(), parts.end(), [](const std::vector<uint32_t>& p) { return p.empty(); }), parts.end());
+  // Faces the weld made degenerate go with the largest part.
+  std::vector<char> placed(model.triangle_count(), 0);
+  for (const auto& p : parts)
+    for (uint32_t t : p) placed[t] = 1;
+  auto largest = std::max_element(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  for (uint32_t t : group)
+    if (!placed[t]) largest->push_back(t);
+  return parts;
+}
+
 }  // namespace
 
 std::vector<Segment> model_segments(const Mesh& model, const SegmentOptions& o) {
@@ -192,6 +266,21 @@ std::vector<Segment> model_segments(const Mesh& model, const SegmentOptions& o) 
     groups = std::move(kept_groups);
     names = std::move(kept_names);
     for (size_t l = 0; l < lobes.size(); ++l) groups.push_back(lobes[l]), names.push_back("lobe_" + std::to_string(l));
+  }
+  if (o.sdf_clusters < 0 || o.sdf_clusters > 16) throw Error("SDF clusters must be between 0 (off) and 16");
+  if (!(o.sdf_smoothing >= 0 && o.sdf_smoothing <= 1)) throw Error("the SDF segmentation's smoothing must be in [0, 1]");
+  if (o.sdf_clusters > 0) {
+    std::vector<std::vector<uint32_t>> split;
+    std::vector<std::string> split_names;
+    for (size_t i = 0; i < groups.size(); ++i) {
+      const auto parts = sdf_parts(model, groups[i], o.sdf_clusters, o.sdf_smoothing);
+      for (size_t k = 0; k < parts.size(); ++k) {
+        split.push_back(parts[k]);
+        split_names.push_back(parts.size() == 1 ? names[i] : names[i] + "_part_" + std::to_string(k));
+      }
+    }
+    groups = std::move(split);
+    names = std::move(split_names);
   }
   std::vector<Segment> out;
   for (size_t i = 0; i < groups.size(); ++i) {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formwerk/core/error.h"
+#include "printing_internal.h"
 
 namespace formwerk::stylize {
 
@@ -116,9 +117,22 @@ Mesh Stylizer::apply(const std::vector<SegmentStyle>& styles) {
 
 Mesh Stylizer::printable(const std::vector<SegmentStyle>& styles) {
   const std::vector<const SegmentStyle*> chosen = chosen_styles(styles);
-  Mesh all;
-  for (const Segment& s : segments_) append(all, chosen[s.id] ? parts(*chosen[s.id]) : s.solid);
-  return printable_union(all);
+  // Plane patterns are cut again exactly (their slabs cross and share the segment's surface);
+  // the other parts and the unstyled segments' solids are united as they are.
+  Mesh rest;
+  std::vector<ExactMesh> exact;
+  for (const Segment& s : segments_) {
+    const SegmentStyle* st = chosen[s.id];
+    if (st && is_plane_pattern(st->pattern)) {
+      parts(*st);  // checks the options and that the pattern leaves something
+      PatternFrame frame;
+      const std::vector<Slab> slabs = plane_slabs(s.solid, analysis(s.id), st->pattern, st->options, &frame);
+      exact.push_back(exact_slabs(s.solid, slabs, frame));
+    } else {
+      append(rest, st ? parts(*st) : s.solid);
+    }
+  }
+  return printable_union_with(rest, std::move(exact));
 }
 
 std::vector<SegmentStyle> Stylizer::automatic_styles() {

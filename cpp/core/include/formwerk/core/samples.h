@@ -15,7 +15,8 @@ namespace formwerk {
 // "torus": one closed torus;
 // for stylization (thesis chapter 4), every element a closed solid: "vase" (a surface of
 // revolution), "tower" (Empire-State-like setbacks and a spire), "house" (gable roof, windows,
-// door, chimney), "toy" (a wooden animal on wheels, Fig. 4.1).
+// door, chimney), "toy" (a wooden animal on wheels, Fig. 4.1); "crown": a small broadleaf tree
+// whose dense crown is stylized as lobes (Fig. 4.13).
 std::vector<std::string> sample_names();
 // Throws formwerk::Error for an unknown name. Deterministic.
 Mesh make_sample(const std::string& name);

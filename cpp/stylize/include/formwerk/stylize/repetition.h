@@ -31,6 +31,8 @@ struct SharpPath {
 struct SharpEdges {
   std::vector<std::array<double, 3>> points;       // welded vertex positions
   std::vector<std::array<uint32_t, 2>> edges;      // sharp edges, into points
+  std::vector<std::array<std::array<double, 3>, 2>> normals;  // per sharp edge: its two faces' unit
+                                                              // normals (a boundary edge's twice)
   std::vector<SharpPath> paths;                    // longest first
 };
 
@@ -42,7 +44,9 @@ struct RepetitionOptions {
   double orientation_tolerance = 15;  // degrees between a path and the stroke (and the stroked path)
   double length_tolerance = 0.25;     // relative difference of a copy's length from the stroked path's
   double stroke_distance = 0.02;      // farthest a stroke's points may lie from the path it marks on
-                                      // average, fraction of the model's bounding-box diagonal
+                                      // average, fraction of the model's bounding-box diagonal, and
+                                      // at most a quarter of the stroke's length; at least half of
+                                      // its points must lie beside the path, not beyond it
   double facade_tolerance = 0.05;     // farthest a copy may lie off the stroked facade's plane, fraction
                                       // of the diagonal
   double spacing_tolerance = 0.005;   // how far a copy may miss its place in the regular spacing,
@@ -54,7 +58,9 @@ struct RepetitionOptions {
 
 struct Repetition {
   std::array<double, 3> direction{1, 0, 0};  // unit: along the stroked edges (the floors' direction)
-  std::array<double, 3> normal{0, 0, 1};     // unit: the facade's normal under the stroke
+  std::array<double, 3> normal{0, 0, 1};     // unit: the facade's normal under the stroke (the face
+                                             // nearest it, or either face of the stroked edge:
+                                             // the one whose copies run longest)
   std::array<double, 3> axis{0, 1, 0};       // unit: across the stroke on the facade (normal x direction)
   double spacing = 0;                        // between consecutive copies along axis, mesh units
   double origin = 0;                         // axis . x of the stroked path, mesh units

@@ -21,11 +21,19 @@ struct SegmentOptions {
   // components smaller than 5% of the model's bounding-box diagonal.
   int crown_lobes = 0;
   uint64_t seed = 1;  // for the lobes' clustering
+  // Automatic segmentation (CGAL Surface_mesh_segmentation; Shapira et al. 2008): each element
+  // (or component) split into parts of similar shape diameter (SDF, rays in a cone into the
+  // volume), soft-clustered into this many levels and cut along concave boundaries by a graph
+  // cut; 0 = off. Parts are named "<element>_part_N". Elements that are not manifold surfaces,
+  // or of fewer than 64 triangles, stay whole.
+  int sdf_clusters = 0;
+  double sdf_smoothing = 0.26;  // the graph cut's smoothing (CGAL's lambda, [0, 1]): higher, fewer parts
 };
 
 struct Segment {
   uint32_t id = 0;                  // index in the model's segment list
-  std::string name;                 // the element's name, or "component_N" / "selection" / "lobe_N"
+  std::string name;                 // the element's name, or "component_N" / "selection" / "lobe_N" /
+                                    // "<element>_part_N"
   std::vector<uint32_t> triangles;  // into the model (triangles with area)
   Mesh solid;                       // closed, manifold, outward-oriented: the triangles welded, or
                                     // their alpha wrap; one element named like the segment
@@ -33,7 +41,8 @@ struct Segment {
 };
 
 // One segment per element of the model when it has several (else per connected component, or
-// always with connected_components); with crown_lobes, the leaves' lobes instead of the leaves.
+// always with connected_components); with crown_lobes, the leaves' lobes instead of the leaves;
+// with sdf_clusters, each of these split into its SDF parts.
 // Throws formwerk::Error for an empty model, absurd options, or lobes asked of a model without
 // leaves.
 std::vector<Segment> model_segments(const Mesh& model, const SegmentOptions& options = {});

@@ -26,6 +26,7 @@ class Stylizer {
   // Throws formwerk::Error for an empty model or absurd options. The model is copied.
   explicit Stylizer(const Mesh& model, const SegmentOptions& segments = {}, const AnalysisOptions& analysis = {});
   const std::vector<Segment>& segments() const { return segments_; }
+  const Mesh& model() const { return model_; }
   // Throws formwerk::Error for a segment out of range.
   const SegmentAnalysis& analysis(size_t segment);
   // Per model triangle: its segment, -1 for triangles without area.
