@@ -133,6 +133,8 @@ Usage:
                                           primitive counts per axis, three ranked fill-pattern suggestions
       --components                        one segment per connected component
       --lobes N                           a tree crown's leaves as N lobes, each wrapped into a segment
+      --merge A,B,...                     (repeatable) these segments as one (a user's selection), before
+                                          the --segment ids, which count the merged segments
       --sdf K                             automatic segmentation: each element split into parts of similar
                                           shape diameter (CGAL SDF, K levels, graph cut), holes filled
       --threshold T --seed S              RANSAC consensus distance (fraction of the diagonal, 0.01), seed
@@ -819,6 +821,22 @@ int cmd_stylize_features(int argc, char** argv) {
   return 0;
 }
 
+// --merge A,B,...: segments (ids as stylize-analyze lists them) merged into one, in order.
+void apply_merges(stylize::Stylizer& st, const std::vector<std::string>& merges) {
+  for (const std::string& list : merges) {
+    std::vector<uint32_t> ids;
+    std::stringstream in(list);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+      char* end = nullptr;
+      const long id = std::strtol(item.c_str(), &end, 10);
+      if (item.empty() || *end != '\0' || id < 0) throw Error("--merge needs segment ids 'A,B,...', got '" + list + "'");
+      ids.push_back(uint32_t(id));
+    }
+    st.merge(ids);
+  }
+}
+
 // --sdf K: each element split by CGAL's SDF segmentation into K levels (0 = off).
 int sdf_option(const Args& a) {
   const double x = number_option(a, "--sdf", 0);
@@ -827,9 +845,9 @@ int sdf_option(const Args& a) {
 }
 
 int cmd_stylize_analyze(int argc, char** argv) {
-  Args a = parse(argc, argv, 2, {"--threshold", "--seed", "--lobes", "--sdf"}, {"--json", "--components"});
+  Args a = parse(argc, argv, 2, {"--threshold", "--seed", "--lobes", "--sdf", "--merge"}, {"--json", "--components"});
   if (a.positional.size() != 1)
-    throw Error("usage: formwerk stylize-analyze IN [--json] [--components] [--lobes N] [--sdf K] [--threshold T] [--seed S]");
+    throw Error("usage: formwerk stylize-analyze IN [--json] [--components] [--lobes N] [--sdf K] [--merge A,B,...] [--threshold T] [--seed S]");
   const Mesh model = read_mesh_file(a.positional[0]);
   stylize::SegmentOptions so;
   so.connected_components = a.options.count("--components") > 0;
@@ -837,6 +855,7 @@ int cmd_stylize_analyze(int argc, char** argv) {
   so.sdf_clusters = sdf_option(a);
   progress("segments");
   stylize::Stylizer st(model, so, analysis_options(a));
+  if (a.options.count("--merge")) apply_merges(st, {a.options["--merge"]});
   std::vector<size_t> all;
   for (size_t i = 0; i < st.segments().size(); ++i) all.push_back(i);
   progress("analysing " + std::to_string(all.size()) + " segments");
@@ -856,6 +875,7 @@ int cmd_stylize(int argc, char** argv) {
   std::vector<Request> requests;
   std::string in, out, stl;
   bool automatic = false, components = false, evaluate = false;
+  std::vector<std::string> merges;
   stylize::PrintOptions print;
   Args common;
   auto need = [&](int& i, const std::string& flag) -> std::string {
@@ -879,6 +899,7 @@ int cmd_stylize(int argc, char** argv) {
     else if (s == "--evaluate") evaluate = true;
     else if (s == "--components") components = true;
     else if (s == "--lobes" || s == "--sdf") common.options[s] = need(i, s);
+    else if (s == "--merge") merges.push_back(need(i, s));
     else if (s == "--threshold" || s == "--seed") common.options[s] = need(i, s);
     else if (s == "--segment") {
       const std::string v = need(i, s);
@@ -949,6 +970,7 @@ int cmd_stylize(int argc, char** argv) {
   so.sdf_clusters = sdf_option(common);
   progress("segments");
   stylize::Stylizer st(model, so, analysis_options(common));
+  apply_merges(st, merges);
   std::vector<stylize::SegmentStyle> styles;
   std::vector<uint8_t> styled(st.segments().size(), 0);
   for (const Request& r : requests) {

@@ -383,6 +383,19 @@ class StylizeHandle {
   StylizeHandle(const formwerk::Mesh& model, const formwerk::stylize::SegmentOptions& so, const formwerk::stylize::AnalysisOptions& ao)
       : stylizer_(model, so, ao) {}
   size_t segment_count() const { return stylizer_.segments().size(); }
+  // Several segments (a JSON array of ids) as one; returns its id. Styles' ids shift after it.
+  int merge(const std::string& ids_json) {
+    return guarded([&] {
+      const nlohmann::json j = nlohmann::json::parse(ids_json, nullptr, false);
+      if (j.is_discarded() || !j.is_array()) throw formwerk::Error("segment ids must be a JSON array");
+      std::vector<uint32_t> ids;
+      for (const auto& x : j) {
+        if (!x.is_number_unsigned()) throw formwerk::Error("segment ids must be whole numbers >= 0");
+        ids.push_back(x.get<uint32_t>());
+      }
+      return int(stylizer_.merge(ids));
+    });
+  }
   // The analyses of the segments listed (a JSON array of ids; empty = all).
   std::string analysis(const std::string& ids_json) {
     return guarded([&] {
@@ -588,6 +601,7 @@ EMSCRIPTEN_BINDINGS(formwerk) {
   function("gestaltSession", &gestalt_session, allow_raw_pointers());
   class_<StylizeHandle>("StylizeSession")
       .function("segmentCount", &StylizeHandle::segment_count)
+      .function("merge", &StylizeHandle::merge)
       .function("analysis", &StylizeHandle::analysis)
       .function("triangleSegments", &StylizeHandle::triangle_segments)
       .function("apply", &StylizeHandle::apply, allow_raw_pointers())

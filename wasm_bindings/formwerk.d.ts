@@ -324,6 +324,8 @@ export declare class StylizeSession {
   /** All segments when no ids are given. Throws Error for an id out of range or a flat segment. */
   analysis(ids?: number[]): SegmentAnalysis[];
   triangleSegments(): Int32Array;
+  /** Merges the segments into one (in the place of the first; later ids move up) and returns its id. Throws Error for fewer than two distinct ids or one out of range. */
+  merge(ids: number[]): number;
   /** Throws Error for a segment styled twice, absurd options or a segment too thin for the pattern. The mesh must be deleted. */
   apply(styles: 'auto' | SegmentStyle[]): FormwerkMesh;
   /** Throws Error for parts that cannot be united (open, self-intersecting). The mesh must be deleted. */

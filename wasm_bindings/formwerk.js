@@ -172,6 +172,12 @@ export class StylizeSession {
    * PCA, proposed counts and three ranked suggestions.
    */
   analysis(ids = []) { return JSON.parse(this._handle().analysis(JSON.stringify(ids))).segments; }
+  /**
+   * A user's selection of segments as one segment (named "a+b+..."), in the place of the first;
+   * the segments after the others move up. Returns the merged segment's id.
+   * @param {number[]} ids
+   */
+  merge(ids) { return this._handle().merge(JSON.stringify(ids)); }
   /** Per triangle of the model its segment (-1 for triangles without area). */
   triangleSegments() { return this._handle().triangleSegments().slice(); }
   /**

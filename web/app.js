@@ -183,7 +183,7 @@ renderer.domElement.addEventListener('pointerup', (e) => {
   const hit = raycaster.intersectObject(model.mesh, false)[0];
   if (hit) selectElement(model.faceElement[hit.faceIndex]);
   else selectElement(-1);
-  if (hit && stylize && !$('stylize-segment').closest('.tab-panel').hidden) pickSegment(model.geometry.elementNames[model.faceElement[hit.faceIndex]]);
+  if (hit && stylize && !$('stylize-segment').closest('.tab-panel').hidden) pickSegment(model.geometry.elementNames[model.faceElement[hit.faceIndex]], e.shiftKey);
 });
 
 function clearHighlight() {
@@ -769,6 +769,35 @@ renderer.domElement.addEventListener('pointermove', (e) => {
 const PATTERNS = ['parallel_planes', 'crossed_planes', 'orthogonal_planes', 'tubes', 'rings', 'spheres', 'spirals',
   'random_splines', 'space_colonization', 'voronoi'];
 const patternLabel = (p) => p.replace(/_/g, ' ');
+// Pictograms of the fill patterns (Fig. 4.4), 20 x 20 strokes in the button's text colour.
+const PATTERN_ICONS = {
+  parallel_planes: 'M3 5h14M3 10h14M3 15h14',
+  crossed_planes: 'M3 6h14M3 14h14M6 3v14M14 3v14',
+  orthogonal_planes: 'M3 6h14M3 14h14M6 3v14M14 3v14M10 8l2-2M10 16l2-2',
+  tubes: 'M5 3v14M10 3v14M15 3v14M4 3h2M9 3h2M14 3h2M4 17h2M9 17h2M14 17h2',
+  rings: 'M4 5a6 2 0 1 0 12 0a6 2 0 1 0-12 0M4 10a6 2 0 1 0 12 0a6 2 0 1 0-12 0M4 15a6 2 0 1 0 12 0a6 2 0 1 0-12 0',
+  spheres: 'M3 6a3 3 0 1 0 6 0a3 3 0 1 0-6 0M11 6a3 3 0 1 0 6 0a3 3 0 1 0-6 0M3 14a3 3 0 1 0 6 0a3 3 0 1 0-6 0M11 14a3 3 0 1 0 6 0a3 3 0 1 0-6 0',
+  spirals: 'M10 10m0-1a1 1 0 1 1-1 1a2.5 2.5 0 1 1 2.5 2.5a4 4 0 1 1 4-4a5.5 5.5 0 1 1-5.5 5.5',
+  random_splines: 'M2 6c4-4 6 6 10 2s4-4 6-2M2 14c3 3 6-5 9-1s5 2 7-1',
+  space_colonization: 'M10 18V9M10 9L5 4M10 9l5-5M10 12l-4-2M10 13l4-2M5 4l-2 1M15 4l2 1',
+  voronoi: 'M3 4l5 3 5-4M8 7l-1 6 6 3M13 3l1 6-1 7M7 13l-4 3M14 9l4 1',
+};
+function patternIcon(pattern) {
+  const svg = document.createElementNS('http://www.w3.org/2000/svg', 'svg');
+  svg.setAttribute('viewBox', '0 0 20 20');
+  svg.setAttribute('width', '20');
+  svg.setAttribute('height', '20');
+  svg.setAttribute('aria-hidden', 'true');
+  svg.classList.add('pattern-icon');
+  const path = document.createElementNS('http://www.w3.org/2000/svg', 'path');
+  path.setAttribute('d', PATTERN_ICONS[pattern] || '');
+  path.setAttribute('fill', 'none');
+  path.setAttribute('stroke', 'currentColor');
+  path.setAttribute('stroke-width', '1.6');
+  path.setAttribute('stroke-linecap', 'round');
+  svg.appendChild(path);
+  return svg;
+}
 let stylize = null; // {segments: analyses, styles: Map(segment id -> style), selected: id, aligned: Map(id -> families)}
 const PLANE_PATTERNS = ['parallel_planes', 'crossed_planes', 'orthogonal_planes'];
 
@@ -787,7 +816,9 @@ function clearStylize() {
   document.body.dataset.stylizeStyled = '0';
   $('stylize-stroke-mode').disabled = true;
   $('stylize-strokes-clear').disabled = true;
+  $('stylize-merge').disabled = true;
   document.body.dataset.stylizeAligned = '0';
+  document.body.dataset.stylizeMerging = '0';
 }
 
 // ---- strokes on the surface (Sec. 4.4.2): a repeated edge the plane patterns align to --------------
@@ -903,13 +934,14 @@ $('stylize-run').addEventListener('click', async () => {
   try {
     const { segments } = await client.call('stylizeAnalyze', { lobes: Math.max(0, Math.min(64, Math.round(Number($('stylize-lobes').value) || 0))),
       sdfClusters: Math.max(0, Math.min(16, Math.round(Number($('stylize-sdf').value) || 0))) });
-    stylize = { segments, styles: new Map(), selected: -1, aligned: new Map() };
+    stylize = { segments, styles: new Map(), selected: -1, aligned: new Map(), merging: [] };
     const kinds = {};
     for (const s of segments) kinds[s.primitive] = (kinds[s.primitive] || 0) + 1;
     $('stylize-summary').textContent = `${segments.length} segment${segments.length === 1 ? '' : 's'}: ` +
       Object.entries(kinds).map(([k, n]) => `${n} ${k === 'none' ? 'irregular' : k + '-like'}`).join(', ') + '.';
     $('stylize-segment').replaceChildren(...segments.map((s) => Object.assign(document.createElement('option'), { value: String(s.id), textContent: s.name })));
     for (const id of ['stylize-segment', 'stylize-auto', 'stylize-stroke-mode']) $(id).disabled = false;
+    showMerging();
     document.body.dataset.stylizeSegments = String(segments.length);
     chooseSegment(segments[0].id);
   } catch (e) {
@@ -918,12 +950,51 @@ $('stylize-run').addEventListener('click', async () => {
 });
 
 // The segment a picked element belongs to: its own name, or a part "<segment>_<pattern>_<i>".
-function pickSegment(elementName) {
+// With shift, it joins the selection to merge (the chosen segment stays).
+function pickSegment(elementName, add = false) {
   if (!stylize || !elementName) return;
   const s = stylize.segments.find((x) => x.name === elementName) ||
     stylize.segments.find((x) => PATTERNS.some((p) => elementName.startsWith(`${x.name}_${p}_`)));
-  if (s) chooseSegment(s.id);
+  if (!s) return;
+  if (add && stylize.selected >= 0) {
+    if (!stylize.merging.includes(stylize.selected)) stylize.merging.push(stylize.selected);
+    if (!stylize.merging.includes(s.id)) stylize.merging.push(s.id);
+    showMerging();
+    return;
+  }
+  stylize.merging = [];
+  showMerging();
+  chooseSegment(s.id);
 }
+function showMerging() {
+  const ids = stylize?.merging || [];
+  $('stylize-merge').disabled = ids.length < 2;
+  document.body.dataset.stylizeMerging = String(ids.length);
+  $('stylize-merge').textContent = ids.length >= 2 ? `Merge ${ids.length} segments` : 'Merge selected';
+  $('stylize-merge').title = ids.length >= 2 ? ids.map((i) => stylize.segments[i].name).join(' + ')
+    : 'Shift-click segments to select several, then merge them into one segment';
+}
+// The selection as one segment: ids after the merged ones move up, so styles and alignments follow.
+$('stylize-merge').addEventListener('click', async () => {
+  const ids = [...stylize.merging].sort((a, b) => a - b);
+  try {
+    const { segments, merged } = await client.call('stylizeMerge', { ids });
+    const removed = ids.slice(1);
+    const renumber = (old) => old - removed.filter((r) => r < old).length;
+    const styles = new Map(), aligned = new Map();
+    for (const [id, st] of stylize.styles) if (!ids.includes(id)) styles.set(renumber(id), { ...st, segment: renumber(id) });
+    for (const [id, f] of stylize.aligned) if (!ids.includes(id)) aligned.set(renumber(id), f);
+    stylize = { ...stylize, segments, styles, aligned, merging: [] };
+    $('stylize-segment').replaceChildren(...segments.map((x) => Object.assign(document.createElement('option'), { value: String(x.id), textContent: x.name })));
+    document.body.dataset.stylizeSegments = String(segments.length);
+    $('stylize-summary').textContent = `${segments.length} segments: ${segments[merged].name} merged.`;
+    showMerging();
+    chooseSegment(merged);
+    await applyStyles();
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});
 
 function chooseSegment(id) {
   const s = stylize.segments[id];
@@ -935,7 +1006,7 @@ function chooseSegment(id) {
   $('stylize-fit').textContent = `${s.name}: ${fit}; proposed ${s.counts.join(' × ')} primitives along its axes.`;
   $('stylize-suggestions').replaceChildren(...s.suggestions.map((p, i) => {
     const b = document.createElement('button');
-    b.textContent = `${i + 1}. ${patternLabel(p)}`;
+    b.append(patternIcon(p), ` ${i + 1}. ${patternLabel(p)}`);
     b.dataset.pattern = p;
     b.title = `Fill ${s.name} with ${patternLabel(p)}`;
     b.addEventListener('click', () => setStyle(id, { pattern: p }));

@@ -316,6 +316,15 @@ const ops = {
     styled = mesh;
     return editMessage({});
   },
+  // Several segments as one (a user's selection): the new analyses and each triangle's segment.
+  async stylizeMerge({ ids }, progress) {
+    if (!styleSession) throw new Error('analyse the segments first');
+    progress(`merging ${ids.length} segments`);
+    const merged = styleSession.merge(ids);
+    const segments = styleSession.analysis();
+    const triangleSegments = styleSession.triangleSegments();
+    return { value: { segments, merged, triangleSegments }, transfer: [triangleSegments.buffer] };
+  },
   // The repetition a stroke on the analysed model marks (sharp edge paths, Sec. 4.4.2).
   async stylizeRepetition({ stroke }, progress) {
     if (!styleSession) throw new Error('analyse the segments first');

@@ -529,6 +529,16 @@ test('stylize-analyze and stylize: box-like facade parts get planes, clipped ins
   assert.equal(lost.code, 2);
   assert.match(lost.err, /no sharp edge follows the stroke/);
   assert.match(run('stylize-features', facade, '--stroke', '1,2').err, /x,y,z/);
+  // A selection as one segment: two windows merged, the segments after them move up.
+  const merged = json('stylize-analyze', facade, '--merge', '1,2', '--json');
+  assert.equal(merged.segments.length, 25);
+  assert.equal(merged.segments[1].name, 'window_0_0+window_0_1');
+  assert.equal(merged.segments[1].triangles, 24);
+  const mergedStyled = json('stylize', facade, '-o', join(dir, 'stylized-merged.glb'), '--merge', '1,2', '--segment', '1', '--pattern', 'parallel_planes');
+  assert.equal(mergedStyled.segments[1].name, 'window_0_0+window_0_1');
+  assert.ok(mergedStyled.segments[1].parts >= 2, JSON.stringify(mergedStyled.segments[1]));
+  assert.match(run('stylize-analyze', facade, '--merge', '1').err, /at least two/);
+  assert.match(run('stylize-analyze', facade, '--merge', '1,x').err, /--merge/);
   // Automatic segmentation: the vase (one welded surface) split by shape diameter, holes filled.
   const vase = join(dir, 'sdf-vase.glb');
   assert.equal(run('sample', 'vase', '-o', vase).code, 0);

@@ -510,6 +510,7 @@ test('the Stylize tab analyses the facade, applies a suggested plane pattern to 
   const suggestions = await page.$$eval('#stylize-suggestions button', (bs) => bs.map((b) => [b.dataset.pattern, b.disabled]));
   assert.equal(suggestions.length, 3);
   assert.ok(suggestions[0][0].endsWith('planes') && !suggestions[0][1], JSON.stringify(suggestions));
+  assert.equal(await page.$$eval('#stylize-suggestions button svg.pattern-icon path', (ps) => ps.filter((p) => p.getAttribute('d')).length), 3);
   const before = await page.locator('#viewport canvas').screenshot();
   await page.click('#stylize-suggestions button[data-pattern="' + suggestions[0][0] + '"]');
   await page.waitForFunction(() => document.body.dataset.stylizeStyled === '1', null, { timeout: 30000 });
@@ -584,8 +585,31 @@ test('the Stylize tab aligns the wall\'s planes to the window rows and columns f
   await page.click('#stylize-stroke-mode');
   await page.waitForTimeout(400);
   await page.locator('#viewport canvas').screenshot({ path: join(shots, 'stylize-aligned.png') });
+  // Cleared: the crossed planes back on the wall's own axes (the proposed counts: other slabs).
+  const history = await page.evaluate(() => document.body.dataset.history);
   await page.click('#stylize-strokes-clear');
-  await page.waitForFunction(() => document.body.dataset.stylizeAligned === '0' && document.body.dataset.elements !== String(36), null, { timeout: 30000 });
+  await page.waitForFunction((h) => document.body.dataset.stylizeAligned === '0' && document.body.dataset.history === h &&
+    document.body.dataset.elements !== String(25 + 5 + 7), history, { timeout: 30000 });
+  assert.equal(await page.textContent('#stylize-aligned'), "Plane patterns follow the segment's axes; draw along a repeated edge to align them.");
+});
+
+test('shift-clicking two windows in the Stylize tab merges them into one segment that takes a pattern', async () => {
+  await analysedFacade();
+  const a = await page.evaluate(() => window.formwerkView.project(0.62, 0.77, 0.62));
+  const b = await page.evaluate(() => window.formwerkView.project(1.57, 0.77, 0.62));
+  await page.mouse.click(a.x, a.y);
+  await page.waitForFunction(() => document.body.dataset.stylizeSelected === 'window_0_0', null, { timeout: 5000 });
+  await page.keyboard.down('Shift');
+  await page.mouse.click(b.x, b.y);
+  await page.keyboard.up('Shift');
+  await page.waitForFunction(() => document.body.dataset.stylizeMerging === '2', null, { timeout: 5000 });
+  assert.equal(await page.textContent('#stylize-merge'), 'Merge 2 segments');
+  await page.click('#stylize-merge');
+  await page.waitForFunction(() => document.body.dataset.stylizeSegments === '25' && document.body.dataset.stylizeSelected === 'window_0_0+window_0_1',
+    null, { timeout: 30000 });
+  await page.waitForFunction(() => document.body.dataset.elements === '25', null, { timeout: 30000 });
+  await page.click('#stylize-suggestions button');
+  await page.waitForFunction(() => document.body.dataset.stylizeStyled === '1' && Number(document.body.dataset.elements) > 25, null, { timeout: 30000 });
 });
 
 test('render styles (toon, hatching, outlines) change the view and the view exports as PNG', async () => {

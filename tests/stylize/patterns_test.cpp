@@ -181,6 +181,41 @@ TEST(StylizePatterns, APolygonSoupIsWrappedThenStylized) {
   expect_closed_parts(out);
 }
 
+TEST(StylizePatterns, ASelectionOfSegmentsBecomesOneSegment) {
+  // Three boxes in a row, the first two touching: merged, the first two are one segment whose
+  // solid is their union's surface, and the third moves up.
+  Mesh model = make_box({0, 0, 0}, {1, 1, 1});
+  append(model, make_box({1, 0, 0}, {2, 1, 1}));
+  append(model, make_box({3, 0, 0}, {4, 1, 1}));
+  model.element_names = {"a", "b", "c"};
+  model.element_ids.clear();
+  for (uint32_t e = 0; e < 3; ++e)
+    for (int t = 0; t < 12; ++t) model.element_ids.push_back(e);
+  Stylizer st(model);
+  ASSERT_EQ(st.segments().size(), 3u);
+  EXPECT_EQ(st.analysis(2).best, PrimitiveType::box);
+  EXPECT_EQ(st.merge({1, 0}), 0u);
+  ASSERT_EQ(st.segments().size(), 2u);
+  EXPECT_EQ(st.segments()[0].name, "a+b");
+  EXPECT_EQ(st.segments()[0].triangles.size(), 24u);
+  EXPECT_EQ(st.segments()[1].name, "c");
+  EXPECT_EQ(st.segments()[1].id, 1u);
+  EXPECT_TRUE(validate(st.segments()[0].solid).closed);
+  // The merged block is twice as long as wide: its main axis is x, and planes cross it.
+  const SegmentAnalysis& a = st.analysis(0);
+  EXPECT_NEAR(std::fabs(a.pca.axes[0][0]), 1.0, 1e-6);
+  const Mesh out = st.apply({{0, PatternKind::parallel_planes, {}}});
+  EXPECT_GT(out.element_names.size(), 2u);
+  EXPECT_EQ(out.element_names.back(), "c");
+  const std::vector<int32_t> ts = st.triangle_segments();
+  EXPECT_EQ(ts[0], 0);
+  EXPECT_EQ(ts[12], 0);
+  EXPECT_EQ(ts[24], 1);
+  EXPECT_THROW(st.merge({1}), Error);
+  EXPECT_THROW(st.merge({0, 0}), Error);
+  EXPECT_THROW(st.merge({0, 5}), Error);
+}
+
 TEST(StylizePatterns, SegmentsFollowTheModelsElementsAndBadInputIsRejected) {
   Mesh model = make_box({0, 0, 0}, {1, 1, 1});
   append(model, make_box({2, 0, 0}, {3, 2, 1}));

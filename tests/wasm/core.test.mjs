@@ -292,6 +292,11 @@ test('stylization through wasm: analyses, suggestions, planes clipped into a seg
   parts.delete();
   vase.delete();
   assert.throws(() => st.apply([{ segment: 99, pattern: 'parallel_planes' }]), /no segment 99/);
+  // Two windows as one segment.
+  assert.equal(st.merge([2, 1]), 1);
+  assert.equal(st.segmentCount(), 25);
+  assert.equal(st.analysis([1])[0].name, 'window_0_0+window_0_1');
+  assert.throws(() => st.merge([3]), /at least two/);
   assert.throws(() => st.apply([{ segment: 0, pattern: 'parallel_planes', thickness: 0 }]), /thickness/);
   assert.throws(() => st.analysis([40]), /no segment 40/);
   st.delete();

@@ -12,9 +12,43 @@
 namespace formwerk::stylize {
 
 Stylizer::Stylizer(const Mesh& model, const SegmentOptions& so, const AnalysisOptions& ao)
-    : model_(model), analysis_options_(ao), segments_(model_segments(model, so)) {
+    : model_(model), segment_options_(so), analysis_options_(ao), segments_(model_segments(model, so)) {
   analyses_.resize(segments_.size());
   parts_.resize(segments_.size());
+}
+
+uint32_t Stylizer::merge(std::vector<uint32_t> ids) {
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  if (ids.size() < 2) throw Error("merging needs at least two different segments");
+  if (ids.back() >= segments_.size())
+    throw Error("there is no segment " + std::to_string(ids.back()) + " (the model has " + std::to_string(segments_.size()) + ")");
+  std::vector<uint32_t> triangles;
+  std::string name;
+  for (uint32_t i : ids) {
+    triangles.insert(triangles.end(), segments_[i].triangles.begin(), segments_[i].triangles.end());
+    name += (name.empty() ? "" : "+") + segments_[i].name;
+  }
+  Segment merged = make_segment(model_, triangles, name, segment_options_);
+  std::vector<Segment> segments;
+  std::vector<std::unique_ptr<SegmentAnalysis>> analyses;
+  std::vector<std::unique_ptr<Parts>> parts;
+  for (uint32_t i = 0; i < segments_.size(); ++i) {
+    if (i == ids.front()) {
+      segments.push_back(std::move(merged));
+      analyses.emplace_back();
+      parts.emplace_back();
+    } else if (!std::binary_search(ids.begin(), ids.end(), i)) {
+      segments.push_back(std::move(segments_[i]));
+      analyses.push_back(std::move(analyses_[i]));
+      parts.push_back(std::move(parts_[i]));
+    }
+  }
+  for (uint32_t i = 0; i < segments.size(); ++i) segments[i].id = i;
+  segments_ = std::move(segments);
+  analyses_ = std::move(analyses);
+  parts_ = std::move(parts);
+  return ids.front();
 }
 
 const Mesh& Stylizer::parts(const SegmentStyle& st) {

@@ -29,6 +29,11 @@ class Stylizer {
   const Mesh& model() const { return model_; }
   // Throws formwerk::Error for a segment out of range.
   const SegmentAnalysis& analysis(size_t segment);
+  // A user's selection of several segments as one (Sec. 4.3): the merged segment takes the place
+  // of the first of them (named after them, "a+b+..."), the others go, and the segments after
+  // them move up; returns the merged segment's index. Styles refer to the new indices. Throws
+  // formwerk::Error for fewer than two distinct segments or one out of range.
+  uint32_t merge(std::vector<uint32_t> segments);
   // Per model triangle: its segment, -1 for triangles without area.
   std::vector<int32_t> triangle_segments() const;
   // The model with each styled segment replaced by its pattern's parts and every other segment as
@@ -43,6 +48,7 @@ class Stylizer {
 
  private:
   Mesh model_;
+  SegmentOptions segment_options_;
   AnalysisOptions analysis_options_;
   std::vector<Segment> segments_;
   std::vector<std::unique_ptr<SegmentAnalysis>> analyses_;
