@@ -3,8 +3,10 @@
 // two segments of about 20k triangles (an ellipsoid and a subdivided box), timed natively (the
 // CLI's --evaluate: the pattern alone) and in wasm under Node (best of two applications), with
 // each result's silhouette F1 against the segment (24 views, 256^2) and the largest distance of a
-// vertex outside it (fraction of the diagonal; the goal is within 0.5%). Prints JSON.
-//   node tests/bench/stylize_bench.mjs [--out FILE] [--patterns a,b,...]
+// vertex outside it (fraction of the diagonal; the goal is within 0.5%). With --print also the
+// printable STL natively (`--stl`: pattern, exact union, rounding and report, timed together) and
+// its report: closed, manifold, self-intersecting, printable at 100 mm / 0.4 mm. Prints JSON.
+//   node tests/bench/stylize_bench.mjs [--out FILE] [--patterns a,b,...] [--print]
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync, renameSync } from 'node:fs';
 import { createRequire } from 'node:module';
@@ -92,9 +94,21 @@ for (const [name, shape] of [['ellipsoid', ellipsoid()], ['box', box()]]) {
     const row = { segment: name, triangles: native.segment_triangles, primitive: analysis.primitive, pattern, parts: native.parts,
       native_s: native.seconds, wasm_s: wasm, silhouette_f1: native.silhouette_f1, silhouette_f1_min: native.silhouette_f1_min,
       outside: native.outside };
+    if (args.includes('--print')) {
+      const t0 = performance.now();
+      try {
+        const out = JSON.parse(execFileSync(cli, ['stylize', file, '-o', join(work, `${name}-${pattern}-print.glb`), '--segment', '0',
+          '--pattern', pattern, '--stl', join(work, `${name}-${pattern}.stl`)], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] }));
+        const { closed, manifold, self_intersecting, printable, triangles } = out.print;
+        row.print = { seconds: (performance.now() - t0) / 1000, closed, manifold, self_intersecting, printable, triangles };
+      } catch (e) {
+        row.print = { seconds: (performance.now() - t0) / 1000, error: String(e.stderr || e.message).trim().split('\n').pop() };
+      }
+    }
     results.push(row);
     process.stderr.write(`stylize_bench: ${name} ${pattern}: ${row.parts} parts, native ${row.native_s.toFixed(3)} s, wasm ${wasm.toFixed(3)} s,` +
-      ` F1 ${row.silhouette_f1.toFixed(3)} (worst ${row.silhouette_f1_min.toFixed(3)}), outside ${row.outside.toExponential(1)}\n`);
+      ` F1 ${row.silhouette_f1.toFixed(3)} (worst ${row.silhouette_f1_min.toFixed(3)}), outside ${row.outside.toExponential(1)}` +
+      (row.print ? `, print ${row.print.seconds.toFixed(2)} s ${row.print.error || JSON.stringify(row.print)}` : '') + '\n');
   }
   session.delete();
   mesh.delete();
