@@ -23,6 +23,7 @@ using formwerk::test::all_triangles;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+using Vec = std::array<double, 3>;
 
 // A closed vase: a surface of revolution about y (a bulb, a neck and a lip).
 Mesh vase() {
@@ -229,6 +230,43 @@ TEST(StylizePrinting, TheUnionOfOverlappingPartsIsOneWatertightSolid) {
     EXPECT_GT(rl.volume, 0);
     EXPECT_LT(rl.volume, signed_volume(curved.segments()[0].solid));
   }
+}
+
+TEST(StylizePrinting, APieceThatCrossesItselfIsRepairedIntoOneSolid) {
+  // A closed tube along a figure eight (x = sin t, y = sin t cos t): one piece whose surface passes
+  // through itself where the loop crosses.
+  Mesh eight;
+  const int n = 160, sides = 12;
+  const double r = 0.08;
+  for (int i = 0; i < n; ++i) {
+    const double t = 2 * kPi * i / n;
+    const Vec c{std::sin(t), std::sin(t) * std::cos(t), 0};
+    const Vec d{std::cos(t), std::cos(2 * t), 0};
+    const double l = std::sqrt(d[0] * d[0] + d[1] * d[1]);
+    const Vec side{-d[1] / l, d[0] / l, 0};
+    for (int k = 0; k < sides; ++k) {
+      const double a = 2 * kPi * k / sides;
+      eight.positions.insert(eight.positions.end(), {float(c[0] + r * std::cos(a) * side[0]), float(c[1] + r * std::cos(a) * side[1]),
+                                                     float(r * std::sin(a))});
+    }
+  }
+  for (uint32_t i = 0; i < uint32_t(n); ++i)
+    for (uint32_t k = 0; k < uint32_t(sides); ++k) {
+      const uint32_t a = i * sides + k, b = i * sides + (k + 1) % sides, a2 = ((i + 1) % n) * sides + k,
+                     b2 = ((i + 1) % n) * sides + (k + 1) % sides;
+      eight.triangles.insert(eight.triangles.end(), {a, b2, b, a, a2, b2});
+    }
+  if (signed_volume(eight) < 0)
+    for (size_t t = 0; t < eight.triangle_count(); ++t) std::swap(eight.triangles[3 * t + 1], eight.triangles[3 * t + 2]);
+  ASSERT_TRUE(validate(eight).closed);
+  ASSERT_TRUE(print_report(eight).self_intersecting);
+  const Mesh solid = printable_union(eight);
+  const PrintReport rep = print_report(solid);
+  EXPECT_TRUE(rep.closed && rep.manifold && !rep.self_intersecting);
+  EXPECT_EQ(rep.components, 1u);
+  // The crossing is counted once: less than the tube's own (doubly counted) volume, but most of it.
+  EXPECT_LT(rep.volume, signed_volume(eight));
+  EXPECT_GT(rep.volume, 0.8 * signed_volume(eight));
 }
 
 TEST(StylizePrinting, ThinWallsAndOpenPartsAreReported) {

@@ -28,6 +28,7 @@
 #include "formwerk/core/surface_sampling.h"
 #include "formwerk/core/union_find.h"
 #include "formwerk/stylize/segments.h"
+#include "alpha_wrap.h"
 #include "printing_internal.h"
 #include "surface_mesh.h"
 #include "vec3.h"
@@ -225,12 +226,28 @@ Mesh printable_union_with(const Mesh& parts, std::vector<ExactMesh> exact_parts)
           repaired = false;
         }
         fixed = to_exact(local);
-        if (!(repaired && CGAL::is_closed(local) && !PMP::does_self_intersect(local)) && !(refine(fixed) && kept(fixed)))
+        if (!(repaired && CGAL::is_closed(local) && !PMP::does_self_intersect(local)) && !(refine(fixed) && kept(fixed))) {
+          // Last: the piece's alpha wrap, a closed manifold skin a twentieth of the ball away
+          // (the ball a quarter of the piece's thinnest extent, so a strand keeps its shape).
+          const auto ext = bounds(piece).extent();
+          const double alpha = 0.25 * std::max(1e-12, std::min({ext[0], ext[1], ext[2]}));
+          Mesh wrapped = alpha_wrap(piece, alpha, alpha / 20);
+          SurfaceMesh skin;
+          bool closed = false;
+          try {
+            skin = to_surface_mesh(wrapped);
+            closed = CGAL::is_closed(skin) && !PMP::does_self_intersect(skin);
+          } catch (const Error&) {
+            closed = false;
+          }
+          if (!closed || !(signed_volume(wrapped) > 0.5 * volume))
+            throw Error("part " + std::to_string(index) +
+                        " intersects itself beyond repair (a strand bent too sharply?): it cannot be printed as a solid");
+          fixed = to_exact(skin);
+        } else if (!kept(fixed) && !(repaired && CGAL::is_closed(local) && !PMP::does_self_intersect(local))) {
           throw Error("part " + std::to_string(index) +
                       " intersects itself beyond repair (a strand bent too sharply?): it cannot be printed as a solid");
-        if (!kept(fixed))
-          throw Error("part " + std::to_string(index) +
-                      " intersects itself beyond repair (a strand bent too sharply?): it cannot be printed as a solid");
+        }
       }
       solids.pop_back();
       exact_parts.push_back(std::move(fixed));

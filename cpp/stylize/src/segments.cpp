@@ -2,7 +2,6 @@
 // (Portaneri et al., "Alpha Wrapping with an Offset", SIGGRAPH 2022).
 #include "formwerk/stylize/segments.h"
 
-#include <CGAL/alpha_wrap_3.h>
 #include <CGAL/mesh_segmentation.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
@@ -17,6 +16,7 @@
 #include "formwerk/core/error.h"
 #include "formwerk/core/random.h"
 #include "formwerk/core/repair.h"
+#include "alpha_wrap.h"
 #include "surface_mesh.h"
 
 namespace formwerk::stylize {
@@ -25,18 +25,6 @@ namespace {
 
 using K = Kernel;
 
-Mesh alpha_wrap(const Mesh& part, double alpha, double offset) {
-  std::vector<K::Point_3> pts;
-  for (size_t v = 0; v < part.vertex_count(); ++v) pts.emplace_back(part.positions[3 * v], part.positions[3 * v + 1], part.positions[3 * v + 2]);
-  std::vector<std::array<size_t, 3>> faces;
-  for (size_t t = 0; t < part.triangle_count(); ++t)
-    faces.push_back({part.triangles[3 * t], part.triangles[3 * t + 1], part.triangles[3 * t + 2]});
-  SurfaceMesh wrap;
-  CGAL::alpha_wrap_3(pts, faces, alpha, offset, wrap);
-  Mesh out;
-  append_surface_mesh(out, wrap);
-  return out;
-}
 
 // An open but otherwise manifold, oriented surface with its holes filled (CGAL's hole
 // triangulation, refined to the surrounding density), when that gives a closed surface without
