@@ -945,8 +945,13 @@ int cmd_stylize(int argc, char** argv) {
   }
   if (in.empty() || out.empty() || (requests.empty() && !automatic))
     throw Error("usage: formwerk stylize IN -o OUT.glb [--segment ID --pattern NAME [--param k=v]...]... [--auto]");
-  for (const Request& r : requests)
+  for (const Request& r : requests) {
     if (r.pattern.empty()) throw Error("--segment " + std::to_string(r.segment) + " needs a --pattern NAME");
+    const stylize::PatternKind kind = stylize::pattern_from_name(r.pattern);
+    if (!r.align.empty() && kind != stylize::PatternKind::parallel_planes && kind != stylize::PatternKind::crossed_planes &&
+        kind != stylize::PatternKind::orthogonal_planes)
+      throw Error("--align lays plane patterns on a repetition: use parallel_planes, crossed_planes or orthogonal_planes, not " + r.pattern);
+  }
   std::vector<std::vector<std::vector<std::array<double, 3>>>> align_strokes;
   for (const Request& r : requests) {
     align_strokes.emplace_back();

@@ -529,6 +529,11 @@ test('stylize-analyze and stylize: box-like facade parts get planes, clipped ins
   assert.equal(lost.code, 2);
   assert.match(lost.err, /no sharp edge follows the stroke/);
   assert.match(run('stylize-features', facade, '--stroke', '1,2').err, /x,y,z/);
+  const notPlanes = run('stylize', facade, '-o', join(dir, 'x-aligned.glb'), '--segment', `${wall.id}`, '--pattern', 'voronoi', '--align', rowStroke);
+  assert.equal(notPlanes.code, 2);
+  assert.match(notPlanes.err, /--align lays plane patterns/);
+  assert.match(run('stylize', facade, '-o', join(dir, 'x-aligned.glb'), '--segment', `${wall.id}`, '--pattern', 'crossed_planes', '--align', '1,2').err, /x,y,z/);
+  assert.equal(existsSync(join(dir, 'x-aligned.glb')), false);
   // A selection as one segment: two windows merged, the segments after them move up.
   const merged = json('stylize-analyze', facade, '--merge', '1,2', '--json');
   assert.equal(merged.segments.length, 25);
