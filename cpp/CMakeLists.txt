@@ -3,4 +3,4 @@ add_subdirectory(core)
 add_subdirectory(lod)
 add_subdirectory(gestalt)
 add_subdirectory(stylize)
-# Later issues add: growth (depends on core only).
+add_subdirectory(growth)

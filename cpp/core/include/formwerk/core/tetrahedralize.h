@@ -39,4 +39,36 @@ TetQuality tet_quality(const TetMesh& tets);
 // The boundary faces as a triangle mesh (for viewing and export).
 Mesh boundary_mesh(const TetMesh& tets);
 
+// ---- A labelled domain: closed surfaces embedded in a padded box (the deformable complex's start) --
+// One TetGen run over the surfaces and the box's faces, pre-triangulated at a coarser spacing (TetGen's
+// -Y keeps every input face as a tet face, which largely disables -a next to them, so the box is meshed
+// at about box_edge_factor x edge_length instead). Tets are labelled by flood fill across the faces that
+// are not input faces: a tet behind an input face of surface k (against its outward normal) gets
+// surfaces[k].label; the region touching the box is 0.
+struct DomainSurface {
+  Mesh mesh;          // closed, manifold, not self-intersecting; welded by exact position here
+  uint8_t label = 1;  // label of the tets inside it (1..255; 0 is the outside)
+};
+
+struct DomainOptions {
+  double padding = 0.3;         // box margin on each side, fraction of the surfaces' bounding-box diagonal
+  double edge_length = 0;       // target edge length near the surfaces, mesh units; 0 = mean input edge length
+  double box_edge_factor = 2.0; // box faces triangulated at this multiple of edge_length (at most 48 cells a side)
+  double quality = 1.6;         // TetGen radius-edge bound (-q) for the Steiner points away from the surfaces
+  double volume_factor = 3.0;   // largest tet: a regular tet with edges of volume_factor x edge_length
+  size_t max_tets = 4000000;    // refuse larger domains with a clear error
+};
+
+struct TetDomain {
+  TetMesh tets;                 // points: the surfaces' welded vertices (surface by surface), the box, Steiner points
+  std::vector<uint8_t> labels;  // one per tet
+  std::vector<std::vector<uint32_t>> vertex_map;  // per surface: its input vertex -> point index
+  std::array<double, 3> box_min{0, 0, 0}, box_max{0, 0, 0};
+  double edge_length = 0;       // the edge length used
+};
+
+// Throws formwerk::Error for an empty, open, non-manifold or self-intersecting surface, surfaces that
+// intersect each other, label 0, or absurd options.
+TetDomain tetrahedralize_domain(const std::vector<DomainSurface>& surfaces, const DomainOptions& options = {});
+
 }  // namespace formwerk

@@ -1,0 +1,171 @@
+// The deformable simplicial complex (DSC; Misztal and Baerentzen, ACM TOG 2012), written for cambial
+// growth (thesis Sec. 6.3.2): a tetrahedral mesh of a padded box in which the model's surface is the
+// interface between wood and air tets. Interface vertices move to destinations as far as they can
+// without inverting a tet (exact orientation tests), the mesh around them is re-tessellated locally
+// (face removal, edge removal, collapse) and the motion continues; quality passes then keep the
+// interface at a target resolution and the tets well shaped.
+//
+// Storage is index-based and allocation-free per operation: tets hold four positively oriented vertex
+// indices and the tet opposite each vertex; vertices are never reused, so a vertex index is a
+// persistent id (an interface face is identified by its three vertex ids). Every split, collapse and
+// freeze is logged for attribute transfer (UVs here, bark stress in the crack model).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "formwerk/core/mesh.h"
+
+namespace formwerk::growth {
+
+using Vec3 = std::array<double, 3>;
+
+enum Label : uint8_t { kAir = 0, kWood = 1, kObstacle = 2 };
+
+struct ComplexOptions {
+  double padding = 0.3;        // box margin on each side, fraction of the model's (and obstacles') diagonal
+  double edge_length = 0;      // target interface edge length, mesh units; 0 = mean input edge length
+  double min_quality = 0.02;   // no operation makes a tet worse than this (quality 6 sqrt(2) V / l_rms^3)
+  double sliver_quality = 0.25;  // tets below this are improved by flips, smoothing and collapses
+  double contact_gap = 0.15;   // fronts stop this far (fraction of the edge length) from an obstacle or
+                               // another part of the front, and are frozen there (precise contact)
+  double split_length = 1.8;   // interface edges longer than this many edge lengths are split
+  double collapse_length = 0.45;  // interface edges shorter than this many edge lengths are collapsed
+};
+
+struct ComplexEvent {
+  enum Kind : uint8_t { kSplit = 0, kCollapse = 1, kFreeze = 2 };
+  Kind kind = kSplit;
+  uint32_t a = 0, b = 0;  // split: the edge's ends; collapse: a removed, b kept; freeze: a
+  uint32_t c = 0;         // split: the new vertex (at a + t (b - a)); collapse: unused
+  float t = 0.5f;
+};
+
+struct InvariantReport {
+  bool ok = true;
+  std::string message;          // the first violation found
+  size_t inverted_tets = 0;     // tets that are not positively oriented (exact test)
+  size_t asymmetric_links = 0;  // neighbour links that do not point back across the same face
+  size_t duplicate_tets = 0;
+  size_t open_interface_edges = 0;        // interface edges without exactly two interface faces
+  size_t non_manifold_interface_vertices = 0;  // interface vertices whose faces are not one disk
+  size_t bad_vertex_links = 0;  // a vertex's incident tet does not contain it
+};
+
+struct ComplexStats {
+  size_t tets = 0;
+  size_t vertices = 0;
+  size_t interface_vertices = 0;
+  size_t interface_triangles = 0;
+  size_t frozen_vertices = 0;
+  double min_tet_quality = 0;      // over all tets
+  double min_interface_angle_deg = 0;  // smallest angle of an interface triangle
+  double wood_volume = 0;
+  size_t components = 0;
+  size_t inverted_tets = 0;        // exact test; 0 always           // connected components of the interface
+};
+
+// What one deform() did.
+struct DeformStats {
+  size_t moved = 0;         // vertices that reached their destination
+  size_t blocked = 0;       // vertices that stopped short (they continue next time)
+  size_t frozen = 0;        // vertices frozen at an obstacle, another front or the box this time
+  size_t flips = 0, edge_removals = 0, collapses = 0, splits = 0, smoothed = 0;
+  size_t sub_iterations = 0;
+};
+
+class DeformableComplex {
+ public:
+  // The model (closed, manifold, not self-intersecting; several components allowed) becomes wood; each
+  // obstacle (closed) becomes obstacle tets that never change. Throws formwerk::Error for bad input.
+  DeformableComplex(const Mesh& model, const std::vector<Mesh>& obstacles = {}, const ComplexOptions& options = {});
+
+  const ComplexOptions& options() const { return options_; }
+  double edge_length() const { return edge_length_; }
+  void set_edge_length(double length);  // the target interface edge length for the quality passes
+
+  // Vertices (persistent ids: never reused; dead ones stay as holes).
+  size_t vertex_capacity() const { return pos_.size(); }
+  bool alive(uint32_t v) const { return !(flags_[v] & kDeadFlag); }
+  bool is_interface(uint32_t v) const { return flags_[v] & kInterfaceFlag; }
+  bool is_frozen(uint32_t v) const { return flags_[v] & (kFrozenFlag | kHullFlag | kObstacleFlag); }
+  const Vec3& position(uint32_t v) const { return pos_[v]; }
+  const std::vector<uint32_t>& interface_vertices() const { return interface_list_; }  // may hold dead ids
+  // Per-vertex UVs (2 per vertex), carried by interface vertices; empty when the model had none.
+  const std::vector<float>& uvs() const { return uv_; }
+  void freeze(uint32_t v);
+
+  // Outward area-weighted normals of the interface vertices (index by vertex id; zero elsewhere).
+  void interface_normals(std::vector<Vec3>& out) const;
+  // Area-weighted umbrella vector (mean of interface neighbours minus the vertex) per interface vertex.
+  void interface_laplacian(std::vector<Vec3>& out) const;
+
+  // Moves every interface vertex v with displacement[v] != 0 towards position + displacement as far as
+  // the complex allows this time (Sec. 6.3.2), then runs the quality passes around the touched
+  // vertices. displacement is indexed by vertex id (vertex_capacity() entries).
+  // With `normals` (the directions the displacements were computed from) and UVs, the tangential part
+  // of each vertex's motion moves its UVs through the texture Jacobian (Sec. 6.4.6); normal motion
+  // keeps them.
+  DeformStats deform(const std::vector<Vec3>& displacement, const std::vector<Vec3>* normals = nullptr,
+                     int max_sub_iterations = 6);
+  // Quality passes alone, over every tet (e.g. once after construction).
+  void improve_all();
+
+  // The wood's surface, outward, welded, with UVs if present; `vertex_ids` (if given) receives the
+  // persistent id of every output vertex.
+  Mesh interface_mesh(std::vector<uint32_t>* vertex_ids = nullptr) const;
+  // The tets of one label as a closed boundary surface would need more; this gives the tets' faces of
+  // the interface and of the obstacles as one mesh with two elements ("wood", "obstacle").
+  Mesh obstacle_mesh() const;
+
+  InvariantReport check() const;  // O(total size); for tests and the CLI's --check
+  ComplexStats stats() const;
+  double wood_volume() const;
+
+  // Events since the last take_events() (splits, collapses, freezes), oldest first.
+  std::vector<ComplexEvent> take_events();
+  const std::vector<ComplexEvent>& events() const { return events_; }
+
+  size_t tet_count() const { return tet_count_; }
+
+  // Internal, public for the tests: one tet's data.
+  struct Tet {
+    int32_t v[4];   // positively oriented
+    int32_t n[4];   // tet opposite v[i], -1 on the box
+    uint8_t label;
+    uint8_t dead;
+    uint32_t mark;  // scratch stamp
+  };
+  const std::vector<Tet>& tets() const { return tets_; }
+
+ private:
+  static constexpr uint8_t kInterfaceFlag = 1, kHullFlag = 2, kFrozenFlag = 4, kObstacleFlag = 8, kDeadFlag = 128;
+  friend struct ComplexOps;
+
+  ComplexOptions options_;
+  double edge_length_ = 0;
+  std::vector<Vec3> pos_;
+  std::vector<int32_t> vtet_;   // one incident tet per vertex
+  std::vector<uint8_t> flags_;
+  std::vector<uint32_t> vmark_; // scratch stamp per vertex
+  std::vector<float> uv_;
+  std::vector<Tet> tets_;
+  std::vector<int32_t> free_tets_;
+  size_t tet_count_ = 0;
+  std::vector<uint32_t> interface_list_;
+  std::vector<ComplexEvent> events_;
+  uint32_t stamp_ = 0;
+  std::vector<Vec3> target_;
+  std::vector<uint32_t> wmark_;   // work-list membership stamp per vertex
+  std::vector<uint32_t> work_;    // vertices whose stars changed since the quality passes last ran
+  std::vector<int32_t> work_tets_;  // tets created or reshaped since then
+  std::vector<uint32_t> tmark_;   // work-list membership stamp per tet
+  uint32_t work_stamp_ = 1;
+  // Scratch buffers reused by every operation (no allocation once warm).
+  std::vector<int32_t> s_star_, s_star2_, s_queue_, s_cavity_, s_work_;
+  std::vector<uint32_t> s_verts_;
+  std::vector<int32_t> s_new_;
+};
+
+}  // namespace formwerk::growth

@@ -1,0 +1,116 @@
+// Cambial growth on the deformable simplicial complex (thesis Sec. 6.4): the allometric Weibull speed,
+// reaction-wood eccentricity, reversed growth, a user-painted growth field, obstacles, contact and
+// growth-ring snapshots. GrowthSimulator keeps the state between steps (the web app calls step());
+// grow() runs a whole simulation.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "formwerk/core/mesh.h"
+#include "formwerk/growth/complex.h"
+
+namespace formwerk::growth {
+
+struct GrowthOptions {
+  double speed = 0.01;       // SG (Table 6.1): displacement per step at s(t) = 1, in units of a tenth of
+                             // the model's bounding-box diagonal (so 200 steps at the defaults add about
+                             // 14% of the diagonal)
+  double subdivision = 0.3;  // SL (Table 6.1): interface edges longer than 6 SL edge lengths are split,
+                             // shorter than 1.5 SL collapsed (0.3: split above 1.8, collapse below 0.45)
+  double c = 2.0;            // species parameter of the Weibull speed s(t) = c t^(c-1) exp(-t^c) (Eq. 6.2)
+  bool allometric = true;    // false: constant speed s = 1 (e.g. to compare with an analytic offset)
+  double age_start = 0.2;    // age t at the first step
+  double age_step = 0.005;   // age added per step (200 steps: t from 0.2 to 1.2, around the peak at c = 2)
+  double eccentricity = 0;   // e of Eq. 6.3: speed x (1 + e n.up); e < 0 softwood compression wood,
+                             // e > 0 hardwood tension wood; |e| <= 1
+  bool reverse = false;      // reversed growth (Sec. 6.4.3): negated speed plus a curvature term
+  double curvature = 0.2;    // reversed growth: fraction of the umbrella (mean curvature) vector added per step
+  double tangential_smoothing = 0.3;  // fraction of the tangential umbrella vector added to each
+                             // interface vertex's motion per step (keeps interface triangles well shaped;
+                             // UVs follow through the texture Jacobian)
+  Vec3 up{0, 1, 0};          // the vertical for eccentricity (unit length)
+  double edge_length = 0;    // target interface edge length, mesh units; 0 = the input's mean edge length
+  double padding = 0;        // box margin, fraction of the diagonal; 0 = enough for 400 default steps
+  int sub_iterations = 6;    // motion sub-iterations per step (Sec. 6.3.2)
+};
+
+// A stroke of the growth brush (Sec. 6.4.4), applied with a Gaussian fall-off around `center`.
+struct GrowthBrush {
+  Vec3 center{0, 0, 0};
+  double radius = 0;         // mesh units; the Gaussian's sigma is radius / 2, nothing beyond radius
+  double magnitude = 1;      // growth factor painted at the centre (1 = unchanged, 0 = no growth, 2 = double)
+  Vec3 direction{0, 0, 0};   // growth direction painted at the centre; zero keeps the normal
+};
+
+struct StepStats {
+  int step = 0;
+  size_t interface_vertices = 0, interface_triangles = 0, tets = 0, frozen_vertices = 0, components = 0;
+  double min_tet_quality = 0;
+  double min_interface_angle_deg = 0;
+  size_t inverted_tets = 0;
+  double volume = 0;
+  double speed = 0;  // s_e without the field, mesh units per step
+  double ms = 0;     // wall time of the step (motion and quality passes), milliseconds
+  DeformStats deform;
+};
+
+class GrowthSimulator {
+ public:
+  // Throws formwerk::Error for bad input (open, non-manifold or self-intersecting meshes, obstacles
+  // touching the model, NaN or absurd options).
+  GrowthSimulator(const Mesh& model, const std::vector<Mesh>& obstacles = {}, const GrowthOptions& options = {});
+
+  // One growth step; `full_stats` also counts inverted tets and the minimum quality over all tets
+  // (O(total size); the step's ms excludes it).
+  StepStats step(bool full_stats = true);
+  int steps_done() const { return steps_; }
+  double age() const { return options_.age_start + options_.age_step * steps_; }
+  double speed_at(double age) const;  // s(t), without SG
+
+  void paint(const GrowthBrush& brush);
+  void clear_field();
+  // Per-vertex field: magnitude (1 = unchanged) and direction weight/vector, by vertex id.
+  const std::vector<float>& field_magnitude() const { return magnitude_; }
+  const std::vector<Vec3>& field_direction() const { return direction_; }
+
+  const DeformableComplex& complex() const { return complex_; }
+  const GrowthOptions& options() const { return options_; }
+  // The current wood surface with normals (and UVs if the model had them).
+  Mesh surface(std::vector<uint32_t>* vertex_ids = nullptr) const;
+  // The events (splits, collapses, freezes) of the last step.
+  const std::vector<ComplexEvent>& last_events() const { return last_events_; }
+
+ private:
+  void follow_events();
+  GrowthOptions options_;
+  DeformableComplex complex_;
+  double unit_ = 0;  // a tenth of the bounding-box diagonal
+  int steps_ = 0;
+  std::vector<float> magnitude_;
+  std::vector<Vec3> direction_;
+  std::vector<Vec3> normals_, laplacian_, displacement_;
+  std::vector<ComplexEvent> last_events_;
+};
+
+struct GrowRun {
+  int steps = 200;
+  int rings_every = 0;          // > 0: a snapshot of the surface every N steps (and the input as ring 0)
+  bool check_invariants = false;  // run the full invariant checker after every step (throws on failure)
+  std::vector<GrowthBrush> field;  // painted before the first step
+  std::function<bool(int step, int steps)> progress;  // return false to cancel (throws Cancelled)
+};
+
+struct GrowResult {
+  Mesh surface;
+  std::vector<StepStats> steps;
+  std::vector<Mesh> rings;  // the nested snapshots, oldest first
+};
+
+GrowResult grow(const Mesh& model, const std::vector<Mesh>& obstacles, const GrowthOptions& options, const GrowRun& run);
+
+// The stats as the CLI writes them: {"steps":[{"step":1,"interface_vertices":N,...}, ...]}.
+std::string stats_json(const std::vector<StepStats>& steps);
+
+}  // namespace formwerk::growth

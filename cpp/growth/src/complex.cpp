@@ -1,0 +1,416 @@
+// The deformable simplicial complex: construction, queries and the invariant checker. The local
+// operations and the motion live in operations.cpp.
+#include "formwerk/growth/complex.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "formwerk/core/error.h"
+#include "formwerk/core/tetrahedralize.h"
+#include "geometry.h"
+
+namespace formwerk::growth {
+
+DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>& obstacles, const ComplexOptions& o)
+    : options_(o) {
+  if (!(o.min_quality > 0 && o.min_quality < 0.5)) throw Error("minimum tet quality must be in (0, 0.5)");
+  if (!(o.sliver_quality >= o.min_quality && o.sliver_quality < 1)) throw Error("sliver quality must be in [minimum quality, 1)");
+  if (!(o.contact_gap > 0 && o.contact_gap < 1)) throw Error("contact gap must be in (0, 1) edge lengths");
+  std::vector<DomainSurface> surfaces;
+  surfaces.push_back({model, kWood});
+  for (const Mesh& m : obstacles) surfaces.push_back({m, kObstacle});
+  DomainOptions dopt;
+  dopt.padding = o.padding;
+  dopt.edge_length = o.edge_length;
+  TetDomain dom = tetrahedralize_domain(surfaces, dopt);
+  edge_length_ = dom.edge_length;
+
+  const size_t nv = dom.tets.point_count(), nt = dom.tets.tet_count();
+  pos_.resize(nv);
+  for (size_t i = 0; i < nv; ++i) pos_[i] = {dom.tets.points[3 * i], dom.tets.points[3 * i + 1], dom.tets.points[3 * i + 2]};
+  vtet_.assign(nv, -1);
+  flags_.assign(nv, 0);
+  vmark_.assign(nv, 0);
+  wmark_.assign(nv, 0);
+  // Tets in Morton order of their centroids, so that a star's tets lie close together in memory.
+  std::vector<std::pair<uint64_t, uint32_t>> order(nt);
+  {
+    const double ext = std::max({dom.box_max[0] - dom.box_min[0], dom.box_max[1] - dom.box_min[1], dom.box_max[2] - dom.box_min[2]});
+    auto spread = [](uint64_t x) {
+      x &= 0x1fffff;
+      x = (x | x << 32) & 0x1f00000000ffffull;
+      x = (x | x << 16) & 0x1f0000ff0000ffull;
+      x = (x | x << 8) & 0x100f00f00f00f00full;
+      x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+      x = (x | x << 2) & 0x1249249249249249ull;
+      return x;
+    };
+    for (size_t t = 0; t < nt; ++t) {
+      uint64_t code = 0;
+      for (int k = 0; k < 3; ++k) {
+        double c = 0;
+        for (int i = 0; i < 4; ++i) c += dom.tets.points[3 * dom.tets.tets[4 * t + size_t(i)] + size_t(k)];
+        const double u = std::clamp((c / 4 - dom.box_min[size_t(k)]) / ext, 0.0, 1.0);
+        code |= spread(uint64_t(u * 2097151.0)) << k;
+      }
+      order[t] = {code, uint32_t(t)};
+    }
+    std::sort(order.begin(), order.end());
+  }
+  tets_.resize(nt);
+  for (size_t t = 0; t < nt; ++t) {
+    Tet& T = tets_[t];
+    const size_t src = order[t].second;
+    for (int i = 0; i < 4; ++i) {
+      T.v[i] = int32_t(dom.tets.tets[4 * src + size_t(i)]);
+      T.n[i] = -1;
+      vtet_[size_t(T.v[i])] = int32_t(t);
+    }
+    T.label = dom.labels[src];
+    T.dead = 0;
+    T.mark = 0;
+  }
+  tet_count_ = nt;
+  // Adjacency by face matching.
+  std::unordered_map<uint64_t, uint64_t> open;  // hashed sorted face -> 4 * tet + face (collisions checked)
+  open.reserve(nt * 2);
+  std::vector<std::pair<uint64_t, uint64_t>> faces;
+  faces.reserve(4 * nt);
+  for (size_t t = 0; t < nt; ++t)
+    for (int f = 0; f < 4; ++f) {
+      std::array<int32_t, 3> k = sorted_face(tets_[t], f);
+      uint64_t key = (uint64_t(uint32_t(k[0])) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(uint32_t(k[1])) << 21) ^ (uint64_t(uint32_t(k[2])) << 42) ^
+                     (uint64_t(uint32_t(k[2])) >> 22);
+      faces.emplace_back(key, 4 * uint64_t(t) + uint64_t(f));
+    }
+  std::sort(faces.begin(), faces.end());
+  for (size_t i = 0; i < faces.size();) {
+    size_t j = i;
+    while (j < faces.size() && faces[j].first == faces[i].first) ++j;
+    // Within one hash bucket, pair faces with equal vertex sets.
+    for (size_t a = i; a < j; ++a) {
+      uint64_t fa = faces[a].second;
+      Tet& A = tets_[fa / 4];
+      if (A.n[fa % 4] >= 0) continue;
+      std::array<int32_t, 3> ka = sorted_face(A, int(fa % 4));
+      for (size_t b = a + 1; b < j; ++b) {
+        uint64_t fb = faces[b].second;
+        Tet& B = tets_[fb / 4];
+        if (B.n[fb % 4] >= 0) continue;
+        if (sorted_face(B, int(fb % 4)) == ka) {
+          A.n[fa % 4] = int32_t(fb / 4);
+          B.n[fb % 4] = int32_t(fa / 4);
+          break;
+        }
+      }
+    }
+    i = j;
+  }
+  // Vertex flags.
+  for (size_t t = 0; t < nt; ++t) {
+    const Tet& T = tets_[t];
+    for (int f = 0; f < 4; ++f) {
+      const int32_t m = T.n[f];
+      const uint8_t other = m < 0 ? 255 : tets_[size_t(m)].label;
+      uint8_t flag = 0;
+      if (m < 0) flag = kHullFlag;
+      else if (T.label == kWood && other == kAir) flag = kInterfaceFlag;
+      else if ((T.label == kObstacle) != (other == kObstacle)) flag = kObstacleFlag;
+      if (!flag) continue;
+      for (int i = 0; i < 3; ++i) flags_[size_t(T.v[kFace[f][i]])] |= flag;
+    }
+    if (T.label == kObstacle)
+      for (int i = 0; i < 4; ++i) flags_[size_t(T.v[i])] |= kObstacleFlag;
+  }
+  for (size_t v = 0; v < nv; ++v) {
+    if (vtet_[v] < 0) flags_[v] |= kDeadFlag;  // an input point TetGen did not use (cannot happen with -Y)
+    if ((flags_[v] & kInterfaceFlag) && !(flags_[v] & kDeadFlag)) interface_list_.push_back(uint32_t(v));
+  }
+  // UVs of the model carried to its welded vertices (a vertex on a UV seam keeps the first corner's).
+  if (!model.uvs.empty() && !dom.vertex_map.empty()) {
+    uv_.assign(2 * nv, 0.f);
+    const std::vector<uint32_t>& map = dom.vertex_map[0];
+    std::vector<bool> set(nv, false);
+    for (size_t t = 0; t < model.triangle_count(); ++t)
+      for (int i = 0; i < 3; ++i) {
+        uint32_t src = model.triangles[3 * t + size_t(i)], dst = map[src];
+        if (dst == UINT32_MAX || set[dst]) continue;
+        set[dst] = true;
+        uv_[2 * dst] = model.uvs[2 * src];
+        uv_[2 * dst + 1] = model.uvs[2 * src + 1];
+      }
+  }
+}
+
+void DeformableComplex::set_edge_length(double length) {
+  if (!(length > 0) || !std::isfinite(length)) throw Error("edge length must be a positive number");
+  edge_length_ = length;
+}
+
+void DeformableComplex::freeze(uint32_t v) {
+  if (v >= flags_.size() || !alive(v)) return;
+  if (flags_[v] & kFrozenFlag) return;
+  flags_[v] |= kFrozenFlag;
+  events_.push_back({ComplexEvent::kFreeze, v, v, v, 0.f});
+}
+
+std::vector<ComplexEvent> DeformableComplex::take_events() {
+  std::vector<ComplexEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+void DeformableComplex::interface_normals(std::vector<Vec3>& out) const {
+  out.assign(pos_.size(), Vec3{0, 0, 0});
+  for (const Tet& T : tets_) {
+    if (T.dead || T.label != kWood) continue;
+    for (int f = 0; f < 4; ++f) {
+      if (T.n[f] < 0 || tets_[size_t(T.n[f])].label != kAir) continue;
+      const int32_t a = T.v[kFace[f][0]], b = T.v[kFace[f][1]], c = T.v[kFace[f][2]];
+      Vec3 n = cross(sub(pos_[size_t(b)], pos_[size_t(a)]), sub(pos_[size_t(c)], pos_[size_t(a)]));
+      for (int32_t v : {a, b, c}) add_to(out[size_t(v)], n);
+    }
+  }
+  for (Vec3& n : out) {
+    double l = norm(n);
+    if (l > 0) n = scale(n, 1.0 / l);
+  }
+}
+
+void DeformableComplex::interface_laplacian(std::vector<Vec3>& out) const {
+  out.assign(pos_.size(), Vec3{0, 0, 0});
+  std::vector<uint16_t> count(pos_.size(), 0);
+  for (const Tet& T : tets_) {
+    if (T.dead || T.label != kWood) continue;
+    for (int f = 0; f < 4; ++f) {
+      if (T.n[f] < 0 || tets_[size_t(T.n[f])].label != kAir) continue;
+      for (int i = 0; i < 3; ++i) {
+        const size_t v = size_t(T.v[kFace[f][i]]), b = size_t(T.v[kFace[f][(i + 1) % 3]]), c = size_t(T.v[kFace[f][(i + 2) % 3]]);
+        add_to(out[v], sub(scale(add(pos_[b], pos_[c]), 0.5), pos_[v]));
+        ++count[v];
+      }
+    }
+  }
+  for (size_t v = 0; v < out.size(); ++v)
+    if (count[v]) out[v] = scale(out[v], 1.0 / count[v]);
+}
+
+Mesh DeformableComplex::interface_mesh(std::vector<uint32_t>* vertex_ids) const {
+  Mesh m;
+  std::vector<uint32_t> local(pos_.size(), UINT32_MAX);
+  if (vertex_ids) vertex_ids->clear();
+  const bool has_uv = !uv_.empty();
+  for (const Tet& T : tets_) {
+    if (T.dead || T.label != kWood) continue;
+    for (int f = 0; f < 4; ++f) {
+      if (T.n[f] < 0 || tets_[size_t(T.n[f])].label != kAir) continue;
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t v = uint32_t(T.v[kFace[f][i]]);
+        if (local[v] == UINT32_MAX) {
+          local[v] = uint32_t(m.vertex_count());
+          for (int k = 0; k < 3; ++k) m.positions.push_back(float(pos_[v][size_t(k)]));
+          if (has_uv) m.uvs.insert(m.uvs.end(), {uv_[2 * v], uv_[2 * v + 1]});
+          if (vertex_ids) vertex_ids->push_back(v);
+        }
+        m.triangles.push_back(local[v]);
+      }
+    }
+  }
+  return m;
+}
+
+Mesh DeformableComplex::obstacle_mesh() const {
+  Mesh m;
+  std::vector<uint32_t> local(pos_.size(), UINT32_MAX);
+  for (const Tet& T : tets_) {
+    if (T.dead || T.label != kObstacle) continue;
+    for (int f = 0; f < 4; ++f) {
+      if (T.n[f] < 0 || tets_[size_t(T.n[f])].label == kObstacle) continue;
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t v = uint32_t(T.v[kFace[f][i]]);
+        if (local[v] == UINT32_MAX) {
+          local[v] = uint32_t(m.vertex_count());
+          for (int k = 0; k < 3; ++k) m.positions.push_back(float(pos_[v][size_t(k)]));
+        }
+        m.triangles.push_back(local[v]);
+      }
+    }
+  }
+  return m;
+}
+
+double DeformableComplex::wood_volume() const {
+  double v6 = 0;
+  for (const Tet& T : tets_)
+    if (!T.dead && T.label == kWood) v6 += det6(pos_[size_t(T.v[0])], pos_[size_t(T.v[1])], pos_[size_t(T.v[2])], pos_[size_t(T.v[3])]);
+  return v6 / 6.0;
+}
+
+InvariantReport DeformableComplex::check() const {
+  InvariantReport r;
+  auto fail = [&](const std::string& msg) {
+    if (r.ok) r.message = msg;
+    r.ok = false;
+  };
+  std::vector<std::array<int32_t, 4>> keys;
+  keys.reserve(tet_count_);
+  for (size_t t = 0; t < tets_.size(); ++t) {
+    const Tet& T = tets_[t];
+    if (T.dead) continue;
+    if (orient(pos_[size_t(T.v[0])], pos_[size_t(T.v[1])], pos_[size_t(T.v[2])], pos_[size_t(T.v[3])]) <= 0) {
+      ++r.inverted_tets;
+      fail("tet " + std::to_string(t) + " is not positively oriented");
+    }
+    for (int f = 0; f < 4; ++f) {
+      const int32_t m = T.n[f];
+      if (m < 0) continue;
+      bool back = false;
+      if (size_t(m) < tets_.size() && !tets_[size_t(m)].dead)
+        for (int g = 0; g < 4; ++g)
+          if (tets_[size_t(m)].n[g] == int32_t(t) && sorted_face(tets_[size_t(m)], g) == sorted_face(T, f)) back = true;
+      if (!back) {
+        ++r.asymmetric_links;
+        fail("tet " + std::to_string(t) + " face " + std::to_string(f) + " has an asymmetric neighbour link");
+      }
+    }
+    std::array<int32_t, 4> k{T.v[0], T.v[1], T.v[2], T.v[3]};
+    std::sort(k.begin(), k.end());
+    if (k[0] == k[1] || k[1] == k[2] || k[2] == k[3]) fail("tet " + std::to_string(t) + " repeats a vertex");
+    keys.push_back(k);
+  }
+  std::sort(keys.begin(), keys.end());
+  for (size_t i = 1; i < keys.size(); ++i)
+    if (keys[i] == keys[i - 1]) {
+      ++r.duplicate_tets;
+      fail("duplicate tets");
+    }
+  for (size_t v = 0; v < pos_.size(); ++v) {
+    if (flags_[v] & kDeadFlag) continue;
+    const int32_t t = vtet_[v];
+    bool ok = t >= 0 && size_t(t) < tets_.size() && !tets_[size_t(t)].dead;
+    if (ok) {
+      const Tet& T = tets_[size_t(t)];
+      ok = T.v[0] == int32_t(v) || T.v[1] == int32_t(v) || T.v[2] == int32_t(v) || T.v[3] == int32_t(v);
+    }
+    if (!ok) {
+      ++r.bad_vertex_links;
+      fail("vertex " + std::to_string(v) + " does not point at a tet containing it");
+    }
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(pos_[v][size_t(k)])) fail("vertex " + std::to_string(v) + " has a non-finite position");
+  }
+  // Interface: closed and manifold; flags agree.
+  std::unordered_map<uint64_t, int> edges;  // directed edge -> count
+  std::vector<uint32_t> face_count(pos_.size(), 0);
+  std::vector<std::array<int32_t, 3>> faces;
+  for (const Tet& T : tets_) {
+    if (T.dead) continue;
+    for (int f = 0; f < 4; ++f) {
+      const int32_t m = T.n[f];
+      if (T.label == kWood && (m < 0 || tets_[size_t(m)].label != kAir)) {
+        if (m < 0 || tets_[size_t(m)].label != kWood) fail("a wood tet touches the box or an obstacle");
+        continue;
+      }
+      if (T.label != kWood) continue;
+      std::array<int32_t, 3> fv{T.v[kFace[f][0]], T.v[kFace[f][1]], T.v[kFace[f][2]]};
+      faces.push_back(fv);
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t a = uint32_t(fv[size_t(i)]), b = uint32_t(fv[size_t((i + 1) % 3)]);
+        ++edges[(uint64_t(a) << 32) | b];
+        ++face_count[a];
+        if (!(flags_[a] & kInterfaceFlag)) fail("vertex " + std::to_string(a) + " is on the interface but not flagged");
+      }
+    }
+  }
+  for (const auto& [key, count] : edges) {
+    const uint64_t rev = ((key & 0xffffffffull) << 32) | (key >> 32);
+    auto it = edges.find(rev);
+    if (count != 1 || it == edges.end() || it->second != 1) {
+      ++r.open_interface_edges;
+      fail("interface edge " + std::to_string(key >> 32) + "-" + std::to_string(key & 0xffffffffull) + " is not shared by exactly two faces");
+    }
+  }
+  // Fans: each interface vertex's faces form one cycle.
+  std::unordered_map<uint64_t, int32_t> next;  // (v, x) -> y for face (v, x, y)
+  next.reserve(faces.size() * 3);
+  for (const auto& f : faces)
+    for (int i = 0; i < 3; ++i)
+      next[(uint64_t(uint32_t(f[size_t(i)])) << 32) | uint32_t(f[size_t((i + 1) % 3)])] = f[size_t((i + 2) % 3)];
+  std::vector<bool> seen(pos_.size(), false);
+  for (const auto& f : faces)
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t v = uint32_t(f[size_t(i)]);
+      if (seen[v]) continue;
+      seen[v] = true;
+      int32_t x0 = f[size_t((i + 1) % 3)], x = x0;
+      uint32_t steps = 0;
+      do {
+        auto it = next.find((uint64_t(v) << 32) | uint32_t(x));
+        if (it == next.end()) break;
+        x = it->second;
+        ++steps;
+      } while (x != x0 && steps <= face_count[v]);
+      if (steps != face_count[v]) {
+        ++r.non_manifold_interface_vertices;
+        fail("interface vertex " + std::to_string(v) + " is not manifold");
+      }
+    }
+  for (size_t v = 0; v < pos_.size(); ++v)
+    if ((flags_[v] & kInterfaceFlag) && !(flags_[v] & kDeadFlag) && face_count[v] == 0)
+      fail("vertex " + std::to_string(v) + " is flagged interface but has no interface face");
+  return r;
+}
+
+ComplexStats DeformableComplex::stats() const {
+  ComplexStats s;
+  s.tets = tet_count_;
+  s.min_tet_quality = 1;
+  double v6 = 0;
+  std::vector<int32_t> parent(pos_.size(), -1);
+  auto find = [&](int32_t x) {
+    while (parent[size_t(x)] >= 0 && parent[size_t(x)] != x) {
+      int32_t p = parent[size_t(x)];
+      if (parent[size_t(p)] >= 0) parent[size_t(x)] = parent[size_t(p)];
+      x = p;
+    }
+    return x;
+  };
+  double min_angle = 180;
+  for (const Tet& T : tets_) {
+    if (T.dead) continue;
+    const Vec3 &a = pos_[size_t(T.v[0])], &b = pos_[size_t(T.v[1])], &c = pos_[size_t(T.v[2])], &d = pos_[size_t(T.v[3])];
+    s.min_tet_quality = std::min(s.min_tet_quality, quality(a, b, c, d));
+    if (orient(a, b, c, d) <= 0) ++s.inverted_tets;
+    if (T.label != kWood) continue;
+    v6 += det6(a, b, c, d);
+    for (int f = 0; f < 4; ++f) {
+      if (T.n[f] < 0 || tets_[size_t(T.n[f])].label != kAir) continue;
+      ++s.interface_triangles;
+      int32_t fv[3] = {T.v[kFace[f][0]], T.v[kFace[f][1]], T.v[kFace[f][2]]};
+      for (int i = 0; i < 3; ++i) {
+        if (parent[size_t(fv[i])] < 0) parent[size_t(fv[i])] = fv[i];
+        min_angle = std::min(min_angle, angle_deg(pos_[size_t(fv[i])], pos_[size_t(fv[(i + 1) % 3])], pos_[size_t(fv[(i + 2) % 3])]));
+      }
+      int32_t r0 = find(fv[0]);
+      for (int i = 1; i < 3; ++i) {
+        int32_t ri = find(fv[i]);
+        if (ri != r0) parent[size_t(ri)] = r0;
+      }
+    }
+  }
+  for (size_t v = 0; v < pos_.size(); ++v) {
+    if (flags_[v] & kDeadFlag) continue;
+    ++s.vertices;
+    if (flags_[v] & kInterfaceFlag) {
+      ++s.interface_vertices;
+      if (flags_[v] & kFrozenFlag) ++s.frozen_vertices;
+      if (parent[v] >= 0 && find(int32_t(v)) == int32_t(v)) ++s.components;
+    }
+  }
+  s.wood_volume = v6 / 6.0;
+  s.min_interface_angle_deg = s.interface_triangles ? min_angle : 0;
+  return s;
+}
+
+}  // namespace formwerk::growth

@@ -1,0 +1,68 @@
+// Small vector helpers, the exact orientation predicate and tet quality for the growth module.
+#pragma once
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "formwerk/growth/complex.h"
+
+namespace formwerk::growth {
+
+// Face f of a positively oriented tet (opposite vertex f), listed so that its normal points out.
+inline constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+
+inline Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+inline Vec3 scale(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
+inline void add_to(Vec3& a, const Vec3& b) {
+  a[0] += b[0];
+  a[1] += b[1];
+  a[2] += b[2];
+}
+inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+inline double dist2(const Vec3& a, const Vec3& b) { return dot(sub(a, b), sub(a, b)); }
+inline Vec3 lerp(const Vec3& a, const Vec3& b, double t) { return add(a, scale(sub(b, a), t)); }
+
+// Six times the signed volume (floating point; for magnitudes, never for signs).
+inline double det6(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return dot(cross(sub(b, a), sub(c, a)), sub(d, a));
+}
+
+// Exact sign of det6: +1 when d lies on the side of the plane (a, b, c) its counter-clockwise normal
+// points to (CGAL's filtered exact predicate).
+inline int orient(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  using P = CGAL::Exact_predicates_inexact_constructions_kernel::Point_3;
+  return int(CGAL::orientation(P(a[0], a[1], a[2]), P(b[0], b[1], b[2]), P(c[0], c[1], c[2]), P(d[0], d[1], d[2])));
+}
+
+// Tet quality 6 sqrt(2) V / l_rms^3: 1 for the regular tet, 0 when flat, negative when inverted.
+inline double quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const double l2 = dist2(a, b) + dist2(a, c) + dist2(a, d) + dist2(b, c) + dist2(b, d) + dist2(c, d);
+  if (!(l2 > 0)) return 0;
+  const double lrms = std::sqrt(l2 / 6.0);
+  return std::sqrt(2.0) * det6(a, b, c, d) / (lrms * lrms * lrms);
+}
+
+// Angle at a in the triangle (a, b, c), degrees.
+inline double angle_deg(const Vec3& a, const Vec3& b, const Vec3& c) {
+  Vec3 u = sub(b, a), v = sub(c, a);
+  double d = norm(u) * norm(v);
+  if (!(d > 0)) return 0;
+  return std::acos(std::clamp(dot(u, v) / d, -1.0, 1.0)) * 57.29577951308232;
+}
+
+inline std::array<int32_t, 3> sorted_face(const DeformableComplex::Tet& t, int f) {
+  std::array<int32_t, 3> k{t.v[kFace[f][0]], t.v[kFace[f][1]], t.v[kFace[f][2]]};
+  if (k[0] > k[1]) std::swap(k[0], k[1]);
+  if (k[1] > k[2]) std::swap(k[1], k[2]);
+  if (k[0] > k[1]) std::swap(k[0], k[1]);
+  return k;
+}
+
+}  // namespace formwerk::growth

@@ -1,0 +1,206 @@
+// Growth functions of Sec. 6.4 driving the deformable complex.
+#include "formwerk/growth/growth.h"
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "formwerk/core/error.h"
+#include "geometry.h"
+
+namespace formwerk::growth {
+
+namespace {
+void check_options(const GrowthOptions& o) {
+  auto finite = [](double x) { return std::isfinite(x); };
+  if (!finite(o.speed) || std::fabs(o.speed) > 1) throw Error("growth speed must be a finite number in [-1, 1] (tenths of the diagonal per step)");
+  if (!(o.subdivision >= 0.1 && o.subdivision <= 2)) throw Error("subdivision length must be in [0.1, 2]");
+  if (!(o.c > 0 && o.c <= 20)) throw Error("species parameter c must be in (0, 20]");
+  if (!(o.age_start >= 0 && finite(o.age_start))) throw Error("start age must be a finite number >= 0");
+  if (!(o.age_step >= 0 && o.age_step <= 1)) throw Error("age step must be in [0, 1]");
+  if (!(o.eccentricity >= -1 && o.eccentricity <= 1)) throw Error("eccentricity must be in [-1, 1]");
+  if (!(o.curvature >= 0 && o.curvature <= 1)) throw Error("curvature weight must be in [0, 1]");
+  if (!(o.tangential_smoothing >= 0 && o.tangential_smoothing <= 1)) throw Error("tangential smoothing must be in [0, 1]");
+  const double ul = norm(o.up);
+  if (!(ul > 0) || !finite(ul)) throw Error("the up direction must be a non-zero vector");
+  if (!(o.edge_length >= 0 && finite(o.edge_length))) throw Error("edge length must be a finite number >= 0");
+  if (!(o.padding >= 0 && o.padding <= 10)) throw Error("padding must be in [0, 10]");
+  if (o.sub_iterations < 1 || o.sub_iterations > 50) throw Error("sub-iterations must be in [1, 50]");
+}
+
+double diagonal_of(const Mesh& m) { return bounds(m).diagonal(); }
+
+double weibull(double c, double t) { return t <= 0 ? (c < 1 ? 0 : (c == 1 ? 1 : 0)) : c * std::pow(t, c - 1) * std::exp(-std::pow(t, c)); }
+
+ComplexOptions complex_options(const Mesh& model, const GrowthOptions& o) {
+  check_options(o);
+  ComplexOptions co;
+  co.edge_length = o.edge_length;
+  co.split_length = 6 * o.subdivision;
+  co.collapse_length = 1.5 * o.subdivision;
+  if (o.padding > 0) {
+    co.padding = o.padding;
+  } else {
+    // Enough room for 400 steps at this speed.
+    double travel = 0;
+    for (int k = 0; k < 400; ++k)
+      travel += std::fabs(o.speed) * 0.1 * (o.allometric ? weibull(o.c, o.age_start + o.age_step * k) : 1.0) * (1 + std::fabs(o.eccentricity));
+    co.padding = std::clamp(0.2 + 1.2 * travel, 0.3, 3.0);
+  }
+  (void)model;
+  return co;
+}
+}  // namespace
+
+GrowthSimulator::GrowthSimulator(const Mesh& model, const std::vector<Mesh>& obstacles, const GrowthOptions& options)
+    : options_(options), complex_(model, obstacles, complex_options(model, options)) {
+  options_.up = scale(options_.up, 1.0 / norm(options_.up));
+  unit_ = diagonal_of(model) / 10.0;
+  magnitude_.assign(complex_.vertex_capacity(), 1.f);
+  direction_.assign(complex_.vertex_capacity(), Vec3{0, 0, 0});
+  complex_.improve_all();  // TetGen's -Y leaves slivers at the surface
+  follow_events();
+}
+
+double GrowthSimulator::speed_at(double t) const { return options_.allometric ? weibull(options_.c, t) : 1.0; }
+
+void GrowthSimulator::follow_events() {
+  last_events_ = complex_.take_events();
+  const size_t n = complex_.vertex_capacity();
+  magnitude_.resize(n, 1.f);
+  direction_.resize(n, Vec3{0, 0, 0});
+  for (const ComplexEvent& e : last_events_)
+    if (e.kind == ComplexEvent::kSplit) {
+      magnitude_[e.c] = 0.5f * (magnitude_[e.a] + magnitude_[e.b]);
+      direction_[e.c] = scale(add(direction_[e.a], direction_[e.b]), 0.5);
+    }
+}
+
+void GrowthSimulator::paint(const GrowthBrush& b) {
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(b.center[size_t(k)]) || !std::isfinite(b.direction[size_t(k)])) throw Error("brush: centre and direction must be finite");
+  if (!(b.radius > 0) || !std::isfinite(b.radius)) throw Error("brush: radius must be a positive number");
+  if (!(b.magnitude >= 0 && b.magnitude <= 10)) throw Error("brush: magnitude must be in [0, 10]");
+  const double dl = norm(b.direction);
+  const Vec3 dir = dl > 0 ? scale(b.direction, 1.0 / dl) : Vec3{0, 0, 0};
+  const double sigma = b.radius / 2;
+  for (uint32_t v : complex_.interface_vertices()) {
+    if (!complex_.alive(v)) continue;
+    const double d2 = dist2(complex_.position(v), b.center);
+    if (d2 > b.radius * b.radius) continue;
+    const double g = std::exp(-d2 / (2 * sigma * sigma));
+    magnitude_[v] += float(g * (b.magnitude - magnitude_[v]));
+    if (dl > 0) direction_[v] = add(direction_[v], scale(sub(dir, direction_[v]), g));
+  }
+}
+
+void GrowthSimulator::clear_field() {
+  std::fill(magnitude_.begin(), magnitude_.end(), 1.f);
+  std::fill(direction_.begin(), direction_.end(), Vec3{0, 0, 0});
+}
+
+StepStats GrowthSimulator::step(bool full_stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double s = speed_at(age());
+  const double base = options_.speed * unit_ * s * (options_.reverse ? -1 : 1);
+  complex_.interface_normals(normals_);
+  const bool need_laplacian = (options_.reverse && options_.curvature > 0) || options_.tangential_smoothing > 0;
+  if (need_laplacian) complex_.interface_laplacian(laplacian_);
+  displacement_.assign(complex_.vertex_capacity(), Vec3{0, 0, 0});
+  for (uint32_t v : complex_.interface_vertices()) {
+    if (!complex_.alive(v) || complex_.is_frozen(v)) continue;
+    const Vec3& n = normals_[v];
+    Vec3 d = n;
+    const double w = norm(direction_[v]);
+    if (w > 0) {
+      d = add(scale(n, 1 - std::min(w, 1.0)), direction_[v]);
+      const double l = norm(d);
+      d = l > 0 ? scale(d, 1 / l) : n;
+    }
+    const double se = base * (1 + options_.eccentricity * dot(n, options_.up)) * magnitude_[v];
+    displacement_[v] = scale(d, se);
+    if (options_.reverse && options_.curvature > 0) add_to(displacement_[v], scale(laplacian_[v], options_.curvature));
+    if (options_.tangential_smoothing > 0) {
+      const Vec3& l = laplacian_[v];
+      add_to(displacement_[v], scale(sub(l, scale(n, dot(l, n))), options_.tangential_smoothing));
+    }
+  }
+  StepStats st;
+  st.deform = complex_.deform(displacement_, &normals_, options_.sub_iterations);
+  ++steps_;
+  follow_events();
+  st.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  st.step = steps_;
+  st.speed = base;
+  if (full_stats) {
+    ComplexStats cs = complex_.stats();
+    st.interface_vertices = cs.interface_vertices;
+    st.interface_triangles = cs.interface_triangles;
+    st.tets = cs.tets;
+    st.frozen_vertices = cs.frozen_vertices;
+    st.components = cs.components;
+    st.min_tet_quality = cs.min_tet_quality;
+    st.min_interface_angle_deg = cs.min_interface_angle_deg;
+    st.volume = cs.wood_volume;
+    st.inverted_tets = cs.inverted_tets;
+  }
+  return st;
+}
+
+Mesh GrowthSimulator::surface(std::vector<uint32_t>* vertex_ids) const {
+  Mesh m = complex_.interface_mesh(vertex_ids);
+  m.normals = compute_vertex_normals(m);
+  return m;
+}
+
+GrowResult grow(const Mesh& model, const std::vector<Mesh>& obstacles, const GrowthOptions& options, const GrowRun& run) {
+  if (run.steps < 1 || run.steps > 100000) throw Error("steps must be in [1, 100000]");
+  if (run.rings_every < 0) throw Error("rings-every must be >= 0");
+  GrowthSimulator sim(model, obstacles, options);
+  for (const GrowthBrush& b : run.field) sim.paint(b);
+  GrowResult r;
+  if (run.rings_every > 0) r.rings.push_back(sim.surface());
+  for (int k = 0; k < run.steps; ++k) {
+    if (run.progress && !run.progress(k, run.steps)) throw Cancelled();
+    r.steps.push_back(sim.step(true));
+    if (run.check_invariants) {
+      InvariantReport rep = sim.complex().check();
+      if (!rep.ok) throw Error("invariant violated after step " + std::to_string(k + 1) + ": " + rep.message);
+    }
+    if (run.rings_every > 0 && (k + 1) % run.rings_every == 0) r.rings.push_back(sim.surface());
+  }
+  if (run.progress) run.progress(run.steps, run.steps);
+  r.surface = sim.surface();
+  return r;
+}
+
+std::string stats_json(const std::vector<StepStats>& steps) {
+  nlohmann::json j;
+  j["steps"] = nlohmann::json::array();
+  for (const StepStats& s : steps) {
+    nlohmann::json e;
+    e["step"] = s.step;
+    e["interface_vertices"] = s.interface_vertices;
+    e["interface_triangles"] = s.interface_triangles;
+    e["tets"] = s.tets;
+    e["min_tet_quality"] = s.min_tet_quality;
+    e["min_interface_angle_deg"] = s.min_interface_angle_deg;
+    e["inverted_tets"] = s.inverted_tets;
+    e["volume"] = s.volume;
+    e["frozen_vertices"] = s.frozen_vertices;
+    e["components"] = s.components;
+    e["speed"] = s.speed;
+    e["ms"] = s.ms;
+    e["moved"] = s.deform.moved;
+    e["blocked"] = s.deform.blocked;
+    e["frozen_now"] = s.deform.frozen;
+    e["flips"] = s.deform.flips;
+    e["edge_removals"] = s.deform.edge_removals;
+    e["splits"] = s.deform.splits;
+    e["collapses"] = s.deform.collapses;
+    j["steps"].push_back(e);
+  }
+  return j.dump();
+}
+
+}  // namespace formwerk::growth
