@@ -14,12 +14,16 @@ add_executable(stylize_tests stylize/analysis_test.cpp stylize/patterns_test.cpp
   stylize/repetition_test.cpp)
 target_include_directories(stylize_tests PRIVATE .)
 target_link_libraries(stylize_tests PRIVATE stylize formwerk_warnings GTest::gtest GTest::gtest_main)
+add_executable(growth_tests growth/growth_test.cpp)
+target_include_directories(growth_tests PRIVATE .)
+target_link_libraries(growth_tests PRIVATE growth formwerk_warnings GTest::gtest GTest::gtest_main)
 
 include(GoogleTest)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(lod_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(gestalt_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(stylize_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(growth_tests DISCOVERY_TIMEOUT 60)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

@@ -7,10 +7,65 @@
 #include <unordered_map>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/repair.h"
 #include "formwerk/core/tetrahedralize.h"
 #include "geometry.h"
 
 namespace formwerk::growth {
+
+namespace {
+double mean_edge_length(const Mesh& m) {
+  double sum = 0;
+  size_t n = 0;
+  for (size_t t = 0; t < m.triangle_count(); ++t)
+    for (int i = 0; i < 3; ++i) {
+      auto a = m.vertex(m.triangles[3 * t + size_t(i)]), b = m.vertex(m.triangles[3 * t + size_t((i + 1) % 3)]);
+      sum += std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) + double(a[2] - b[2]) * (a[2] - b[2]));
+      ++n;
+    }
+  return n ? sum / double(n) : 0;
+}
+
+// Obstacles are refined (1-to-4 midpoint subdivision, which keeps their shape exactly) until no edge
+// is longer than max_edge, so that the air next to them is meshed finely enough for the front to
+// approach them through flips.
+Mesh subdivided(const Mesh& in, double max_edge) {
+  Mesh m;
+  m.positions = in.positions;
+  m.triangles = in.triangles;
+  const std::vector<uint32_t> w = exact_weld_map(m);
+  for (uint32_t& v : m.triangles) v = w[v];
+  for (int level = 0; level < 8; ++level) {
+    double longest = 0;
+    for (size_t t = 0; t < m.triangle_count(); ++t)
+      for (int i = 0; i < 3; ++i) {
+        auto a = m.vertex(m.triangles[3 * t + size_t(i)]), b = m.vertex(m.triangles[3 * t + size_t((i + 1) % 3)]);
+        longest = std::max(longest, std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) +
+                                              double(a[2] - b[2]) * (a[2] - b[2])));
+      }
+    if (longest <= max_edge || m.triangle_count() * 4 > 400000) break;
+    std::unordered_map<uint64_t, uint32_t> mid;
+    std::vector<uint32_t> tris;
+    tris.reserve(m.triangles.size() * 4);
+    auto midpoint = [&](uint32_t a, uint32_t b) {
+      const uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      const uint32_t id = uint32_t(m.vertex_count());
+      for (int k = 0; k < 3; ++k) m.positions.push_back(0.5f * (m.positions[3 * a + size_t(k)] + m.positions[3 * b + size_t(k)]));
+      mid.emplace(key, id);
+      return id;
+    };
+    for (size_t t = 0; t < m.triangle_count(); ++t) {
+      const uint32_t a = m.triangles[3 * t], b = m.triangles[3 * t + 1], c = m.triangles[3 * t + 2];
+      const uint32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+      tris.insert(tris.end(), {a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca});
+    }
+    m.triangles.swap(tris);
+  }
+  return m;
+}
+}  // namespace
 
 DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>& obstacles, const ComplexOptions& o)
     : options_(o) {
@@ -19,7 +74,14 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
   if (!(o.contact_gap > 0 && o.contact_gap < 1)) throw Error("contact gap must be in (0, 1) edge lengths");
   std::vector<DomainSurface> surfaces;
   surfaces.push_back({model, kWood});
-  for (const Mesh& m : obstacles) surfaces.push_back({m, kObstacle});
+  if (!obstacles.empty()) {
+    check_consistent(model);
+    const double target = o.edge_length > 0 ? o.edge_length : mean_edge_length(model);
+    for (const Mesh& m : obstacles) {
+      check_consistent(m);
+      surfaces.push_back({subdivided(m, 1.5 * target), kObstacle});
+    }
+  }
   DomainOptions dopt;
   dopt.padding = o.padding;
   dopt.edge_length = o.edge_length;
@@ -70,6 +132,7 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
     T.label = dom.labels[src];
     T.dead = 0;
     T.mark = 0;
+    T.tried = 0;
   }
   tet_count_ = nt;
   // Adjacency by face matching.

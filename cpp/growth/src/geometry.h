@@ -57,6 +57,28 @@ inline double angle_deg(const Vec3& a, const Vec3& b, const Vec3& c) {
   return std::acos(std::clamp(dot(u, v) / d, -1.0, 1.0)) * 57.29577951308232;
 }
 
+// Distance from p to the triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).
+inline double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return norm(ap);
+  const Vec3 bp = sub(p, b);
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return norm(bp);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return norm(sub(p, add(a, scale(ab, d1 / (d1 - d3)))));
+  const Vec3 cp = sub(p, c);
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return norm(cp);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return norm(sub(p, add(a, scale(ac, d2 / (d2 - d6)))));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return norm(sub(p, add(b, scale(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))))));
+  const double denom = 1 / (va + vb + vc);
+  return norm(sub(p, add(a, add(scale(ab, vb * denom), scale(ac, vc * denom)))));
+}
+
 inline std::array<int32_t, 3> sorted_face(const DeformableComplex::Tet& t, int f) {
   std::array<int32_t, 3> k{t.v[kFace[f][0]], t.v[kFace[f][1]], t.v[kFace[f][2]]};
   if (k[0] > k[1]) std::swap(k[0], k[1]);

@@ -16,7 +16,6 @@ namespace formwerk::growth {
 namespace {
 constexpr int kMaxRing = 12;
 }
-long g_dbg[8] = {0, 0, 0, 0, 0, 0, 0, 0};
 
 struct ComplexOps {
   using Tet = DeformableComplex::Tet;
@@ -237,6 +236,7 @@ struct ComplexOps {
       t.label = nl[i];
       t.dead = 0;
       t.mark = 0;
+      t.tried = 0;
     }
     for (size_t i = 0; i < nfaces_.size(); ++i) {
       Tet& t = T(slots_[i / 4]);
@@ -691,27 +691,29 @@ struct ComplexOps {
           const uint32_t s = c.stamp_;
           contact = c.vmark_[size_t(fa)] != s && c.vmark_[size_t(fb)] != s && c.vmark_[size_t(fc)] != s;
         }
-        // Move up to the gap before the face's plane.
+        const double gap = c.options_.contact_gap * c.edge_length_;
         const Vec3 n = cross(sub(P(fb), P(fa)), sub(P(fc), P(fa)));
         const double area2 = norm(n);
         const double d0 = det6(P(bt.v[0]), P(bt.v[1]), P(bt.v[2]), P(bt.v[3])) / area2;
         Vec3 p4[4];
         for (int k = 0; k < 4; ++k) p4[k] = bt.v[k] == v ? target : P(bt.v[k]);
         const double d1 = det6(p4[0], p4[1], p4[2], p4[3]) / area2;
-        const double gap = c.options_.contact_gap * c.edge_length_;
-        double f = d0 > gap && d0 > d1 ? std::min(tmin, (d0 - gap) / (d0 - d1)) : 0;
-        if (!contact) f *= 0.5;
-        for (int h = 0; h < 6 && f > 1e-6; ++h, f *= 0.5)
-          if (try_move(v, lerp(p, target, f), S)) break;
-        ++g_dbg[contact ? 0 : 1];
-        if (beyond < 0) ++g_dbg[4];
-        else if (T(beyond).label == kObstacle) ++g_dbg[5];
-        else if (bt.label == kWood) ++g_dbg[6];
-        if (contact) {
+        // Where the path meets the face's plane: on the face (a contact) or beside it (re-tessellate
+        // around v and go on).
+        const Vec3 hit = lerp(p, target, tmin);
+        const bool on_face = point_triangle_distance(hit, P(fa), P(fb), P(fc)) < 2 * gap;
+        if (contact && on_face) {
+          double f = d0 > gap && d0 > d1 ? std::min(tmin, (d0 - gap) / (d0 - d1)) : 0;
+          for (int h = 0; h < 6 && f > 1e-6; ++h, f *= 0.5)
+            if (try_move(v, lerp(p, target, f), S)) break;
           c.freeze(uint32_t(v));
           if (st) ++st->frozen;
           return kFrozen;
         }
+        double f = 0.5 * tmin;
+        for (int h = 0; h < 6 && f > 1e-6; ++h, f *= 0.5)
+          if (try_move(v, lerp(p, target, f), S)) break;
+        if (contact && (edge_removal(v, fa, block) || edge_removal(v, fb, block) || edge_removal(v, fc, block))) continue;
         return kBlocked;
       }
       // Move most of the way to the blocking tet's flat point, then remove it.
@@ -741,12 +743,26 @@ struct ComplexOps {
             }
           if (removed) break;
         }
-        if (removed) {
-          ++g_dbg[7];
-          continue;
+        if (removed) continue;
+      }
+      // Nothing opens the way. If the face belongs to another part of the front (or an obstacle) and
+      // v is within twice the gap of it, this is a contact too.
+      {
+        const double dist = point_triangle_distance(P(v), P(fa), P(fb), P(fc));
+        if (dist < 2 * c.options_.contact_gap * c.edge_length_) {
+          star(v, S);
+          interface_neighbours(v, S, c.s_verts_);
+          const uint32_t s = c.stamp_;
+          bool other = false;
+          for (int32_t x : {fa, fb, fc})
+            other |= ((F(x) & DeformableComplex::kInterfaceFlag) && c.vmark_[size_t(x)] != s) || (F(x) & DeformableComplex::kObstacleFlag);
+          if (other) {
+            c.freeze(uint32_t(v));
+            if (st) ++st->frozen;
+            return kFrozen;
+          }
         }
       }
-      ++g_dbg[bt.label == kWood ? 2 : 3];
       return kBlocked;
     }
     return kBlocked;
@@ -786,7 +802,9 @@ struct ComplexOps {
     for (size_t i = 0; i < c.work_tets_.size() && i < 2000000; ++i) {
       const int32_t ti = c.work_tets_[i];
       if (T(ti).dead || T(ti).label == kObstacle) continue;
-      if (q(T(ti)) < sliver) improve_tet(ti);
+      const double qt = q(T(ti));
+      if (qt >= sliver || (T(ti).tried > 0 && qt > 0.7 * T(ti).tried)) continue;
+      if (!improve_tet(ti) && !T(ti).dead) T(ti).tried = float(qt);
     }
   }
 };

@@ -27,7 +27,7 @@ struct ComplexOptions {
   double padding = 0.3;        // box margin on each side, fraction of the model's (and obstacles') diagonal
   double edge_length = 0;      // target interface edge length, mesh units; 0 = mean input edge length
   double min_quality = 0.02;   // no operation makes a tet worse than this (quality 6 sqrt(2) V / l_rms^3)
-  double sliver_quality = 0.25;  // tets below this are improved by flips, smoothing and collapses
+  double sliver_quality = 0.15;  // tets below this are improved by flips, smoothing and collapses
   double contact_gap = 0.15;   // fronts stop this far (fraction of the edge length) from an obstacle or
                                // another part of the front, and are frozen there (precise contact)
   double split_length = 1.8;   // interface edges longer than this many edge lengths are split
@@ -136,6 +136,7 @@ class DeformableComplex {
     uint8_t label;
     uint8_t dead;
     uint32_t mark;  // scratch stamp
+    float tried;    // quality when improving it last failed (0: never tried); it is retried only when worse
   };
   const std::vector<Tet>& tets() const { return tets_; }
 
