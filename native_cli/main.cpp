@@ -39,6 +39,7 @@
 #include "formwerk/lod/baselines.h"
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
+#include "formwerk/growth/growth.h"
 
 #include <sys/stat.h>
 
@@ -165,6 +166,30 @@ Usage:
                                           80 degrees apart) chained into straight paths, and per stroke the
                                           regularly spaced copies of the sharp path it follows, as JSON
       --sharp-angle DEG --min-copies N    the sharp-edge angle (80), the copies a repetition needs (3)
+  formwerk grow IN -o OUT.glb [options]   cambial growth on a deformable simplicial complex (thesis Sec. 6.3-6.4):
+                                          the closed model grows along its normals around obstacles, fronts
+                                          that meet keep a precise contact, UVs follow the surface
+      --steps N                           growth steps (default 200)
+      --speed SG                          displacement per step at s(t) = 1, in tenths of the model's diagonal
+                                          (default 0.01; Table 6.1)
+      --subdivision SL                    adaptive resolution: interface edges split above 6 SL and collapsed
+                                          below 1.5 SL edge lengths (default 0.3)
+      --edge-length L                     the edge length those are relative to (default: the input's mean)
+      --c C                               Weibull species parameter of s(t) = c t^(c-1) exp(-t^c) (default 2)
+      --age-start T --age-step T          the age t at step 0 and per step (default 0.2 and 0.005)
+      --constant-speed                    s(t) = 1 instead of the allometric Weibull speed
+      --eccentricity E                    reaction wood: speed x (1 + E n.y), E in [-1, 1] (E < 0 softwood
+                                          compression wood, E > 0 hardwood tension wood)
+      --reverse                           reversed growth (negated speed plus a curvature term) to infer the
+                                          inner rings of an adult trunk
+      --obstacle MESH                     (repeatable) a closed obstacle the front freezes against and wraps
+      --with-obstacles                    also write the obstacles into OUT.glb (element "obstacle")
+      --field FIELD.json                  painted growth: {"brushes": [{"center": [x,y,z], "radius": r,
+                                          "magnitude": m, "direction": [x,y,z]}]} (Gaussian fall-off)
+      --rings-every N --rings-out R.glb   a snapshot of the surface every N steps, nested, one element each
+      --stats STATS.json                  per step: interface vertices and triangles, tets, minimum tet
+                                          quality, inverted tets (always 0), volume, milliseconds, ...
+      --check                             run the full invariant checker after every step
   formwerk --help | --version
 
 Readers: .obj .ply .stl .off .gltf .glb   Writers: .glb .gltf .obj .stl
@@ -1062,6 +1087,144 @@ int cmd_gestalt_scene(int argc, char** argv) {
   return 0;
 }
 
+int cmd_grow(int argc, char** argv) {
+  // --obstacle repeats: take them out before the common parser.
+  std::vector<std::string> obstacle_paths;
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--obstacle") == 0) {
+      if (i + 1 >= argc) throw Error("option --obstacle needs a value");
+      obstacle_paths.push_back(argv[++i]);
+      continue;
+    }
+    rest.push_back(argv[i]);
+  }
+  Args a = parse(int(rest.size()), rest.data(), 2,
+                 {"-o", "--steps", "--speed", "--subdivision", "--edge-length", "--c", "--age-start", "--age-step",
+                  "--eccentricity", "--field", "--rings-every", "--rings-out", "--stats"},
+                 {"--reverse", "--constant-speed", "--check", "--with-obstacles"});
+  if (a.positional.size() != 1 || !a.options.count("-o"))
+    throw Error("usage: formwerk grow IN -o OUT.glb [--steps N] [--speed SG] [--subdivision SL] [--c C] [--eccentricity E] "
+                "[--reverse] [--obstacle MESH]... [--field FIELD.json] [--rings-every N --rings-out RINGS.glb] [--stats STATS.json]");
+  growth::GrowthOptions o;
+  o.speed = number_option(a, "--speed", o.speed);
+  o.subdivision = number_option(a, "--subdivision", o.subdivision);
+  o.edge_length = number_option(a, "--edge-length", 0);
+  o.c = number_option(a, "--c", o.c);
+  o.age_start = number_option(a, "--age-start", o.age_start);
+  o.age_step = number_option(a, "--age-step", o.age_step);
+  o.eccentricity = number_option(a, "--eccentricity", 0);
+  o.reverse = a.options.count("--reverse") > 0;
+  o.allometric = a.options.count("--constant-speed") == 0;
+  growth::GrowRun run;
+  const double steps = number_option(a, "--steps", 200);
+  if (!(steps >= 1 && steps <= 100000) || steps != std::floor(steps)) throw Error("--steps must be a whole number in [1, 100000]");
+  run.steps = int(steps);
+  const double every = number_option(a, "--rings-every", 0);
+  if (!(every >= 0 && every <= 100000) || every != std::floor(every)) throw Error("--rings-every must be a whole number >= 0");
+  run.rings_every = int(every);
+  if (run.rings_every > 0 && !a.options.count("--rings-out")) throw Error("--rings-every needs --rings-out RINGS.glb");
+  if (a.options.count("--rings-out") && run.rings_every == 0) throw Error("--rings-out needs --rings-every N");
+  run.check_invariants = a.options.count("--check") > 0;
+  if (a.options.count("--field")) {
+    const std::vector<uint8_t> bytes = read_file_bytes(a.options["--field"]);
+    nlohmann::json j = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("brushes") || !j["brushes"].is_array())
+      throw Error("--field: expected a JSON object with a \"brushes\" array");
+    for (const auto& b : j["brushes"]) {
+      auto vec = [&](const char* key, bool required) {
+        growth::Vec3 v{0, 0, 0};
+        if (!b.contains(key)) {
+          if (required) throw Error(std::string("--field: a brush needs \"") + key + "\"");
+          return v;
+        }
+        const auto& x = b[key];
+        if (!x.is_array() || x.size() != 3) throw Error(std::string("--field: \"") + key + "\" must be [x, y, z]");
+        for (int k = 0; k < 3; ++k) {
+          if (!x[size_t(k)].is_number()) throw Error(std::string("--field: \"") + key + "\" must hold numbers");
+          v[size_t(k)] = x[size_t(k)].get<double>();
+        }
+        return v;
+      };
+      growth::GrowthBrush br;
+      if (!b.is_object()) throw Error("--field: every brush must be an object");
+      br.center = vec("center", true);
+      br.direction = vec("direction", false);
+      if (!b.contains("radius") || !b["radius"].is_number()) throw Error("--field: a brush needs a numeric \"radius\"");
+      br.radius = b["radius"].get<double>();
+      if (b.contains("magnitude")) {
+        if (!b["magnitude"].is_number()) throw Error("--field: \"magnitude\" must be a number");
+        br.magnitude = b["magnitude"].get<double>();
+      }
+      run.field.push_back(br);
+    }
+  }
+  progress("reading " + a.positional[0]);
+  const Mesh model = read_mesh_file(a.positional[0]);
+  std::vector<Mesh> obstacles;
+  for (const std::string& p : obstacle_paths) obstacles.push_back(read_mesh_file(p));
+  const bool tty = isatty(STDERR_FILENO);
+  run.progress = [&](int k, int n) {
+    if (tty && (k % 10 == 0 || k == n)) std::fprintf(stderr, "\rformwerk: growing, step %d of %d", k, n);
+    if (tty && k == n) std::fprintf(stderr, "\n");
+    return true;
+  };
+  progress("building the complex");
+  const auto t0 = std::chrono::steady_clock::now();
+  growth::GrowResult r = growth::grow(model, obstacles, o, run);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Mesh out = r.surface;
+  out.element_names = {"wood"};
+  out.element_ids.assign(out.triangle_count(), 0);
+  if (a.options.count("--with-obstacles"))
+    for (Mesh ob : obstacles) {
+      ob.element_names = {"obstacle"};
+      ob.element_ids.assign(ob.triangle_count(), 0);
+      ob.uvs.clear();
+      ob.normals.clear();
+      append(out, ob);
+    }
+  write_mesh_file(out, a.options["-o"]);
+  if (run.rings_every > 0) {
+    Mesh rings;
+    for (size_t k = 0; k < r.rings.size(); ++k) {
+      Mesh ring = r.rings[k];
+      ring.uvs.clear();
+      ring.element_names = {"ring_" + std::to_string(k * size_t(run.rings_every))};
+      ring.element_ids.assign(ring.triangle_count(), 0);
+      append(rings, ring);
+    }
+    write_mesh_file(rings, a.options["--rings-out"]);
+  }
+  if (a.options.count("--stats")) {
+    const std::string text = growth::stats_json(r.steps);
+    write_file_atomically(a.options["--stats"], std::vector<uint8_t>(text.begin(), text.end()));
+  }
+  std::vector<double> ms;
+  double min_q = 1;
+  size_t inverted = 0;
+  for (const auto& st : r.steps) {
+    ms.push_back(st.ms);
+    min_q = std::min(min_q, st.min_tet_quality);
+    inverted += st.inverted_tets;
+  }
+  std::sort(ms.begin(), ms.end());
+  nlohmann::ordered_json j;
+  j["steps"] = r.steps.size();
+  j["interface_vertices"] = r.steps.back().interface_vertices;
+  j["interface_triangles"] = r.steps.back().interface_triangles;
+  j["tets"] = r.steps.back().tets;
+  j["volume"] = r.steps.back().volume;
+  j["frozen_vertices"] = r.steps.back().frozen_vertices;
+  j["min_tet_quality"] = min_q;
+  j["inverted_tets"] = inverted;
+  j["ms_per_step_median"] = ms[ms.size() / 2];
+  j["ms_per_step_max"] = ms.back();
+  j["seconds"] = seconds;
+  std::printf("%s\n", j.dump().c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -1092,6 +1255,7 @@ int main(int argc, char** argv) {
     if (cmd == "stylize-analyze") return cmd_stylize_analyze(argc, argv);
     if (cmd == "stylize") return cmd_stylize(argc, argv);
     if (cmd == "stylize-features") return cmd_stylize_features(argc, argv);
+    if (cmd == "grow") return cmd_grow(argc, argv);
     throw Error("unknown command '" + cmd + "' (see formwerk --help)");
   } catch (const Error& e) {
     std::cerr << "formwerk: " << e.what() << std::endl;
