@@ -577,3 +577,83 @@ test('stylize-analyze and stylize: box-like facade parts get planes, clipped ins
   }
   assert.equal(existsSync(join(dir, 'x-stylized.glb')), false);
 });
+
+// ---- grow (thesis Sec. 6.3-6.4) ----
+const BOX_OBJ = (x0, y0, z0, x1, y1, z1) =>
+  `v ${x0} ${y0} ${z0}\nv ${x1} ${y0} ${z0}\nv ${x1} ${y1} ${z0}\nv ${x0} ${y1} ${z0}\n` +
+  `v ${x0} ${y0} ${z1}\nv ${x1} ${y0} ${z1}\nv ${x1} ${y1} ${z1}\nv ${x0} ${y1} ${z1}\n` +
+  'f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n';
+
+test('grow writes a closed grown surface, per-step stats without inverted tets, and nested rings', () => {
+  const torus = join(dir, 'grow-torus.glb');
+  assert.equal(run('sample', 'torus', '-o', torus).code, 0);
+  const out = join(dir, 'grown.glb'), stats = join(dir, 'grow-stats.json'), rings = join(dir, 'rings.glb');
+  const j = json('grow', torus, '-o', out, '--steps', '12', '--speed', '0.05', '--stats', stats, '--rings-every', '4',
+    '--rings-out', rings, '--check');
+  assert.equal(j.steps, 12);
+  assert.equal(j.inverted_tets, 0);
+  const s = JSON.parse(readFileSync(stats, 'utf8'));
+  assert.equal(s.steps.length, 12);
+  let volume = 0;
+  for (const [i, e] of s.steps.entries()) {
+    assert.equal(e.step, i + 1);
+    assert.equal(e.inverted_tets, 0);
+    for (const k of ['interface_vertices', 'interface_triangles', 'tets', 'min_tet_quality', 'volume', 'ms']) assert.ok(k in e, k);
+    assert.ok(e.volume > volume, 'volume grows');
+    volume = e.volume;
+  }
+  const info = json('info', out);
+  assert.equal(info.closed, true);
+  assert.equal(info.manifold, true);
+  const before = json('info', torus);
+  assert.ok(info.bounds.diagonal > before.bounds.diagonal);
+  const ri = json('info', rings);
+  assert.equal(ri.elements.length, 4);  // the input and steps 4, 8, 12
+});
+
+test('grow freezes the front at an obstacle and keeps the obstacle out of the wood', () => {
+  const torus = join(dir, 'grow-torus2.glb');
+  assert.equal(run('sample', 'torus', '-o', torus).code, 0);
+  const t = json('info', torus);
+  const top = t.bounds.max[1];
+  // A plate just above the torus tube.
+  const plate = file('plate.obj', BOX_OBJ(-2, top + 0.05, -2, 2, top + 0.15, 2));
+  const out = join(dir, 'grown-plate.glb');
+  const j = json('grow', torus, '-o', out, '--steps', '20', '--speed', '0.1', '--constant-speed', '--obstacle', plate);
+  assert.ok(j.frozen_vertices > 0, 'some vertices froze at the plate');
+  const g = json('info', out);
+  assert.ok(g.bounds.max[1] < top + 0.05, `the front stays below the plate (${g.bounds.max[1]})`);
+  assert.ok(g.bounds.max[0] > t.bounds.max[0], 'it grows sideways');
+});
+
+test('grow rejects bad input with exit code 2 and a message', () => {
+  const open = file('open.obj', 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\n');
+  let r = run('grow', open, '-o', join(dir, 'x.glb'), '--steps', '2');
+  assert.equal(r.code, 2);
+  assert.match(r.err, /not closed/);
+  const box = file('grow-box.obj', BOX_OBJ(0, 0, 0, 1, 1, 1));
+  r = run('grow', box, '-o', join(dir, 'x.glb'), '--steps', '0');
+  assert.equal(r.code, 2);
+  assert.match(r.err, /--steps/);
+  r = run('grow', box, '-o', join(dir, 'x.glb'), '--speed', 'nan');
+  assert.equal(r.code, 2);
+  r = run('grow', box, '-o', join(dir, 'x.glb'), '--eccentricity', '4');
+  assert.equal(r.code, 2);
+  assert.match(r.err, /eccentricity/);
+  r = run('grow', box, '-o', join(dir, 'x.glb'), '--field', file('bad-field.json', '{"brushes": [{"radius": 1}]}'));
+  assert.equal(r.code, 2);
+  assert.match(r.err, /center/);
+  r = run('grow', box, '-o', join(dir, 'x.glb'), '--obstacle', file('inside.obj', BOX_OBJ(0.2, 0.2, 0.2, 0.8, 0.8, 0.8)));
+  assert.equal(r.code, 2);
+  assert.ok(!existsSync(join(dir, 'x.glb')));
+});
+
+test('grow follows a painted field: a brush with magnitude 3 grows its side further', () => {
+  const box = file('grow-box2.obj', BOX_OBJ(-1, -1, -1, 1, 1, 1));
+  const field = file('field.json', JSON.stringify({ brushes: [{ center: [1, 0, 0], radius: 1.5, magnitude: 3 }] }));
+  const out = join(dir, 'grown-field.glb');
+  json('grow', box, '-o', out, '--steps', '15', '--speed', '0.1', '--constant-speed', '--field', field, '--edge-length', '0.4');
+  const g = json('info', out);
+  const grownPlus = g.bounds.max[0] - 1, grownMinus = -1 - g.bounds.min[0];
+  assert.ok(grownPlus > 1.8 * grownMinus, `+x grew ${grownPlus}, -x ${grownMinus}`);
+});

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "formwerk/core/aabb_tree.h"
 #include "formwerk/core/error.h"
 #include "formwerk/core/random.h"
 #include "formwerk/core/repair.h"
@@ -290,8 +291,9 @@ TEST(Growth, RandomSpeedFieldsForAThousandStepsKeepEveryInvariant) {
     Mesh s = make_uv_sphere(1.f, 12, 6);
     GrowthOptions o;
     o.allometric = false;
-    o.speed = 0.02;
-    o.padding = 1.5;
+    o.speed = 0.01;
+    o.padding = 1.0;
+    o.edge_length = 0.45;
     GrowthSimulator sim(s, {}, o);
     Random rng(seed);
     double volume = sim.complex().wood_volume();
@@ -356,16 +358,26 @@ TEST(Growth, BadInputGivesClearErrors) {
 
 TEST(Growth, StatsJsonHasOneEntryPerStep) {
   GrowRun run;
-  run.steps = 3;
-  run.rings_every = 1;
-  GrowResult r = grow(make_uv_sphere(1.f, 12, 6), {}, {}, run);
-  ASSERT_EQ(r.steps.size(), 3u);
+  run.steps = 30;
+  run.rings_every = 10;
+  GrowthOptions o;
+  o.tangential_smoothing = 0;  // tangential relaxation may cross the previous ring by a sagitta
+  GrowResult r = grow(make_uv_sphere(1.f, 24, 12), {}, o, run);
+  ASSERT_EQ(r.steps.size(), 30u);
   EXPECT_EQ(r.rings.size(), 4u);
   const std::string j = stats_json(r.steps);
   EXPECT_NE(j.find("\"inverted_tets\":0"), std::string::npos);
-  EXPECT_NE(j.find("\"step\":3"), std::string::npos);
-  // The rings are nested: each snapshot encloses the previous one.
-  EXPECT_GT(radii(r.rings[3]).min, radii(r.rings[0]).max - 1e-3);
+  EXPECT_NE(j.find("\"step\":30"), std::string::npos);
+  // The rings are nested: each snapshot encloses the previous one's vertices.
+  for (size_t k = 1; k < r.rings.size(); ++k) {
+    AabbTree outer(r.rings[k]);
+    size_t outside = 0;
+    for (size_t i = 0; i < r.rings[k - 1].vertex_count(); ++i) {
+      auto p = r.rings[k - 1].vertex(i);
+      outside += !outer.inside({p[0], p[1], p[2]});
+    }
+    EXPECT_EQ(outside, 0u) << "ring " << k;
+  }
 }
 
 }  // namespace

@@ -33,6 +33,7 @@ Mesh subdivided(const Mesh& in, double max_edge) {
   Mesh m;
   m.positions = in.positions;
   m.triangles = in.triangles;
+  if (in.uvs.size() == 2 * in.vertex_count()) m.uvs = in.uvs;
   const std::vector<uint32_t> w = exact_weld_map(m);
   for (uint32_t& v : m.triangles) v = w[v];
   for (int level = 0; level < 8; ++level) {
@@ -53,6 +54,8 @@ Mesh subdivided(const Mesh& in, double max_edge) {
       if (it != mid.end()) return it->second;
       const uint32_t id = uint32_t(m.vertex_count());
       for (int k = 0; k < 3; ++k) m.positions.push_back(0.5f * (m.positions[3 * a + size_t(k)] + m.positions[3 * b + size_t(k)]));
+      if (!m.uvs.empty())
+        for (int k = 0; k < 2; ++k) m.uvs.push_back(0.5f * (m.uvs[2 * a + size_t(k)] + m.uvs[2 * b + size_t(k)]));
       mid.emplace(key, id);
       return id;
     };
@@ -73,10 +76,13 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
   if (!(o.sliver_quality >= o.min_quality && o.sliver_quality < 1)) throw Error("sliver quality must be in [minimum quality, 1)");
   if (!(o.contact_gap > 0 && o.contact_gap < 1)) throw Error("contact gap must be in (0, 1) edge lengths");
   std::vector<DomainSurface> surfaces;
-  surfaces.push_back({model, kWood});
+  check_consistent(model);
+  const double target = o.edge_length > 0 ? o.edge_length : mean_edge_length(model);
+  // A model much coarser than the target length (a 12-triangle box) is refined first (exactly).
+  const Mesh refined = subdivided(model, 3 * target);
+  const Mesh& wood = refined.triangle_count() > model.triangle_count() ? refined : model;
+  surfaces.push_back({wood, kWood});
   if (!obstacles.empty()) {
-    check_consistent(model);
-    const double target = o.edge_length > 0 ? o.edge_length : mean_edge_length(model);
     for (const Mesh& m : obstacles) {
       check_consistent(m);
       surfaces.push_back({subdivided(m, 1.5 * target), kObstacle});
@@ -170,6 +176,15 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
     }
     i = j;
   }
+  for (size_t t = 0; t < nt; ++t) {
+    const Tet& T = tets_[t];
+    if (T.label != kWood) continue;
+    for (int f = 0; f < 4; ++f) {
+      if (T.n[f] < 0) throw Error("the model touches the domain's box (internal error)");
+      if (tets_[size_t(T.n[f])].label == kObstacle)
+        throw Error("an obstacle is inside the model or encloses it; obstacles must lie outside the model");
+    }
+  }
   // Vertex flags.
   for (size_t t = 0; t < nt; ++t) {
     const Tet& T = tets_[t];
@@ -191,17 +206,17 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
     if ((flags_[v] & kInterfaceFlag) && !(flags_[v] & kDeadFlag)) interface_list_.push_back(uint32_t(v));
   }
   // UVs of the model carried to its welded vertices (a vertex on a UV seam keeps the first corner's).
-  if (!model.uvs.empty() && !dom.vertex_map.empty()) {
+  if (wood.uvs.size() == 2 * wood.vertex_count() && !wood.uvs.empty() && !dom.vertex_map.empty()) {
     uv_.assign(2 * nv, 0.f);
     const std::vector<uint32_t>& map = dom.vertex_map[0];
     std::vector<bool> set(nv, false);
-    for (size_t t = 0; t < model.triangle_count(); ++t)
+    for (size_t t = 0; t < wood.triangle_count(); ++t)
       for (int i = 0; i < 3; ++i) {
-        uint32_t src = model.triangles[3 * t + size_t(i)], dst = map[src];
+        uint32_t src = wood.triangles[3 * t + size_t(i)], dst = map[src];
         if (dst == UINT32_MAX || set[dst]) continue;
         set[dst] = true;
-        uv_[2 * dst] = model.uvs[2 * src];
-        uv_[2 * dst + 1] = model.uvs[2 * src + 1];
+        uv_[2 * dst] = wood.uvs[2 * src];
+        uv_[2 * dst + 1] = wood.uvs[2 * src + 1];
       }
   }
 }

@@ -34,8 +34,24 @@ double weibull(double c, double t) { return t <= 0 ? (c < 1 ? 0 : (c == 1 ? 1 : 
 
 ComplexOptions complex_options(const Mesh& model, const GrowthOptions& o) {
   check_options(o);
+  check_consistent(model);
   ComplexOptions co;
-  co.edge_length = o.edge_length;
+  // The target edge length: the input's mean, but at least 16 edges along the diagonal (a coarse box
+  // is refined, so that it can grow round).
+  if (o.edge_length > 0) {
+    co.edge_length = o.edge_length;
+  } else {
+    double sum = 0;
+    size_t n = 0;
+    for (size_t t = 0; t < model.triangle_count(); ++t)
+      for (int i = 0; i < 3; ++i) {
+        auto a = model.vertex(model.triangles[3 * t + size_t(i)]), b = model.vertex(model.triangles[3 * t + size_t((i + 1) % 3)]);
+        sum += std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) + double(a[2] - b[2]) * (a[2] - b[2]));
+        ++n;
+      }
+    const double diag = diagonal_of(model);
+    if (n > 0 && std::isfinite(sum) && diag > 0) co.edge_length = std::min(sum / double(n), diag / 16);
+  }
   co.split_length = 6 * o.subdivision;
   co.collapse_length = 1.5 * o.subdivision;
   if (o.padding > 0) {
@@ -47,7 +63,6 @@ ComplexOptions complex_options(const Mesh& model, const GrowthOptions& o) {
       travel += std::fabs(o.speed) * 0.1 * (o.allometric ? weibull(o.c, o.age_start + o.age_step * k) : 1.0) * (1 + std::fabs(o.eccentricity));
     co.padding = std::clamp(0.2 + 1.2 * travel, 0.3, 3.0);
   }
-  (void)model;
   return co;
 }
 }  // namespace

@@ -137,6 +137,27 @@ struct ComplexOps {
     return s;
   }
 
+  // Outward (from the wood) area-weighted normal of interface vertex v, from its star.
+  Vec3 outward_normal(int32_t v, const std::vector<int32_t>& star_v) const {
+    Vec3 n{0, 0, 0};
+    for (int32_t ti : star_v) {
+      const Tet& t = c.tets_[size_t(ti)];
+      if (t.label != kWood) continue;
+      for (int f = 0; f < 4; ++f) {
+        if (t.v[f] == v || !is_interface_face(t, f)) continue;
+        const Vec3 &a = P(t.v[kFace[f][0]]), &b = P(t.v[kFace[f][1]]), &cc = P(t.v[kFace[f][2]]);
+        add_to(n, cross(sub(b, a), sub(cc, a)));
+      }
+    }
+    return n;
+  }
+
+  // Is x, an interface vertex, on a part of the front facing v (normals opposed): a contact?
+  bool faces_against(int32_t x, const Vec3& nv) {
+    star(x, c.s_star2_);
+    return dot(outward_normal(x, c.s_star2_), nv) < 0;
+  }
+
   bool edge_is_interface(int32_t /*a*/, int32_t b, const std::vector<int32_t>& star_a) {
     bool wood = false, air = false;
     for (int32_t ti : star_a) {
@@ -685,11 +706,16 @@ struct ComplexOps {
       if (barrier) {
         bool contact = beyond < 0 || T(beyond).label == kObstacle;
         if (!contact) {
-          // Another part of the front, unless the face is next to v on the interface (a local fold
-          // that resolves as the neighbours move).
+          // Another part of the front: not next to v on the interface (a local fold resolves as the
+          // neighbours move), and facing v (the wood's outward normals opposed).
           interface_neighbours(v, S, c.s_verts_);
           const uint32_t s = c.stamp_;
           contact = c.vmark_[size_t(fa)] != s && c.vmark_[size_t(fb)] != s && c.vmark_[size_t(fc)] != s;
+          if (contact) {
+            Vec3 nw = cross(sub(P(fb), P(fa)), sub(P(fc), P(fa)));  // points away from v, into the far side
+            if (bt.label == kAir) nw = scale(nw, -1);                // the far wood's outward normal
+            contact = dot(outward_normal(v, S), nw) < 0;
+          }
         }
         const double gap = c.options_.contact_gap * c.edge_length_;
         const Vec3 n = cross(sub(P(fb), P(fa)), sub(P(fc), P(fa)));
@@ -751,11 +777,15 @@ struct ComplexOps {
         const double dist = point_triangle_distance(P(v), P(fa), P(fb), P(fc));
         if (dist < 2 * c.options_.contact_gap * c.edge_length_) {
           star(v, S);
+          const Vec3 nv = outward_normal(v, S);
           interface_neighbours(v, S, c.s_verts_);
           const uint32_t s = c.stamp_;
           bool other = false;
-          for (int32_t x : {fa, fb, fc})
-            other |= ((F(x) & DeformableComplex::kInterfaceFlag) && c.vmark_[size_t(x)] != s) || (F(x) & DeformableComplex::kObstacleFlag);
+          for (int32_t x : {fa, fb, fc}) {
+            if (F(x) & DeformableComplex::kObstacleFlag) other = true;
+            else if ((F(x) & DeformableComplex::kInterfaceFlag) && c.vmark_[size_t(x)] != s && x != v) other |= faces_against(x, nv);
+            if (other) break;
+          }
           if (other) {
             c.freeze(uint32_t(v));
             if (st) ++st->frozen;

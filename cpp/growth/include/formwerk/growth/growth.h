@@ -27,7 +27,7 @@ struct GrowthOptions {
                              // e > 0 hardwood tension wood; |e| <= 1
   bool reverse = false;      // reversed growth (Sec. 6.4.3): negated speed plus a curvature term
   double curvature = 0.2;    // reversed growth: fraction of the umbrella (mean curvature) vector added per step
-  double tangential_smoothing = 0.3;  // fraction of the tangential umbrella vector added to each
+  double tangential_smoothing = 0.2;  // fraction of the tangential umbrella vector added to each
                              // interface vertex's motion per step (keeps interface triangles well shaped;
                              // UVs follow through the texture Jacobian)
   Vec3 up{0, 1, 0};          // the vertical for eccentricity (unit length)
