@@ -18,6 +18,10 @@ add_executable(growth_tests growth/growth_test.cpp)
 target_include_directories(growth_tests PRIVATE .)
 target_link_libraries(growth_tests PRIVATE growth formwerk_warnings GTest::gtest GTest::gtest_main)
 
+# The growth benchmark is a plain program (JSON on stdout), run by scripts/bench.
+add_executable(growth_bench bench/growth_bench.cpp)
+target_link_libraries(growth_bench PRIVATE growth)
+
 include(GoogleTest)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(lod_tests DISCOVERY_TIMEOUT 60)

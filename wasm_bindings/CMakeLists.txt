@@ -1,6 +1,6 @@
 # formwerk.mjs + formwerk.wasm (Embind, ES module) and the JS wrapper with its declarations.
 add_executable(formwerk_wasm bindings.cpp)
-target_link_libraries(formwerk_wasm PRIVATE core lod gestalt stylize formwerk_warnings)
+target_link_libraries(formwerk_wasm PRIVATE core lod gestalt stylize growth formwerk_warnings)
 set_target_properties(formwerk_wasm PROPERTIES OUTPUT_NAME formwerk SUFFIX ".mjs"
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_options(formwerk_wasm PRIVATE

@@ -16,6 +16,7 @@
 #include "formwerk/gestalt/abstraction.h"
 #include "formwerk/gestalt/grouping.h"
 #include "formwerk/gestalt/sketch.h"
+#include "formwerk/growth/growth.h"
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
 #include "formwerk/stylize/repetition.h"
@@ -549,6 +550,136 @@ val lod_chain_glb(val levels, const std::string& coverage_json) {
   return val(typed_memory_view(bytes.size(), bytes.data()));
 }
 
+// Cambial growth (thesis Sec. 6.3-6.4): a simulator kept between steps.
+class GrowthHandle {
+ public:
+  GrowthHandle(const formwerk::Mesh& model, const std::vector<formwerk::Mesh>& obstacles, const formwerk::growth::GrowthOptions& o)
+      : sim_(model, obstacles, o) {}
+  // Runs `count` steps; returns the last step's stats as JSON ({"step", "interface_vertices", ...}).
+  std::string step(int count) {
+    return guarded([&] {
+      if (count < 1 || count > 10000) throw formwerk::Error("steps must be in [1, 10000]");
+      std::vector<formwerk::growth::StepStats> st;
+      for (int k = 0; k < count; ++k) st.push_back(sim_.step(k + 1 == count));
+      const nlohmann::json j = nlohmann::json::parse(formwerk::growth::stats_json({st.back()}));
+      nlohmann::json e = j["steps"][0];
+      double ms = 0;
+      for (const auto& s : st) ms += s.ms;
+      e["ms_total"] = ms;
+      e["age"] = sim_.age();
+      return e.dump();
+    });
+  }
+  MeshHandle* surface() {
+    return guarded([&] { return new MeshHandle(sim_.surface(&ids_)); });
+  }
+  MeshHandle* obstacles() {
+    return guarded([&] { return new MeshHandle(sim_.complex().obstacle_mesh()); });
+  }
+  // Brush {center: [x,y,z], radius, magnitude, direction?: [x,y,z]} (Sec. 6.4.4).
+  void paint(const std::string& brush_json) {
+    guarded([&] {
+      const nlohmann::json j = parse_options(brush_json);
+      formwerk::growth::GrowthBrush b;
+      auto vec = [&](const char* key, formwerk::growth::Vec3 fallback) {
+        if (!j.contains(key) || j[key].is_null()) return fallback;
+        const auto& x = j[key];
+        if (!x.is_array() || x.size() != 3) throw formwerk::Error(std::string("brush '") + key + "' must be [x, y, z]");
+        return formwerk::growth::Vec3{x[0].get<double>(), x[1].get<double>(), x[2].get<double>()};
+      };
+      b.center = vec("center", b.center);
+      b.direction = vec("direction", b.direction);
+      b.radius = option(j, "radius", 0.0);
+      b.magnitude = option(j, "magnitude", 1.0);
+      sim_.paint(b);
+      return 0;
+    });
+  }
+  void clear_field() { sim_.clear_field(); }
+  // Per vertex of the last surface(): position and painted growth vector (direction x magnitude,
+  // the normal where nothing was painted), 6 floats each.
+  val field_vectors() {
+    const formwerk::Mesh m = sim_.surface(&ids_);
+    vectors_.resize(6 * ids_.size());
+    for (size_t i = 0; i < ids_.size(); ++i) {
+      const uint32_t v = ids_[i];
+      const auto& d = sim_.field_direction()[v];
+      const float mag = sim_.field_magnitude()[v];
+      float n[3] = {m.normals[3 * i], m.normals[3 * i + 1], m.normals[3 * i + 2]};
+      const double w = std::min(1.0, std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
+      float dir[3];
+      double len = 0;
+      for (int k = 0; k < 3; ++k) {
+        dir[k] = float((1 - w) * n[k] + d[size_t(k)]);
+        len += double(dir[k]) * dir[k];
+      }
+      len = len > 0 ? std::sqrt(len) : 1;
+      for (int k = 0; k < 3; ++k) {
+        vectors_[6 * i + size_t(k)] = m.positions[3 * i + size_t(k)];
+        vectors_[6 * i + 3 + size_t(k)] = float(dir[k] / len * mag);
+      }
+    }
+    return val(typed_memory_view(vectors_.size(), vectors_.data()));
+  }
+  std::string stats() const {
+    return guarded([&] {
+      const formwerk::growth::ComplexStats c = sim_.complex().stats();
+      nlohmann::json j;
+      j["step"] = sim_.steps_done();
+      j["age"] = sim_.age();
+      j["interface_vertices"] = c.interface_vertices;
+      j["interface_triangles"] = c.interface_triangles;
+      j["tets"] = c.tets;
+      j["frozen_vertices"] = c.frozen_vertices;
+      j["min_tet_quality"] = c.min_tet_quality;
+      j["min_interface_angle_deg"] = c.min_interface_angle_deg;
+      j["volume"] = c.wood_volume;
+      j["components"] = c.components;
+      j["inverted_tets"] = c.inverted_tets;
+      j["edge_length"] = sim_.complex().edge_length();
+      return j.dump();
+    });
+  }
+  std::string check() const {
+    return guarded([&] {
+      const formwerk::growth::InvariantReport r = sim_.complex().check();
+      nlohmann::json j;
+      j["ok"] = r.ok;
+      j["message"] = r.message;
+      j["inverted_tets"] = r.inverted_tets;
+      return j.dump();
+    });
+  }
+
+ private:
+  formwerk::growth::GrowthSimulator sim_;
+  std::vector<uint32_t> ids_;
+  std::vector<float> vectors_;
+};
+
+GrowthHandle* growth_session(const MeshHandle& m, val obstacles, const std::string& options_json) {
+  return guarded([&] {
+    const nlohmann::json j = parse_options(options_json);
+    formwerk::growth::GrowthOptions o;
+    o.speed = option(j, "speed", o.speed);
+    o.subdivision = option(j, "subdivision", o.subdivision);
+    o.c = option(j, "c", o.c);
+    o.allometric = option(j, "allometric", o.allometric);
+    o.age_start = option(j, "ageStart", o.age_start);
+    o.age_step = option(j, "ageStep", o.age_step);
+    o.eccentricity = option(j, "eccentricity", o.eccentricity);
+    o.reverse = option(j, "reverse", o.reverse);
+    o.curvature = option(j, "curvature", o.curvature);
+    o.tangential_smoothing = option(j, "tangentialSmoothing", o.tangential_smoothing);
+    o.edge_length = option(j, "edgeLength", o.edge_length);
+    o.padding = option(j, "padding", o.padding);
+    std::vector<formwerk::Mesh> obs;
+    const unsigned n = obstacles["length"].as<unsigned>();
+    for (unsigned i = 0; i < n; ++i) obs.push_back(obstacles[i].as<MeshHandle&>().mesh());
+    return new GrowthHandle(m.mesh(), obs, o);
+  });
+}
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(formwerk) {
@@ -609,4 +740,14 @@ EMSCRIPTEN_BINDINGS(formwerk) {
       .function("printReport", &StylizeHandle::print_report)
       .function("repetition", &StylizeHandle::repetition);
   function("stylizeSession", &stylize_session, allow_raw_pointers());
+  class_<GrowthHandle>("GrowthSession")
+      .function("step", &GrowthHandle::step)
+      .function("surface", &GrowthHandle::surface, allow_raw_pointers())
+      .function("obstacles", &GrowthHandle::obstacles, allow_raw_pointers())
+      .function("paint", &GrowthHandle::paint)
+      .function("clearField", &GrowthHandle::clear_field)
+      .function("fieldVectors", &GrowthHandle::field_vectors)
+      .function("stats", &GrowthHandle::stats)
+      .function("check", &GrowthHandle::check);
+  function("growthSession", &growth_session, allow_raw_pointers());
 }

@@ -318,6 +318,48 @@ export interface PrintReport {
   thin_fraction: number;
 }
 
+export interface GrowthStepStats {
+  step: number;
+  interface_vertices: number;
+  interface_triangles: number;
+  tets: number;
+  min_tet_quality: number;
+  min_interface_angle_deg: number;
+  inverted_tets: number;
+  volume: number;
+  frozen_vertices: number;
+  components: number;
+  speed: number;
+  ms: number;
+  ms_total: number;
+  age: number;
+  [key: string]: number;
+}
+export interface GrowthOptions {
+  speed?: number;
+  subdivision?: number;
+  c?: number;
+  allometric?: boolean;
+  ageStart?: number;
+  ageStep?: number;
+  eccentricity?: number;
+  reverse?: boolean;
+  curvature?: number;
+  tangentialSmoothing?: number;
+  edgeLength?: number;
+  padding?: number;
+}
+export declare class GrowthSession {
+  step(count?: number): GrowthStepStats;
+  surface(): FormwerkMesh;
+  obstacles(): FormwerkMesh;
+  paint(brush: { center: number[]; radius: number; magnitude?: number; direction?: number[] }): void;
+  clearField(): void;
+  fieldVectors(): Float32Array;
+  stats(): { [key: string]: number };
+  check(): { ok: boolean; message: string; inverted_tets: number };
+  delete(): void;
+}
 export declare class StylizeSession {
   private constructor();
   segmentCount(): number;
@@ -372,6 +414,7 @@ export declare class Formwerk {
   /** Stylization of the mesh's segments (thesis chapter 4); delete() it when done. */
   /** lobes: a tree crown's leaves as this many wrapped lobe segments (0 = off). */
   /** sdfClusters: automatic segmentation, each element split into parts by shape diameter (0 = off, up to 16). */
+  growthSession(model: FormwerkMesh, obstacles?: FormwerkMesh[], options?: GrowthOptions): GrowthSession;
   stylizeSession(mesh: FormwerkMesh, options?: { components?: boolean; lobes?: number; sdfClusters?: number; sdfSmoothing?: number; threshold?: number; seed?: number }): StylizeSession;
   /** Screen-coverage hints: one per level, finest first, decreasing in [0, 1]. */
   lodChainGLB(levels: FormwerkMesh[], screenCoverage: number[]): Uint8Array;

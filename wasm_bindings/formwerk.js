@@ -211,6 +211,40 @@ export class StylizeSession {
   }
 }
 
+export class GrowthSession {
+  constructor(handle) {
+    this._h = handle;
+  }
+  _handle() {
+    if (!this._h) throw new Error('this growth session has been deleted');
+    return this._h;
+  }
+  /** Runs `count` growth steps (thesis Sec. 6.3-6.4); returns the last step's stats. */
+  step(count = 1) { return JSON.parse(this._handle().step(count)); }
+  /** The current wood surface (normals, UVs if the model had them); the caller deletes it. */
+  surface() { return new FormwerkMesh(this._handle().surface()); }
+  /** The embedded obstacles' surfaces as one mesh; the caller deletes it. */
+  obstacles() { return new FormwerkMesh(this._handle().obstacles()); }
+  /**
+   * Paints the growth field with a Gaussian brush (Sec. 6.4.4).
+   * @param {{center: number[], radius: number, magnitude?: number, direction?: number[]}} brush
+   */
+  paint(brush) { this._handle().paint(JSON.stringify(brush)); }
+  clearField() { this._handle().clearField(); }
+  /** Per surface vertex: position and growth vector (6 floats), for drawing the field. */
+  fieldVectors() { return this._handle().fieldVectors().slice(); }
+  /** Counts, minimum tet quality, volume, components of the complex now. */
+  stats() { return JSON.parse(this._handle().stats()); }
+  /** The full invariant check (orientation, adjacency, closed manifold interface). */
+  check() { return JSON.parse(this._handle().check()); }
+  delete() {
+    if (this._h) {
+      this._h.delete();
+      this._h = null;
+    }
+  }
+}
+
 export class Formwerk {
   constructor(module) {
     this.module = module;
@@ -279,6 +313,15 @@ export class Formwerk {
    */
   stylizeSession(mesh, options = {}) {
     return new StylizeSession(this.module.stylizeSession(mesh._handle(), JSON.stringify(options)));
+  }
+  /**
+   * Cambial growth on a deformable simplicial complex (thesis chapter 6.3-6.4); delete() when done.
+   * @param {FormwerkMesh} model closed, manifold
+   * @param {FormwerkMesh[]} obstacles closed meshes outside the model
+   * @param {{speed?: number, subdivision?: number, c?: number, allometric?: boolean, ageStart?: number, ageStep?: number, eccentricity?: number, reverse?: boolean, curvature?: number, tangentialSmoothing?: number, edgeLength?: number, padding?: number}} [options]
+   */
+  growthSession(model, obstacles = [], options = {}) {
+    return new GrowthSession(this.module.growthSession(model._handle(), obstacles.map((o) => o._handle()), JSON.stringify(options)));
   }
   /**
    * Precision/recall picture of one orthographic view (thesis Fig. 3.3): RGBA8, light grey true

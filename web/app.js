@@ -38,6 +38,7 @@ $('cancel-button').addEventListener('click', async () => {
   clearLods();  // the restarted worker no longer holds the levels
   clearGestalt();  // nor the grouping, the gallery or the history
   clearStylize();  // nor the styles
+  clearGrowthView();  // nor the growth session (the model is shown again)
   resetSketchState();
   if (currentSource) {
     try {
@@ -134,6 +135,7 @@ function buildModel(result) {
 }
 
 function showModel(result, { keepView = false, keepStyles = false } = {}) {
+  clearGrowthView();  // a new or edited model: the growth starts again from it
   clearLods();
   clearGestalt();
   if (!keepStyles) clearStylize();
@@ -1440,3 +1442,274 @@ window.formwerkApp = {
     document.body.dataset.ready = '1';
   }
 })();
+
+// ---- Growth tab (thesis chapter 6.3-6.4) ----------------------------------------------------------
+// The worker holds the growth session; the page shows the grown surface in place of the model, the
+// obstacle, the painted growth vectors and the ring snapshots (cut by a clipping plane).
+const growthView = {
+  active: false, playing: false, surface: null, obstacle: null, vectors: null, rings: [], stepsDone: 0,
+  brush: false, diag: 1, checker: null, lastRing: 0,
+};
+renderer.localClippingEnabled = true;
+const sectionPlane = new THREE.Plane(new THREE.Vector3(0, 0, -1), 0);
+for (const [id, fmt] of [['growth-eccentricity', (v) => v], ['growth-obstacle-angle', (v) => `${v}°`],
+  ['growth-obstacle-gap', (v) => Number(v).toFixed(2)], ['growth-brush-magnitude', (v) => v], ['growth-brush-radius', (v) => v]]) {
+  $(id).addEventListener('input', () => { $(`${id}-value`).textContent = fmt($(id).value); });
+}
+
+function growthOptions() {
+  const num = (id) => Number($(id).value);
+  return {
+    speed: num('growth-speed'), subdivision: num('growth-subdivision'), c: num('growth-c'),
+    eccentricity: num('growth-eccentricity'), allometric: !$('growth-constant').checked, reverse: $('growth-reverse').checked,
+  };
+}
+
+function checkerTexture() {
+  if (growthView.checker) return growthView.checker;
+  const c = document.createElement('canvas');
+  c.width = c.height = 256;
+  const g = c.getContext('2d');
+  for (let y = 0; y < 8; ++y) for (let x = 0; x < 8; ++x) {
+    g.fillStyle = (x + y) % 2 ? '#3b2a1d' : '#e8d6b8';
+    g.fillRect(x * 32, y * 32, 32, 32);
+  }
+  const t = new THREE.CanvasTexture(c);
+  t.wrapS = t.wrapT = THREE.RepeatWrapping;
+  t.repeat.set(4, 4);
+  t.colorSpace = THREE.SRGBColorSpace;
+  t.anisotropy = 4;
+  growthView.checker = t;
+  return t;
+}
+
+function growthMaterial() {
+  const checker = $('growth-checker').checked;
+  return new THREE.MeshStandardMaterial({
+    color: checker ? 0xffffff : 0x9a7452, map: checker ? checkerTexture() : null, roughness: 0.9, metalness: 0,
+    side: THREE.DoubleSide, clippingPlanes: $('growth-section').checked ? [sectionPlane] : [], wireframe,
+  });
+}
+
+function disposeObject(o) {
+  if (!o) return;
+  scene.remove(o);
+  o.geometry?.dispose();
+  if (o.material && !Array.isArray(o.material)) o.material.dispose();
+}
+
+function showGrowthSurface(result) {
+  const g = result.geometry;
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(g.positions, 3));
+  geometry.setAttribute('normal', new THREE.BufferAttribute(g.normals, 3));
+  if (g.uvs) geometry.setAttribute('uv', new THREE.BufferAttribute(g.uvs, 2));
+  geometry.setIndex(new THREE.BufferAttribute(g.indices, 1));
+  geometry.computeBoundingSphere();
+  disposeObject(growthView.surface);
+  growthView.surface = new THREE.Mesh(geometry, growthMaterial());
+  scene.add(growthView.surface);
+  if (model) model.mesh.visible = false;
+  const s = result.stats;
+  growthView.stepsDone = s.step ?? 0;
+  document.body.dataset.growthStep = String(growthView.stepsDone);
+  document.body.dataset.growthVertices = String(s.interface_vertices);
+  document.body.dataset.growthInverted = String(s.inverted_tets ?? 0);
+  $('growth-stats').textContent = `Step ${s.step} (age ${Number(s.age).toFixed(3)}): ${s.interface_vertices} surface vertices, ` +
+    `${s.interface_triangles} triangles, ${s.tets} tets, minimum tet quality ${Number(s.min_tet_quality).toFixed(3)}, ` +
+    `${s.inverted_tets ?? 0} inverted, ${s.frozen_vertices} frozen at obstacles or contacts, volume ${Number(s.volume).toFixed(4)}` +
+    (s.ms_total !== undefined ? `, ${Number(s.ms_total).toFixed(0)} ms` : '') + '.';
+  // Ring snapshots: the surface every N steps (and the start).
+  const every = Number($('growth-rings-every').value);
+  if (every > 0 && (growthView.stepsDone === 0 || growthView.stepsDone - growthView.lastRing >= every)) {
+    growthView.lastRing = growthView.stepsDone;
+    const ringGeometry = geometry.clone();
+    const shade = growthView.rings.length % 2 ? 0x6b4a2e : 0xd9b88c;
+    const ring = new THREE.Mesh(ringGeometry, new THREE.MeshStandardMaterial({
+      color: shade, side: THREE.DoubleSide, roughness: 1, clippingPlanes: [sectionPlane] }));
+    ring.visible = $('growth-section').checked;
+    growthView.rings.push(ring);
+    scene.add(ring);
+  }
+  document.body.dataset.growthRings = String(growthView.rings.length);
+}
+
+function showGrowthVectors(vectors) {
+  disposeObject(growthView.vectors);
+  growthView.vectors = null;
+  if (!$('growth-vectors').checked || !vectors) return;
+  const n = vectors.length / 6, len = 0.04 * growthView.diag;
+  const pos = new Float32Array(6 * n);
+  for (let i = 0; i < n; ++i) {
+    for (let k = 0; k < 3; ++k) {
+      pos[6 * i + k] = vectors[6 * i + k];
+      pos[6 * i + 3 + k] = vectors[6 * i + k] + len * vectors[6 * i + 3 + k];
+    }
+  }
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(pos, 3));
+  growthView.vectors = new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: 0x5fd35f }));
+  scene.add(growthView.vectors);
+}
+
+function updateSection() {
+  const on = $('growth-section').checked;
+  const box = new THREE.Box3();
+  if (growthView.surface) box.setFromObject(growthView.surface);
+  const depth = Number($('growth-section-depth').value);
+  sectionPlane.constant = box.isEmpty() ? 0 : box.min.z + depth * (box.max.z - box.min.z);
+  for (const r of growthView.rings) r.visible = on;
+  if (growthView.surface) {
+    growthView.surface.material.dispose();
+    growthView.surface.material = growthMaterial();
+  }
+}
+$('growth-section').addEventListener('change', updateSection);
+$('growth-section-depth').addEventListener('input', updateSection);
+$('growth-checker').addEventListener('change', () => {
+  if (!growthView.surface) return;
+  if ($('growth-checker').checked && !growthView.surface.geometry.getAttribute('uv'))
+    showError('This model has no texture coordinates; the checkerboard needs a model with UVs (e.g. the trunk sample).');
+  updateSection();
+});
+$('growth-vectors').addEventListener('change', async () => {
+  if (!growthView.active) return;
+  try {
+    const r = await client.call('growthVectors');
+    showGrowthVectors(r.vectors);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});
+
+function setGrowthButtons() {
+  const a = growthView.active;
+  $('growth-play').disabled = !a;
+  $('growth-step').disabled = !a || growthView.playing;
+  $('growth-reset').disabled = !a;
+  $('growth-brush').disabled = !a;
+  $('growth-brush-clear').disabled = !a;
+  $('growth-export').disabled = !a;
+  $('growth-start').disabled = growthView.playing;
+  $('growth-play').textContent = growthView.playing ? 'Pause' : 'Play';
+  $('growth-play').setAttribute('aria-pressed', String(growthView.playing));
+  document.body.dataset.growthPlaying = String(growthView.playing);
+}
+
+function clearGrowthView() {
+  growthView.playing = false;
+  growthView.active = false;
+  disposeObject(growthView.surface);
+  disposeObject(growthView.obstacle);
+  disposeObject(growthView.vectors);
+  for (const r of growthView.rings) disposeObject(r);
+  Object.assign(growthView, { surface: null, obstacle: null, vectors: null, rings: [], stepsDone: 0, lastRing: 0 });
+  if (model) model.mesh.visible = true;
+  delete document.body.dataset.growthStep;
+  $('growth-stats').textContent = '';
+  setGrowthButtons();
+}
+
+$('growth-start').addEventListener('click', async () => {
+  if (!model) return;
+  clearGrowthView();
+  const kind = $('growth-obstacle').value;
+  const obstacle = kind === 'none' ? null : { kind, angle: Number($('growth-obstacle-angle').value), gap: Number($('growth-obstacle-gap').value) };
+  try {
+    const r = await client.call('growthStart', { options: growthOptions(), obstacle });
+    growthView.active = true;
+    growthView.diag = model.mesh.geometry.boundingSphere.radius * 2;
+    if (r.obstacle) {
+      const geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', new THREE.BufferAttribute(r.obstacle.positions, 3));
+      geometry.setIndex(new THREE.BufferAttribute(r.obstacle.indices, 1));
+      geometry.computeVertexNormals();
+      growthView.obstacle = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color: 0xc0392b, roughness: 0.6, transparent: true, opacity: 0.85 }));
+      scene.add(growthView.obstacle);
+    }
+    showGrowthSurface(r);
+    updateSection();
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);  // the model stays as it was
+  }
+  setGrowthButtons();
+});
+
+async function growthStepOnce(count = 1) {
+  const r = await client.call('growthStep', { count });
+  showGrowthSurface(r);
+  if ($('growth-section').checked) updateSection();
+  if ($('growth-vectors').checked) showGrowthVectors((await client.call('growthVectors')).vectors);
+}
+
+$('growth-step').addEventListener('click', async () => {
+  try {
+    await growthStepOnce(1);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});
+
+$('growth-play').addEventListener('click', async () => {
+  if (growthView.playing) {
+    growthView.playing = false;  // the loop stops after the step in flight
+    setGrowthButtons();
+    return;
+  }
+  growthView.playing = true;
+  setGrowthButtons();
+  try {
+    while (growthView.playing && growthView.active) {
+      await growthStepOnce(2);
+      await new Promise((resolve) => requestAnimationFrame(resolve));
+    }
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+  growthView.playing = false;
+  setGrowthButtons();
+});
+
+$('growth-reset').addEventListener('click', () => clearGrowthView());
+
+$('growth-brush').addEventListener('click', () => {
+  growthView.brush = !growthView.brush;
+  $('growth-brush').setAttribute('aria-pressed', String(growthView.brush));
+  document.body.dataset.growthBrush = String(growthView.brush);
+});
+$('growth-brush-clear').addEventListener('click', async () => {
+  try {
+    const r = await client.call('growthClearField');
+    showGrowthVectors(r.vectors);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});
+renderer.domElement.addEventListener('pointerup', async (e) => {
+  if (!growthView.brush || !growthView.surface || !downAt || Math.hypot(e.clientX - downAt[0], e.clientY - downAt[1]) > 4) return;
+  const rect = renderer.domElement.getBoundingClientRect();
+  const ndc = new THREE.Vector2(((e.clientX - rect.left) / rect.width) * 2 - 1, -((e.clientY - rect.top) / rect.height) * 2 + 1);
+  raycaster.setFromCamera(ndc, camera);
+  const hit = raycaster.intersectObject(growthView.surface, false)[0];
+  if (!hit) return;
+  const brush = { center: hit.point.toArray(), radius: Number($('growth-brush-radius').value) * growthView.diag,
+    magnitude: Number($('growth-brush-magnitude').value) };
+  try {
+    const r = await client.call('growthPaint', { brush });
+    if (!$('growth-vectors').checked) $('growth-vectors').checked = true;
+    showGrowthVectors(r.vectors);
+    document.body.dataset.growthPainted = String(Number(document.body.dataset.growthPainted || 0) + 1);
+  } catch (err) {
+    if (!err.cancelled) showError(err.message);
+  }
+});
+
+$('growth-export').addEventListener('click', async () => {
+  try {
+    const fileName = `${(model?.name || 'model').replace(/\.[^.]+$/, '')}-grown.glb`;
+    const r = await client.call('growthExport', { fileName });
+    downloadBytes(r.bytes, r.fileName);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});

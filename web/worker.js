@@ -16,6 +16,14 @@ let gallery = []; // FormwerkMesh per alternative of the last sketch (one of the
 const undoStack = [], redoStack = []; // earlier / undone models (FormwerkMesh), newest last
 let styleSession = null; // StylizeSession of the model the styles apply to (it keeps its own copy)
 let styled = null; // the model the last styles made (current while they are shown)
+let growth = null; // GrowthSession of the current model (after 'growthStart')
+let growthSurface = null; // FormwerkMesh: the last grown surface
+function clearGrowth() {
+  growth?.delete();
+  growth = null;
+  growthSurface?.delete();
+  growthSurface = null;
+}
 
 function owned(mesh) {
   return mesh === current || undoStack.includes(mesh) || redoStack.includes(mesh);
@@ -93,6 +101,7 @@ function geometryMessage(mesh, name) {
 
 // A new model from a file or a sample: history, gallery and grouping start afresh.
 function replaceCurrent(mesh, name) {
+  clearGrowth();
   clearLevels();
   clearSession();
   clearStyles();
@@ -108,6 +117,7 @@ function replaceCurrent(mesh, name) {
 // The current model becomes `mesh` by an edit (an abstraction, undo, redo): no deletion, the caller
 // keeps the old one in the history.
 function editCurrent(mesh, { keepStyles = false } = {}) {
+  clearGrowth();
   clearLevels();
   clearSession();
   if (!keepStyles) clearStyles();  // another edit, undo or redo: styles start again from an analysis
@@ -121,6 +131,73 @@ function editMessage(extra) {
   msg.value.glb = glb;
   msg.value.history = { undo: undoStack.length, redo: redoStack.length };
   msg.transfer.push(glb.buffer);
+  return msg;
+}
+
+// ---- growth obstacles: closed boxes and prisms placed beside the model's bounds ----------------
+function bounds(mesh) {
+  const p = mesh.geometry().positions;
+  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < p.length; i += 3) for (let k = 0; k < 3; ++k) { lo[k] = Math.min(lo[k], p[i + k]); hi[k] = Math.max(hi[k], p[i + k]); }
+  return { lo, hi };
+}
+// A box (size: along the radial direction, height, along the tangent) at centre c, turned by angle
+// theta about the vertical, as OBJ lines appended to `obj` (vertex numbering continues).
+function boxObj(obj, c, size, theta, sides = 4) {
+  const base = obj.count;
+  const [sr, sh, st] = size.map((x) => x / 2);
+  const cos = Math.cos(theta), sin = Math.sin(theta);
+  const pts = [];
+  if (sides === 4) {
+    for (const [r, t] of [[-sr, -st], [sr, -st], [sr, st], [-sr, st]]) pts.push([r, t]);
+  } else {
+    for (let k = 0; k < sides; ++k) pts.push([sr * Math.cos((2 * Math.PI * k) / sides), st * Math.sin((2 * Math.PI * k) / sides)]);
+  }
+  for (const y of [-sh, sh])
+    for (const [r, t] of pts) {
+      // radial axis (cos, 0, sin), tangent axis (-sin, 0, cos)
+      obj.lines.push(`v ${c[0] + r * cos - t * sin} ${c[1] + y} ${c[2] + r * sin + t * cos}`);
+    }
+  const n = pts.length, v = (i) => base + i + 1;
+  obj.count += 2 * n;
+  for (let k = 1; k + 1 < n; ++k) {
+    obj.lines.push(`f ${v(0)} ${v(k + 1)} ${v(k)}`);
+    obj.lines.push(`f ${v(n)} ${v(n + k)} ${v(n + k + 1)}`);
+  }
+  for (let k = 0; k < n; ++k) {
+    const k1 = (k + 1) % n;
+    obj.lines.push(`f ${v(k)} ${v(k1)} ${v(n + k1)}`);
+    obj.lines.push(`f ${v(k)} ${v(n + k1)} ${v(n + k)}`);
+  }
+}
+function obstacleObj(mesh, { kind, angle = 180, gap = 0.1 }) {
+  const { lo, hi } = bounds(mesh);
+  const W = Math.max(hi[0] - lo[0], hi[2] - lo[2]), H = hi[1] - lo[1];
+  const cx = (lo[0] + hi[0]) / 2, cz = (lo[2] + hi[2]) / 2;
+  const theta = (angle * Math.PI) / 180;
+  const dir = [Math.cos(theta), Math.sin(theta)], tan = [-Math.sin(theta), Math.cos(theta)];
+  // Distance from the centre to the bounds in this direction, then the gap.
+  const reach = Math.min(Math.abs((hi[0] - lo[0]) / 2 / (dir[0] || 1e-9)), Math.abs((hi[2] - lo[2]) / 2 / (dir[1] || 1e-9)));
+  const d0 = reach + gap * W;
+  const at = (dist, along = 0, y = lo[1] + H / 2) => [cx + dir[0] * dist + tan[0] * along, y, cz + dir[1] * dist + tan[1] * along];
+  const obj = { lines: [], count: 0 };
+  if (kind === 'box') boxObj(obj, at(d0 + 0.15 * W), [0.3 * W, 0.5 * H, 0.3 * W], theta);
+  else if (kind === 'cylinder') boxObj(obj, at(d0 + 0.12 * W), [0.24 * W, 0.8 * H, 0.24 * W], theta, 24);
+  else if (kind === 'sign') {
+    const plateH = 0.25 * H, t = 0.03 * W;
+    boxObj(obj, at(d0 + t / 2, 0, lo[1] + 0.55 * H), [t, plateH, 0.9 * W], theta);          // the plate, facing the model
+    boxObj(obj, at(d0 + 2 * t + 0.04 * W, 0, lo[1] + 0.36 * H), [0.08 * W, 0.72 * H, 0.08 * W], theta);  // its post
+  } else if (kind === 'fence') {
+    for (const along of [-0.6, -0.2, 0.2, 0.6]) boxObj(obj, at(d0 + 0.04 * W, along * W, lo[1] + 0.35 * H), [0.08 * W, 0.7 * H, 0.08 * W], theta);
+  } else {
+    return null;
+  }
+  return new TextEncoder().encode(obj.lines.join('\n') + '\n');
+}
+
+function growthMessage(stats) {
+  const msg = geometryMessage(growthSurface, currentName + ' (grown)');
+  msg.value.stats = stats;
   return msg;
 }
 
@@ -342,6 +419,68 @@ const ops = {
     } finally {
       mesh.delete();
     }
+  },
+  // Cambial growth of the current model (thesis chapter 6.3-6.4) against an optional obstacle.
+  async growthStart({ options, obstacle }, progress) {
+    const fw = await formwerkReady;
+    if (!current) throw new Error('there is no model to grow');
+    progress('building the deformable simplicial complex');
+    clearGrowth();
+    const obstacles = [];
+    const bytes = obstacle ? obstacleObj(current, obstacle) : null;
+    if (bytes) obstacles.push(fw.loadMesh(bytes, 'obstacle.obj'));
+    try {
+      growth = fw.growthSession(current, obstacles, options);
+    } finally {
+      for (const o of obstacles) o.delete();
+    }
+    growthSurface = growth.surface();
+    const msg = growthMessage(growth.stats());
+    if (bytes) {
+      const om = growth.obstacles();
+      try {
+        const g = om.geometry();
+        msg.value.obstacle = { positions: g.positions, indices: g.indices };
+        msg.transfer.push(g.positions.buffer, g.indices.buffer);
+      } finally {
+        om.delete();
+      }
+    }
+    return msg;
+  },
+  async growthStep({ count = 1 }, progress) {
+    if (!growth) throw new Error('start the growth first');
+    progress(`growing ${count} step${count === 1 ? '' : 's'}`);
+    const stats = growth.step(count);
+    growthSurface?.delete();
+    growthSurface = growth.surface();
+    return growthMessage(stats);
+  },
+  async growthPaint({ brush }) {
+    if (!growth) throw new Error('start the growth first');
+    growth.paint(brush);
+    const vectors = growth.fieldVectors();
+    return { value: { vectors }, transfer: [vectors.buffer] };
+  },
+  async growthClearField() {
+    if (!growth) throw new Error('start the growth first');
+    growth.clearField();
+    const vectors = growth.fieldVectors();
+    return { value: { vectors }, transfer: [vectors.buffer] };
+  },
+  async growthVectors() {
+    if (!growth) throw new Error('start the growth first');
+    const vectors = growth.fieldVectors();
+    return { value: { vectors }, transfer: [vectors.buffer] };
+  },
+  async growthExport({ fileName }) {
+    if (!growthSurface) throw new Error('nothing has grown yet');
+    const bytes = growthSurface.export(fileName);
+    return { value: { bytes, fileName }, transfer: [bytes.buffer] };
+  },
+  async growthCheck() {
+    if (!growth) throw new Error('start the growth first');
+    return { value: growth.check() };
   },
   async undo() {
     if (!undoStack.length) throw new Error('nothing to undo');

@@ -3,7 +3,7 @@
 add_library(core STATIC
   src/mesh.cpp src/random.cpp
   src/io.cpp src/io_obj.cpp src/io_ply.cpp src/io_stl.cpp src/io_off.cpp src/io_gltf.cpp
-  src/repair.cpp src/normalize.cpp src/pca.cpp src/sphere_sampling.cpp src/samples.cpp
+  src/repair.cpp src/normalize.cpp src/pca.cpp src/sphere_sampling.cpp src/samples.cpp src/samples_growth.cpp
   src/rasterizer.cpp src/aabb_tree.cpp src/tetrahedralize.cpp src/describe.cpp
   src/transform.cpp src/tree_generator.cpp src/parallel.cpp src/surface_sampling.cpp)
 add_library(formwerk::core ALIAS core)

@@ -1,5 +1,6 @@
 #include "formwerk/core/error.h"
 #include "formwerk/core/samples.h"
+#include "formwerk/core/tetrahedralize.h"
 #include "test_util.h"
 
 using namespace formwerk;
@@ -42,6 +43,27 @@ TEST(Samples, PrimitivesAreClosedAndOutwardOriented) {
     // Outward: signed volume positive.
     EXPECT_GT(six_times_volume(welded), 0);
   }
+}
+
+TEST(Samples, GrowthSamplesAreClosedAndTheObstaclesStandBesideTheTrunk) {
+  for (const char* name : {"trunk", "critter"}) {
+    Mesh m = make_sample(name);
+    ValidationReport v = validate(m);
+    EXPECT_TRUE(v.closed && v.manifold && v.oriented) << name;
+    EXPECT_GT(six_times_volume(m), 0) << name;
+    EXPECT_EQ(m.uvs.size(), 2 * m.vertex_count()) << name;
+  }
+  // One labelled domain with the trunk and an obstacle: the surfaces must not intersect.
+  for (const char* obstacle : {"sign", "fence"}) {
+    TetDomain d = tetrahedralize_domain({{make_sample("trunk"), 1}, {make_sample(obstacle), 2}});
+    size_t wood = 0, obst = 0;
+    for (uint8_t l : d.labels) wood += l == 1, obst += l == 2;
+    EXPECT_GT(wood, 100u) << obstacle;
+    EXPECT_GT(obst, 5u) << obstacle;
+  }
+  // Sign and fence are several closed pieces each.
+  EXPECT_TRUE(validate(make_sample("sign")).closed);
+  EXPECT_TRUE(validate(make_sample("fence")).closed);
 }
 
 TEST(Samples, TreesHaveWoodAndAlphaTexturedLeaves) {

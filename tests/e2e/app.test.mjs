@@ -648,6 +648,62 @@ test('render styles (toon, hatching, outlines) change the view and the view expo
   await page.waitForFunction(() => document.body.dataset.renderStyle === 'shaded', null, { timeout: 5000 });
 });
 
+test('the Growth tab grows the trunk around a sign, paints growth, shows UVs and rings, and exports the surface', async () => {
+  await page.selectOption('#sample-select', 'trunk');
+  await page.waitForFunction(() => document.body.dataset.model === 'trunk', null, { timeout: 20000 });
+  await page.click('.tabs button[data-tab="growth"]');
+  await page.fill('#growth-speed', '0.08');
+  await page.fill('#growth-rings-every', '4');
+  await page.selectOption('#growth-obstacle', 'sign');
+  await page.waitForTimeout(300);
+  const before = await page.locator('#viewport canvas').screenshot();
+  await page.click('#growth-start');
+  await page.waitForFunction(() => document.body.dataset.growthStep === '0', null, { timeout: 60000 });
+  assert.match(await page.textContent('#growth-stats'), /0 inverted/);
+  const start = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'growth-start.png') });
+  assert.ok(await pixelChange(before, start) > 0.002, 'the sign appears');
+  // Single steps, then play and pause: the UI answers while the worker grows.
+  await page.click('#growth-step');
+  await page.waitForFunction(() => document.body.dataset.growthStep === '1', null, { timeout: 30000 });
+  await page.click('#growth-play');
+  await page.waitForFunction(() => Number(document.body.dataset.growthStep) >= 12, null, { timeout: 120000 });
+  await page.click('#growth-play');
+  await page.waitForFunction(() => document.body.dataset.growthPlaying === 'false', null, { timeout: 30000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.growthInverted), '0');
+  const grown = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'growth-grown.png') });
+  assert.ok(await pixelChange(start, grown) > 0.005, 'the trunk grew');
+  // Paint growth on the trunk's front: the field's vectors are drawn.
+  await page.click('#growth-brush');
+  const at = await page.evaluate(() => window.formwerkView.project(0, 0.8, 0.35));
+  await page.mouse.click(at.x, at.y);
+  await page.waitForFunction(() => document.body.dataset.growthPainted === '1', null, { timeout: 30000 });
+  await page.click('#growth-brush');
+  await page.waitForTimeout(300);
+  await page.screenshot({ path: join(shots, 'growth-painted.png') });
+  // UV persistence with a checkerboard, and the rings cut by a section plane.
+  await page.check('#growth-checker');
+  await page.waitForTimeout(300);
+  const checker = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'growth-checker.png') });
+  assert.ok(await pixelChange(grown, checker) > 0.01, 'the checkerboard shows');
+  await page.check('#growth-section');
+  await page.waitForTimeout(300);
+  assert.ok(Number(await page.evaluate(() => document.body.dataset.growthRings)) >= 3);
+  const section = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'growth-section.png') });
+  assert.ok(await pixelChange(checker, section) > 0.01, 'the section shows the rings');
+  const download = page.waitForEvent('download', { timeout: 30000 });
+  await page.click('#growth-export');
+  assert.match((await download).suggestedFilename(), /-grown\.glb$/);
+  // Reset shows the input again; a bad option is refused with a message and nothing changes.
+  await page.click('#growth-reset');
+  await page.fill('#growth-c', '-1');
+  await page.click('#growth-start');
+  await page.waitForFunction(() => document.getElementById('error')?.textContent.includes('species parameter'), null, { timeout: 30000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.growthStep), undefined);
+  await page.fill('#growth-c', '2');
+  await page.uncheck('#growth-section');
+  await page.uncheck('#growth-checker');
+});
+
 test('no script errors were logged', () => {
   assert.deepEqual(consoleErrors, []);
 });

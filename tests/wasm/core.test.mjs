@@ -303,3 +303,48 @@ test('stylization through wasm: analyses, suggestions, planes clipped into a seg
   assert.throws(() => st.segmentCount(), /deleted/);
   facade.delete();
 });
+
+test('growth: a session grows the trunk sample, steps keep every invariant, and painted growth shows in the field', () => {
+  const trunk = fw.sample('trunk');
+  assert.equal(trunk.info().closed, true);
+  const g = fw.growthSession(trunk, [], { speed: 0.05 });
+  try {
+    const before = g.stats();
+    assert.equal(before.inverted_tets, 0);
+    g.paint({ center: [0.3, 1.0, 0], radius: 0.4, magnitude: 3 });
+    const vectors = g.fieldVectors();
+    assert.equal(vectors.length % 6, 0);
+    let longest = 0;
+    for (let i = 0; i < vectors.length; i += 6) longest = Math.max(longest, Math.hypot(vectors[i + 3], vectors[i + 4], vectors[i + 5]));
+    assert.ok(longest > 2.5, `painted magnitude ${longest}`);
+    const st = g.step(3);
+    assert.equal(st.step, 3);
+    assert.equal(st.inverted_tets, 0);
+    assert.ok(st.volume > before.volume);
+    assert.equal(g.check().ok, true);
+    const s = g.surface();
+    const info = s.info();
+    assert.equal(info.closed, true);
+    assert.equal(info.has_uvs, true);
+    s.delete();
+  } finally {
+    g.delete();
+    trunk.delete();
+  }
+});
+
+test('growth: obstacles must lie outside the model, and bad options are refused', () => {
+  const trunk = fw.sample('trunk');
+  const box = fw.loadMesh(enc('v -0.1 0.5 -0.1\nv 0.1 0.5 -0.1\nv 0.1 0.7 -0.1\nv -0.1 0.7 -0.1\nv -0.1 0.5 0.1\nv 0.1 0.5 0.1\nv 0.1 0.7 0.1\nv -0.1 0.7 0.1\n' +
+    'f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n'), 'inside.obj');
+  assert.throws(() => fw.growthSession(trunk, [box]), /obstacle/);
+  assert.throws(() => fw.growthSession(trunk, [], { eccentricity: 5 }), /eccentricity/);
+  const sign = fw.sample('sign');
+  const g = fw.growthSession(trunk, [sign], {});
+  assert.equal(g.stats().components, 1);
+  const o = g.obstacles();
+  assert.ok(o.info().triangles > 24);
+  o.delete();
+  g.delete();
+  for (const m of [trunk, box, sign]) m.delete();
+});

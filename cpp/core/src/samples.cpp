@@ -379,8 +379,10 @@ TreeOptions tree_sample_options(TreeSpecies species) {
 }
 
 std::vector<std::string> sample_names() {
-  return {"tree", "conifer", "facade", "temple", "torus", "vase", "tower", "house", "toy", "crown"};
+  return {"tree", "conifer", "facade", "temple", "torus", "vase", "tower", "house", "toy", "crown", "trunk", "critter", "sign", "fence"};
 }
+
+Mesh make_growth_sample(const std::string& name);  // samples_growth.cpp
 
 Mesh make_sample(const std::string& name) {
   if (name == "tree") return generate_tree(tree_sample_options(TreeSpecies::broadleaf));
@@ -391,6 +393,7 @@ Mesh make_sample(const std::string& name) {
   if (name == "tower") return make_tower();
   if (name == "house") return make_house();
   if (name == "toy") return make_toy();
+  if (name == "trunk" || name == "critter" || name == "sign" || name == "fence") return make_growth_sample(name);
   if (name == "crown") {
     // A small broadleaf tree whose crown is stylized as lobes (thesis Fig. 4.13): a short trunk,
     // three branch levels and dense leaves.

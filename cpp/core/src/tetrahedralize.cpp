@@ -237,7 +237,7 @@ TetDomain tetrahedralize_domain(const std::vector<DomainSurface>& surfaces, cons
   if (!(o.edge_length >= 0) || !std::isfinite(o.edge_length)) throw Error("edge length must be a finite number >= 0");
   if (!(o.box_edge_factor >= 1 && o.box_edge_factor <= 20)) throw Error("box edge factor must be in [1, 20]");
   if (!(o.quality == 0 || (o.quality >= 1.1 && o.quality <= 100))) throw Error("domain quality must be 0 (off) or in [1.1, 100]");
-  if (!(o.volume_factor >= 1 && o.volume_factor <= 100)) throw Error("volume factor must be in [1, 100]");
+  if (!(o.volume_factor == 0 || (o.volume_factor >= 1 && o.volume_factor <= 100))) throw Error("volume factor must be 0 (off) or in [1, 100]");
 
   TetDomain d;
   std::vector<double> pts;
@@ -370,7 +370,7 @@ TetDomain tetrahedralize_domain(const std::vector<DomainSurface>& surfaces, cons
   const double box_volume = (d.box_max[0] - d.box_min[0]) * (d.box_max[1] - d.box_min[1]) * (d.box_max[2] - d.box_min[2]);
   // Far-field tets no larger than a regular tet with the box's spacing (or volume_factor x L if larger).
   const double max_vol = std::pow(std::max(o.volume_factor * L, h), 3) / (6.0 * std::sqrt(2.0));
-  if (box_volume / max_vol > double(o.max_tets))
+  if (o.volume_factor > 0 && box_volume / max_vol > double(o.max_tets))
     throw Error("the domain would need about " + std::to_string(size_t(box_volume / max_vol)) + " tets, above the limit of " +
                 std::to_string(o.max_tets) + "; use a longer edge length or less padding");
 
@@ -396,7 +396,7 @@ TetDomain tetrahedralize_domain(const std::vector<DomainSurface>& surfaces, cons
   std::ostringstream sw;
   sw << "pzQY";
   if (o.quality > 0) sw << "q" << o.quality;
-  sw << "a" << max_vol;
+  if (o.volume_factor > 0) sw << "a" << max_vol;
   std::string switches = sw.str();
   try {
     ::tetrahedralize(const_cast<char*>(switches.c_str()), &in, &out);

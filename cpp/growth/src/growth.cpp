@@ -141,6 +141,7 @@ StepStats GrowthSimulator::step(bool full_stats) {
     }
   }
   StepStats st;
+  complex_.set_volume_sign(base > 0 ? 1 : (base < 0 ? -1 : 0));
   st.deform = complex_.deform(displacement_, &normals_, options_.sub_iterations);
   ++steps_;
   follow_events();

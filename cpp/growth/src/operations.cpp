@@ -545,6 +545,30 @@ struct ComplexOps {
         new_min = std::min(new_min, quality(p4[0], p4[1], p4[2], p4[3]));
       }
     if (new_min < std::min(old_min, floor)) return false;
+    if (ia && c.options_.volume_sign != 0) {
+      // The wood's volume change: the changed wood tets after minus before.
+      double before = 0, after = 0;
+      for (int32_t ti : SA) {
+        const Tet& t = T(ti);
+        if (t.label != kWood) continue;
+        before += det6(P(t.v[0]), P(t.v[1]), P(t.v[2]), P(t.v[3]));
+        if (has(t, b)) continue;
+        Vec3 p4[4];
+        for (int k = 0; k < 4; ++k) p4[k] = t.v[k] == a ? target : (t.v[k] == b ? target : P(t.v[k]));
+        after += det6(p4[0], p4[1], p4[2], p4[3]);
+      }
+      if (move_b)
+        for (int32_t ti : SB) {
+          const Tet& t = T(ti);
+          if (t.label != kWood || has(t, a)) continue;
+          before += det6(P(t.v[0]), P(t.v[1]), P(t.v[2]), P(t.v[3]));
+          Vec3 p4[4];
+          for (int k = 0; k < 4; ++k) p4[k] = t.v[k] == b ? target : P(t.v[k]);
+          after += det6(p4[0], p4[1], p4[2], p4[3]);
+        }
+      if (c.options_.volume_sign > 0 && after < before) return false;
+      if (c.options_.volume_sign < 0 && after > before) return false;
+    }
     const int nnew = int(newl_.size());
     if (nnew == 0) return false;
     // Copy the star (replace() changes SA's slots).

@@ -16,7 +16,10 @@ namespace formwerk {
 // for stylization (thesis chapter 4), every element a closed solid: "vase" (a surface of
 // revolution), "tower" (Empire-State-like setbacks and a spire), "house" (gable roof, windows,
 // door, chimney), "toy" (a wooden animal on wheels, Fig. 4.1); "crown": a small broadleaf tree
-// whose dense crown is stylized as lobes (Fig. 4.13).
+// whose dense crown is stylized as lobes (Fig. 4.13);
+// for growth (thesis chapter 6): "trunk" (a trunk with a branch fork, planar UVs), "critter" (an
+// animal-like closed mesh to woodify), and two obstacles placed beside the trunk: "sign" (a sign
+// plate on a post, Fig. 6.1) and "fence" (posts and rails, Fig. 6.14).
 std::vector<std::string> sample_names();
 // Throws formwerk::Error for an unknown name. Deterministic.
 Mesh make_sample(const std::string& name);

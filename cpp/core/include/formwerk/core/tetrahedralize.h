@@ -55,7 +55,9 @@ struct DomainOptions {
   double edge_length = 0;       // target edge length near the surfaces, mesh units; 0 = mean input edge length
   double box_edge_factor = 2.0; // box faces triangulated at this multiple of edge_length (at most 48 cells a side)
   double quality = 1.6;         // TetGen radius-edge bound (-q) for the Steiner points away from the surfaces
-  double volume_factor = 3.0;   // largest tet: a regular tet with edges of volume_factor x edge_length
+  double volume_factor = 0;     // > 0: no tet larger than a regular tet with edges of volume_factor x
+                                // edge_length (or the box spacing); 0: sizes graded by -q from the
+                                // surfaces out to the box's spacing (far fewer tets in the far field)
   size_t max_tets = 4000000;    // refuse larger domains with a clear error
 };
 

@@ -32,6 +32,8 @@ struct ComplexOptions {
                                // another part of the front, and are frozen there (precise contact)
   double split_length = 1.8;   // interface edges longer than this many edge lengths are split
   double collapse_length = 0.45;  // interface edges shorter than this many edge lengths are collapsed
+  int volume_sign = 0;         // +1: no collapse may shrink the wood (growth), -1: none may enlarge it
+                               // (reversed growth), 0: either; set per deform() by the simulator
 };
 
 struct ComplexEvent {
@@ -84,6 +86,7 @@ class DeformableComplex {
   const ComplexOptions& options() const { return options_; }
   double edge_length() const { return edge_length_; }
   void set_edge_length(double length);  // the target interface edge length for the quality passes
+  void set_volume_sign(int sign) { options_.volume_sign = sign > 0 ? 1 : (sign < 0 ? -1 : 0); }
 
   // Vertices (persistent ids: never reused; dead ones stay as holes).
   size_t vertex_capacity() const { return pos_.size(); }

@@ -1,0 +1,96 @@
+// Growth benchmark (issue: cambial growth on a deformable simplicial complex): for a 4k-vertex and a
+// 10k-vertex closed input, 200 steps of uniform growth at the default options (Table 6.1's SG and SL);
+// the 4k case continues to 1000 steps for the quality floors. Prints JSON: ms per step (median, max),
+// vertex and tet counts, and the invariants checked after every step (inverted tets, closed manifold
+// interface, non-decreasing volume).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "formwerk/core/samples.h"
+#include "formwerk/growth/growth.h"
+
+using namespace formwerk;
+using namespace formwerk::growth;
+
+namespace {
+nlohmann::ordered_json run_case(const std::string& name, const Mesh& model, int steps, int timed_steps) {
+  const auto t0 = std::chrono::steady_clock::now();
+  GrowthSimulator sim(model, {}, {});
+  const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const ComplexStats start = sim.complex().stats();
+  std::vector<double> ms;
+  size_t inverted = 0, invariant_failures = 0, volume_decreases = 0;
+  double min_q = 1, min_angle = 180, volume = start.wood_volume;
+  std::string first_failure;
+  nlohmann::ordered_json at200;
+  for (int k = 1; k <= steps; ++k) {
+    const StepStats st = sim.step(true);
+    if (k <= timed_steps) ms.push_back(st.ms);
+    inverted += st.inverted_tets;
+    min_q = std::min(min_q, st.min_tet_quality);
+    min_angle = std::min(min_angle, st.min_interface_angle_deg);
+    if (st.volume < volume) ++volume_decreases;
+    volume = st.volume;
+    const InvariantReport rep = sim.complex().check();
+    if (!rep.ok) {
+      ++invariant_failures;
+      if (first_failure.empty()) first_failure = "step " + std::to_string(k) + ": " + rep.message;
+    }
+    if (k == timed_steps) {
+      std::vector<double> sorted = ms;
+      std::sort(sorted.begin(), sorted.end());
+      at200["steps"] = k;
+      at200["ms_per_step_median"] = sorted[sorted.size() / 2];
+      at200["ms_per_step_max"] = sorted.back();
+      at200["ms_per_step_mean"] = [&] {
+        double s = 0;
+        for (double x : sorted) s += x;
+        return s / double(sorted.size());
+      }();
+      at200["interface_vertices"] = st.interface_vertices;
+      at200["tets"] = st.tets;
+      at200["min_tet_quality_so_far"] = min_q;
+      at200["min_interface_angle_deg_so_far"] = min_angle;
+    }
+    if (k % 50 == 0) std::fprintf(stderr, "%s: step %d, %.1f ms\n", name.c_str(), k, st.ms);
+  }
+  const ComplexStats end = sim.complex().stats();
+  nlohmann::ordered_json j;
+  j["name"] = name;
+  j["build_seconds"] = build_s;
+  j["initial_interface_vertices"] = start.interface_vertices;
+  j["initial_tets"] = start.tets;
+  j["timed"] = at200;
+  j["steps"] = steps;
+  j["final_interface_vertices"] = end.interface_vertices;
+  j["final_tets"] = end.tets;
+  j["min_tet_quality"] = min_q;
+  j["final_min_tet_quality"] = end.min_tet_quality;
+  j["min_interface_angle_deg"] = min_angle;
+  j["final_min_interface_angle_deg"] = end.min_interface_angle_deg;
+  j["inverted_tets"] = inverted;
+  j["invariant_failures"] = invariant_failures;
+  j["first_failure"] = first_failure;
+  j["volume_decreases"] = volume_decreases;
+  j["volume_ratio"] = end.wood_volume / start.wood_volume;
+  j["components"] = end.components;
+  return j;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  for (int i = 1; i < argc; ++i) quick |= std::strcmp(argv[i], "--quick") == 0;
+  nlohmann::ordered_json out;
+  out["options"] = {{"speed", GrowthOptions{}.speed}, {"subdivision", GrowthOptions{}.subdivision}, {"c", GrowthOptions{}.c}};
+  out["cases"] = nlohmann::ordered_json::array();
+  // 4k: a UV sphere of 3962 vertices; 10k: a torus of 10240 vertices.
+  out["cases"].push_back(run_case("sphere_4k", make_uv_sphere(1.f, 90, 45), quick ? 200 : 1000, 200));
+  out["cases"].push_back(run_case("torus_10k", make_torus(1.f, 0.35f, 128, 80), 200, 200));
+  std::printf("%s\n", out.dump(2).c_str());
+  return 0;
+}
