@@ -1,5 +1,6 @@
 // The same operations as core_bench, through the wasm build under Node (prints JSON).
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync, mkdirSync } from 'node:fs';
+import { spawnSync } from 'node:child_process';
 import { createRequire } from 'node:module';
 import { join, resolve } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
@@ -33,5 +34,49 @@ const results = [
 ];
 const torus = fw.sample('torus');
 results.push(bench('TetrahedralizeTorus4k', () => fw.tetrahedralize(torus).boundary.delete()));
+// Growth (thesis chapter 6): 200 default steps on a 3,962-vertex UV sphere, in wasm and, on the same
+// file, natively through the CLI (ms per step, median).
+function uvSphereObj(segments, rings) {
+  const lines = ['v 0 1 0'];
+  for (let r = 1; r < rings; ++r) {
+    const th = (Math.PI * r) / rings;
+    for (let s = 0; s < segments; ++s) {
+      const ph = (2 * Math.PI * s) / segments;
+      lines.push(`v ${Math.sin(th) * Math.cos(ph)} ${Math.cos(th)} ${Math.sin(th) * Math.sin(ph)}`);
+    }
+  }
+  lines.push('v 0 -1 0');
+  const v = (r, s) => 2 + (r - 1) * segments + (s % segments);
+  const bottom = 2 + (rings - 1) * segments;
+  for (let s = 0; s < segments; ++s) lines.push(`f 1 ${v(1, s + 1)} ${v(1, s)}`);
+  for (let r = 1; r < rings - 1; ++r)
+    for (let s = 0; s < segments; ++s) lines.push(`f ${v(r, s)} ${v(r, s + 1)} ${v(r + 1, s + 1)} ${v(r + 1, s)}`);
+  for (let s = 0; s < segments; ++s) lines.push(`f ${bottom} ${v(rings - 1, s)} ${v(rings - 1, s + 1)}`);
+  return lines.join('\n') + '\n';
+}
+const growthSteps = Number(process.env.FORMWERK_GROWTH_STEPS || 200);
+const sphereObj = uvSphereObj(90, 45);
+mkdirSync(join(root, 'build', 'bench'), { recursive: true });
+const spherePath = join(root, 'build', 'bench', 'sphere4k.obj');
+writeFileSync(spherePath, sphereObj);
+const growthMesh = fw.loadMesh(enc.encode(sphereObj), 'sphere4k.obj');
+const session = fw.growthSession(growthMesh, [], {});
+const stepMs = [];
+let last;
+for (let k = 0; k < growthSteps; ++k) {
+  last = session.step(1);
+  stepMs.push(last.ms);  // the step's own time (motion and quality passes), as the CLI reports it
+}
+stepMs.sort((a, b) => a - b);
+const growthWasm = { ms_per_step_median: stepMs[stepMs.length >> 1], ms_per_step_max: stepMs[stepMs.length - 1],
+  interface_vertices: last.interface_vertices, inverted_tets: last.inverted_tets, check: session.check().ok };
+session.delete();
+growthMesh.delete();
+const cli = spawnSync(join(root, 'build', 'native', 'bin', 'formwerk'),
+  ['grow', spherePath, '-o', join(root, 'build', 'bench', 'sphere4k-grown.glb'), '--steps', String(growthSteps)], { encoding: 'utf8' });
+const growthNative = cli.status === 0 ? JSON.parse(cli.stdout) : { error: cli.stderr };
+results.push({ name: 'Growth4kSphereStep', iterations: growthSteps, ms_per_iteration: growthWasm.ms_per_step_median,
+  wasm: growthWasm, native_cli: { ms_per_step_median: growthNative.ms_per_step_median, ms_per_step_max: growthNative.ms_per_step_max },
+  wasm_over_native: growthWasm.ms_per_step_median / growthNative.ms_per_step_median });
 console.log(JSON.stringify({ context: { runtime: `node ${process.version}`, wasm_bytes: readFileSync(join(wasmDir, 'formwerk.wasm')).length,
   startup_ms: startupMs }, benchmarks: results }, null, 2));

@@ -97,10 +97,12 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
   const size_t nv = dom.tets.point_count(), nt = dom.tets.tet_count();
   pos_.resize(nv);
   for (size_t i = 0; i < nv; ++i) pos_[i] = {dom.tets.points[3 * i], dom.tets.points[3 * i + 1], dom.tets.points[3 * i + 2]};
+  checked_at_.assign(nv, Vec3{1e300, 1e300, 1e300});  // every vertex is checked the first time
   vtet_.assign(nv, -1);
   flags_.assign(nv, 0);
   vmark_.assign(nv, 0);
   wmark_.assign(nv, 0);
+  topo_.assign(nv, 0);
   // Tets in Morton order of their centroids, so that a star's tets lie close together in memory.
   std::vector<std::pair<uint64_t, uint32_t>> order(nt);
   {

@@ -276,6 +276,7 @@ struct ComplexOps {
       touch_tet(slots_[size_t(i)]);
       for (int k = 0; k < 4; ++k) {
         c.vtet_[size_t(nv[i][k])] = slots_[size_t(i)];
+        c.topo_[size_t(nv[i][k])] = c.work_stamp_;
         touch(nv[i][k]);
       }
     }
@@ -391,6 +392,8 @@ struct ComplexOps {
     c.flags_.push_back(flags);
     c.vmark_.push_back(0);
     c.wmark_.push_back(0);
+    c.topo_.push_back(0);
+    c.checked_at_.push_back(Vec3{1e300, 1e300, 1e300});
     c.target_.push_back(p);
     if (!c.uv_.empty()) c.uv_.insert(c.uv_.end(), {0.f, 0.f});
     return m;
@@ -828,9 +831,14 @@ struct ComplexOps {
     const double collapse2 = std::pow(c.options_.collapse_length * c.edge_length_, 2);
     const double sliver = c.options_.sliver_quality;
     // 1. Split long and collapse short interface edges at the touched interface vertices (one star each).
+    // A vertex whose star kept its tets and that moved less than a tenth of an edge length since its
+    // last check is skipped (its edges have not crossed a threshold by more than that).
+    const double recheck2 = std::pow(0.1 * c.edge_length_, 2);
     for (size_t i = 0; i < c.work_.size(); ++i) {
       const int32_t v = int32_t(c.work_[i]);
       if (!c.alive(uint32_t(v)) || !(F(v) & DeformableComplex::kInterfaceFlag)) continue;
+      if (c.topo_[size_t(v)] != c.work_stamp_ && dist2(P(v), c.checked_at_[size_t(v)]) < recheck2) continue;
+      c.checked_at_[size_t(v)] = P(v);
       for (int guard = 0; guard < 8; ++guard) {
         star(v, c.s_star_);
         interface_neighbours(v, c.s_star_, c.s_verts_);

@@ -162,6 +162,8 @@ class DeformableComplex {
   uint32_t stamp_ = 0;
   std::vector<Vec3> target_;
   std::vector<uint32_t> wmark_;   // work-list membership stamp per vertex
+  std::vector<uint32_t> topo_;    // stamp: the vertex's star changed by an operation in this deform()
+  std::vector<Vec3> checked_at_;  // where the vertex was when its interface edges were last checked
   std::vector<uint32_t> work_;    // vertices whose stars changed since the quality passes last ran
   std::vector<int32_t> work_tets_;  // tets created or reshaped since then
   std::vector<uint32_t> tmark_;   // work-list membership stamp per tet
