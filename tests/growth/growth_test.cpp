@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "formwerk/core/aabb_tree.h"
@@ -297,6 +298,7 @@ TEST(Growth, RandomSpeedFieldsForAThousandStepsKeepEveryInvariant) {
     GrowthSimulator sim(s, {}, o);
     Random rng(seed);
     double volume = sim.complex().wood_volume();
+    double min_quality = 1, min_angle = 180;
     for (int k = 1; k <= 1000; ++k) {
       if (k % 50 == 1) {
         sim.clear_field();
@@ -314,8 +316,15 @@ TEST(Growth, RandomSpeedFieldsForAThousandStepsKeepEveryInvariant) {
       if (k % 10 == 0) expect_valid(sim.complex(), k);
       ASSERT_GE(st.volume, volume - 1e-9) << "seed " << seed << " step " << k;
       volume = st.volume;
+      min_quality = std::min(min_quality, st.min_tet_quality);
+      min_angle = std::min(min_angle, st.min_interface_angle_deg);
     }
     expect_valid(sim.complex(), 1000);
+    // The quality floors over 1,000 steps (README): tets at least 0.015 (the operations' floor is
+    // 0.02), interface triangle angles above 10 degrees (measured: 0.020 and 20 degrees).
+    EXPECT_GT(min_quality, 0.015) << "seed " << seed;
+    EXPECT_GT(min_angle, 10.0) << "seed " << seed;
+    std::printf("seed %d: min tet quality %.4f, min interface angle %.2f deg over 1000 steps\n", int(seed), min_quality, min_angle);
   }
 }
 

@@ -129,21 +129,33 @@ Mesh make_growth_sample(const std::string& name) {
     parts.push_back(ring_tube({-1.2f, 1.1f, 0}, {-1.75f, 1.5f, 0}, 0.09f, 0.05f, 12, 6, 0.8f));  // tail
     return united(parts, 0.4f, "critter");
   }
-  if (name == "sign") {
-    // A sign plate on a post beside the trunk sample, opposite its branch (Fig. 6.1): closed,
-    // separate pieces.
-    Mesh post = make_box({-0.55f, 0.0f, -0.05f}, {-0.45f, 2.2f, 0.05f});
-    append(post, make_box({-0.43f, 1.2f, -0.5f}, {-0.37f, 1.9f, 0.5f}));
-    return post;
-  }
-  if (name == "fence") {
-    // A fence of four posts and two rails touching the trunk sample's side (Fig. 6.14).
-    Mesh f = make_box({-0.75f, 0.0f, 0.4f}, {-0.65f, 1.4f, 0.5f});
-    for (float x : {-0.25f, 0.25f, 0.75f}) append(f, make_box({x - 0.05f, 0.0f, 0.4f}, {x + 0.05f, 1.4f, 0.5f}));
-    // Rails in front of the posts (not touching them, so that each piece stays a separate closed solid).
-    append(f, make_box({-1.0f, 0.5f, 0.52f}, {1.0f, 0.62f, 0.58f}));
-    append(f, make_box({-1.0f, 1.05f, 0.52f}, {1.0f, 1.17f, 0.58f}));
-    return f;
+  if (name == "sign" || name == "fence") {
+    // Closed, separate pieces, each its own named element.
+    Mesh m;
+    auto piece = [&](Mesh part, const std::string& element) {
+      part.element_names = {element};
+      part.element_ids.assign(part.triangle_count(), 0);
+      part.materials.clear();
+      part.material_ids.clear();
+      append(m, part);
+    };
+    Material mat{name == "sign" ? "sign" : "fence"};
+    mat.base_color = name == "sign" ? std::array<float, 4>{0.75f, 0.16f, 0.12f, 1.f} : std::array<float, 4>{0.6f, 0.58f, 0.55f, 1.f};
+    if (name == "sign") {
+      // A sign plate on a post beside the trunk sample, opposite its branch (Fig. 6.1).
+      piece(make_box({-0.55f, 0.0f, -0.05f}, {-0.45f, 2.2f, 0.05f}), "post");
+      piece(make_box({-0.43f, 1.2f, -0.5f}, {-0.37f, 1.9f, 0.5f}), "plate");
+    } else {
+      // A fence of four posts and two rails touching the trunk sample's side (Fig. 6.14); the rails
+      // stand in front of the posts without touching them, so each piece stays a separate solid.
+      int k = 0;
+      for (float x : {-0.75f, -0.25f, 0.25f, 0.75f}) piece(make_box({x - 0.05f, 0.0f, 0.4f}, {x + 0.05f, 1.4f, 0.5f}), "post_" + std::to_string(++k));
+      piece(make_box({-1.0f, 0.5f, 0.52f}, {1.0f, 0.62f, 0.58f}), "rail_1");
+      piece(make_box({-1.0f, 1.05f, 0.52f}, {1.0f, 1.17f, 0.58f}), "rail_2");
+    }
+    m.materials = {mat};
+    m.material_ids.assign(m.triangle_count(), 0);
+    return m;
   }
   throw Error("unknown growth sample '" + name + "'");
 }
