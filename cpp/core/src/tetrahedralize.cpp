@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <unordered_map>
@@ -45,6 +46,35 @@ std::string tetgen_message(int code) {
     case 10: return "TetGen found an input error";
     default: return "TetGen failed with internal error " + std::to_string(code);
   }
+}
+
+// One facet per triangle (3 point indices each) in TetGen's input.
+void set_triangle_facets(tetgenio& in, size_t count, const std::function<const uint32_t*(size_t)>& triangle) {
+  in.numberoffacets = int(count);
+  in.facetlist = new tetgenio::facet[count];
+  for (size_t f = 0; f < count; ++f) {
+    tetgenio::facet& fa = in.facetlist[f];
+    tetgenio::init(&fa);
+    fa.numberofpolygons = 1;
+    fa.polygonlist = new tetgenio::polygon[1];
+    tetgenio::init(&fa.polygonlist[0]);
+    fa.polygonlist[0].numberofvertices = 3;
+    fa.polygonlist[0].vertexlist = new int[3];
+    const uint32_t* t = triangle(f);
+    for (int i = 0; i < 3; ++i) fa.polygonlist[0].vertexlist[i] = int(t[i]);
+  }
+}
+
+// Runs TetGen with these switches; its failures become formwerk::Error, and so do empty or too
+// large results.
+void run_tetgen(const std::string& switches, tetgenio& in, tetgenio& out, size_t max_tets) {
+  try {
+    ::tetrahedralize(const_cast<char*>(switches.c_str()), &in, &out);
+  } catch (int code) {
+    throw Error(tetgen_message(code));
+  }
+  if (out.numberoftetrahedra <= 0) throw Error("TetGen produced no tetrahedra");
+  if (size_t(out.numberoftetrahedra) > max_tets) throw Error("TetGen produced more tets than the limit");
 }
 }  // namespace
 
@@ -104,30 +134,12 @@ TetMesh tetrahedralize(const Mesh& input, const TetrahedralizeOptions& o) {
   in.numberofpoints = int(mesh.vertex_count());
   in.pointlist = new REAL[mesh.positions.size()];
   for (size_t i = 0; i < mesh.positions.size(); ++i) in.pointlist[i] = mesh.positions[i];
-  in.numberoffacets = int(mesh.triangle_count());
-  in.facetlist = new tetgenio::facet[in.numberoffacets];
-  for (int f = 0; f < in.numberoffacets; ++f) {
-    tetgenio::facet& fa = in.facetlist[f];
-    tetgenio::init(&fa);
-    fa.numberofpolygons = 1;
-    fa.polygonlist = new tetgenio::polygon[1];
-    tetgenio::init(&fa.polygonlist[0]);
-    fa.polygonlist[0].numberofvertices = 3;
-    fa.polygonlist[0].vertexlist = new int[3];
-    for (int i = 0; i < 3; ++i) fa.polygonlist[0].vertexlist[i] = int(mesh.triangles[3 * size_t(f) + i]);
-  }
+  set_triangle_facets(in, mesh.triangle_count(), [&](size_t f) { return &mesh.triangles[3 * f]; });
   std::ostringstream sw;
   sw << "pzQ";
   if (o.quality > 0) sw << "q" << o.quality;
   if (o.max_volume > 0) sw << "a" << o.max_volume;
-  std::string switches = sw.str();
-  try {
-    ::tetrahedralize(const_cast<char*>(switches.c_str()), &in, &out);
-  } catch (int code) {
-    throw Error(tetgen_message(code));
-  }
-  if (out.numberoftetrahedra <= 0) throw Error("TetGen produced no tetrahedra");
-  if (size_t(out.numberoftetrahedra) > o.max_tets) throw Error("TetGen produced more tets than the limit");
+  run_tetgen(sw.str(), in, out, o.max_tets);
 
   TetMesh r;
   r.points.assign(out.pointlist, out.pointlist + 3 * size_t(out.numberofpoints));
@@ -380,31 +392,12 @@ TetDomain tetrahedralize_domain(const std::vector<DomainSurface>& surfaces, cons
   in.pointlist = new REAL[pts.size()];
   std::copy(pts.begin(), pts.end(), in.pointlist);
   const size_t nsurf = tris.size() / 3, nbox = box_tris.size() / 3;
-  in.numberoffacets = int(nsurf + nbox);
-  in.facetlist = new tetgenio::facet[in.numberoffacets];
-  for (size_t f = 0; f < nsurf + nbox; ++f) {
-    tetgenio::facet& fa = in.facetlist[f];
-    tetgenio::init(&fa);
-    fa.numberofpolygons = 1;
-    fa.polygonlist = new tetgenio::polygon[1];
-    tetgenio::init(&fa.polygonlist[0]);
-    fa.polygonlist[0].numberofvertices = 3;
-    fa.polygonlist[0].vertexlist = new int[3];
-    const uint32_t* src = f < nsurf ? &tris[3 * f] : &box_tris[3 * (f - nsurf)];
-    for (int i = 0; i < 3; ++i) fa.polygonlist[0].vertexlist[i] = int(src[i]);
-  }
+  set_triangle_facets(in, nsurf + nbox, [&](size_t f) { return f < nsurf ? &tris[3 * f] : &box_tris[3 * (f - nsurf)]; });
   std::ostringstream sw;
   sw << "pzQY";
   if (o.quality > 0) sw << "q" << o.quality;
   if (o.volume_factor > 0) sw << "a" << max_vol;
-  std::string switches = sw.str();
-  try {
-    ::tetrahedralize(const_cast<char*>(switches.c_str()), &in, &out);
-  } catch (int code) {
-    throw Error(tetgen_message(code));
-  }
-  if (out.numberoftetrahedra <= 0) throw Error("TetGen produced no tetrahedra");
-  if (size_t(out.numberoftetrahedra) > o.max_tets) throw Error("TetGen produced more tets than the limit");
+  run_tetgen(sw.str(), in, out, o.max_tets);
 
   TetMesh& r = d.tets;
   r.points.assign(out.pointlist, out.pointlist + 3 * size_t(out.numberofpoints));

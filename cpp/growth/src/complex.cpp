@@ -14,18 +14,6 @@
 namespace formwerk::growth {
 
 namespace {
-double mean_edge_length(const Mesh& m) {
-  double sum = 0;
-  size_t n = 0;
-  for (size_t t = 0; t < m.triangle_count(); ++t)
-    for (int i = 0; i < 3; ++i) {
-      auto a = m.vertex(m.triangles[3 * t + size_t(i)]), b = m.vertex(m.triangles[3 * t + size_t((i + 1) % 3)]);
-      sum += std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) + double(a[2] - b[2]) * (a[2] - b[2]));
-      ++n;
-    }
-  return n ? sum / double(n) : 0;
-}
-
 // Obstacles are refined (1-to-4 midpoint subdivision, which keeps their shape exactly) until no edge
 // is longer than max_edge, so that the air next to them is meshed finely enough for the front to
 // approach them through flips.

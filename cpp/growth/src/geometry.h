@@ -79,6 +79,19 @@ inline double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& 
   return norm(sub(p, add(a, add(scale(ab, vb * denom), scale(ac, vc * denom)))));
 }
 
+// Mean edge length of a triangle mesh's triangles (each edge counted once per triangle); 0 if empty.
+inline double mean_edge_length(const Mesh& m) {
+  double sum = 0;
+  size_t n = 0;
+  for (size_t t = 0; t < m.triangle_count(); ++t)
+    for (int i = 0; i < 3; ++i) {
+      auto a = m.vertex(m.triangles[3 * t + size_t(i)]), b = m.vertex(m.triangles[3 * t + size_t((i + 1) % 3)]);
+      sum += std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) + double(a[2] - b[2]) * (a[2] - b[2]));
+      ++n;
+    }
+  return n ? sum / double(n) : 0;
+}
+
 inline std::array<int32_t, 3> sorted_face(const DeformableComplex::Tet& t, int f) {
   std::array<int32_t, 3> k{t.v[kFace[f][0]], t.v[kFace[f][1]], t.v[kFace[f][2]]};
   if (k[0] > k[1]) std::swap(k[0], k[1]);

@@ -41,16 +41,8 @@ ComplexOptions complex_options(const Mesh& model, const GrowthOptions& o) {
   if (o.edge_length > 0) {
     co.edge_length = o.edge_length;
   } else {
-    double sum = 0;
-    size_t n = 0;
-    for (size_t t = 0; t < model.triangle_count(); ++t)
-      for (int i = 0; i < 3; ++i) {
-        auto a = model.vertex(model.triangles[3 * t + size_t(i)]), b = model.vertex(model.triangles[3 * t + size_t((i + 1) % 3)]);
-        sum += std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) + double(a[2] - b[2]) * (a[2] - b[2]));
-        ++n;
-      }
-    const double diag = diagonal_of(model);
-    if (n > 0 && std::isfinite(sum) && diag > 0) co.edge_length = std::min(sum / double(n), diag / 16);
+    const double mean = mean_edge_length(model), diag = diagonal_of(model);
+    if (mean > 0 && std::isfinite(mean) && diag > 0) co.edge_length = std::min(mean, diag / 16);
   }
   co.split_length = 6 * o.subdivision;
   co.collapse_length = 1.5 * o.subdivision;
