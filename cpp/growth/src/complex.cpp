@@ -126,6 +126,7 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
       vtet_[size_t(T.v[i])] = int32_t(t);
     }
     T.label = dom.labels[src];
+    T.q = exact_quality(pos_[size_t(T.v[0])], pos_[size_t(T.v[1])], pos_[size_t(T.v[2])], pos_[size_t(T.v[3])]);
     T.dead = 0;
     T.mark = 0;
     T.tried = 0;
@@ -229,39 +230,66 @@ std::vector<ComplexEvent> DeformableComplex::take_events() {
   return out;
 }
 
-void DeformableComplex::interface_normals(std::vector<Vec3>& out) const {
-  out.assign(pos_.size(), Vec3{0, 0, 0});
+void DeformableComplex::interface_geometry(InterfaceGeometry& g, bool laplacian, bool uv_jacobian) const {
+  const size_t n = pos_.size();
+  uv_jacobian &= !uv_.empty();
+  g.normals.assign(n, Vec3{0, 0, 0});
+  if (laplacian) g.laplacian.assign(n, Vec3{0, 0, 0});
+  else g.laplacian.clear();
+  if (uv_jacobian) g.uv_jacobian.assign(n, {0, 0, 0, 0, 0, 0});
+  else g.uv_jacobian.clear();
+  if (laplacian || uv_jacobian) face_weight_.assign(2 * n, 0);
   for (const Tet& T : tets_) {
-    if (T.dead || T.label != kWood) continue;
+    if (T.label != kWood || T.dead) continue;
     for (int f = 0; f < 4; ++f) {
       if (T.n[f] < 0 || tets_[size_t(T.n[f])].label != kAir) continue;
-      const int32_t a = T.v[kFace[f][0]], b = T.v[kFace[f][1]], c = T.v[kFace[f][2]];
-      Vec3 n = cross(sub(pos_[size_t(b)], pos_[size_t(a)]), sub(pos_[size_t(c)], pos_[size_t(a)]));
-      for (int32_t v : {a, b, c}) add_to(out[size_t(v)], n);
-    }
-  }
-  for (Vec3& n : out) {
-    double l = norm(n);
-    if (l > 0) n = scale(n, 1.0 / l);
-  }
-}
-
-void DeformableComplex::interface_laplacian(std::vector<Vec3>& out) const {
-  out.assign(pos_.size(), Vec3{0, 0, 0});
-  std::vector<uint16_t> count(pos_.size(), 0);
-  for (const Tet& T : tets_) {
-    if (T.dead || T.label != kWood) continue;
-    for (int f = 0; f < 4; ++f) {
-      if (T.n[f] < 0 || tets_[size_t(T.n[f])].label != kAir) continue;
-      for (int i = 0; i < 3; ++i) {
-        const size_t v = size_t(T.v[kFace[f][i]]), b = size_t(T.v[kFace[f][(i + 1) % 3]]), c = size_t(T.v[kFace[f][(i + 2) % 3]]);
-        add_to(out[v], sub(scale(add(pos_[b], pos_[c]), 0.5), pos_[v]));
-        ++count[v];
+      const int32_t abc[3] = {T.v[kFace[f][0]], T.v[kFace[f][1]], T.v[kFace[f][2]]};
+      const Vec3 &pa = pos_[size_t(abc[0])], &pb = pos_[size_t(abc[1])], &pc = pos_[size_t(abc[2])];
+      const Vec3 e1 = sub(pb, pa), e2 = sub(pc, pa);
+      const Vec3 nf = cross(e1, e2);
+      for (int32_t v : abc) add_to(g.normals[size_t(v)], nf);
+      if (laplacian) {
+        add_to(g.laplacian[size_t(abc[0])], sub(scale(add(pb, pc), 0.5), pa));
+        add_to(g.laplacian[size_t(abc[1])], sub(scale(add(pc, pa), 0.5), pb));
+        add_to(g.laplacian[size_t(abc[2])], sub(scale(add(pa, pb), 0.5), pc));
+        for (int32_t v : abc) face_weight_[2 * size_t(v)] += 1;
+      }
+      if (uv_jacobian) {
+        // J = [du1 du2] G^-1 [e1 e2]^T (G the Gram matrix of the edges), weighted by the area.
+        const double g11 = dot(e1, e1), g12 = dot(e1, e2), g22 = dot(e2, e2), det = g11 * g22 - g12 * g12;
+        if (!(det > 0)) continue;
+        const float* ua = &uv_[2 * size_t(abc[0])];
+        const float* ub = &uv_[2 * size_t(abc[1])];
+        const float* uc = &uv_[2 * size_t(abc[2])];
+        const double w = std::sqrt(det);
+        std::array<double, 6> J;
+        for (int r = 0; r < 2; ++r) {
+          const double du1 = double(ub[r]) - ua[r], du2 = double(uc[r]) - ua[r];
+          const double c1 = (g22 * du1 - g12 * du2) / det, c2 = (g11 * du2 - g12 * du1) / det;
+          for (int k = 0; k < 3; ++k) J[size_t(3 * r + k)] = w * (c1 * e1[size_t(k)] + c2 * e2[size_t(k)]);
+        }
+        for (int32_t v : abc) {
+          std::array<double, 6>& acc = g.uv_jacobian[size_t(v)];
+          for (size_t k = 0; k < 6; ++k) acc[k] += J[k];
+          face_weight_[2 * size_t(v) + 1] += w;
+        }
       }
     }
   }
-  for (size_t v = 0; v < out.size(); ++v)
-    if (count[v]) out[v] = scale(out[v], 1.0 / count[v]);
+  for (uint32_t v : interface_list_) {
+    Vec3& nv = g.normals[v];
+    const double l = norm(nv);
+    if (l > 0) nv = scale(nv, 1.0 / l);
+    if (laplacian && face_weight_[2 * v] > 0) g.laplacian[v] = scale(g.laplacian[v], 1.0 / face_weight_[2 * v]);
+    if (uv_jacobian && face_weight_[2 * v + 1] > 0)
+      for (double& x : g.uv_jacobian[v]) x /= face_weight_[2 * v + 1];
+  }
+}
+
+void DeformableComplex::interface_normals(std::vector<Vec3>& out) const {
+  InterfaceGeometry g;
+  interface_geometry(g, false, false);
+  out.swap(g.normals);
 }
 
 Mesh DeformableComplex::interface_mesh(std::vector<uint32_t>* vertex_ids) const {
@@ -329,6 +357,10 @@ InvariantReport DeformableComplex::check() const {
     if (orient(pos_[size_t(T.v[0])], pos_[size_t(T.v[1])], pos_[size_t(T.v[2])], pos_[size_t(T.v[3])]) <= 0) {
       ++r.inverted_tets;
       fail("tet " + std::to_string(t) + " is not positively oriented");
+    }
+    if (T.q != exact_quality(pos_[size_t(T.v[0])], pos_[size_t(T.v[1])], pos_[size_t(T.v[2])], pos_[size_t(T.v[3])])) {
+      ++r.stale_qualities;
+      fail("tet " + std::to_string(t) + " has a stale cached quality");
     }
     for (int f = 0; f < 4; ++f) {
       const int32_t m = T.n[f];

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "formwerk/growth/complex.h"
 
@@ -47,6 +48,25 @@ inline double quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d
   if (!(l2 > 0)) return 0;
   const double lrms = std::sqrt(l2 / 6.0);
   return std::sqrt(2.0) * det6(a, b, c, d) / (lrms * lrms * lrms);
+}
+
+// Tet quality as above whose sign is exact: > 0 exactly when the tet is positively oriented (then at
+// least the smallest positive double), <= 0 otherwise. The floating-point determinant decides when it
+// exceeds a forward error bound (Shewchuk's orient3d bound is 7 eps times a permanent <= 6 l_max^3, and
+// l_max^2 <= the sum of squared edge lengths; 1e-11 leaves a margin of 100); only near-flat tets go to
+// the exact predicate.
+inline double exact_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const double l2 = dist2(a, b) + dist2(a, c) + dist2(a, d) + dist2(b, c) + dist2(b, d) + dist2(c, d);
+  const double det = det6(a, b, c, d);
+  if (l2 > 1e-200 && l2 < 1e200) {
+    const double l3 = l2 * std::sqrt(l2);
+    if (std::fabs(det) > 1e-11 * l3) return 20.784609690826528 * det / l3;  // sqrt(2) 6^1.5 = 12 sqrt(3)
+  }
+  const int o = orient(a, b, c, d);
+  if (o <= 0) return o < 0 ? -std::numeric_limits<double>::min() : 0.0;
+  if (!(l2 > 0)) return std::numeric_limits<double>::min();
+  const double lrms = std::sqrt(l2 / 6.0);
+  return std::max(std::numeric_limits<double>::min(), std::sqrt(2.0) * det / (lrms * lrms * lrms));
 }
 
 // Angle at a in the triangle (a, b, c), degrees.

@@ -110,13 +110,14 @@ StepStats GrowthSimulator::step(bool full_stats) {
   const auto t0 = std::chrono::steady_clock::now();
   const double s = speed_at(age());
   const double base = options_.speed * unit_ * s * (options_.reverse ? -1 : 1);
-  complex_.interface_normals(normals_);
   const bool need_laplacian = (options_.reverse && options_.curvature > 0) || options_.tangential_smoothing > 0;
-  if (need_laplacian) complex_.interface_laplacian(laplacian_);
+  complex_.interface_geometry(geometry_, need_laplacian, true);
+  const std::vector<Vec3>& normals = geometry_.normals;
+  const std::vector<Vec3>& laplacian = geometry_.laplacian;
   displacement_.assign(complex_.vertex_capacity(), Vec3{0, 0, 0});
   for (uint32_t v : complex_.interface_vertices()) {
     if (!complex_.alive(v) || complex_.is_frozen(v)) continue;
-    const Vec3& n = normals_[v];
+    const Vec3& n = normals[v];
     Vec3 d = n;
     const double w = norm(direction_[v]);
     if (w > 0) {
@@ -126,15 +127,15 @@ StepStats GrowthSimulator::step(bool full_stats) {
     }
     const double se = base * (1 + options_.eccentricity * dot(n, options_.up)) * magnitude_[v];
     displacement_[v] = scale(d, se);
-    if (options_.reverse && options_.curvature > 0) add_to(displacement_[v], scale(laplacian_[v], options_.curvature));
+    if (options_.reverse && options_.curvature > 0) add_to(displacement_[v], scale(laplacian[v], options_.curvature));
     if (options_.tangential_smoothing > 0) {
-      const Vec3& l = laplacian_[v];
+      const Vec3& l = laplacian[v];
       add_to(displacement_[v], scale(sub(l, scale(n, dot(l, n))), options_.tangential_smoothing));
     }
   }
   StepStats st;
   complex_.set_volume_sign(base > 0 ? 1 : (base < 0 ? -1 : 0));
-  st.deform = complex_.deform(displacement_, &normals_, options_.sub_iterations);
+  st.deform = complex_.deform(displacement_, &geometry_, options_.sub_iterations);
   ++steps_;
   follow_events();
   st.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

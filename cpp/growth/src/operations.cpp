@@ -32,8 +32,20 @@ struct ComplexOps {
     return -1;
   }
   static bool has(const Tet& t, int32_t v) { return index_of(t, v) >= 0; }
-  double q(const Tet& t) const { return quality(P(t.v[0]), P(t.v[1]), P(t.v[2]), P(t.v[3])); }
-  double q4(const int32_t* v) const { return quality(P(v[0]), P(v[1]), P(v[2]), P(v[3])); }
+  static double q(const Tet& t) { return t.q; }  // cached, exact sign
+  double q4(const int32_t* v) const { return exact_quality(P(v[0]), P(v[1]), P(v[2]), P(v[3])); }
+  // Quality of tet t with vertex v at x instead (exact sign).
+  double q_at(const Tet& t, int32_t v, const Vec3& x) const {
+    return exact_quality(t.v[0] == v ? x : P(t.v[0]), t.v[1] == v ? x : P(t.v[1]), t.v[2] == v ? x : P(t.v[2]),
+                         t.v[3] == v ? x : P(t.v[3]));
+  }
+  // Moves v to x and stores the star's new qualities (qn[i] for S[i]).
+  void commit_move(int32_t v, const Vec3& x, const std::vector<int32_t>& S, const std::vector<double>& qn) {
+    c.pos_[size_t(v)] = x;
+    for (size_t i = 0; i < S.size(); ++i) T(S[i]).q = qn[i];
+    touch(v);
+    touch_star(S);
+  }
   int o4(const int32_t* v) const { return orient(P(v[0]), P(v[1]), P(v[2]), P(v[3])); }
 
   void touch_tet(int32_t t) {
@@ -255,6 +267,7 @@ struct ComplexOps {
       Tet& t = T(slots_[size_t(i)]);
       for (int k = 0; k < 4; ++k) t.v[k] = nv[i][k];
       t.label = nl[i];
+      t.q = q4(t.v);
       t.dead = 0;
       t.mark = 0;
       t.tried = 0;
@@ -298,8 +311,9 @@ struct ComplexOps {
     const double old_min = std::min(q(A), q(B));
     double new_min = 1;
     for (const auto& t : nv) {
-      if (o4(t) <= 0) return false;
-      new_min = std::min(new_min, q4(t));
+      const double qn = q4(t);
+      if (qn <= 0) return false;
+      new_min = std::min(new_min, qn);
     }
     if (!(new_min > old_min)) return false;
     // The new edge (p, q) must not exist already.
@@ -338,12 +352,16 @@ struct ComplexOps {
     for (int i = 0; i < n; ++i)
       for (int j = i + 1; j < n; ++j)
         for (int k = j + 1; k < n; ++k) tri_q_[i][j][k] = 3;  // not computed
+    // Values at or below old_min mean failure however low they are, so the triangle qualities are
+    // computed lazily and only where they can still matter (branch and bound on the max-min).
     auto tri = [&](int i, int j, int k) {
       double& v = tri_q_[i][j][k];
       if (v < 2.5) return v;
       const int32_t ta[4] = {a, ring[i], ring[j], ring[k]}, tb[4] = {b, ring[i], ring[k], ring[j]};
-      if (o4(ta) <= 0 || o4(tb) <= 0) return v = kInvalid;
-      return v = std::min(q4(ta), q4(tb));
+      const double qa = q4(ta);
+      if (qa <= old_min) return v = std::max(qa, kInvalid);
+      const double qb = q4(tb);
+      return v = std::max(std::min(qa, qb), kInvalid);
     };
     for (int i = 0; i + 1 < n; ++i) best_[i][i + 1] = 2;
     for (int len = 2; len < n; ++len)
@@ -352,7 +370,9 @@ struct ComplexOps {
         double best = kInvalid;
         int8_t arg = -1;
         for (int k = i + 1; k < j; ++k) {
-          double v = std::min(std::min(best_[i][k], best_[k][j]), tri(i, k, j));
+          const double m = std::min(best_[i][k], best_[k][j]);
+          if (m <= best || m <= old_min) continue;
+          const double v = std::min(m, tri(i, k, j));
           if (v > best) best = v, arg = int8_t(k);
         }
         best_[i][j] = best;
@@ -532,8 +552,9 @@ struct ComplexOps {
         v4[k] = t.v[k] == a ? b : t.v[k];
         p4[k] = t.v[k] == a ? target : P(t.v[k]);
       }
-      if (orient(p4[0], p4[1], p4[2], p4[3]) <= 0) return false;
-      new_min = std::min(new_min, quality(p4[0], p4[1], p4[2], p4[3]));
+      const double qn = exact_quality(p4[0], p4[1], p4[2], p4[3]);
+      if (qn <= 0) return false;
+      new_min = std::min(new_min, qn);
       newv_flat_.insert(newv_flat_.end(), v4, v4 + 4);
       newl_.push_back(t.label);
     }
@@ -544,8 +565,9 @@ struct ComplexOps {
         old_min = std::min(old_min, q(t));
         Vec3 p4[4];
         for (int k = 0; k < 4; ++k) p4[k] = t.v[k] == b ? target : P(t.v[k]);
-        if (orient(p4[0], p4[1], p4[2], p4[3]) <= 0) return false;
-        new_min = std::min(new_min, quality(p4[0], p4[1], p4[2], p4[3]));
+        const double qn = exact_quality(p4[0], p4[1], p4[2], p4[3]);
+        if (qn <= 0) return false;
+        new_min = std::min(new_min, qn);
       }
     if (new_min < std::min(old_min, floor)) return false;
     if (ia && c.options_.volume_sign != 0) {
@@ -589,8 +611,12 @@ struct ComplexOps {
       }
       c.pos_[size_t(b)] = target;
       touch(b);
+      for (int32_t ti : slots_) T(ti).q = q4(T(ti).v);  // the new tets, made before b moved
       for (int32_t ti : SB)
-        if (!T(ti).dead) touch_tet(ti);
+        if (!T(ti).dead && has(T(ti), b)) {
+          T(ti).q = q4(T(ti).v);
+          touch_tet(ti);
+        }
     }
     c.flags_[size_t(a)] |= DC::kDeadFlag;
     c.vtet_[size_t(a)] = -1;
@@ -618,22 +644,18 @@ struct ComplexOps {
         if (t.v[k] != v) add_to(sum, P(t.v[k])), ++count;
     }
     const Vec3 target = scale(sum, 1.0 / count);
+    std::vector<double>& qn = c.s_q_;
+    qn.resize(S.size());
     for (double w : {1.0, 0.5, 0.25}) {
       const Vec3 x = lerp(P(v), target, w);
       double new_min = 1;
-      bool ok = true;
-      for (int32_t ti : S) {
-        const Tet& t = T(ti);
-        Vec3 p4[4];
-        for (int k = 0; k < 4; ++k) p4[k] = t.v[k] == v ? x : P(t.v[k]);
-        if (orient(p4[0], p4[1], p4[2], p4[3]) <= 0) {
-          ok = false;
-          break;
-        }
-        new_min = std::min(new_min, quality(p4[0], p4[1], p4[2], p4[3]));
+      for (size_t i = 0; i < S.size() && new_min > old_min; ++i) {
+        qn[i] = q_at(T(S[i]), v, x);
+        new_min = std::min(new_min, qn[i]);
       }
-      if (ok && new_min > old_min) {
+      if (new_min > old_min) {
         c.pos_[size_t(v)] = x;
+        for (size_t i = 0; i < S.size(); ++i) T(S[i]).q = qn[i];
         touch_star(S);
         if (st) ++st->smoothed;
         return true;
@@ -672,24 +694,23 @@ struct ComplexOps {
   // ---- Motion ------------------------------------------------------------------------------------
   enum Move { kArrived, kBlocked, kFrozen };
 
+  // Is v at x valid for its star S (every tet positive, none below the floor unless it already was)?
+  // Leaves the qualities at x in c.s_q_.
   bool valid_at(int32_t v, const Vec3& x, const std::vector<int32_t>& S) {
     const double floor = c.options_.min_quality;
-    for (int32_t ti : S) {
-      const Tet& t = T(ti);
-      Vec3 p4[4];
-      for (int k = 0; k < 4; ++k) p4[k] = t.v[k] == v ? x : P(t.v[k]);
-      if (orient(p4[0], p4[1], p4[2], p4[3]) <= 0) return false;
-      const double qn = quality(p4[0], p4[1], p4[2], p4[3]);
-      if (qn < floor && qn < q(t)) return false;
+    std::vector<double>& qn = c.s_q_;
+    qn.resize(S.size());
+    for (size_t i = 0; i < S.size(); ++i) {
+      const Tet& t = T(S[i]);
+      qn[i] = q_at(t, v, x);
+      if (qn[i] <= 0 || (qn[i] < floor && qn[i] < t.q)) return false;
     }
     return true;
   }
 
   bool try_move(int32_t v, const Vec3& x, const std::vector<int32_t>& S) {
     if (!valid_at(v, x, S)) return false;
-    c.pos_[size_t(v)] = x;
-    touch(v);
-    touch_star(S);
+    commit_move(v, x, S, c.s_q_);
     return true;
   }
 
@@ -700,29 +721,37 @@ struct ComplexOps {
       const Vec3 dir = sub(target, p);
       if (dot(dir, dir) == 0) return kArrived;
       star(v, S);
+      // One pass over the star: the qualities at the target, and the first tet the straight path
+      // inverts (the largest feasible fraction, from the signed volumes, which are linear in the path).
       double tmin = 1;
       int32_t block = -1;
-      for (int32_t ti : S) {
-        const Tet& t = T(ti);
+      std::vector<double>& qn = c.s_q_;
+      qn.resize(S.size());
+      const double floor = c.options_.min_quality;
+      bool too_flat = false;
+      for (size_t i = 0; i < S.size(); ++i) {
+        const Tet& t = T(S[i]);
+        qn[i] = q_at(t, v, target);
+        if (qn[i] > 0) {
+          too_flat |= qn[i] < floor && qn[i] < t.q;
+          continue;
+        }
         Vec3 p4[4];
         for (int k = 0; k < 4; ++k) p4[k] = t.v[k] == v ? target : P(t.v[k]);
         const double o1 = det6(p4[0], p4[1], p4[2], p4[3]);
-        if (o1 > 0) continue;
         const double o0 = det6(P(t.v[0]), P(t.v[1]), P(t.v[2]), P(t.v[3]));
-        const double tt = o0 > 0 ? o0 / (o0 - o1) : 0;
-        if (tt < tmin) tmin = tt, block = ti;
+        const double tt = o0 > 0 && o0 > o1 ? std::min(1.0, o0 / (o0 - o1)) : 0;
+        if (block < 0 || tt < tmin) tmin = tt, block = S[i];
       }
       if (block < 0) {
-        if (try_move(v, target, S)) return kArrived;
+        if (!too_flat) {
+          commit_move(v, target, S, qn);
+          return kArrived;
+        }
         // Not inverted but too flat at the target: the worst tet there blocks.
         double worst = 2;
-        for (int32_t ti : S) {
-          const Tet& t = T(ti);
-          Vec3 p4[4];
-          for (int k = 0; k < 4; ++k) p4[k] = t.v[k] == v ? target : P(t.v[k]);
-          const double qn = quality(p4[0], p4[1], p4[2], p4[3]);
-          if (qn < worst) worst = qn, block = ti;
-        }
+        for (size_t i = 0; i < S.size(); ++i)
+          if (qn[i] < worst) worst = qn[i], block = S[i];
         tmin = 1;
       }
       const Tet bt = T(block);
@@ -779,7 +808,6 @@ struct ComplexOps {
       // A free vertex of the blocking face is in the way: remove it (collapse it into v or into
       // another vertex of the face).
       {
-        const double floor = c.options_.min_quality;
         bool removed = false;
         for (int32_t x : {fa, fb, fc}) {
           if (F(x) & (DeformableComplex::kInterfaceFlag | DeformableComplex::kHullFlag | DeformableComplex::kObstacleFlag |
@@ -871,7 +899,7 @@ struct ComplexOps {
   }
 };
 
-DeformStats DeformableComplex::deform(const std::vector<Vec3>& displacement, const std::vector<Vec3>* normals,
+DeformStats DeformableComplex::deform(const std::vector<Vec3>& displacement, const InterfaceGeometry* geometry,
                                       int max_sub_iterations) {
   if (displacement.size() < pos_.size()) throw Error("deform: one displacement per vertex is needed");
   if (max_sub_iterations < 1 || max_sub_iterations > 100) throw Error("deform: sub-iterations must be in [1, 100]");
@@ -883,14 +911,14 @@ DeformStats DeformableComplex::deform(const std::vector<Vec3>& displacement, con
   work_tets_.clear();
   target_.resize(pos_.size());
   std::vector<int32_t> pending, next;
-  // Texture Jacobians of the vertices that move tangentially (before anything moves).
-  struct Jac {
+  // Vertices that move tangentially, with where they started (their UVs follow the Jacobian).
+  struct Start {
     int32_t v;
-    Vec3 start;
-    double j[2][3];
+    Vec3 p;
   };
-  std::vector<Jac> jacobians;
-  const bool track_uv = !uv_.empty() && normals && normals->size() >= pos_.size();
+  std::vector<Start> starts;
+  const bool track_uv = !uv_.empty() && geometry && geometry->normals.size() >= pos_.size() &&
+                        geometry->uv_jacobian.size() >= pos_.size();
   for (uint32_t v : interface_list_) {
     if (!alive(v) || is_frozen(v)) continue;
     const Vec3& d = displacement[v];
@@ -899,41 +927,7 @@ DeformStats DeformableComplex::deform(const std::vector<Vec3>& displacement, con
     if (d[0] == 0 && d[1] == 0 && d[2] == 0) continue;
     target_[v] = add(pos_[v], d);
     pending.push_back(int32_t(v));
-    if (track_uv) {
-      const Vec3& n = (*normals)[v];
-      Vec3 tang = sub(d, scale(n, dot(d, n)));
-      if (norm(tang) > 1e-9 * edge_length_) {
-        Jac jac{int32_t(v), pos_[v], {{0, 0, 0}, {0, 0, 0}}};
-        // Area-weighted mean of the incident faces' Jacobians du/dx (2x3, via the pseudo-inverse).
-        ops.star(int32_t(v), s_star_);
-        double wsum = 0;
-        for (int32_t ti : s_star_) {
-          const Tet& t = tets_[size_t(ti)];
-          if (t.label != kWood) continue;
-          for (int f = 0; f < 4; ++f) {
-            if (t.v[f] == int32_t(v) || !ops.is_interface_face(t, f)) continue;
-            const int32_t a = t.v[kFace[f][0]], b = t.v[kFace[f][1]], cc = t.v[kFace[f][2]];
-            const Vec3 e1 = sub(pos_[size_t(b)], pos_[size_t(a)]), e2 = sub(pos_[size_t(cc)], pos_[size_t(a)]);
-            const double g11 = dot(e1, e1), g12 = dot(e1, e2), g22 = dot(e2, e2), det = g11 * g22 - g12 * g12;
-            if (!(det > 0)) continue;
-            const double du1[2] = {uv_[2 * size_t(b)] - uv_[2 * size_t(a)], uv_[2 * size_t(b) + 1] - uv_[2 * size_t(a) + 1]};
-            const double du2[2] = {uv_[2 * size_t(cc)] - uv_[2 * size_t(a)], uv_[2 * size_t(cc) + 1] - uv_[2 * size_t(a) + 1]};
-            const double w = std::sqrt(det);
-            for (int r = 0; r < 2; ++r) {
-              // J = [du1 du2] G^-1 [e1 e2]^T
-              const double c1 = (g22 * du1[r] - g12 * du2[r]) / det, c2 = (g11 * du2[r] - g12 * du1[r]) / det;
-              for (int k = 0; k < 3; ++k) jac.j[r][k] += w * (c1 * e1[size_t(k)] + c2 * e2[size_t(k)]);
-            }
-            wsum += w;
-          }
-        }
-        if (wsum > 0) {
-          for (auto& row : jac.j)
-            for (double& x : row) x /= wsum;
-          jacobians.push_back(jac);
-        }
-      }
-    }
+    if (track_uv) starts.push_back({int32_t(v), pos_[v]});
   }
   for (int it = 0; it < max_sub_iterations && !pending.empty(); ++it) {
     ++st.sub_iterations;
@@ -953,12 +947,15 @@ DeformStats DeformableComplex::deform(const std::vector<Vec3>& displacement, con
     pending.swap(next);
   }
   st.blocked = pending.size();
-  for (const Jac& jac : jacobians) {
-    if (!alive(uint32_t(jac.v))) continue;
-    const Vec3& n = (*normals)[size_t(jac.v)];
-    const Vec3 d = sub(pos_[size_t(jac.v)], jac.start);
+  for (const Start& sv : starts) {
+    if (!alive(uint32_t(sv.v))) continue;
+    const Vec3& n = geometry->normals[size_t(sv.v)];
+    const Vec3 d = sub(pos_[size_t(sv.v)], sv.p);
     const Vec3 tang = sub(d, scale(n, dot(d, n)));
-    for (int r = 0; r < 2; ++r) uv_[2 * size_t(jac.v) + size_t(r)] += float(dot(Vec3{jac.j[r][0], jac.j[r][1], jac.j[r][2]}, tang));
+    if (dot(tang, tang) < 1e-18 * edge_length_ * edge_length_) continue;
+    const std::array<double, 6>& J = geometry->uv_jacobian[size_t(sv.v)];
+    for (int r = 0; r < 2; ++r)
+      uv_[2 * size_t(sv.v) + size_t(r)] += float(J[size_t(3 * r)] * tang[0] + J[size_t(3 * r + 1)] * tang[1] + J[size_t(3 * r + 2)] * tang[2]);
   }
   ops.quality_passes();
   // Drop dead ids from the interface list now and then.

@@ -54,6 +54,7 @@ struct InvariantReport {
   size_t open_interface_edges = 0;        // interface edges without exactly two interface faces
   size_t non_manifold_interface_vertices = 0;  // interface vertices whose faces are not one disk
   size_t bad_vertex_links = 0;  // a vertex's incident tet does not contain it
+  size_t stale_qualities = 0;   // a tet's cached quality differs from its recomputed quality
 };
 
 struct ComplexStats {
@@ -67,6 +68,15 @@ struct ComplexStats {
   double wood_volume = 0;
   size_t components = 0;
   size_t inverted_tets = 0;        // exact test; 0 always           // connected components of the interface
+};
+
+// Per-vertex geometry of the interface (index by vertex id; zero away from the interface).
+struct InterfaceGeometry {
+  std::vector<Vec3> normals;    // outward unit normals, area-weighted over the incident interface faces
+  std::vector<Vec3> laplacian;  // umbrella vector: mean over the incident faces of the opposite edge's
+                                // midpoint minus the vertex (when asked for)
+  std::vector<std::array<double, 6>> uv_jacobian;  // du/dx as a 2x3 matrix (row-major), the area-weighted
+                                // mean of the incident faces' (when asked for and the complex has UVs)
 };
 
 // What one deform() did.
@@ -102,16 +112,17 @@ class DeformableComplex {
 
   // Outward area-weighted normals of the interface vertices (index by vertex id; zero elsewhere).
   void interface_normals(std::vector<Vec3>& out) const;
-  // Area-weighted umbrella vector (mean of interface neighbours minus the vertex) per interface vertex.
-  void interface_laplacian(std::vector<Vec3>& out) const;
+  // Normals, umbrella vectors and texture Jacobians of the interface vertices in one pass over the
+  // interface faces (see InterfaceGeometry).
+  void interface_geometry(InterfaceGeometry& out, bool laplacian, bool uv_jacobian) const;
 
   // Moves every interface vertex v with displacement[v] != 0 towards position + displacement as far as
   // the complex allows this time (Sec. 6.3.2), then runs the quality passes around the touched
   // vertices. displacement is indexed by vertex id (vertex_capacity() entries).
-  // With `normals` (the directions the displacements were computed from) and UVs, the tangential part
-  // of each vertex's motion moves its UVs through the texture Jacobian (Sec. 6.4.6); normal motion
-  // keeps them.
-  DeformStats deform(const std::vector<Vec3>& displacement, const std::vector<Vec3>* normals = nullptr,
+  // With `geometry` (computed before this call, with normals and UV Jacobians) and UVs, the tangential
+  // part of each vertex's motion moves its UVs through the texture Jacobian (Sec. 6.4.6); normal
+  // motion keeps them.
+  DeformStats deform(const std::vector<Vec3>& displacement, const InterfaceGeometry* geometry = nullptr,
                      int max_sub_iterations = 6);
   // Quality passes alone, over every tet (e.g. once after construction).
   void improve_all();
@@ -137,6 +148,7 @@ class DeformableComplex {
   struct Tet {
     int32_t v[4];   // positively oriented
     int32_t n[4];   // tet opposite v[i], -1 on the box
+    double q;       // cached quality (exact sign; see quality in geometry.h), kept current by every change
     uint8_t label;
     uint8_t dead;
     uint32_t mark;  // scratch stamp
@@ -173,6 +185,8 @@ class DeformableComplex {
   std::vector<int32_t> s_star_, s_star2_, s_queue_, s_cavity_, s_work_;
   std::vector<uint32_t> s_verts_;
   std::vector<int32_t> s_new_;
+  std::vector<double> s_q_;       // qualities of a star with one vertex moved
+  mutable std::vector<double> face_weight_;  // scratch of interface_geometry()
 };
 
 }  // namespace formwerk::growth

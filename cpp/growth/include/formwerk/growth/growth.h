@@ -90,7 +90,8 @@ class GrowthSimulator {
   int steps_ = 0;
   std::vector<float> magnitude_;
   std::vector<Vec3> direction_;
-  std::vector<Vec3> normals_, laplacian_, displacement_;
+  InterfaceGeometry geometry_;
+  std::vector<Vec3> displacement_;
   std::vector<ComplexEvent> last_events_;
 };
 
