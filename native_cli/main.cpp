@@ -40,6 +40,7 @@
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
 #include "formwerk/growth/growth.h"
+#include "formwerk/core/zip.h"
 
 #include <sys/stat.h>
 
@@ -187,6 +188,9 @@ Usage:
       --field FIELD.json                  painted growth: {"brushes": [{"center": [x,y,z], "radius": r,
                                           "magnitude": m, "direction": [x,y,z]}]} (Gaussian fall-off)
       --rings-every N --rings-out R.glb   a snapshot of the surface every N steps, nested, one element each
+      --animation-every N --animation-out ANIM.zip
+                                          an animation: the surface at step 0 and every N steps, one GLB
+                                          per frame (step_00000.glb, ...) and animation.json, zipped
       --stats STATS.json                  per step: interface vertices and triangles, tets, minimum tet
                                           quality, inverted tets (always 0), volume, milliseconds, ...
       --check                             run the full invariant checker after every step
@@ -1101,11 +1105,12 @@ int cmd_grow(int argc, char** argv) {
   }
   Args a = parse(int(rest.size()), rest.data(), 2,
                  {"-o", "--steps", "--speed", "--subdivision", "--edge-length", "--c", "--age-start", "--age-step",
-                  "--eccentricity", "--field", "--rings-every", "--rings-out", "--stats"},
+                  "--eccentricity", "--field", "--rings-every", "--rings-out", "--stats", "--animation-every", "--animation-out"},
                  {"--reverse", "--constant-speed", "--check", "--with-obstacles"});
   if (a.positional.size() != 1 || !a.options.count("-o"))
     throw Error("usage: formwerk grow IN -o OUT.glb [--steps N] [--speed SG] [--subdivision SL] [--c C] [--eccentricity E] "
-                "[--reverse] [--obstacle MESH]... [--field FIELD.json] [--rings-every N --rings-out RINGS.glb] [--stats STATS.json]");
+                "[--reverse] [--obstacle MESH]... [--field FIELD.json] [--rings-every N --rings-out RINGS.glb] "
+                "[--animation-every N --animation-out ANIM.zip] [--stats STATS.json]");
   growth::GrowthOptions o;
   o.speed = number_option(a, "--speed", o.speed);
   o.subdivision = number_option(a, "--subdivision", o.subdivision);
@@ -1125,6 +1130,14 @@ int cmd_grow(int argc, char** argv) {
   run.rings_every = int(every);
   if (run.rings_every > 0 && !a.options.count("--rings-out")) throw Error("--rings-every needs --rings-out RINGS.glb");
   if (a.options.count("--rings-out") && run.rings_every == 0) throw Error("--rings-out needs --rings-every N");
+  const double anim_every = number_option(a, "--animation-every", 0);
+  if (!(anim_every >= 0 && anim_every <= 100000) || anim_every != std::floor(anim_every))
+    throw Error("--animation-every must be a whole number >= 0");
+  run.frames_every = int(anim_every);
+  if (run.frames_every > 0 && !a.options.count("--animation-out")) throw Error("--animation-every needs --animation-out ANIM.zip");
+  if (a.options.count("--animation-out") && run.frames_every == 0) throw Error("--animation-out needs --animation-every N");
+  if (run.frames_every > 0 && run.steps / run.frames_every + 1 > 10000)
+    throw Error("--animation-every: at most 10000 frames (take a larger N)");
   run.check_invariants = a.options.count("--check") > 0;
   if (a.options.count("--field")) {
     const std::vector<uint8_t> bytes = read_file_bytes(a.options["--field"]);
@@ -1169,6 +1182,34 @@ int cmd_grow(int argc, char** argv) {
     if (tty && k == n) std::fprintf(stderr, "\n");
     return true;
   };
+  // Animation frames: encoded as they come (a GLB each), zipped at the end with a manifest.
+  std::vector<ZipEntry> frames;
+  nlohmann::ordered_json manifest;
+  manifest["every"] = run.frames_every;
+  manifest["frames"] = nlohmann::ordered_json::array();
+  uint64_t frame_bytes = 0;
+  run.on_frame = [&](int step, const Mesh& surface, const std::vector<float>& mag) {
+    char name[32];
+    std::snprintf(name, sizeof name, "step_%05d.glb", step);
+    Mesh m = surface;
+    m.element_names = {"wood"};
+    m.element_ids.assign(m.triangle_count(), 0);
+    frames.push_back({name, write_mesh(m, MeshFormat::glb)});
+    frame_bytes += frames.back().data.size();
+    if (frame_bytes > (uint64_t(3) << 30)) throw Error("--animation-every: the frames exceed 3 GiB (take a larger N)");
+    nlohmann::ordered_json f;
+    f["step"] = step;
+    f["file"] = name;
+    f["vertices"] = m.vertex_count();
+    f["triangles"] = m.triangle_count();
+    if (!mag.empty()) {
+      double sum = 0, mx = 0;
+      for (float x : mag) sum += x, mx = std::max(mx, double(x));
+      f["texture_magnification_mean"] = mag.empty() ? 1.0 : sum / double(mag.size());
+      f["texture_magnification_max"] = mx;
+    }
+    manifest["frames"].push_back(f);
+  };
   progress("building the complex");
   const auto t0 = std::chrono::steady_clock::now();
   growth::GrowResult r = growth::grow(model, obstacles, o, run);
@@ -1196,6 +1237,11 @@ int cmd_grow(int argc, char** argv) {
     }
     write_mesh_file(rings, a.options["--rings-out"]);
   }
+  if (run.frames_every > 0) {
+    const std::string text = manifest.dump(2);
+    frames.insert(frames.begin(), ZipEntry{"animation.json", std::vector<uint8_t>(text.begin(), text.end())});
+    write_file_atomically(a.options["--animation-out"], write_zip(frames));
+  }
   if (a.options.count("--stats")) {
     const std::string text = growth::stats_json(r.steps);
     write_file_atomically(a.options["--stats"], std::vector<uint8_t>(text.begin(), text.end()));
@@ -1220,6 +1266,13 @@ int cmd_grow(int argc, char** argv) {
   j["inverted_tets"] = inverted;
   j["ms_per_step_median"] = ms[ms.size() / 2];
   j["ms_per_step_max"] = ms.back();
+  if (!r.magnification.empty()) {
+    double sum = 0;
+    for (float x : r.magnification) sum += x;
+    j["texture_magnification_mean"] = sum / double(r.magnification.size());
+    j["texture_magnification_max"] = double(*std::max_element(r.magnification.begin(), r.magnification.end()));
+  }
+  if (run.frames_every > 0) j["animation_frames"] = frames.size() - 1;
   j["seconds"] = seconds;
   std::printf("%s\n", j.dump().c_str());
   return 0;

@@ -1,6 +1,6 @@
 find_package(GTest REQUIRED)
 add_executable(core_tests
-  core/io_test.cpp core/repair_test.cpp core/geometry_test.cpp core/rasterizer_test.cpp
+  core/io_test.cpp core/zip_test.cpp core/repair_test.cpp core/geometry_test.cpp core/rasterizer_test.cpp
   core/aabb_tree_test.cpp core/tetrahedralize_test.cpp core/samples_test.cpp core/tree_generator_test.cpp)
 target_include_directories(core_tests PRIVATE .)
 target_link_libraries(core_tests PRIVATE core formwerk_warnings GTest::gtest GTest::gtest_main)

@@ -626,6 +626,77 @@ test('grow freezes the front at an obstacle and keeps the obstacle out of the wo
   assert.ok(g.bounds.max[0] > t.bounds.max[0], 'it grows sideways');
 });
 
+// A reader of stored zip archives (what grow --animation-out writes), with CRC-32 checks.
+function readZip(bytes) {
+  const dv = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  let end = -1;
+  for (let i = bytes.length - 22; i >= 0; --i) if (dv.getUint32(i, true) === 0x06054b50) { end = i; break; }
+  assert.ok(end >= 0, 'an end of central directory record');
+  const count = dv.getUint16(end + 10, true);
+  let p = dv.getUint32(end + 16, true);
+  const table = Array.from({ length: 256 }, (_, n) => {
+    let c = n;
+    for (let k = 0; k < 8; ++k) c = c & 1 ? 0xedb88320 ^ (c >>> 1) : c >>> 1;
+    return c >>> 0;
+  });
+  const crc = (b) => {
+    let c = 0xffffffff;
+    for (const x of b) c = table[(c ^ x) & 0xff] ^ (c >>> 8);
+    return (c ^ 0xffffffff) >>> 0;
+  };
+  const entries = [];
+  for (let k = 0; k < count; ++k) {
+    assert.equal(dv.getUint32(p, true), 0x02014b50);
+    const method = dv.getUint16(p + 10, true), sum = dv.getUint32(p + 16, true), size = dv.getUint32(p + 24, true);
+    const nlen = dv.getUint16(p + 28, true), xlen = dv.getUint16(p + 30, true), clen = dv.getUint16(p + 32, true);
+    const offset = dv.getUint32(p + 42, true);
+    const name = new TextDecoder().decode(bytes.subarray(p + 46, p + 46 + nlen));
+    assert.equal(method, 0, 'stored');
+    const start = offset + 30 + dv.getUint16(offset + 26, true) + dv.getUint16(offset + 28, true);
+    const data = bytes.subarray(start, start + size);
+    assert.equal(crc(data), sum, `CRC of ${name}`);
+    entries.push({ name, data });
+    p += 46 + nlen + xlen + clen;
+  }
+  return entries;
+}
+
+test('grow --animation-every writes a zip of one GLB per frame with a manifest and texture magnification', () => {
+  const trunk = join(dir, 'grow-trunk.glb');
+  assert.equal(run('sample', 'trunk', '-o', trunk).code, 0);
+  const out = join(dir, 'grown-trunk.glb'), anim = join(dir, 'trunk-anim.zip');
+  const j = json('grow', trunk, '-o', out, '--steps', '12', '--speed', '0.05', '--animation-every', '4', '--animation-out', anim);
+  assert.equal(j.animation_frames, 4);  // steps 0, 4, 8 and 12
+  assert.ok(j.texture_magnification_mean > 1.05, `the bark texture is magnified as the trunk grows (${j.texture_magnification_mean})`);
+  const entries = readZip(new Uint8Array(readFileSync(anim)));
+  assert.deepEqual(entries.map((e) => e.name), ['animation.json', 'step_00000.glb', 'step_00004.glb', 'step_00008.glb', 'step_00012.glb']);
+  const manifest = JSON.parse(new TextDecoder().decode(entries[0].data));
+  assert.equal(manifest.every, 4);
+  assert.deepEqual(manifest.frames.map((f) => f.step), [0, 4, 8, 12]);
+  assert.equal(manifest.frames[0].texture_magnification_mean, 1);
+  assert.ok(manifest.frames[3].texture_magnification_mean > manifest.frames[1].texture_magnification_mean);
+  let diagonal = 0;
+  for (const [i, e] of entries.slice(1).entries()) {
+    assert.equal(new TextDecoder().decode(e.data.subarray(0, 4)), 'glTF');
+    const path = join(dir, `frame-${i}.glb`);
+    writeFileSync(path, e.data);
+    const info = json('info', path);
+    assert.equal(info.closed, true, `frame ${i} is closed`);
+    assert.equal(info.manifold, true, `frame ${i} is manifold`);
+    assert.equal(info.vertices, manifest.frames[i].vertices);
+    assert.ok(info.bounds.diagonal > diagonal, 'each frame is larger than the one before');
+    diagonal = info.bounds.diagonal;
+  }
+  assert.equal(json('info', out).vertices, manifest.frames[3].vertices, 'the last frame is the output');
+  // Both options or neither.
+  let r = run('grow', trunk, '-o', join(dir, 'x.glb'), '--steps', '2', '--animation-every', '1');
+  assert.equal(r.code, 2);
+  assert.match(r.err, /--animation-out/);
+  r = run('grow', trunk, '-o', join(dir, 'x.glb'), '--steps', '2', '--animation-out', join(dir, 'x.zip'));
+  assert.equal(r.code, 2);
+  assert.match(r.err, /--animation-every/);
+});
+
 test('grow rejects bad input with exit code 2 and a message', () => {
   const open = file('open.obj', 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\n');
   let r = run('grow', open, '-o', join(dir, 'x.glb'), '--steps', '2');

@@ -275,6 +275,28 @@ TEST(Growth, UVsStayContinuousThroughGrowthAndRemeshing) {
     worst = std::max(worst, std::hypot(m.uvs[2 * i] - p[0] / r, m.uvs[2 * i + 1] - p[2] / r));
   }
   EXPECT_LT(worst, 0.06);
+  // Texture magnification (the bark texture's mip level): radial growth scales every vertex's surface
+  // area by r^2 and keeps its UV area, so a texture cell appears r times larger everywhere.
+  {
+    std::vector<float> mag;
+    const Mesh m2 = sim.surface(nullptr, &mag);
+    ASSERT_EQ(mag.size(), m2.vertex_count());
+    const double radius = radii(m2).mean;
+    ASSERT_GT(radius, 1.3);
+    std::vector<float> sorted = mag;
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_NEAR(sorted[sorted.size() / 2], radius, 0.08 * radius);
+    size_t close = 0;
+    for (float x : mag) close += std::fabs(x - radius) < 0.25 * radius;
+    EXPECT_GT(close, mag.size() * 9 / 10);
+    // Without UVs there is no magnification.
+    Mesh bare = make_uv_sphere(1.f, 12, 6);
+    bare.uvs.clear();
+    std::vector<float> none{1.f};
+    GrowthSimulator plain(bare, {}, o);
+    plain.surface(nullptr, &none);
+    EXPECT_TRUE(none.empty());
+  }
   // Bounded distortion: no interface edge stretched much more than the radius implies.
   const double r = radii(m).mean;
   for (size_t t = 0; t < m.triangle_count(); ++t)

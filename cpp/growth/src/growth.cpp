@@ -63,10 +63,18 @@ GrowthSimulator::GrowthSimulator(const Mesh& model, const std::vector<Mesh>& obs
     : options_(options), complex_(model, obstacles, complex_options(model, options)) {
   options_.up = scale(options_.up, 1.0 / norm(options_.up));
   unit_ = diagonal_of(model) / 10.0;
+
   magnitude_.assign(complex_.vertex_capacity(), 1.f);
   direction_.assign(complex_.vertex_capacity(), Vec3{0, 0, 0});
   complex_.improve_all();  // TetGen's -Y leaves slivers at the surface
   follow_events();
+  if (!complex_.uvs().empty()) {
+    std::vector<uint32_t> ids;
+    const Mesh start = complex_.interface_mesh(&ids);
+    const std::vector<float> local = local_texture_scale(start);
+    reference_scale_.assign(complex_.vertex_capacity(), 0.f);
+    for (size_t i = 0; i < ids.size(); ++i) reference_scale_[ids[i]] = local[i];
+  }
 }
 
 double GrowthSimulator::speed_at(double t) const { return options_.allometric ? weibull(options_.c, t) : 1.0; }
@@ -76,10 +84,15 @@ void GrowthSimulator::follow_events() {
   const size_t n = complex_.vertex_capacity();
   magnitude_.resize(n, 1.f);
   direction_.resize(n, Vec3{0, 0, 0});
+  if (!reference_scale_.empty()) reference_scale_.resize(n, 0.f);
   for (const ComplexEvent& e : last_events_)
     if (e.kind == ComplexEvent::kSplit) {
       magnitude_[e.c] = 0.5f * (magnitude_[e.a] + magnitude_[e.b]);
       direction_[e.c] = scale(add(direction_[e.a], direction_[e.b]), 0.5);
+      if (!reference_scale_.empty()) {
+        const float ra = reference_scale_[e.a], rb = reference_scale_[e.b];
+        reference_scale_[e.c] = ra > 0 && rb > 0 ? 0.5f * (ra + rb) : std::max(ra, rb);
+      }
     }
 }
 
@@ -156,9 +169,22 @@ StepStats GrowthSimulator::step(bool full_stats) {
   return st;
 }
 
-Mesh GrowthSimulator::surface(std::vector<uint32_t>* vertex_ids) const {
-  Mesh m = complex_.interface_mesh(vertex_ids);
+Mesh GrowthSimulator::surface(std::vector<uint32_t>* vertex_ids, std::vector<float>* magnification) const {
+  std::vector<uint32_t> ids;
+  Mesh m = complex_.interface_mesh(&ids);
   m.normals = compute_vertex_normals(m);
+  if (magnification) {
+    magnification->clear();
+    if (!reference_scale_.empty()) {
+      const std::vector<float> local = local_texture_scale(m);
+      magnification->assign(ids.size(), 1.f);
+      for (size_t i = 0; i < ids.size(); ++i) {
+        const float ref = reference_scale_[ids[i]];
+        if (ref > 0 && local[i] > 0) (*magnification)[i] = local[i] / ref;
+      }
+    }
+  }
+  if (vertex_ids) vertex_ids->swap(ids);
   return m;
 }
 
@@ -167,8 +193,15 @@ GrowResult grow(const Mesh& model, const std::vector<Mesh>& obstacles, const Gro
   if (run.rings_every < 0) throw Error("rings-every must be >= 0");
   GrowthSimulator sim(model, obstacles, options);
   for (const GrowthBrush& b : run.field) sim.paint(b);
+  if (run.frames_every < 0) throw Error("frames-every must be >= 0");
   GrowResult r;
   if (run.rings_every > 0) r.rings.push_back(sim.surface());
+  std::vector<float> mag;
+  auto frame = [&](int step) {
+    const Mesh m = sim.surface(nullptr, &mag);
+    run.on_frame(step, m, mag);
+  };
+  if (run.frames_every > 0 && run.on_frame) frame(0);
   for (int k = 0; k < run.steps; ++k) {
     if (run.progress && !run.progress(k, run.steps)) throw Cancelled();
     r.steps.push_back(sim.step(true));
@@ -177,10 +210,41 @@ GrowResult grow(const Mesh& model, const std::vector<Mesh>& obstacles, const Gro
       if (!rep.ok) throw Error("invariant violated after step " + std::to_string(k + 1) + ": " + rep.message);
     }
     if (run.rings_every > 0 && (k + 1) % run.rings_every == 0) r.rings.push_back(sim.surface());
+    if (run.frames_every > 0 && run.on_frame && (k + 1) % run.frames_every == 0) frame(k + 1);
   }
   if (run.progress) run.progress(run.steps, run.steps);
-  r.surface = sim.surface();
+  r.surface = sim.surface(nullptr, &r.magnification);
   return r;
+}
+
+namespace {
+// World and UV areas of triangle t.
+std::pair<double, double> areas(const Mesh& m, size_t t) {
+  const uint32_t* i = &m.triangles[3 * t];
+  const Vec3 a{m.positions[3 * i[0]], m.positions[3 * i[0] + 1], m.positions[3 * i[0] + 2]};
+  const Vec3 b{m.positions[3 * i[1]], m.positions[3 * i[1] + 1], m.positions[3 * i[1] + 2]};
+  const Vec3 c{m.positions[3 * i[2]], m.positions[3 * i[2] + 1], m.positions[3 * i[2] + 2]};
+  const double world = 0.5 * norm(cross(sub(b, a), sub(c, a)));
+  const double u1 = double(m.uvs[2 * i[1]]) - m.uvs[2 * i[0]], v1 = double(m.uvs[2 * i[1] + 1]) - m.uvs[2 * i[0] + 1];
+  const double u2 = double(m.uvs[2 * i[2]]) - m.uvs[2 * i[0]], v2 = double(m.uvs[2 * i[2] + 1]) - m.uvs[2 * i[0] + 1];
+  return {world, 0.5 * std::fabs(u1 * v2 - u2 * v1)};
+}
+}  // namespace
+
+std::vector<float> local_texture_scale(const Mesh& m) {
+  std::vector<float> out(m.vertex_count(), 0.f);
+  if (m.uvs.size() != 2 * m.vertex_count()) return out;
+  std::vector<double> world(m.vertex_count(), 0), uv(m.vertex_count(), 0);
+  for (size_t t = 0; t < m.triangle_count(); ++t) {
+    const auto [w, u] = areas(m, t);
+    for (int k = 0; k < 3; ++k) {
+      world[m.triangles[3 * t + size_t(k)]] += w;
+      uv[m.triangles[3 * t + size_t(k)]] += u;
+    }
+  }
+  for (size_t v = 0; v < out.size(); ++v)
+    if (uv[v] > 0 && world[v] > 0) out[v] = float(std::sqrt(world[v] / uv[v]));
+  return out;
 }
 
 std::string stats_json(const std::vector<StepStats>& steps) {

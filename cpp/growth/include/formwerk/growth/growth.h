@@ -77,8 +77,13 @@ class GrowthSimulator {
 
   const DeformableComplex& complex() const { return complex_; }
   const GrowthOptions& options() const { return options_; }
-  // The current wood surface with normals (and UVs if the model had them).
-  Mesh surface(std::vector<uint32_t>* vertex_ids = nullptr) const;
+  // The current wood surface with normals (and UVs if the model had them). `magnification` (if given and
+  // the model has UVs) receives per vertex how much larger a texture cell appears there than on the
+  // input (its local texture scale over the input's at the same persistent vertex; new vertices
+  // interpolate it), so 1 = as on the input and 2 = cells twice as large. A bark texture keeps a
+  // constant cell size (Sec. 6.4.6) by sampling level log2(magnification) of a mip pyramid whose level
+  // k repeats the base cell 2^k times per UV unit.
+  Mesh surface(std::vector<uint32_t>* vertex_ids = nullptr, std::vector<float>* magnification = nullptr) const;
   // The events (splits, collapses, freezes) of the last step.
   const std::vector<ComplexEvent>& last_events() const { return last_events_; }
 
@@ -87,6 +92,7 @@ class GrowthSimulator {
   GrowthOptions options_;
   DeformableComplex complex_;
   double unit_ = 0;  // a tenth of the bounding-box diagonal
+  std::vector<float> reference_scale_;  // local texture scale of the input, by vertex id (splits interpolate)
   int steps_ = 0;
   std::vector<float> magnitude_;
   std::vector<Vec3> direction_;
@@ -99,17 +105,25 @@ struct GrowRun {
   int steps = 200;
   int rings_every = 0;          // > 0: a snapshot of the surface every N steps (and the input as ring 0)
   bool check_invariants = false;  // run the full invariant checker after every step (throws on failure)
+  int frames_every = 0;         // > 0: on_frame gets the surface at step 0 and every N steps (animation)
+  std::function<void(int step, const Mesh& surface, const std::vector<float>& magnification)> on_frame;
   std::vector<GrowthBrush> field;  // painted before the first step
   std::function<bool(int step, int steps)> progress;  // return false to cancel (throws Cancelled)
 };
 
 struct GrowResult {
   Mesh surface;
+  std::vector<float> magnification;  // texture magnification per surface vertex (empty without UVs)
   std::vector<StepStats> steps;
   std::vector<Mesh> rings;  // the nested snapshots, oldest first
 };
 
 GrowResult grow(const Mesh& model, const std::vector<Mesh>& obstacles, const GrowthOptions& options, const GrowRun& run);
+
+// Local texture scale per vertex: sqrt(world area / UV area) over the vertex's triangles (mesh units
+// per UV unit; 0 where undefined or without UVs). As the surface grows its parametrisation stretches
+// and this grows: see GrowthSimulator::surface's texture magnification (Sec. 6.4.6).
+std::vector<float> local_texture_scale(const Mesh& mesh);
 
 // The stats as the CLI writes them: {"steps":[{"step":1,"interface_vertices":N,...}, ...]}.
 std::string stats_json(const std::vector<StepStats>& steps);
