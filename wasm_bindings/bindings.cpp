@@ -17,6 +17,7 @@
 #include "formwerk/gestalt/grouping.h"
 #include "formwerk/gestalt/sketch.h"
 #include "formwerk/growth/growth.h"
+#include "formwerk/core/zip.h"
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
 #include "formwerk/stylize/repetition.h"
@@ -534,6 +535,22 @@ val lod_overlay(const MeshHandle& reference, const MeshHandle& test, double dx, 
 }
 
 // The levels as one GLB with MSFT_lod; `levels` is a JS array of Mesh handles (finest first).
+// A stored zip of [{name, data: Uint8Array}] (e.g. a growth animation's frames).
+val zip_stored(val entries) {
+  static std::vector<uint8_t> bytes;
+  guarded([&] {
+    const unsigned n = entries["length"].as<unsigned>();
+    std::vector<formwerk::ZipEntry> list;
+    for (unsigned i = 0; i < n; ++i) {
+      const std::string data = entries[i]["data"].as<std::string>();
+      list.push_back({entries[i]["name"].as<std::string>(), std::vector<uint8_t>(data.begin(), data.end())});
+    }
+    bytes = formwerk::write_zip(list);
+    return 0;
+  });
+  return val(typed_memory_view(bytes.size(), bytes.data()));
+}
+
 val lod_chain_glb(val levels, const std::string& coverage_json) {
   static std::vector<uint8_t> bytes;
   guarded([&] {
@@ -571,8 +588,10 @@ class GrowthHandle {
     });
   }
   MeshHandle* surface() {
-    return guarded([&] { return new MeshHandle(sim_.surface(&ids_)); });
+    return guarded([&] { return new MeshHandle(sim_.surface(&ids_, &magnification_)); });
   }
+  // Texture magnification per vertex of the last surface() (empty without UVs; Sec. 6.4.6).
+  val magnification() { return val(typed_memory_view(magnification_.size(), magnification_.data())); }
   MeshHandle* obstacles() {
     return guarded([&] { return new MeshHandle(sim_.complex().obstacle_mesh()); });
   }
@@ -599,7 +618,7 @@ class GrowthHandle {
   // Per vertex of the last surface(): position and painted growth vector (direction x magnitude,
   // the normal where nothing was painted), 6 floats each.
   val field_vectors() {
-    const formwerk::Mesh m = sim_.surface(&ids_);
+    const formwerk::Mesh m = sim_.surface(&ids_, &magnification_);
     vectors_.resize(6 * ids_.size());
     for (size_t i = 0; i < ids_.size(); ++i) {
       const uint32_t v = ids_[i];
@@ -654,6 +673,7 @@ class GrowthHandle {
  private:
   formwerk::growth::GrowthSimulator sim_;
   std::vector<uint32_t> ids_;
+  std::vector<float> magnification_;
   std::vector<float> vectors_;
 };
 
@@ -716,6 +736,7 @@ EMSCRIPTEN_BINDINGS(formwerk) {
   function("buildLod", &build_lod, allow_raw_pointers());
   function("evaluateLod", &evaluate_lod);
   function("lodChainGlb", &lod_chain_glb);
+  function("zipStored", &zip_stored);
   function("lodOverlay", &lod_overlay);
   function("groupElements", &group_elements);
   class_<GestaltHandle>("GestaltSession")
@@ -743,6 +764,7 @@ EMSCRIPTEN_BINDINGS(formwerk) {
   class_<GrowthHandle>("GrowthSession")
       .function("step", &GrowthHandle::step)
       .function("surface", &GrowthHandle::surface, allow_raw_pointers())
+      .function("magnification", &GrowthHandle::magnification)
       .function("obstacles", &GrowthHandle::obstacles, allow_raw_pointers())
       .function("paint", &GrowthHandle::paint)
       .function("clearField", &GrowthHandle::clear_field)

@@ -352,6 +352,8 @@ export interface GrowthOptions {
 export declare class GrowthSession {
   step(count?: number): GrowthStepStats;
   surface(): FormwerkMesh;
+  /** Texture magnification per vertex of the last surface() (1 = as on the input); empty without UVs. */
+  magnification(): Float32Array;
   obstacles(): FormwerkMesh;
   paint(brush: { center: number[]; radius: number; magnitude?: number; direction?: number[] }): void;
   clearField(): void;
@@ -418,6 +420,8 @@ export declare class Formwerk {
   stylizeSession(mesh: FormwerkMesh, options?: { components?: boolean; lobes?: number; sdfClusters?: number; sdfSmoothing?: number; threshold?: number; seed?: number }): StylizeSession;
   /** Screen-coverage hints: one per level, finest first, decreasing in [0, 1]. */
   lodChainGLB(levels: FormwerkMesh[], screenCoverage: number[]): Uint8Array;
+  /** A zip archive of stored entries. Throws Error for empty, duplicate or unsafe names ('..', absolute). */
+  zip(entries: { name: string; data: Uint8Array | ArrayBuffer }[]): Uint8Array;
 }
 
 export declare function createFormwerk(options?: FormwerkModuleOptions): Promise<Formwerk>;

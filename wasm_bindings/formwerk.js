@@ -223,6 +223,12 @@ export class GrowthSession {
   step(count = 1) { return JSON.parse(this._handle().step(count)); }
   /** The current wood surface (normals, UVs if the model had them); the caller deletes it. */
   surface() { return new FormwerkMesh(this._handle().surface()); }
+  /**
+   * Texture magnification per vertex of the last surface() (Sec. 6.4.6): how much larger a texture
+   * cell appears than on the input (1 = as on the input); empty when the model has no UVs. A bark
+   * texture samples mip level log2(magnification) to keep its cell size constant.
+   */
+  magnification() { return this._handle().magnification().slice(); }
   /** The embedded obstacles' surfaces as one mesh; the caller deletes it. */
   obstacles() { return new FormwerkMesh(this._handle().obstacles()); }
   /**
@@ -332,6 +338,13 @@ export class Formwerk {
     if (mode !== 'alpha' && mode !== 'poly') throw new Error("mode must be 'alpha' or 'poly'");
     const [x, y, z] = towardEye;
     return this.module.lodOverlay(reference._handle(), simplified._handle(), x, y, z, resolution, mode === 'alpha').slice();
+  }
+  /**
+   * A zip archive of stored entries (names: relative paths, unique).
+   * @param {{name: string, data: Uint8Array|ArrayBuffer}[]} entries
+   */
+  zip(entries) {
+    return this.module.zipStored(entries.map((e) => ({ name: String(e.name), data: toBytes(e.data) }))).slice();
   }
   /** One GLB with the levels (finest first) under MSFT_lod, with screen-coverage hints. */
   lodChainGLB(levels, screenCoverage) {

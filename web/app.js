@@ -179,6 +179,8 @@ let downAt = null;
 renderer.domElement.addEventListener('pointerdown', (e) => { downAt = [e.clientX, e.clientY]; });
 renderer.domElement.addEventListener('pointerup', (e) => {
   if (!downAt || Math.hypot(e.clientX - downAt[0], e.clientY - downAt[1]) > 4 || !model) return;
+  // Not while the grown surface stands in for the model (a click there paints or does nothing).
+  if (!model.mesh.visible || growthView.brush) return;
   const rect = renderer.domElement.getBoundingClientRect();
   const ndc = new THREE.Vector2(((e.clientX - rect.left) / rect.width) * 2 - 1, -((e.clientY - rect.top) / rect.height) * 2 + 1);
   raycaster.setFromCamera(ndc, camera);
@@ -268,7 +270,7 @@ document.querySelectorAll('.tabs button').forEach((b) => b.addEventListener('cli
 }));
 
 function downloadBytes(bytes, fileName) {
-  const types = { glb: 'model/gltf-binary', stl: 'model/stl', obj: 'model/obj', gltf: 'model/gltf+json', png: 'image/png' };
+  const types = { glb: 'model/gltf-binary', stl: 'model/stl', obj: 'model/obj', gltf: 'model/gltf+json', png: 'image/png', zip: 'application/zip' };
   const type = types[fileName.split('.').pop().toLowerCase()] || 'application/octet-stream';
   const url = URL.createObjectURL(new Blob([bytes], { type }));
   const a = Object.assign(document.createElement('a'), { href: url, download: fileName });
@@ -1448,7 +1450,8 @@ window.formwerkApp = {
 // obstacle, the painted growth vectors and the ring snapshots (cut by a clipping plane).
 const growthView = {
   active: false, playing: false, surface: null, obstacle: null, vectors: null, rings: [], stepsDone: 0,
-  brush: false, diag: 1, checker: null, lastRing: 0,
+  brush: false, diag: 1, checker: null, bark: null, lastRing: 0,
+  preview: null, offset: [0, 0, 0], obstacleFile: null, drag: null, previewToken: 0,
 };
 renderer.localClippingEnabled = true;
 const sectionPlane = new THREE.Plane(new THREE.Vector3(0, 0, -1), 0);
@@ -1483,12 +1486,69 @@ function checkerTexture() {
   return t;
 }
 
+// A tileable bark tile (seeded, so every session shows the same bark): cells of a jittered grid,
+// stretched along v, with dark furrows where two cells meet (the second minus the first distance).
+function barkTexture() {
+  if (growthView.bark) return growthView.bark;
+  const size = 256, cellsU = 6, cellsV = 3;
+  let seed = 7;
+  const rand = () => ((seed = (seed * 1664525 + 1013904223) >>> 0) / 4294967296);
+  const pts = [];
+  for (let j = 0; j < cellsV; ++j) for (let i = 0; i < cellsU; ++i) pts.push([(i + 0.15 + 0.7 * rand()) / cellsU, (j + 0.15 + 0.7 * rand()) / cellsV, rand()]);
+  const c = document.createElement('canvas');
+  c.width = c.height = size;
+  const g = c.getContext('2d');
+  const img = g.createImageData(size, size);
+  for (let y = 0; y < size; ++y) for (let x = 0; x < size; ++x) {
+    const u = x / size, v = y / size;
+    let d1 = 9, d2 = 9, tone = 0;
+    for (const [pu, pv, t] of pts) for (const du of [-1, 0, 1]) for (const dv of [-1, 0, 1]) {
+      const dx = (u - pu - du) * cellsU, dy = (v - pv - dv) * cellsV;  // distances in cells, wrapped
+      const d = Math.hypot(dx, dy);
+      if (d < d1) { d2 = d1; d1 = d; tone = t; } else if (d < d2) d2 = d;
+    }
+    const furrow = Math.min(1, (d2 - d1) / 0.35);
+    const grain = 0.85 + 0.15 * Math.sin(60 * u + 9 * tone) * Math.sin(7 * v * 6.283 + 3 * tone);
+    const k = (0.25 + 0.75 * furrow) * grain * (0.8 + 0.35 * tone);
+    const o = 4 * (y * size + x);
+    img.data[o] = Math.min(255, 120 * k + 12); img.data[o + 1] = Math.min(255, 84 * k + 8); img.data[o + 2] = Math.min(255, 56 * k + 6);
+    img.data[o + 3] = 255;
+  }
+  g.putImageData(img, 0, 0);
+  const t = new THREE.CanvasTexture(c);
+  t.wrapS = t.wrapT = THREE.RepeatWrapping;
+  t.repeat.set(4, 4);
+  t.colorSpace = THREE.SRGBColorSpace;
+  t.anisotropy = 4;
+  growthView.bark = t;
+  return t;
+}
+
 function growthMaterial() {
-  const checker = $('growth-checker').checked;
-  return new THREE.MeshStandardMaterial({
-    color: checker ? 0xffffff : 0x9a7452, map: checker ? checkerTexture() : null, roughness: 0.9, metalness: 0,
+  const checker = $('growth-checker').checked, bark = $('growth-bark').checked && !checker;
+  const m = new THREE.MeshStandardMaterial({
+    color: checker || bark ? 0xffffff : 0x9a7452, map: checker ? checkerTexture() : (bark ? barkTexture() : null), roughness: 0.9, metalness: 0,
     side: THREE.DoubleSide, clippingPlanes: $('growth-section').checked ? [sectionPlane] : [], wireframe,
   });
+  if (bark) {
+    // Constant bark cell size (thesis Sec. 6.4.6): a mip pyramid whose level k repeats the tile 2^k
+    // times per UV unit, sampled at level log2(texture magnification) per fragment and blended
+    // between the two nearest levels, so new cells appear as the surface stretches.
+    m.onBeforeCompile = (shader) => {
+      shader.vertexShader = 'attribute float magnification;\nvarying float vMagnification;\n' +
+        shader.vertexShader.replace('#include <uv_vertex>', '#include <uv_vertex>\n  vMagnification = magnification;');
+      shader.fragmentShader = 'varying float vMagnification;\n' + shader.fragmentShader.replace('#include <map_fragment>', `
+        #ifdef USE_MAP
+          float barkLevel = clamp(log2(max(vMagnification, 1e-4)), -4.0, 12.0);
+          float barkBase = floor(barkLevel);
+          vec4 barkA = texture2D(map, vMapUv * exp2(barkBase));
+          vec4 barkB = texture2D(map, vMapUv * exp2(barkBase + 1.0));
+          diffuseColor *= mix(barkA, barkB, barkLevel - barkBase);
+        #endif`);
+    };
+    m.customProgramCacheKey = () => 'growth-bark';
+  }
+  return m;
 }
 
 function disposeObject(o) {
@@ -1504,12 +1564,21 @@ function showGrowthSurface(result) {
   geometry.setAttribute('position', new THREE.BufferAttribute(g.positions, 3));
   geometry.setAttribute('normal', new THREE.BufferAttribute(g.normals, 3));
   if (g.uvs) geometry.setAttribute('uv', new THREE.BufferAttribute(g.uvs, 2));
+  if (result.magnification) {
+    geometry.setAttribute('magnification', new THREE.BufferAttribute(result.magnification, 1));
+    let max = 0;
+    for (const x of result.magnification) max = Math.max(max, x);
+    document.body.dataset.growthMagnification = max.toFixed(3);
+  }
   geometry.setIndex(new THREE.BufferAttribute(g.indices, 1));
   geometry.computeBoundingSphere();
   disposeObject(growthView.surface);
   growthView.surface = new THREE.Mesh(geometry, growthMaterial());
   scene.add(growthView.surface);
-  if (model) model.mesh.visible = false;
+  if (model) {
+    model.mesh.visible = false;
+    clearHighlight();  // a picked element of the hidden model
+  }
   const s = result.stats;
   growthView.stepsDone = s.step ?? 0;
   document.body.dataset.growthStep = String(growthView.stepsDone);
@@ -1518,7 +1587,11 @@ function showGrowthSurface(result) {
   $('growth-stats').textContent = `Step ${s.step} (age ${Number(s.age).toFixed(3)}): ${s.interface_vertices} surface vertices, ` +
     `${s.interface_triangles} triangles, ${s.tets} tets, minimum tet quality ${Number(s.min_tet_quality).toFixed(3)}, ` +
     `${s.inverted_tets ?? 0} inverted, ${s.frozen_vertices} frozen at obstacles or contacts, volume ${Number(s.volume).toFixed(4)}` +
-    (s.ms_total !== undefined ? `, ${Number(s.ms_total).toFixed(0)} ms` : '') + '.';
+    (s.ms_total !== undefined ? `, ${Number(s.ms_total).toFixed(0)} ms` : '') + '.' +
+    (result.animation?.every ? ` Animation: ${result.animation.frames} frame${result.animation.frames === 1 ? '' : 's'}` +
+      (result.animation.full ? ' (recording stopped: 512 MB of frames).' : '.') : '');
+  growthView.frames = result.animation?.frames ?? 0;
+  document.body.dataset.growthFrames = String(growthView.frames);
   // Ring snapshots: the surface every N steps (and the start).
   const every = Number($('growth-rings-every').value);
   if (every > 0 && (growthView.stepsDone === 0 || growthView.stepsDone - growthView.lastRing >= every)) {
@@ -1567,9 +1640,20 @@ function updateSection() {
 $('growth-section').addEventListener('change', updateSection);
 $('growth-section-depth').addEventListener('input', updateSection);
 $('growth-checker').addEventListener('change', () => {
+  if ($('growth-checker').checked) $('growth-bark').checked = false;
   if (!growthView.surface) return;
   if ($('growth-checker').checked && !growthView.surface.geometry.getAttribute('uv'))
     showError('This model has no texture coordinates; the checkerboard needs a model with UVs (e.g. the trunk sample).');
+  updateSection();
+});
+$('growth-bark').addEventListener('change', () => {
+  if ($('growth-bark').checked) $('growth-checker').checked = false;
+  document.body.dataset.growthBark = String($('growth-bark').checked);
+  if (!growthView.surface) return;
+  if ($('growth-bark').checked && !growthView.surface.geometry.getAttribute('magnification')) {
+    $('growth-bark').checked = false;
+    showError('This model has no texture coordinates; the bark texture needs a model with UVs (e.g. the trunk sample).');
+  }
   updateSection();
 });
 $('growth-vectors').addEventListener('change', async () => {
@@ -1590,6 +1674,7 @@ function setGrowthButtons() {
   $('growth-brush').disabled = !a;
   $('growth-brush-clear').disabled = !a;
   $('growth-export').disabled = !a;
+  $('growth-export-anim').disabled = !a || !growthView.frames;
   $('growth-start').disabled = growthView.playing;
   $('growth-play').textContent = growthView.playing ? 'Pause' : 'Play';
   $('growth-play').setAttribute('aria-pressed', String(growthView.playing));
@@ -1603,21 +1688,115 @@ function clearGrowthView() {
   disposeObject(growthView.obstacle);
   disposeObject(growthView.vectors);
   for (const r of growthView.rings) disposeObject(r);
-  Object.assign(growthView, { surface: null, obstacle: null, vectors: null, rings: [], stepsDone: 0, lastRing: 0 });
+  Object.assign(growthView, { surface: null, obstacle: null, vectors: null, rings: [], stepsDone: 0, lastRing: 0, frames: 0 });
   if (model) model.mesh.visible = true;
   delete document.body.dataset.growthStep;
+  delete document.body.dataset.growthFrames;
   $('growth-stats').textContent = '';
   setGrowthButtons();
+  refreshObstaclePreview();
 }
+
+// ---- The obstacle before Start: a preview the user drags on the ground plane ------------------
+function growthTabShown() { return !$('growth-start').closest('.tab-panel').hidden; }
+function obstacleSpec() {
+  const kind = $('growth-obstacle').value;
+  if (kind === 'none') return null;
+  const offset = [...growthView.offset];
+  if (kind === 'mesh') return growthView.obstacleFile ? { kind, offset, bytes: growthView.obstacleFile.bytes, name: growthView.obstacleFile.name } : null;
+  return { kind, angle: Number($('growth-obstacle-angle').value), gap: Number($('growth-obstacle-gap').value), offset };
+}
+function showObstacleCenter() {
+  const p = growthView.preview;
+  if (!p) {
+    delete document.body.dataset.growthObstacleCenter;
+    return;
+  }
+  const c = p.geometry.boundingBox.getCenter(new THREE.Vector3()).add(p.position);
+  document.body.dataset.growthObstacleCenter = c.toArray().map((x) => x.toFixed(4)).join(',');
+}
+async function refreshObstaclePreview() {
+  const token = ++growthView.previewToken;
+  disposeObject(growthView.preview);
+  growthView.preview = null;
+  showObstacleCenter();
+  if (growthView.active || !model || !growthTabShown()) return;
+  const spec = obstacleSpec();
+  if (!spec) return;
+  try {
+    // The preview's geometry is made without the offset; the offset is the mesh's position.
+    const r = await client.call('growthObstaclePreview', { obstacle: { ...spec, offset: [0, 0, 0] } });
+    if (token !== growthView.previewToken || !r || growthView.active) return;
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.BufferAttribute(r.positions, 3));
+    geometry.setIndex(new THREE.BufferAttribute(r.indices, 1));
+    geometry.computeVertexNormals();
+    geometry.computeBoundingBox();
+    growthView.preview = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color: 0xc0392b, roughness: 0.6, transparent: true, opacity: 0.7 }));
+    growthView.preview.position.fromArray(growthView.offset);
+    scene.add(growthView.preview);
+    showObstacleCenter();
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+}
+for (const id of ['growth-obstacle', 'growth-obstacle-angle', 'growth-obstacle-gap'])
+  $(id).addEventListener('change', () => {
+    growthView.offset = [0, 0, 0];
+    refreshObstaclePreview();
+  });
+$('growth-obstacle-file').addEventListener('change', async () => {
+  const f = $('growth-obstacle-file').files[0];
+  if (!f) return;
+  growthView.obstacleFile = { bytes: await f.arrayBuffer(), name: f.name };
+  growthView.offset = [0, 0, 0];
+  $('growth-obstacle').value = 'mesh';
+  refreshObstaclePreview();
+});
+document.querySelectorAll('.tabs button').forEach((b) => b.addEventListener('click', () => refreshObstaclePreview()));
+// Capture phase on the viewport: a press on the preview drags it (the orbit controls stay still).
+$('viewport').addEventListener('pointerdown', (e) => {
+  const p = growthView.preview;
+  if (!p || growthView.active || e.button !== 0) return;
+  const rect = renderer.domElement.getBoundingClientRect();
+  raycaster.setFromCamera(new THREE.Vector2(((e.clientX - rect.left) / rect.width) * 2 - 1, -((e.clientY - rect.top) / rect.height) * 2 + 1), camera);
+  const hit = raycaster.intersectObject(p, false)[0];
+  if (!hit) return;
+  controls.enabled = false;
+  growthView.drag = { plane: new THREE.Plane(new THREE.Vector3(0, 1, 0), -hit.point.y), start: hit.point.clone(), from: p.position.clone(), pointer: e.pointerId };
+  renderer.domElement.setPointerCapture?.(e.pointerId);
+  e.stopPropagation();
+}, true);
+renderer.domElement.addEventListener('pointermove', (e) => {
+  const d = growthView.drag;
+  if (!d || !growthView.preview) return;
+  const rect = renderer.domElement.getBoundingClientRect();
+  raycaster.setFromCamera(new THREE.Vector2(((e.clientX - rect.left) / rect.width) * 2 - 1, -((e.clientY - rect.top) / rect.height) * 2 + 1), camera);
+  const at = raycaster.ray.intersectPlane(d.plane, new THREE.Vector3());
+  if (!at) return;
+  growthView.preview.position.set(d.from.x + at.x - d.start.x, d.from.y, d.from.z + at.z - d.start.z);
+  growthView.offset = growthView.preview.position.toArray();
+  showObstacleCenter();
+});
+window.addEventListener('pointerup', () => {
+  if (!growthView.drag) return;
+  growthView.drag = null;
+  controls.enabled = true;
+  document.body.dataset.growthObstacleOffset = growthView.offset.map((x) => x.toFixed(4)).join(',');
+});
 
 $('growth-start').addEventListener('click', async () => {
   if (!model) return;
   clearGrowthView();
-  const kind = $('growth-obstacle').value;
-  const obstacle = kind === 'none' ? null : { kind, angle: Number($('growth-obstacle-angle').value), gap: Number($('growth-obstacle-gap').value) };
+  if ($('growth-obstacle').value === 'mesh' && !growthView.obstacleFile) return showError('Choose an obstacle mesh file first.');
+  const obstacle = obstacleSpec();
+  const animationEvery = Math.max(0, Math.round(Number($('growth-anim-every').value) || 0));
   try {
-    const r = await client.call('growthStart', { options: growthOptions(), obstacle });
+    ++growthView.previewToken;  // a preview still on its way is not shown
+    const r = await client.call('growthStart', { options: growthOptions(), obstacle, animationEvery });
     growthView.active = true;
+    disposeObject(growthView.preview);  // the embedded obstacle replaces the preview
+    growthView.preview = null;
     growthView.diag = model.mesh.geometry.boundingSphere.radius * 2;
     if (r.obstacle) {
       const geometry = new THREE.BufferGeometry();
@@ -1626,6 +1805,8 @@ $('growth-start').addEventListener('click', async () => {
       geometry.computeVertexNormals();
       growthView.obstacle = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color: 0xc0392b, roughness: 0.6, transparent: true, opacity: 0.85 }));
       scene.add(growthView.obstacle);
+      geometry.computeBoundingBox();
+      document.body.dataset.growthEmbeddedCenter = geometry.boundingBox.getCenter(new THREE.Vector3()).toArray().map((x) => x.toFixed(4)).join(',');
     }
     showGrowthSurface(r);
     updateSection();
@@ -1701,6 +1882,16 @@ renderer.domElement.addEventListener('pointerup', async (e) => {
     document.body.dataset.growthPainted = String(Number(document.body.dataset.growthPainted || 0) + 1);
   } catch (err) {
     if (!err.cancelled) showError(err.message);
+  }
+});
+
+$('growth-export-anim').addEventListener('click', async () => {
+  try {
+    const fileName = `${(model?.name || 'model').replace(/\.[^.]+$/, '')}-growth.zip`;
+    const r = await client.call('growthExportAnimation', { fileName });
+    downloadBytes(r.bytes, r.fileName);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
   }
 });
 

@@ -18,11 +18,15 @@ let styleSession = null; // StylizeSession of the model the styles apply to (it 
 let styled = null; // the model the last styles made (current while they are shown)
 let growth = null; // GrowthSession of the current model (after 'growthStart')
 let growthSurface = null; // FormwerkMesh: the last grown surface
+// Animation frames recorded while growing: {step, name, glb, vertices, triangles, magnification}.
+const animation = { every: 0, frames: [], bytes: 0, full: false };
+const kMaxAnimationBytes = 512 * 1024 * 1024;
 function clearGrowth() {
   growth?.delete();
   growth = null;
   growthSurface?.delete();
   growthSurface = null;
+  Object.assign(animation, { every: 0, frames: [], bytes: 0, full: false });
 }
 
 function owned(mesh) {
@@ -170,7 +174,7 @@ function boxObj(obj, c, size, theta, sides = 4) {
     obj.lines.push(`f ${v(k)} ${v(n + k1)} ${v(n + k)}`);
   }
 }
-function obstacleObj(mesh, { kind, angle = 180, gap = 0.1 }) {
+function obstacleObj(mesh, { kind, angle = 180, gap = 0.1, offset = [0, 0, 0] }) {
   const { lo, hi } = bounds(mesh);
   const W = Math.max(hi[0] - lo[0], hi[2] - lo[2]), H = hi[1] - lo[1];
   const cx = (lo[0] + hi[0]) / 2, cz = (lo[2] + hi[2]) / 2;
@@ -179,7 +183,8 @@ function obstacleObj(mesh, { kind, angle = 180, gap = 0.1 }) {
   // Distance from the centre to the bounds in this direction, then the gap.
   const reach = Math.min(Math.abs((hi[0] - lo[0]) / 2 / (dir[0] || 1e-9)), Math.abs((hi[2] - lo[2]) / 2 / (dir[1] || 1e-9)));
   const d0 = reach + gap * W;
-  const at = (dist, along = 0, y = lo[1] + H / 2) => [cx + dir[0] * dist + tan[0] * along, y, cz + dir[1] * dist + tan[1] * along];
+  const at = (dist, along = 0, y = lo[1] + H / 2) =>
+    [cx + dir[0] * dist + tan[0] * along + offset[0], y + offset[1], cz + dir[1] * dist + tan[1] * along + offset[2]];
   const obj = { lines: [], count: 0 };
   if (kind === 'box') boxObj(obj, at(d0 + 0.15 * W), [0.3 * W, 0.5 * H, 0.3 * W], theta);
   else if (kind === 'cylinder') boxObj(obj, at(d0 + 0.12 * W), [0.24 * W, 0.8 * H, 0.24 * W], theta, 24);
@@ -195,9 +200,65 @@ function obstacleObj(mesh, { kind, angle = 180, gap = 0.1 }) {
   return new TextEncoder().encode(obj.lines.join('\n') + '\n');
 }
 
+// A loaded mesh moved by `offset`, as OBJ bytes (positions and triangles only).
+function translatedObj(mesh, offset) {
+  const g = mesh.geometry();
+  const lines = [];
+  for (let i = 0; i < g.positions.length; i += 3)
+    lines.push(`v ${g.positions[i] + offset[0]} ${g.positions[i + 1] + offset[1]} ${g.positions[i + 2] + offset[2]}`);
+  for (let t = 0; t < g.indices.length; t += 3) lines.push(`f ${g.indices[t] + 1} ${g.indices[t + 1] + 1} ${g.indices[t + 2] + 1}`);
+  return new TextEncoder().encode(lines.join('\n') + '\n');
+}
+
+// The obstacle the page describes, {kind, angle, gap, offset} or {kind: 'mesh', bytes, name, offset},
+// as a loaded mesh (the caller deletes it), or null for none.
+function obstacleMesh(fw, obstacle) {
+  if (!obstacle || obstacle.kind === 'none') return null;
+  if (obstacle.kind === 'mesh') {
+    if (!obstacle.bytes) throw new Error('load an obstacle mesh first');
+    const loaded = fw.loadMesh(new Uint8Array(obstacle.bytes), obstacle.name || 'obstacle');
+    try {
+      return fw.loadMesh(translatedObj(loaded, obstacle.offset || [0, 0, 0]), 'obstacle.obj');
+    } finally {
+      loaded.delete();
+    }
+  }
+  const bytes = obstacleObj(current, obstacle);
+  return bytes ? fw.loadMesh(bytes, 'obstacle.obj') : null;
+}
+
+function obstacleGeometry(mesh) {
+  const g = mesh.geometry();
+  return { value: { positions: g.positions, indices: g.indices }, transfer: [g.positions.buffer, g.indices.buffer] };
+}
+
+// Records the current surface as an animation frame (a GLB) when recording.
+function recordFrame(stats) {
+  if (!animation.every || animation.full) return;
+  if (animation.bytes > kMaxAnimationBytes) {
+    animation.full = true;
+    return;
+  }
+  const step = stats.step ?? 0;
+  const glb = growthSurface.export('frame.glb');
+  const mag = growth.magnification();
+  let sum = 0, max = 0;
+  for (const x of mag) { sum += x; max = Math.max(max, x); }
+  animation.frames.push({ step, name: `step_${String(step).padStart(5, '0')}.glb`, glb,
+    vertices: stats.interface_vertices, triangles: stats.interface_triangles,
+    magnification: mag.length ? { mean: sum / mag.length, max } : null });
+  animation.bytes += glb.length;
+}
+
 function growthMessage(stats) {
   const msg = geometryMessage(growthSurface, currentName + ' (grown)');
   msg.value.stats = stats;
+  const mag = growth.magnification();
+  if (mag.length) {
+    msg.value.magnification = mag;
+    msg.transfer.push(mag.buffer);
+  }
+  msg.value.animation = { frames: animation.frames.length, every: animation.every, full: animation.full };
   return msg;
 }
 
@@ -421,29 +482,46 @@ const ops = {
     }
   },
   // Cambial growth of the current model (thesis chapter 6.3-6.4) against an optional obstacle.
-  async growthStart({ options, obstacle }, progress) {
+  // The obstacle as it will be embedded, for the preview the user drags before Start.
+  async growthObstaclePreview({ obstacle }) {
+    const fw = await formwerkReady;
+    if (!current) throw new Error('there is no model');
+    const m = obstacleMesh(fw, obstacle);
+    if (!m) return { value: null };
+    try {
+      return obstacleGeometry(m);
+    } finally {
+      m.delete();
+    }
+  },
+  async growthStart({ options, obstacle, animationEvery = 0 }, progress) {
     const fw = await formwerkReady;
     if (!current) throw new Error('there is no model to grow');
+    if (!(Number.isInteger(animationEvery) && animationEvery >= 0 && animationEvery <= 100000))
+      throw new Error('the animation frame interval must be a whole number of steps >= 0');
     progress('building the deformable simplicial complex');
     clearGrowth();
     const obstacles = [];
-    const bytes = obstacle ? obstacleObj(current, obstacle) : null;
-    if (bytes) obstacles.push(fw.loadMesh(bytes, 'obstacle.obj'));
+    const om = obstacleMesh(fw, obstacle);
+    if (om) obstacles.push(om);
     try {
       growth = fw.growthSession(current, obstacles, options);
     } finally {
       for (const o of obstacles) o.delete();
     }
     growthSurface = growth.surface();
-    const msg = growthMessage(growth.stats());
-    if (bytes) {
-      const om = growth.obstacles();
+    const stats = growth.stats();
+    animation.every = animationEvery;
+    recordFrame(stats);
+    const msg = growthMessage(stats);
+    if (om) {
+      const embedded = growth.obstacles();
       try {
-        const g = om.geometry();
+        const g = embedded.geometry();
         msg.value.obstacle = { positions: g.positions, indices: g.indices };
         msg.transfer.push(g.positions.buffer, g.indices.buffer);
       } finally {
-        om.delete();
+        embedded.delete();
       }
     }
     return msg;
@@ -451,10 +529,32 @@ const ops = {
   async growthStep({ count = 1 }, progress) {
     if (!growth) throw new Error('start the growth first');
     progress(`growing ${count} step${count === 1 ? '' : 's'}`);
-    const stats = growth.step(count);
-    growthSurface?.delete();
-    growthSurface = growth.surface();
+    if (!(Number.isInteger(count) && count >= 1 && count <= 10000)) throw new Error('steps must be a whole number in [1, 10000]');
+    // Step to each animation frame in turn, so that frames fall exactly every N steps.
+    let stats = null, left = count;
+    while (left > 0) {
+      const done = stats ? stats.step : growth.stats().step;
+      const n = animation.every ? Math.min(left, animation.every - (done % animation.every)) : left;
+      stats = growth.step(n);
+      left -= n;
+      growthSurface?.delete();
+      growthSurface = growth.surface();
+      if (animation.every && stats.step % animation.every === 0) recordFrame(stats);
+    }
     return growthMessage(stats);
+  },
+  // The recorded frames as a zip: one GLB per frame and animation.json (steps, counts, magnification).
+  async growthExportAnimation({ fileName }) {
+    const fw = await formwerkReady;
+    if (!animation.frames.length) throw new Error('no animation frames were recorded (set "Animation frame every" before Start)');
+    const manifest = {
+      every: animation.every, truncated: animation.full,
+      frames: animation.frames.map((f) => ({ step: f.step, file: f.name, vertices: f.vertices, triangles: f.triangles,
+        ...(f.magnification ? { texture_magnification_mean: f.magnification.mean, texture_magnification_max: f.magnification.max } : {}) })),
+    };
+    const bytes = fw.zip([{ name: 'animation.json', data: new TextEncoder().encode(JSON.stringify(manifest, null, 2)) },
+      ...animation.frames.map((f) => ({ name: f.name, data: f.glb }))]);
+    return { value: { bytes, fileName, frames: animation.frames.length }, transfer: [bytes.buffer] };
   },
   async growthPaint({ brush }) {
     if (!growth) throw new Error('start the growth first');

@@ -654,12 +654,31 @@ test('the Growth tab grows the trunk around a sign, paints growth, shows UVs and
   await page.click('.tabs button[data-tab="growth"]');
   await page.fill('#growth-speed', '0.08');
   await page.fill('#growth-rings-every', '4');
-  await page.selectOption('#growth-obstacle', 'sign');
+  await page.fill('#growth-anim-every', '4');
   await page.waitForTimeout(300);
   const before = await page.locator('#viewport canvas').screenshot();
+  // The obstacle is previewed before Start and dragged on the ground plane.
+  await page.selectOption('#growth-obstacle', 'sign');
+  await page.waitForFunction(() => document.body.dataset.growthObstacleCenter, null, { timeout: 30000 });
+  await page.waitForTimeout(300);
+  const preview = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'growth-obstacle-preview.png') });
+  assert.ok(await pixelChange(before, preview) > 0.002, 'the sign is previewed');
+  const c0 = (await page.evaluate(() => document.body.dataset.growthObstacleCenter)).split(',').map(Number);
+  const at0 = await page.evaluate(([x, y, z]) => window.formwerkView.project(x, y, z), c0);
+  await page.mouse.move(at0.x, at0.y);
+  await page.mouse.down();
+  for (let k = 1; k <= 5; ++k) await page.mouse.move(at0.x - 8 * k, at0.y);
+  await page.mouse.up();
+  await page.waitForFunction(() => document.body.dataset.growthObstacleOffset, null, { timeout: 10000 });
+  const c1 = (await page.evaluate(() => document.body.dataset.growthObstacleCenter)).split(',').map(Number);
+  const moved = Math.hypot(c1[0] - c0[0], c1[2] - c0[2]);
+  assert.ok(moved > 0.05, `the drag moved the obstacle (${moved})`);
+  assert.ok(Math.abs(c1[1] - c0[1]) < 1e-6, 'on the ground plane');
   await page.click('#growth-start');
   await page.waitForFunction(() => document.body.dataset.growthStep === '0', null, { timeout: 60000 });
   assert.match(await page.textContent('#growth-stats'), /0 inverted/);
+  const embedded = (await page.evaluate(() => document.body.dataset.growthEmbeddedCenter)).split(',').map(Number);
+  assert.ok(Math.hypot(embedded[0] - c1[0], embedded[2] - c1[2]) < 0.02, `the obstacle is embedded where it was dropped (${embedded} vs ${c1})`);
   const start = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'growth-start.png') });
   assert.ok(await pixelChange(before, start) > 0.002, 'the sign appears');
   // Single steps, then play and pause: the UI answers while the worker grows.
@@ -693,6 +712,27 @@ test('the Growth tab grows the trunk around a sign, paints growth, shows UVs and
   const download = page.waitForEvent('download', { timeout: 30000 });
   await page.click('#growth-export');
   assert.match((await download).suggestedFilename(), /-grown\.glb$/);
+  // The bark texture keeps its cell size as the trunk grows (mip level from the magnification).
+  await page.uncheck('#growth-section');
+  await page.check('#growth-bark');
+  assert.equal(await page.isChecked('#growth-checker'), false, 'bark and checkerboard are exclusive');
+  await page.waitForTimeout(300);
+  const bark = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'growth-bark.png') });
+  assert.ok(await pixelChange(checker, bark) > 0.01, 'the bark shows');
+  assert.ok(Number(await page.evaluate(() => document.body.dataset.growthMagnification)) > 1, 'the texture is magnified somewhere');
+  // The animation: a frame every 4 steps, zipped GLBs and a manifest.
+  const frames = Number(await page.evaluate(() => document.body.dataset.growthFrames));
+  assert.ok(frames >= 4, `${frames} frames`);
+  const animDownload = page.waitForEvent('download', { timeout: 30000 });
+  await page.click('#growth-export-anim');
+  const anim = await animDownload;
+  assert.match(anim.suggestedFilename(), /-growth\.zip$/);
+  const zip = readFileSync(await anim.path());
+  assert.equal(zip.subarray(0, 2).toString(), 'PK');
+  const text = zip.toString('latin1');
+  assert.ok(text.includes('animation.json') && text.includes('step_00000.glb') && text.includes('step_00004.glb'), 'the frames are in the zip');
+  assert.equal((text.match(/glTF/g) || []).length >= frames, true, 'one GLB per frame');
+  await page.uncheck('#growth-bark');
   // Reset shows the input again; a bad option is refused with a message and nothing changes.
   await page.click('#growth-reset');
   await page.fill('#growth-c', '-1');
@@ -702,6 +742,21 @@ test('the Growth tab grows the trunk around a sign, paints growth, shows UVs and
   await page.fill('#growth-c', '2');
   await page.uncheck('#growth-section');
   await page.uncheck('#growth-checker');
+  // An obstacle loaded from a file (a post beside the trunk, in the model's coordinates).
+  const post = 'v -1 -0.1 -0.1\nv -0.8 -0.1 -0.1\nv -0.8 1.5 -0.1\nv -1 1.5 -0.1\nv -1 -0.1 0.1\nv -0.8 -0.1 0.1\nv -0.8 1.5 0.1\nv -1 1.5 0.1\n' +
+    'f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n';
+  await page.setInputFiles('#growth-obstacle-file', { name: 'post.obj', mimeType: 'text/plain', buffer: Buffer.from(post) });
+  await page.waitForFunction(() => document.body.dataset.growthObstacleCenter?.startsWith('-0.9000'), null, { timeout: 30000 });
+  assert.equal(await page.inputValue('#growth-obstacle'), 'mesh');
+  await page.click('#growth-start');
+  await page.waitForFunction(() => document.body.dataset.growthStep === '0', null, { timeout: 60000 });
+  const postCenter = (await page.evaluate(() => document.body.dataset.growthEmbeddedCenter)).split(',').map(Number);
+  assert.ok(Math.abs(postCenter[0] + 0.9) < 0.01 && Math.abs(postCenter[1] - 0.7) < 0.01, `the post is embedded (${postCenter})`);
+  await page.click('#growth-step');
+  await page.waitForFunction(() => document.body.dataset.growthStep === '1', null, { timeout: 30000 });
+  await page.screenshot({ path: join(shots, 'growth-post.png') });
+  await page.click('#growth-reset');
+  await page.selectOption('#growth-obstacle', 'none');
 });
 
 test('no script errors were logged', () => {

@@ -326,11 +326,33 @@ test('growth: a session grows the trunk sample, steps keep every invariant, and 
     const info = s.info();
     assert.equal(info.closed, true);
     assert.equal(info.has_uvs, true);
+    const mag = g.magnification();
+    assert.equal(mag.length, info.vertices, 'one magnification per surface vertex');
+    let sum = 0;
+    for (const x of mag) sum += x;
+    assert.ok(sum / mag.length > 1, `the texture is magnified as the trunk grows (mean ${sum / mag.length})`);
     s.delete();
   } finally {
     g.delete();
     trunk.delete();
   }
+});
+
+test('zip: an animation archive of frames round-trips its names and bytes, and bad names are refused', () => {
+  const frames = [{ name: 'animation.json', data: enc('{"every":5}') }, { name: 'step_00000.glb', data: new Uint8Array([1, 2, 3, 250]) }];
+  const zip = fw.zip(frames);
+  const dv = new DataView(zip.buffer, zip.byteOffset, zip.byteLength);
+  assert.equal(dv.getUint32(0, true), 0x04034b50, 'a local file header first');
+  const end = zip.length - 22;
+  assert.equal(dv.getUint32(end, true), 0x06054b50, 'the end record last');
+  assert.equal(dv.getUint16(end + 10, true), 2);
+  // The second entry's payload follows its local header (30 bytes + name).
+  const second = 30 + 'animation.json'.length + 11;
+  assert.equal(new TextDecoder().decode(zip.subarray(second + 30, second + 30 + 14)), 'step_00000.glb');
+  assert.deepEqual([...zip.subarray(second + 44, second + 48)], [1, 2, 3, 250]);
+  assert.deepEqual(fw.zip(frames), zip, 'deterministic');
+  assert.throws(() => fw.zip([{ name: '../x', data: new Uint8Array(1) }]), /\.\./);
+  assert.throws(() => fw.zip([{ name: 'a', data: new Uint8Array(1) }, { name: 'a', data: new Uint8Array(1) }]), /duplicate/);
 });
 
 test('growth: obstacles must lie outside the model, and bad options are refused', () => {
