@@ -1477,12 +1477,17 @@ function checkerTexture() {
     g.fillStyle = (x + y) % 2 ? '#3b2a1d' : '#e8d6b8';
     g.fillRect(x * 32, y * 32, 32, 32);
   }
-  const t = new THREE.CanvasTexture(c);
+  growthView.checker = repeatingTexture(c);
+  return growthView.checker;
+}
+
+// A canvas as a colour texture repeated 4 x 4 times per UV unit.
+function repeatingTexture(canvas) {
+  const t = new THREE.CanvasTexture(canvas);
   t.wrapS = t.wrapT = THREE.RepeatWrapping;
   t.repeat.set(4, 4);
   t.colorSpace = THREE.SRGBColorSpace;
   t.anisotropy = 4;
-  growthView.checker = t;
   return t;
 }
 
@@ -1515,13 +1520,8 @@ function barkTexture() {
     img.data[o + 3] = 255;
   }
   g.putImageData(img, 0, 0);
-  const t = new THREE.CanvasTexture(c);
-  t.wrapS = t.wrapT = THREE.RepeatWrapping;
-  t.repeat.set(4, 4);
-  t.colorSpace = THREE.SRGBColorSpace;
-  t.anisotropy = 4;
-  growthView.bark = t;
-  return t;
+  growthView.bark = repeatingTexture(c);
+  return growthView.bark;
 }
 
 function growthMaterial() {
