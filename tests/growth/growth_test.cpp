@@ -321,6 +321,7 @@ TEST(Growth, RandomSpeedFieldsForAThousandStepsKeepEveryInvariant) {
     Random rng(seed);
     double volume = sim.complex().wood_volume();
     double min_quality = 1, min_angle = 180;
+    size_t ops[4] = {0, 0, 0, 0};  // flips, edge removals, multi-face removals, collapses
     for (int k = 1; k <= 1000; ++k) {
       if (k % 50 == 1) {
         sim.clear_field();
@@ -334,6 +335,8 @@ TEST(Growth, RandomSpeedFieldsForAThousandStepsKeepEveryInvariant) {
         }
       }
       StepStats st = sim.step(true);
+      ops[0] += st.deform.flips, ops[1] += st.deform.edge_removals, ops[2] += st.deform.multi_face_removals;
+      ops[3] += st.deform.collapses;
       ASSERT_EQ(st.inverted_tets, 0u) << "seed " << seed << " step " << k;
       if (k % 10 == 0) expect_valid(sim.complex(), k);
       ASSERT_GE(st.volume, volume - 1e-9) << "seed " << seed << " step " << k;
@@ -346,7 +349,11 @@ TEST(Growth, RandomSpeedFieldsForAThousandStepsKeepEveryInvariant) {
     // 0.02), interface triangle angles above 10 degrees (measured: 0.020 and 20 degrees).
     EXPECT_GT(min_quality, 0.015) << "seed " << seed;
     EXPECT_GT(min_angle, 10.0) << "seed " << seed;
-    std::printf("seed %d: min tet quality %.4f, min interface angle %.2f deg over 1000 steps\n", int(seed), min_quality, min_angle);
+    // Every kind of local operation ran (and the invariants held after each step).
+    for (size_t op : ops) EXPECT_GT(op, 0u) << "seed " << seed;
+    std::printf("seed %d: min tet quality %.4f, min interface angle %.2f deg over 1000 steps; %zu flips, %zu edge "
+                "removals, %zu multi-face removals, %zu collapses\n",
+                int(seed), min_quality, min_angle, ops[0], ops[1], ops[2], ops[3]);
   }
 }
 

@@ -269,6 +269,7 @@ std::string stats_json(const std::vector<StepStats>& steps) {
     e["frozen_now"] = s.deform.frozen;
     e["flips"] = s.deform.flips;
     e["edge_removals"] = s.deform.edge_removals;
+    e["multi_face_removals"] = s.deform.multi_face_removals;
     e["splits"] = s.deform.splits;
     e["collapses"] = s.deform.collapses;
     j["steps"].push_back(e);

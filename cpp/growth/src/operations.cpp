@@ -404,6 +404,102 @@ struct ComplexOps {
     return true;
   }
 
+  // Multi-face removal (Shewchuk's inverse of edge removal): the faces sandwiched between the apex a
+  // of tet t0 opposite face f and the apex b beyond it, grown from that face across its edges while
+  // both sides stay tets of a and b (m faces, 2m tets), become the ring of tets around the new edge
+  // (a, b) when that improves the worst tet. The 2-3 flip is the case m = 1; this handles m >= 2.
+  struct SandwichFace {
+    int32_t ta, tb;  // the tets (a, face) and (b, face)
+  };
+  std::vector<SandwichFace> sandwich_;
+  std::vector<std::array<int32_t, 2>> rim_;  // boundary edges of the sandwiched polygon
+
+  bool multi_face_removal(int32_t t0, int f) {
+    constexpr size_t kMaxFaces = kMaxRing - 2;
+    const int32_t t1 = T(t0).n[f];
+    if (t1 < 0) return false;
+    const uint8_t label = T(t0).label;
+    if (label == kObstacle || T(t1).label != label) return false;
+    const int32_t a = T(t0).v[f];
+    const int32_t b = T(t1).v[0] + T(t1).v[1] + T(t1).v[2] + T(t1).v[3] - T(t0).v[kFace[f][0]] - T(t0).v[kFace[f][1]] - T(t0).v[kFace[f][2]];
+    const uint32_t s = ++c.stamp_;
+    sandwich_.clear();
+    rim_.clear();
+    sandwich_.push_back({t0, t1});
+    T(t0).mark = s;
+    for (size_t i = 0; i < sandwich_.size(); ++i) {
+      const SandwichFace sf = sandwich_[i];
+      const Tet& A = T(sf.ta);
+      const int ia = index_of(A, a);
+      const int32_t* fv = A.v;
+      for (int e = 0; e < 3; ++e) {
+        // The edge (x, y) of the face opposite its vertex z; the a-side tet across (a, x, y).
+        const int32_t x = fv[kFace[ia][e]], y = fv[kFace[ia][(e + 1) % 3]], z = fv[kFace[ia][(e + 2) % 3]];
+        const int32_t na = A.n[index_of(A, z)];
+        const Tet& B = T(sf.tb);
+        const int32_t nb = B.n[index_of(B, z)];
+        bool inside = false;
+        if (na >= 0 && nb >= 0 && T(na).label == label && T(nb).label == label && has(T(na), a) && has(T(nb), b)) {
+          // Sandwiched when the two tets share their face opposite a and b (the fourth vertex w).
+          const int ja = index_of(T(na), a);
+          inside = T(na).n[ja] == nb;
+          if (inside && T(na).mark != s) {
+            if (sandwich_.size() >= kMaxFaces) return false;
+            T(na).mark = s;
+            sandwich_.push_back({na, nb});
+          }
+        }
+        if (!inside) rim_.push_back({x, y});
+      }
+    }
+    if (sandwich_.size() < 2) return false;
+    const size_t n = rim_.size();
+    if (n != sandwich_.size() + 2 || n > size_t(kMaxRing)) return false;  // a disk: n - 2 faces
+    // Chain the rim edges into one cycle.
+    int32_t ring[kMaxRing + 1];
+    ring[0] = rim_[0][0];
+    ring[1] = rim_[0][1];
+    for (size_t k = 2; k <= n; ++k) {
+      int32_t next = -1;
+      for (const auto& e : rim_)
+        if (e[0] == ring[k - 1]) {
+          next = e[1];
+          break;
+        }
+      if (next < 0) return false;
+      ring[k] = next;
+    }
+    if (ring[n] != ring[0]) return false;
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = i + 1; j < n; ++j)
+        if (ring[i] == ring[j]) return false;
+    // The new edge (a, b) must not exist already.
+    star(a, c.s_star2_);
+    if (tet_with(c.s_star2_, b) >= 0) return false;
+    double old_min = 1;
+    for (const SandwichFace& sf : sandwich_) old_min = std::min({old_min, q(T(sf.ta)), q(T(sf.tb))});
+    int32_t nv[kMaxRing][4];
+    uint8_t nl[kMaxRing];
+    double new_min = 1;
+    for (int orientation = 0; orientation < 2; ++orientation) {
+      new_min = 1;
+      for (size_t i = 0; i < n && new_min > old_min; ++i) {
+        const int32_t u = ring[orientation ? i + 1 : i], w = ring[orientation ? i : i + 1];
+        nv[i][0] = a, nv[i][1] = b, nv[i][2] = u, nv[i][3] = w;
+        nl[i] = label;
+        new_min = std::min(new_min, q4(nv[i]));
+      }
+      if (new_min > old_min) break;
+    }
+    if (!(new_min > old_min)) return false;
+    int32_t old[2 * kMaxRing];
+    int count = 0;
+    for (const SandwichFace& sf : sandwich_) old[count++] = sf.ta, old[count++] = sf.tb;
+    if (!replace(old, count, nv, nl, int(n))) return false;
+    if (st) ++st->multi_face_removals;
+    return true;
+  }
+
   // ---- Split and collapse ------------------------------------------------------------------------
   int32_t new_vertex(const Vec3& p, uint8_t flags) {
     const int32_t m = int32_t(c.pos_.size());
@@ -435,13 +531,14 @@ struct ComplexOps {
     uint8_t flags = 0;
     if (wood && air) flags |= DeformableComplex::kInterfaceFlag;
     if ((F(a) & DeformableComplex::kFrozenFlag) && (F(b) & DeformableComplex::kFrozenFlag)) flags |= DeformableComplex::kFrozenFlag;
-    // Check the halves with the midpoint before creating the vertex.
+    // Check the halves with the midpoint before creating the vertex: positive, and not below the
+    // quality floor unless the tet split already was.
+    const double floor = c.options_.min_quality;
     for (int i = 0; i < n; ++i) {
       const Tet& t = T(rt[i]);
       for (int side = 0; side < 2; ++side) {
-        Vec3 p4[4];
-        for (int k = 0; k < 4; ++k) p4[k] = (t.v[k] == (side ? a : b)) ? mid : P(t.v[k]);
-        if (orient(p4[0], p4[1], p4[2], p4[3]) <= 0) return -1;
+        const double qh = q_at(t, side ? a : b, mid);
+        if (qh <= 0 || (qh < floor && qh < t.q)) return -1;
       }
     }
     const int32_t m = new_vertex(mid, flags);
@@ -676,6 +773,8 @@ struct ComplexOps {
       if (flip23(ti, f)) return true;
     for (int k = 0; k < 4; ++k)
       if (smooth(t.v[k])) return true;
+    for (int f = 0; f < 4; ++f)
+      if (multi_face_removal(ti, f)) return true;
     // Collapse the tet's shortest edge that may go (a flat tet next to the interface).
     const double qt = q(t);
     if (qt < c.options_.min_quality * 2) {

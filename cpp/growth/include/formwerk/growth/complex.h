@@ -84,7 +84,7 @@ struct DeformStats {
   size_t moved = 0;         // vertices that reached their destination
   size_t blocked = 0;       // vertices that stopped short (they continue next time)
   size_t frozen = 0;        // vertices frozen at an obstacle, another front or the box this time
-  size_t flips = 0, edge_removals = 0, collapses = 0, splits = 0, smoothed = 0;
+  size_t flips = 0, edge_removals = 0, multi_face_removals = 0, collapses = 0, splits = 0, smoothed = 0;
   size_t sub_iterations = 0;
 };
 
