@@ -977,7 +977,18 @@ struct ComplexOps {
           if (d2 < near2) near2 = d2, near = int32_t(w);
         }
         if (far >= 0) {
-          if (split(v, far, tet_with(c.s_star_, far)) < 0) break;
+          const int32_t start = tet_with(c.s_star_, far);
+          if (split(v, far, start) >= 0) continue;
+          // A half would fall below the quality floor: improve the edge's tets, then try once more.
+          int32_t ring[kMaxRing + 1], rt[kMaxRing];
+          const int n = edge_ring(v, far, start, ring, rt);
+          bool changed = false;
+          for (int k = 0; k < n; ++k)
+            if (!T(rt[k]).dead && has(T(rt[k]), v) && has(T(rt[k]), far) && q(T(rt[k])) < sliver) changed |= improve_tet(rt[k]);
+          if (!changed) break;
+          star(v, c.s_star_);
+          const int32_t again = tet_with(c.s_star_, far);
+          if (again < 0 || split(v, far, again) < 0) break;
           continue;
         }
         if (near >= 0 && !c.is_frozen(uint32_t(v))) {
