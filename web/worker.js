@@ -19,14 +19,14 @@ let styled = null; // the model the last styles made (current while they are sho
 let growth = null; // GrowthSession of the current model (after 'growthStart')
 let growthSurface = null; // FormwerkMesh: the last grown surface
 // Animation frames recorded while growing: {step, name, glb, vertices, triangles, magnification}.
-const animation = { every: 0, frames: [], bytes: 0, full: false };
+const animation = { every: 0, frames: [], bytes: 0, full: false, step: 0 };
 const kMaxAnimationBytes = 512 * 1024 * 1024;
 function clearGrowth() {
   growth?.delete();
   growth = null;
   growthSurface?.delete();
   growthSurface = null;
-  Object.assign(animation, { every: 0, frames: [], bytes: 0, full: false });
+  Object.assign(animation, { every: 0, frames: [], bytes: 0, full: false, step: 0 });
 }
 
 function owned(mesh) {
@@ -533,9 +533,9 @@ const ops = {
     // Step to each animation frame in turn, so that frames fall exactly every N steps.
     let stats = null, left = count;
     while (left > 0) {
-      const done = stats ? stats.step : growth.stats().step;
-      const n = animation.every ? Math.min(left, animation.every - (done % animation.every)) : left;
+      const n = animation.every ? Math.min(left, animation.every - (animation.step % animation.every)) : left;
       stats = growth.step(n);
+      animation.step = stats.step;
       left -= n;
       growthSurface?.delete();
       growthSurface = growth.surface();
