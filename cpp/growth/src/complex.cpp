@@ -176,6 +176,8 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
         throw Error("an obstacle is inside the model or encloses it; obstacles must lie outside the model");
     }
   }
+  iface_.resize(nt);
+  for (size_t t = 0; t < nt; ++t) iface_[t] = iface_bits(t);
   // Vertex flags.
   for (size_t t = 0; t < nt; ++t) {
     const Tet& T = tets_[t];
@@ -230,6 +232,15 @@ std::vector<ComplexEvent> DeformableComplex::take_events() {
   return out;
 }
 
+uint8_t DeformableComplex::iface_bits(size_t t) const {
+  const Tet& T = tets_[t];
+  if (T.dead || T.label != kWood) return 0;
+  uint8_t bits = 0;
+  for (int f = 0; f < 4; ++f)
+    if (T.n[f] >= 0 && tets_[size_t(T.n[f])].label == kAir) bits |= uint8_t(1 << f);
+  return bits;
+}
+
 void DeformableComplex::interface_geometry(InterfaceGeometry& g, bool laplacian, bool uv_jacobian) const {
   const size_t n = pos_.size();
   uv_jacobian &= !uv_.empty();
@@ -239,10 +250,12 @@ void DeformableComplex::interface_geometry(InterfaceGeometry& g, bool laplacian,
   if (uv_jacobian) g.uv_jacobian.assign(n, {0, 0, 0, 0, 0, 0});
   else g.uv_jacobian.clear();
   if (laplacian || uv_jacobian) face_weight_.assign(2 * n, 0);
-  for (const Tet& T : tets_) {
-    if (T.label != kWood || T.dead) continue;
+  for (size_t t = 0; t < tets_.size(); ++t) {
+    const uint8_t bits = iface_[t];
+    if (!bits) continue;
+    const Tet& T = tets_[t];
     for (int f = 0; f < 4; ++f) {
-      if (T.n[f] < 0 || tets_[size_t(T.n[f])].label != kAir) continue;
+      if (!(bits & (1 << f))) continue;
       const int32_t abc[3] = {T.v[kFace[f][0]], T.v[kFace[f][1]], T.v[kFace[f][2]]};
       const Vec3 &pa = pos_[size_t(abc[0])], &pb = pos_[size_t(abc[1])], &pc = pos_[size_t(abc[2])];
       const Vec3 e1 = sub(pb, pa), e2 = sub(pc, pa);
@@ -361,6 +374,10 @@ InvariantReport DeformableComplex::check() const {
     if (T.q != exact_quality(pos_[size_t(T.v[0])], pos_[size_t(T.v[1])], pos_[size_t(T.v[2])], pos_[size_t(T.v[3])])) {
       ++r.stale_qualities;
       fail("tet " + std::to_string(t) + " has a stale cached quality");
+    }
+    if (t >= iface_.size() || iface_[t] != iface_bits(t)) {
+      ++r.stale_qualities;
+      fail("tet " + std::to_string(t) + " has stale interface-face bits");
     }
     for (int f = 0; f < 4; ++f) {
       const int32_t m = T.n[f];

@@ -261,6 +261,7 @@ struct ComplexOps {
     }
     for (int i = nnew; i < nold; ++i) {
       T(old[i]).dead = 1;
+      c.iface_[size_t(old[i])] = 0;
       c.free_tets_.push_back(old[i]);
     }
     for (int i = 0; i < nnew; ++i) {
@@ -285,6 +286,12 @@ struct ComplexOps {
       }
     }
     c.tet_count_ = c.tet_count_ + size_t(nnew) - size_t(nold);
+    // Interface-face bits of the new tets and of their neighbours across the cavity's boundary (a
+    // collapse may put a tet of another label there).
+    if (c.iface_.size() < c.tets_.size()) c.iface_.resize(c.tets_.size(), 0);
+    for (int i = 0; i < nnew; ++i) c.iface_[size_t(slots_[size_t(i)])] = c.iface_bits(size_t(slots_[size_t(i)]));
+    for (const BoundaryFace& b : bfaces_)
+      if (b.outside >= 0) c.iface_[size_t(b.outside)] = c.iface_bits(size_t(b.outside));
     for (int i = 0; i < nnew; ++i) {
       touch_tet(slots_[size_t(i)]);
       for (int k = 0; k < 4; ++k) {
@@ -588,6 +595,19 @@ struct ComplexOps {
     std::vector<int32_t>& SB = c.s_star2_;
     star(a, SA);
     if (tet_with(SA, b) < 0) return false;
+    if (!move_b) {
+      // The geometry first when b stays: cheaper than the link conditions, and what most tries fail.
+      double old_min = 1, new_min = 1;
+      for (int32_t ti : SA) {
+        const Tet& t = T(ti);
+        old_min = std::min(old_min, q(t));
+        if (has(t, b)) continue;
+        const double qn = q_at(t, a, target);
+        if (qn <= 0) return false;
+        new_min = std::min(new_min, qn);
+      }
+      if (new_min < std::min(old_min, floor)) return false;
+    }
     if (ia) {
       if (!edge_is_interface(a, b, SA)) return false;  // would join two interface sheets
       // Interface link condition: a and b share exactly the two opposite vertices of their faces.
@@ -767,6 +787,23 @@ struct ComplexOps {
     const Tet t = T(ti);
     if (t.label == kObstacle) return false;
     static const int E[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+    // An air tet squashed between the front and a free vertex ahead of it (degenerate-tet collapse):
+    // the vertex goes, into the nearest vertex of the interface face, when no tet ends up below the
+    // repair threshold. The air ahead of a growing front thins out instead of being pushed along.
+    if (t.label == kAir)
+      for (int k = 0; k < 4; ++k)
+        if (is_interface_face(t, k) && !(F(t.v[k]) & (DeformableComplex::kInterfaceFlag | DeformableComplex::kHullFlag |
+                                                      DeformableComplex::kObstacleFlag | DeformableComplex::kFrozenFlag))) {
+          const int32_t x = t.v[k];
+          int32_t best = -1;
+          double bd = 1e300;
+          for (int i = 0; i < 3; ++i) {
+            const int32_t y = t.v[kFace[k][i]];
+            const double d = dist2(P(x), P(y));
+            if (d < bd) bd = d, best = y;
+          }
+          if (collapse(x, best, P(best), c.options_.sliver_quality)) return true;
+        }
     for (const auto& e : E)
       if (edge_removal(t.v[e[0]], t.v[e[1]], ti)) return true;
     for (int f = 0; f < 4; ++f)

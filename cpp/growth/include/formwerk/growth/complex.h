@@ -54,7 +54,7 @@ struct InvariantReport {
   size_t open_interface_edges = 0;        // interface edges without exactly two interface faces
   size_t non_manifold_interface_vertices = 0;  // interface vertices whose faces are not one disk
   size_t bad_vertex_links = 0;  // a vertex's incident tet does not contain it
-  size_t stale_qualities = 0;   // a tet's cached quality differs from its recomputed quality
+  size_t stale_qualities = 0;   // a tet's cached quality or interface-face bits differ from their recomputed values
 };
 
 struct ComplexStats {
@@ -169,6 +169,8 @@ class DeformableComplex {
   std::vector<float> uv_;
   std::vector<Tet> tets_;
   std::vector<int32_t> free_tets_;
+  std::vector<uint8_t> iface_;  // per tet: bit f set when it is wood and the tet across face f is air
+  uint8_t iface_bits(size_t t) const;  // recomputed from the labels
   size_t tet_count_ = 0;
   std::vector<uint32_t> interface_list_;
   std::vector<ComplexEvent> events_;
