@@ -517,6 +517,7 @@ struct ComplexOps {
     c.wmark_.push_back(0);
     c.topo_.push_back(0);
     c.checked_at_.push_back(Vec3{1e300, 1e300, 1e300});
+    c.slack_.push_back(0.f);
     c.target_.push_back(p);
     if (!c.uv_.empty()) c.uv_.insert(c.uv_.end(), {0.f, 0.f});
     return m;
@@ -788,8 +789,9 @@ struct ComplexOps {
     if (t.label == kObstacle) return false;
     static const int E[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
     // An air tet squashed between the front and a free vertex ahead of it (degenerate-tet collapse):
-    // the vertex goes, into the nearest vertex of the interface face, when no tet ends up below the
-    // repair threshold. The air ahead of a growing front thins out instead of being pushed along.
+    // the vertex goes, into the nearest vertex of the interface face, when that leaves no tet worse
+    // than the worst before (or than the repair threshold). The air ahead of a growing front
+    // thins out instead of being pushed along.
     if (t.label == kAir)
       for (int k = 0; k < 4; ++k)
         if (is_interface_face(t, k) && !(F(t.v[k]) & (DeformableComplex::kInterfaceFlag | DeformableComplex::kHullFlag |
@@ -995,24 +997,32 @@ struct ComplexOps {
     const double collapse2 = std::pow(c.options_.collapse_length * c.edge_length_, 2);
     const double sliver = c.options_.sliver_quality;
     // 1. Split long and collapse short interface edges at the touched interface vertices (one star each).
-    // A vertex whose star kept its tets and that moved less than a tenth of an edge length since its
-    // last check is skipped (its edges have not crossed a threshold by more than that).
-    const double recheck2 = std::pow(0.1 * c.edge_length_, 2);
+    // A vertex whose star kept its tets is skipped until it has moved half its slack since its last
+    // check (the slack: how far its edge lengths then were from both thresholds; its neighbours move
+    // about as far, so its edges have not crossed a threshold), or at least a twentieth of an edge.
+    const double min_recheck = 0.05 * c.edge_length_;
+    const double split_len = std::sqrt(split2), collapse_len = std::sqrt(collapse2);
     for (size_t i = 0; i < c.work_.size(); ++i) {
       const int32_t v = int32_t(c.work_[i]);
       if (!c.alive(uint32_t(v)) || !(F(v) & DeformableComplex::kInterfaceFlag)) continue;
-      if (c.topo_[size_t(v)] != c.work_stamp_ && dist2(P(v), c.checked_at_[size_t(v)]) < recheck2) continue;
+      if (c.topo_[size_t(v)] != c.work_stamp_) {
+        const double recheck = std::max(min_recheck, 0.5 * double(c.slack_[size_t(v)]));
+        if (dist2(P(v), c.checked_at_[size_t(v)]) < recheck * recheck) continue;
+      }
       c.checked_at_[size_t(v)] = P(v);
       for (int guard = 0; guard < 8; ++guard) {
         star(v, c.s_star_);
         interface_neighbours(v, c.s_star_, c.s_verts_);
         int32_t far = -1, near = -1;
-        double far2 = split2, near2 = collapse2;
+        double far2 = split2, near2 = collapse2, longest2 = 0, shortest2 = 1e300;
         for (uint32_t w : c.s_verts_) {
           const double d2 = dist2(P(v), P(int32_t(w)));
           if (d2 > far2) far2 = d2, far = int32_t(w);
           if (d2 < near2) near2 = d2, near = int32_t(w);
+          longest2 = std::max(longest2, d2);
+          shortest2 = std::min(shortest2, d2);
         }
+        c.slack_[size_t(v)] = float(std::max(0.0, std::min(split_len - std::sqrt(longest2), std::sqrt(shortest2) - collapse_len)));
         if (far >= 0) {
           const int32_t start = tet_with(c.s_star_, far);
           if (split(v, far, start) >= 0) continue;
