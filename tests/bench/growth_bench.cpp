@@ -1,8 +1,8 @@
 // Growth benchmark (issue: cambial growth on a deformable simplicial complex): for a 4k-vertex and a
 // 10k-vertex closed input, 200 steps of uniform growth at the default options (Table 6.1's SG and SL);
-// the 4k case continues to 1000 steps for the quality floors. Prints JSON: ms per step (median, max),
-// vertex and tet counts, and the invariants checked after every step (inverted tets, closed manifold
-// interface, non-decreasing volume).
+// the 4k case continues to 1000 steps for the quality floors. Prints JSON: ms per step (median, max;
+// from a run without checks, and with the checker after every step), vertex and tet counts, and the
+// invariants checked after every step (inverted tets, closed manifold interface, non-decreasing volume).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -17,19 +17,35 @@ using namespace formwerk;
 using namespace formwerk::growth;
 
 namespace {
+// The median, max and mean of a list of step times.
+nlohmann::ordered_json timing(std::vector<double> ms) {
+  std::sort(ms.begin(), ms.end());
+  double sum = 0;
+  for (double x : ms) sum += x;
+  nlohmann::ordered_json j;
+  j["ms_per_step_median"] = ms[ms.size() / 2];
+  j["ms_per_step_max"] = ms.back();
+  j["ms_per_step_mean"] = sum / double(ms.size());
+  return j;
+}
+
+// Two runs of the same (deterministic) simulation: the first checks everything after every step (the
+// invariant checker, inverted tets, volume, quality floors), the second only times the steps as the
+// app runs them (the checker's sweeps over all tets would otherwise evict the step's data from the
+// caches and be counted against it). Both must end with the same mesh.
 nlohmann::ordered_json run_case(const std::string& name, const Mesh& model, int steps, int timed_steps) {
   const auto t0 = std::chrono::steady_clock::now();
   GrowthSimulator sim(model, {}, {});
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const ComplexStats start = sim.complex().stats();
-  std::vector<double> ms;
+  std::vector<double> ms_checked;
   size_t inverted = 0, invariant_failures = 0, volume_decreases = 0;
   double min_q = 1, min_angle = 180, volume = start.wood_volume;
   std::string first_failure;
   nlohmann::ordered_json at200;
   for (int k = 1; k <= steps; ++k) {
     const StepStats st = sim.step(true);
-    if (k <= timed_steps) ms.push_back(st.ms);
+    if (k <= timed_steps) ms_checked.push_back(st.ms);
     inverted += st.inverted_tets;
     min_q = std::min(min_q, st.min_tet_quality);
     min_angle = std::min(min_angle, st.min_interface_angle_deg);
@@ -41,16 +57,7 @@ nlohmann::ordered_json run_case(const std::string& name, const Mesh& model, int 
       if (first_failure.empty()) first_failure = "step " + std::to_string(k) + ": " + rep.message;
     }
     if (k == timed_steps) {
-      std::vector<double> sorted = ms;
-      std::sort(sorted.begin(), sorted.end());
       at200["steps"] = k;
-      at200["ms_per_step_median"] = sorted[sorted.size() / 2];
-      at200["ms_per_step_max"] = sorted.back();
-      at200["ms_per_step_mean"] = [&] {
-        double s = 0;
-        for (double x : sorted) s += x;
-        return s / double(sorted.size());
-      }();
       at200["interface_vertices"] = st.interface_vertices;
       at200["tets"] = st.tets;
       at200["min_tet_quality_so_far"] = min_q;
@@ -58,6 +65,16 @@ nlohmann::ordered_json run_case(const std::string& name, const Mesh& model, int 
     }
     if (k % 50 == 0) std::fprintf(stderr, "%s: step %d, %.1f ms\n", name.c_str(), k, st.ms);
   }
+  // The timed run.
+  GrowthSimulator timed(model, {}, {});
+  std::vector<double> ms;
+  for (int k = 1; k <= timed_steps; ++k) ms.push_back(timed.step(false).ms);
+  const nlohmann::ordered_json t = timing(ms), tc = timing(ms_checked);
+  for (const auto& [key, value] : t.items()) at200[key] = value;
+  at200["ms_per_step_median_with_checks"] = tc["ms_per_step_median"];
+  at200["ms_per_step_max_with_checks"] = tc["ms_per_step_max"];
+  const ComplexStats ts = timed.complex().stats();
+  at200["deterministic"] = ts.interface_vertices == at200["interface_vertices"].get<size_t>() && ts.tets == at200["tets"].get<size_t>();
   const ComplexStats end = sim.complex().stats();
   nlohmann::ordered_json j;
   j["name"] = name;

@@ -69,6 +69,7 @@ struct ComplexOps {
     out.clear();
     const uint32_t s = ++c.stamp_;
     const int32_t t0 = c.vtet_[size_t(v)];
+    if (t0 < 0) return;  // a removed vertex has no star
     T(t0).mark = s;
     out.push_back(t0);
     for (size_t i = 0; i < out.size(); ++i) {
@@ -1032,7 +1033,7 @@ struct ComplexOps {
           bool changed = false;
           for (int k = 0; k < n; ++k)
             if (!T(rt[k]).dead && has(T(rt[k]), v) && has(T(rt[k]), far) && q(T(rt[k])) < sliver) changed |= improve_tet(rt[k]);
-          if (!changed) break;
+          if (!changed || !c.alive(uint32_t(v))) break;  // an improvement may have collapsed v away
           star(v, c.s_star_);
           const int32_t again = tet_with(c.s_star_, far);
           if (again < 0 || split(v, far, again) < 0) break;
