@@ -28,7 +28,7 @@ struct ComplexOptions {
   double edge_length = 0;      // target interface edge length, mesh units; 0 = mean input edge length
   double min_quality = 0.02;   // moves and collapses never make a tet worse than this, unless it already
                                // was (quality 6 sqrt(2) V / l_rms^3; flips only improve)
-  double sliver_quality = 0.15;  // tets below this are improved by flips, smoothing and collapses
+  double sliver_quality = 0.12;  // tets below this are improved by flips, smoothing and collapses
   double contact_gap = 0.15;   // fronts stop this far (fraction of the edge length) from an obstacle or
                                // another part of the front, and are frozen there (precise contact)
   double split_length = 1.8;   // interface edges longer than this many edge lengths are split
