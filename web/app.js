@@ -1866,20 +1866,45 @@ $('growth-brush-clear').addEventListener('click', async () => {
     if (!e.cancelled) showError(e.message);
   }
 });
-renderer.domElement.addEventListener('pointerup', async (e) => {
-  if (!growthView.brush || !growthView.surface || !downAt || Math.hypot(e.clientX - downAt[0], e.clientY - downAt[1]) > 4) return;
+// The brush (Sec. 6.4.4): a click on the surface paints the magnitude there; a drag along the surface
+// also paints the drag's direction (the growth turns that way). Capture phase: the view stays still.
+function growthSurfaceHit(e) {
   const rect = renderer.domElement.getBoundingClientRect();
-  const ndc = new THREE.Vector2(((e.clientX - rect.left) / rect.width) * 2 - 1, -((e.clientY - rect.top) / rect.height) * 2 + 1);
-  raycaster.setFromCamera(ndc, camera);
-  const hit = raycaster.intersectObject(growthView.surface, false)[0];
+  raycaster.setFromCamera(new THREE.Vector2(((e.clientX - rect.left) / rect.width) * 2 - 1, -((e.clientY - rect.top) / rect.height) * 2 + 1), camera);
+  return raycaster.intersectObject(growthView.surface, false)[0] || null;
+}
+$('viewport').addEventListener('pointerdown', (e) => {
+  if (!growthView.brush || !growthView.surface || e.button !== 0) return;
+  const hit = growthSurfaceHit(e);
   if (!hit) return;
-  const brush = { center: hit.point.toArray(), radius: Number($('growth-brush-radius').value) * growthView.diag,
-    magnitude: Number($('growth-brush-magnitude').value) };
+  controls.enabled = false;
+  growthView.stroke = { start: hit.point.clone(), x: e.clientX, y: e.clientY };
+  e.stopPropagation();
+}, true);
+window.addEventListener('pointerup', async (e) => {
+  const stroke = growthView.stroke;
+  if (!stroke) return;
+  growthView.stroke = null;
+  controls.enabled = true;
+  if (!growthView.surface) return;
+  let direction;
+  if (Math.hypot(e.clientX - stroke.x, e.clientY - stroke.y) > 4) {
+    // Where the drag ended: on the surface, or on the plane through the start facing the camera.
+    let end = growthSurfaceHit(e)?.point;
+    if (!end) {
+      const normal = camera.getWorldDirection(new THREE.Vector3());
+      end = raycaster.ray.intersectPlane(new THREE.Plane().setFromNormalAndCoplanarPoint(normal, stroke.start), new THREE.Vector3());
+    }
+    if (end && end.distanceTo(stroke.start) > 1e-6 * growthView.diag) direction = end.clone().sub(stroke.start).normalize().toArray();
+  }
+  const brush = { center: stroke.start.toArray(), radius: Number($('growth-brush-radius').value) * growthView.diag,
+    magnitude: Number($('growth-brush-magnitude').value), ...(direction ? { direction } : {}) };
   try {
     const r = await client.call('growthPaint', { brush });
     if (!$('growth-vectors').checked) $('growth-vectors').checked = true;
     showGrowthVectors(r.vectors);
     document.body.dataset.growthPainted = String(Number(document.body.dataset.growthPainted || 0) + 1);
+    document.body.dataset.growthBrushDirection = direction ? direction.map((x) => x.toFixed(3)).join(',') : '';
   } catch (err) {
     if (!err.cancelled) showError(err.message);
   }

@@ -696,6 +696,19 @@ test('the Growth tab grows the trunk around a sign, paints growth, shows UVs and
   const at = await page.evaluate(() => window.formwerkView.project(0, 0.8, 0.35));
   await page.mouse.click(at.x, at.y);
   await page.waitForFunction(() => document.body.dataset.growthPainted === '1', null, { timeout: 30000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.growthBrushDirection), '', 'a click paints no direction');
+  // A drag up the trunk's front paints an upward growth direction (the view does not turn).
+  const cameraBefore = await page.evaluate(() => window.formwerkView.project(0, 0, 0));
+  const from = await page.evaluate(() => window.formwerkView.project(0, 1.0, 0.36));
+  const to = await page.evaluate(() => window.formwerkView.project(0, 1.6, 0.36));
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  for (let k = 1; k <= 6; ++k) await page.mouse.move(from.x + (to.x - from.x) * k / 6, from.y + (to.y - from.y) * k / 6);
+  await page.mouse.up();
+  await page.waitForFunction(() => document.body.dataset.growthPainted === '2', null, { timeout: 30000 });
+  const dir = (await page.evaluate(() => document.body.dataset.growthBrushDirection)).split(',').map(Number);
+  assert.ok(dir[1] > 0.7, `the painted direction points up (${dir})`);
+  assert.deepEqual(await page.evaluate(() => window.formwerkView.project(0, 0, 0)), cameraBefore, 'the view stayed still');
   await page.click('#growth-brush');
   await page.waitForTimeout(300);
   await page.screenshot({ path: join(shots, 'growth-painted.png') });

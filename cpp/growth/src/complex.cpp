@@ -498,7 +498,7 @@ ComplexStats DeformableComplex::stats() const {
   for (const Tet& T : tets_) {
     if (T.dead) continue;
     const Vec3 &a = pos_[size_t(T.v[0])], &b = pos_[size_t(T.v[1])], &c = pos_[size_t(T.v[2])], &d = pos_[size_t(T.v[3])];
-    s.min_tet_quality = std::min(s.min_tet_quality, quality(a, b, c, d));
+    if (T.label != kObstacle) s.min_tet_quality = std::min(s.min_tet_quality, quality(a, b, c, d));
     if (orient(a, b, c, d) <= 0) ++s.inverted_tets;
     if (T.label != kWood) continue;
     v6 += det6(a, b, c, d);

@@ -63,7 +63,8 @@ struct ComplexStats {
   size_t interface_vertices = 0;
   size_t interface_triangles = 0;
   size_t frozen_vertices = 0;
-  double min_tet_quality = 0;      // over all tets
+  double min_tet_quality = 0;      // over the wood and air tets (obstacle tets never change: a thin
+                                   // plate's are as flat as the plate)
   double min_interface_angle_deg = 0;  // smallest angle of an interface triangle
   double wood_volume = 0;
   size_t components = 0;
