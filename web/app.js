@@ -1910,22 +1910,15 @@ window.addEventListener('pointerup', async (e) => {
   }
 });
 
-$('growth-export-anim').addEventListener('click', async () => {
+// Downloads what the worker's `op` makes (the grown surface, the animation zip) as model-name + suffix.
+async function downloadGrowth(op, suffix) {
   try {
-    const fileName = `${(model?.name || 'model').replace(/\.[^.]+$/, '')}-growth.zip`;
-    const r = await client.call('growthExportAnimation', { fileName });
+    const fileName = `${(model?.name || 'model').replace(/\.[^.]+$/, '')}${suffix}`;
+    const r = await client.call(op, { fileName });
     downloadBytes(r.bytes, r.fileName);
   } catch (e) {
     if (!e.cancelled) showError(e.message);
   }
-});
-
-$('growth-export').addEventListener('click', async () => {
-  try {
-    const fileName = `${(model?.name || 'model').replace(/\.[^.]+$/, '')}-grown.glb`;
-    const r = await client.call('growthExport', { fileName });
-    downloadBytes(r.bytes, r.fileName);
-  } catch (e) {
-    if (!e.cancelled) showError(e.message);
-  }
-});
+}
+$('growth-export-anim').addEventListener('click', () => downloadGrowth('growthExportAnimation', '-growth.zip'));
+$('growth-export').addEventListener('click', () => downloadGrowth('growthExport', '-grown.glb'));
