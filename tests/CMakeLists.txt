@@ -14,7 +14,7 @@ add_executable(stylize_tests stylize/analysis_test.cpp stylize/patterns_test.cpp
   stylize/repetition_test.cpp)
 target_include_directories(stylize_tests PRIVATE .)
 target_link_libraries(stylize_tests PRIVATE stylize formwerk_warnings GTest::gtest GTest::gtest_main)
-add_executable(growth_tests growth/growth_test.cpp)
+add_executable(growth_tests growth/growth_test.cpp growth/cracks_test.cpp)
 target_include_directories(growth_tests PRIVATE .)
 target_link_libraries(growth_tests PRIVATE growth formwerk_warnings GTest::gtest GTest::gtest_main)
 

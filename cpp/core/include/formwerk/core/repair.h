@@ -46,6 +46,10 @@ struct RepairReport {
 
 RepairReport repair(Mesh& mesh, const RepairOptions& options = {});
 
+// Whether two triangles that share no vertex intersect, or two that share some touch elsewhere (CGAL's
+// does_self_intersect). Degenerate triangles count as self-intersections.
+bool self_intersects(const Mesh& mesh);
+
 // Gives every connected component (triangles sharing a welded vertex) its own element id, named
 // "<prefix><index>", ordered by the first triangle of each component.
 // Returns the number of components.

@@ -1,0 +1,1054 @@
+// Bark cracking (thesis Sec. 6.5): stress, relaxation, separation tensor, crack insertion and the
+// transfer of stress and cracks through the growth complex's remeshing. See cracks.h.
+#include "formwerk/growth/cracks.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <queue>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "formwerk/core/error.h"
+#include "formwerk/core/random.h"
+#include "formwerk/core/union_find.h"
+#include "geometry.h"
+#include "stress.h"
+
+namespace formwerk::growth {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+uint64_t pair_key(uint32_t a, uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (uint64_t(a) << 32) | b;
+}
+
+struct FaceKey {
+  uint32_t v[3];
+  bool operator==(const FaceKey& o) const { return v[0] == o.v[0] && v[1] == o.v[1] && v[2] == o.v[2]; }
+};
+struct FaceKeyHash {
+  size_t operator()(const FaceKey& k) const {
+    uint64_t h = k.v[0] * 0x9E3779B97F4A7C15ull;
+    h ^= (k.v[1] + 0x632BE59BD9B4E019ull + (h << 6) + (h >> 2));
+    h ^= (k.v[2] * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2));
+    return size_t(h);
+  }
+};
+FaceKey face_key(uint32_t a, uint32_t b, uint32_t c) {
+  FaceKey k{{a, b, c}};
+  std::sort(k.v, k.v + 3);
+  return k;
+}
+
+void check_options(const CrackOptions& o) {
+  if (!(o.threshold > 0) || !std::isfinite(o.threshold)) throw Error("cracks: the threshold must be a positive number");
+  if (o.cracks_per_iteration < 1 || o.cracks_per_iteration > 100000) throw Error("cracks: cracks per iteration (CPI) must be in [1, 100000]");
+  if (o.relaxation_steps < 0 || o.relaxation_steps > 100) throw Error("cracks: relaxation steps per iteration (RPI) must be in [0, 100]");
+  if (!(o.tip_stress >= 0 && o.tip_stress <= 1)) throw Error("cracks: the tip stress (alpha) must be in [0, 1]");
+  if (!(o.snap_angle >= 0 && o.snap_angle <= kPi + 1e-12)) throw Error("cracks: the snap angle (ESA) must be in [0, pi] radians");
+  if (!(o.relaxation_rate > 0 && o.relaxation_rate <= 1)) throw Error("cracks: the relaxation rate must be in (0, 1]");
+}
+
+double length(const Vec3& a) { return norm(a); }
+Vec3 normalized(const Vec3& a) {
+  const double l = norm(a);
+  return l > 0 ? scale(a, 1 / l) : Vec3{0, 0, 0};
+}
+
+}  // namespace
+
+// ---- Construction ---------------------------------------------------------------------------------
+
+CrackSimulator::CrackSimulator(const Mesh& surface, const CrackOptions& options, std::vector<uint32_t> vertex_ids)
+    : options_(options) {
+  check_options(options);
+  check_consistent(surface);
+  const size_t n = surface.vertex_count();
+  if (surface.triangle_count() == 0) throw Error("cracks: the surface has no triangles");
+  if (!vertex_ids.empty() && vertex_ids.size() != n) throw Error("cracks: one vertex id per vertex is needed");
+  pos_.resize(n);
+  for (size_t i = 0; i < n; ++i) pos_[i] = {surface.positions[3 * i], surface.positions[3 * i + 1], surface.positions[3 * i + 2]};
+  if (vertex_ids.empty()) {
+    vertex_ids.resize(n);
+    std::iota(vertex_ids.begin(), vertex_ids.end(), 0u);
+  }
+  ids_ = std::move(vertex_ids);
+  for (uint32_t id : ids_) next_id_ = std::max(next_id_, id + 1);
+  faces_.resize(surface.triangle_count());
+  for (size_t f = 0; f < faces_.size(); ++f)
+    for (int k = 0; k < 3; ++k) faces_[f][size_t(k)] = surface.triangles[3 * f + size_t(k)];
+  stress_.assign(faces_.size(), Sym3{0, 0, 0, 0, 0, 0});
+  crack_.assign(faces_.size(), 0);
+  build_adjacency();
+  const Bounds b = bounds(surface);
+  unit_ = std::max(1e-12, b.diagonal() / 10);
+  double sum = 0;
+  size_t cnt = 0;
+  for (const auto& f : faces_)
+    for (int k = 0; k < 3; ++k) sum += length(sub(pos_[f[size_t(k)]], pos_[f[size_t((k + 1) % 3)]])), ++cnt;
+  mean_edge_ = cnt ? std::max(1e-12, sum / double(cnt)) : 1;
+}
+
+void CrackSimulator::set_options(const CrackOptions& options) {
+  check_options(options);
+  options_ = options;
+}
+
+void CrackSimulator::build_adjacency() {
+  adj_.assign(faces_.size(), {-1, -1, -1});
+  vface_.assign(pos_.size(), -1);
+  inert_.assign(pos_.size(), 0);
+  std::unordered_map<uint64_t, uint32_t> half;  // directed edge (a, b) -> face * 3 + k
+  half.reserve(faces_.size() * 3);
+  for (uint32_t f = 0; f < faces_.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = faces_[f][size_t(k)], b = faces_[f][size_t((k + 1) % 3)];
+      if (a == b) throw Error("cracks: the surface has a degenerate triangle");
+      if (!half.emplace((uint64_t(a) << 32) | b, f * 3 + uint32_t(k)).second)
+        throw Error("cracks: the surface is not manifold or not consistently oriented (an edge is used twice in one direction)");
+      vface_[a] = int32_t(f);
+    }
+  for (uint32_t f = 0; f < faces_.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = faces_[f][size_t(k)], b = faces_[f][size_t((k + 1) % 3)];
+      auto it = half.find((uint64_t(b) << 32) | a);
+      if (it != half.end()) adj_[f][size_t(k)] = int32_t(it->second / 3);
+    }
+  // Every vertex must have one fan (a manifold vertex).
+  std::vector<Corner> fanv;
+  std::vector<uint32_t> count(pos_.size(), 0);
+  for (const auto& f : faces_)
+    for (uint32_t v : f) ++count[v];
+  for (uint32_t v = 0; v < pos_.size(); ++v) {
+    if (vface_[v] < 0) continue;
+    bool closed = false;
+    fan(v, fanv, closed);
+    if (fanv.size() != count[v]) throw Error("cracks: the surface has a non-manifold vertex (several fans of triangles meet there)");
+  }
+}
+
+Vec3 CrackSimulator::face_normal(uint32_t f, double* area) const {
+  const Vec3& a = pos_[faces_[f][0]];
+  const Vec3 n = cross(sub(pos_[faces_[f][1]], a), sub(pos_[faces_[f][2]], a));
+  const double l = norm(n);
+  if (area) *area = 0.5 * l;
+  return l > 0 ? scale(n, 1 / l) : Vec3{0, 0, 0};
+}
+
+void CrackSimulator::project(uint32_t f) {
+  const Vec3 n = face_normal(f, nullptr);
+  stress_[f] = project_sym(stress_[f], n);
+}
+
+int CrackSimulator::edge_index(uint32_t f, uint32_t a, uint32_t b) const {
+  for (int k = 0; k < 3; ++k) {
+    const uint32_t x = faces_[f][size_t(k)], y = faces_[f][size_t((k + 1) % 3)];
+    if ((x == a && y == b) || (x == b && y == a)) return k;
+  }
+  return -1;
+}
+
+void CrackSimulator::set_crack(uint32_t f, int e) {
+  crack_[f] |= uint8_t(1u << e);
+  const int32_t g = adj_[f][size_t(e)];
+  if (g >= 0) {
+    const int j = edge_index(uint32_t(g), faces_[f][size_t(e)], faces_[f][size_t((e + 1) % 3)]);
+    if (j >= 0) crack_[size_t(g)] |= uint8_t(1u << j);
+  }
+}
+
+// The faces around v in order (each step crosses the edge from v to the corner's next vertex), as one
+// list: for an open fan it starts at a boundary.
+void CrackSimulator::fan(uint32_t v, std::vector<Corner>& out, bool& closed) const {
+  out.clear();
+  closed = false;
+  const int32_t f0 = vface_[v];
+  if (f0 < 0) return;
+  auto corner_of = [&](uint32_t f) {
+    for (int k = 0; k < 3; ++k)
+      if (faces_[f][size_t(k)] == v) return k;
+    return -1;
+  };
+  // Walk backwards first (across the edge into v) to find the start of an open fan.
+  uint32_t start = uint32_t(f0);
+  for (size_t guard = 0; guard < faces_.size(); ++guard) {
+    const int c = corner_of(start);
+    const int32_t g = adj_[start][size_t((c + 2) % 3)];
+    if (g < 0) break;
+    if (uint32_t(g) == uint32_t(f0)) {
+      closed = true;
+      break;
+    }
+    start = uint32_t(g);
+  }
+  if (closed) start = uint32_t(f0);
+  uint32_t f = start;
+  for (size_t guard = 0; guard <= faces_.size(); ++guard) {
+    const int c = corner_of(f);
+    out.push_back({f, uint8_t(c)});
+    const int32_t g = adj_[f][size_t(c)];
+    if (g < 0 || uint32_t(g) == start) break;
+    f = uint32_t(g);
+  }
+}
+
+void CrackSimulator::sectors(uint32_t v, std::vector<std::vector<Corner>>& out) const {
+  out.clear();
+  std::vector<Corner> fv;
+  bool closed = false;
+  fan(v, fv, closed);
+  if (fv.empty()) return;
+  // cut[i]: the edge from corner i to corner i + 1 (corner i's outgoing edge) is a crack edge.
+  const size_t n = fv.size();
+  size_t first = 0;
+  if (closed) {
+    // Start after a crack edge (if any), so no sector wraps around.
+    for (size_t i = 0; i < n; ++i)
+      if (is_crack(fv[i].face, fv[i].corner)) {
+        first = (i + 1) % n;
+        break;
+      }
+  }
+  out.emplace_back();
+  for (size_t s = 0; s < n; ++s) {
+    const Corner& c = fv[(first + s) % n];
+    out.back().push_back(c);
+    if (s + 1 < n && is_crack(c.face, c.corner)) out.emplace_back();
+  }
+}
+
+// Separation stress of one node (the sector's fan) and the crack opening direction (unit).
+double CrackSimulator::separation(const std::vector<Corner>& sector, Vec3* opening) const {
+  const uint32_t vertex = sector.empty() ? 0 : faces_[sector[0].face][sector[0].corner];
+  Vec3 Fp{0, 0, 0}, Fm{0, 0, 0};
+  Sym3 sum{0, 0, 0, 0, 0, 0};
+  double link = 0;
+  for (const Corner& c : sector) {
+    const auto& fv = faces_[c.face];
+    const Vec3& p = pos_[fv[c.corner]];
+    const Vec3& x1 = pos_[fv[(c.corner + 1) % 3]];
+    const Vec3& x2 = pos_[fv[(c.corner + 2) % 3]];
+    const Vec3 e = sub(x2, x1);
+    link += norm(e);
+    Vec3 nn = cross(sub(x1, p), sub(x2, p));
+    const double l = norm(nn);
+    if (!(l > 0)) continue;
+    nn = scale(nn, 1 / l);
+    // f_i = -A sigma grad(phi_i), grad(phi_i) = n x e / (2A): f_i = -sigma (n x e) / 2.
+    const Vec3 g = scale(cross(nn, e), 0.5);
+    Sym3 plus, minus;
+    split_tensile(stress_[c.face], nn, plus, minus);
+    const Vec3 fp = scale(mul(plus, g), -1), fm = scale(mul(minus, g), -1);
+    add_to(Fp, fp);
+    add_to(Fm, fm);
+    add_m(sum, fp, 1);
+    add_m(sum, fm, -1);
+  }
+  add_m(sum, Fp, -1);
+  add_m(sum, Fm, 1);
+  if (!(link > 0)) return 0;
+  // Stress added at a crack tip (in stress units; the tensor is 2 x the separation tensor here).
+  auto tip = tips_.find(ids_[vertex]);
+  if (tip != tips_.end())
+    for (int k = 0; k < 6; ++k) sum[size_t(k)] += 2 * link / (2 * kPi) * tip->second[size_t(k)];
+  Eigen::Matrix3d M;
+  M << sum[0], sum[3], sum[4], sum[3], sum[1], sum[5], sum[4], sum[5], sum[2];
+  M *= 0.5;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(M);
+  const double lambda = es.eigenvalues()(2);
+  if (opening) {
+    const Eigen::Vector3d e = es.eigenvectors().col(2);
+    *opening = {e(0), e(1), e(2)};
+  }
+  return 2 * kPi * lambda / link;
+}
+
+double CrackSimulator::best_separation(uint32_t v, std::vector<Corner>* sector, Vec3* opening) const {
+  std::vector<std::vector<Corner>> secs;
+  sectors(v, secs);
+  double best = -1e300;
+  for (auto& s : secs) {
+    Vec3 o;
+    const double val = separation(s, &o);
+    if (val > best) {
+      best = val;
+      if (sector) *sector = s;
+      if (opening) *opening = o;
+    }
+  }
+  return secs.empty() ? 0 : best;
+}
+
+std::vector<double> CrackSimulator::separation_stress() const {
+  std::vector<double> out(pos_.size(), 0);
+  for (uint32_t v = 0; v < pos_.size(); ++v)
+    if (vface_[v] >= 0) out[v] = std::max(0.0, best_separation(v, nullptr, nullptr));
+  return out;
+}
+
+// ---- Initial stress -------------------------------------------------------------------------------
+
+void CrackSimulator::set_face_stress(size_t face, const Sym3& s) {
+  if (face >= faces_.size()) throw Error("cracks: face index out of range");
+  for (double x : s)
+    if (!std::isfinite(x)) throw Error("cracks: a stress value is not finite");
+  stress_[face] = s;
+  project(uint32_t(face));
+}
+
+void CrackSimulator::apply_pattern(const StressPatternOptions& p) {
+  if (p.pattern == StressPattern::kNone) return;
+  const double mag = p.stress > 0 ? p.stress : 1.5 * options_.threshold;
+  if (!std::isfinite(mag) || mag > 1e6) throw Error("cracks: the pattern stress must be a finite number");
+  if (!(p.noise >= 0 && p.noise <= 1)) throw Error("cracks: the pattern noise must be in [0, 1]");
+  const Vec3 up = normalized(p.up);
+  if (norm(up) == 0) throw Error("cracks: the pattern's up vector must not be zero");
+  Random rng(p.seed);
+  for (uint32_t f = 0; f < faces_.size(); ++f) {
+    const Vec3 n = face_normal(f, nullptr);
+    const double jitter = 1 + p.noise * (2 * rng.uniform() - 1);
+    Vec3 around = cross(up, n);  // horizontal tangent
+    Vec3 along = sub(up, scale(n, dot(up, n)));  // vertical tangent
+    const double la = norm(around), lv = norm(along);
+    Sym3 s{0, 0, 0, 0, 0, 0};
+    // Near the poles (normal along up) the directions are undefined: use a seeded tangent.
+    if (la < 0.2 || lv < 0.2) {
+      const Vec3 r = normalized(cross(n, Vec3{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5}));
+      add_outer(s, r, mag * jitter);
+    } else {
+      around = scale(around, 1 / la);
+      along = scale(along, 1 / lv);
+      if (p.pattern == StressPattern::kVertical || p.pattern == StressPattern::kMixed) add_outer(s, around, mag * jitter);
+      if (p.pattern == StressPattern::kHorizontal) add_outer(s, along, mag * jitter);
+      if (p.pattern == StressPattern::kMixed) add_outer(s, along, 0.6 * mag * (1 + p.noise * (2 * rng.uniform() - 1)));
+    }
+    for (int k = 0; k < 6; ++k) stress_[f][size_t(k)] += s[size_t(k)];
+    project(f);
+  }
+}
+
+void CrackSimulator::apply_strokes(const std::vector<StressStroke>& strokes) {
+  for (const StressStroke& st : strokes) {
+    if (st.points.size() < 2) throw Error("cracks: a stress stroke needs at least two points");
+    for (const Vec3& p : st.points)
+      for (double x : p)
+        if (!std::isfinite(x)) throw Error("cracks: a stroke point is not finite");
+    if (!(st.radius >= 0) || !std::isfinite(st.radius)) throw Error("cracks: a stroke radius must be >= 0");
+    if (!(st.stress >= 0) || !std::isfinite(st.stress)) throw Error("cracks: a stroke's stress must be >= 0");
+    const double r = st.radius > 0 ? st.radius : 2 * mean_edge_;
+    const double mag = st.stress > 0 ? st.stress : 2 * options_.threshold;
+    for (uint32_t f = 0; f < faces_.size(); ++f) {
+      const Vec3 c = scale(add(add(pos_[faces_[f][0]], pos_[faces_[f][1]]), pos_[faces_[f][2]]), 1.0 / 3);
+      double best = 1e300;
+      Vec3 dir{0, 0, 0};
+      for (size_t i = 0; i + 1 < st.points.size(); ++i) {
+        const Vec3 ab = sub(st.points[i + 1], st.points[i]);
+        const double l2 = dot(ab, ab);
+        if (!(l2 > 0)) continue;
+        const double t = std::clamp(dot(sub(c, st.points[i]), ab) / l2, 0.0, 1.0);
+        const double d = norm(sub(c, add(st.points[i], scale(ab, t))));
+        if (d < best) best = d, dir = ab;
+      }
+      if (best > r) continue;
+      const Vec3 n = face_normal(f, nullptr);
+      const Vec3 across = normalized(cross(n, dir));  // in-plane, orthogonal to the stroke
+      if (norm(across) == 0) continue;
+      Sym3 s{0, 0, 0, 0, 0, 0};
+      add_outer(s, across, mag);
+      stress_[f] = s;
+    }
+  }
+}
+
+void CrackSimulator::add_curvature_stress(double weight) {
+  if (!(weight >= 0) || !std::isfinite(weight)) throw Error("cracks: the curvature weight must be >= 0");
+  if (weight == 0) return;
+  // Cohen-Steiner and Morvan per vertex over its one-ring: sum over the edges at v of beta |e| / 2 e e^T
+  // over the vertex's barycentric area; a face takes the mean of its three vertices' tensors.
+  std::vector<Sym3> T(pos_.size(), Sym3{0, 0, 0, 0, 0, 0});
+  std::vector<double> area(pos_.size(), 0);
+  for (uint32_t f = 0; f < faces_.size(); ++f) {
+    double a = 0;
+    const Vec3 nf = face_normal(f, &a);
+    for (int k = 0; k < 3; ++k) area[faces_[f][size_t(k)]] += a / 3;
+    for (int k = 0; k < 3; ++k) {
+      const int32_t g = adj_[f][size_t(k)];
+      if (g < 0 || uint32_t(g) < f) continue;  // each interior edge once
+      const uint32_t va = faces_[f][size_t(k)], vb = faces_[f][size_t((k + 1) % 3)];
+      const Vec3 ng = face_normal(uint32_t(g), nullptr);
+      uint32_t opp = 0;
+      for (uint32_t w : faces_[size_t(g)])
+        if (w != va && w != vb) opp = w;
+      const double c = std::clamp(dot(nf, ng), -1.0, 1.0);
+      const double beta = std::acos(c) * (dot(nf, sub(pos_[opp], pos_[va])) <= 0 ? 1 : -1);
+      const Vec3 e = sub(pos_[vb], pos_[va]);
+      const double le = norm(e);
+      if (!(le > 0)) continue;
+      const Vec3 u = scale(e, 1 / le);
+      // |e intersected with the ring of va| = |e| / 2, likewise for vb.
+      add_outer(T[va], u, 0.5 * beta * le);
+      add_outer(T[vb], u, 0.5 * beta * le);
+    }
+  }
+  for (uint32_t f = 0; f < faces_.size(); ++f) {
+    Sym3 t{0, 0, 0, 0, 0, 0};
+    for (uint32_t v : faces_[f])
+      if (area[v] > 0)
+        for (int k = 0; k < 6; ++k) t[size_t(k)] += T[v][size_t(k)] / (3 * area[v]);
+    const Vec3 n = face_normal(f, nullptr);
+    const Sym3 k = curvature_from_csm(t, n);  // principal curvatures (absolute) along their own directions
+    for (int i = 0; i < 6; ++i) stress_[f][size_t(i)] += weight * unit_ * k[size_t(i)];
+    project(f);
+  }
+}
+
+// ---- Relaxation -----------------------------------------------------------------------------------
+
+void CrackSimulator::relax(int steps) {
+  if (steps <= 0) return;
+  const size_t nc = faces_.size() * 3;
+  UnionFind uf(nc);
+  for (uint32_t f = 0; f < faces_.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int32_t g = adj_[f][size_t(k)];
+      if (g < 0 || uint32_t(g) < f || is_crack(f, k)) continue;
+      const uint32_t a = faces_[f][size_t(k)], b = faces_[f][size_t((k + 1) % 3)];
+      int ja = -1, jb = -1;
+      for (int j = 0; j < 3; ++j) {
+        if (faces_[size_t(g)][size_t(j)] == a) ja = j;
+        if (faces_[size_t(g)][size_t(j)] == b) jb = j;
+      }
+      uf.unite(f * 3 + uint32_t(k), uint32_t(g) * 3 + uint32_t(ja));
+      uf.unite(f * 3 + uint32_t((k + 1) % 3), uint32_t(g) * 3 + uint32_t(jb));
+    }
+  std::vector<uint32_t> node(nc);
+  std::vector<uint32_t> root_id(nc, UINT32_MAX);
+  uint32_t nodes = 0;
+  for (uint32_t i = 0; i < nc; ++i) {
+    const uint32_t r = uf.find(i);
+    if (root_id[r] == UINT32_MAX) root_id[r] = nodes++;
+    node[i] = root_id[r];
+  }
+  // Per face: unit normal, area and the gradients of the hat functions.
+  struct FaceGeo {
+    Vec3 n;
+    double area;
+    Vec3 g[3];
+  };
+  std::vector<FaceGeo> geo(faces_.size());
+  for (uint32_t f = 0; f < faces_.size(); ++f) {
+    FaceGeo& fg = geo[f];
+    fg.n = face_normal(f, &fg.area);
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 e = sub(pos_[faces_[f][size_t((i + 2) % 3)]], pos_[faces_[f][size_t((i + 1) % 3)]]);
+      fg.g[i] = fg.area > 0 ? scale(cross(fg.n, e), 0.5 / fg.area) : Vec3{0, 0, 0};
+    }
+  }
+  std::vector<Vec3> force(nodes), normal(nodes), u(nodes);
+  std::vector<double> stiff(nodes);
+  for (int s = 0; s < steps; ++s) {
+    std::fill(force.begin(), force.end(), Vec3{0, 0, 0});
+    std::fill(normal.begin(), normal.end(), Vec3{0, 0, 0});
+    std::fill(stiff.begin(), stiff.end(), 0.0);
+    for (uint32_t f = 0; f < faces_.size(); ++f) {
+      const FaceGeo& fg = geo[f];
+      if (!(fg.area > 0)) continue;
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t nd = node[f * 3 + uint32_t(i)];
+        add_to(force[nd], scale(mul(stress_[f], fg.g[i]), -fg.area));
+        add_to(normal[nd], scale(fg.n, fg.area));
+        stiff[nd] += fg.area * dot(fg.g[i], fg.g[i]);
+      }
+    }
+    for (uint32_t nd = 0; nd < nodes; ++nd) {
+      if (!(stiff[nd] > 0)) {
+        u[nd] = {0, 0, 0};
+        continue;
+      }
+      const Vec3 nn = normalized(normal[nd]);
+      Vec3 d = scale(force[nd], options_.relaxation_rate / stiff[nd]);
+      u[nd] = sub(d, scale(nn, dot(d, nn)));  // bark bonded to the wood: tangential only
+    }
+    for (uint32_t f = 0; f < faces_.size(); ++f) {
+      const FaceGeo& fg = geo[f];
+      if (!(fg.area > 0)) continue;
+      Sym3 strain{0, 0, 0, 0, 0, 0};
+      for (int i = 0; i < 3; ++i) add_sym_outer(strain, u[node[f * 3 + uint32_t(i)]], fg.g[i]);
+      strain = project_sym(strain, fg.n);
+      for (int k = 0; k < 6; ++k) stress_[f][size_t(k)] += strain[size_t(k)];
+    }
+  }
+}
+
+// ---- Cracking -------------------------------------------------------------------------------------
+
+// Splits edge `edge` of `face` at parameter t (from its first to its second vertex): both triangles
+// on the edge become two each; the children keep the parent's stress; crack bits are kept.
+bool CrackSimulator::split_edge(uint32_t f1, int k, double t, uint32_t* new_vertex) {
+  const uint32_t a = faces_[f1][size_t(k)], b = faces_[f1][size_t((k + 1) % 3)], x = faces_[f1][size_t((k + 2) % 3)];
+  uint32_t id = 0;
+  if (splitter_) {
+    if (!splitter_(ids_[a], ids_[b], t, &id)) return false;
+  } else {
+    id = next_id_;
+  }
+  next_id_ = std::max(next_id_, id + 1);
+  const uint32_t m = uint32_t(pos_.size());
+  pos_.push_back(lerp(pos_[a], pos_[b], t));
+  ids_.push_back(id);
+  vface_.push_back(int32_t(f1));
+  inert_.push_back(0);
+  const int32_t f2 = adj_[f1][size_t(k)];
+  const bool crack_ab = is_crack(f1, k);
+  const int32_t n1 = adj_[f1][size_t((k + 1) % 3)], n2 = adj_[f1][size_t((k + 2) % 3)];
+  const bool c_bx = is_crack(f1, (k + 1) % 3), c_xa = is_crack(f1, (k + 2) % 3);
+  const uint32_t g1 = uint32_t(faces_.size());
+  const uint32_t g2 = f2 >= 0 ? g1 + 1 : UINT32_MAX;
+  auto bit = [](bool c, int e) { return uint8_t(c ? (1u << e) : 0u); };
+  auto repoint = [&](int32_t nb, uint32_t from, uint32_t to) {
+    if (nb < 0) return;
+    for (int j = 0; j < 3; ++j)
+      if (adj_[size_t(nb)][size_t(j)] == int32_t(from)) {
+        // Only the edge shared with `to`'s vertices: both faces share exactly one edge here.
+        adj_[size_t(nb)][size_t(j)] = int32_t(to);
+        return;
+      }
+  };
+  // f1 = (a, m, x): edges (a,m) -> g2, (m,x) -> g1, (x,a) -> n2.
+  // g1 = (m, b, x): edges (m,b) -> f2, (b,x) -> n1, (x,m) -> f1.
+  faces_[f1] = {a, m, x};
+  adj_[f1] = {g2 == UINT32_MAX ? -1 : int32_t(g2), int32_t(g1), n2};
+  crack_[f1] = uint8_t(bit(crack_ab, 0) | bit(c_xa, 2));
+  faces_.push_back({m, b, x});
+  adj_.push_back({f2, n1, int32_t(f1)});
+  crack_.push_back(uint8_t(bit(crack_ab, 0) | bit(c_bx, 1)));
+  stress_.push_back(stress_[f1]);
+  repoint(n1, f1, g1);
+  if (vface_[b] == int32_t(f1)) vface_[b] = int32_t(g1);
+  if (f2 >= 0) {
+    int j = 0;
+    for (; j < 3; ++j)
+      if (faces_[size_t(f2)][size_t(j)] == b && faces_[size_t(f2)][size_t((j + 1) % 3)] == a) break;
+    const uint32_t y = faces_[size_t(f2)][size_t((j + 2) % 3)];
+    const int32_t n3 = adj_[size_t(f2)][size_t((j + 2) % 3)], n4 = adj_[size_t(f2)][size_t((j + 1) % 3)];
+    const bool c_yb = is_crack(uint32_t(f2), (j + 2) % 3), c_ay = is_crack(uint32_t(f2), (j + 1) % 3);
+    // f2 = (b, m, y): (b,m) -> g1, (m,y) -> g2, (y,b) -> n3.  g2 = (m, a, y): (m,a) -> f1, (a,y) -> n4, (y,m) -> f2.
+    faces_[size_t(f2)] = {b, m, y};
+    adj_[size_t(f2)] = {int32_t(g1), int32_t(g2), n3};
+    crack_[size_t(f2)] = uint8_t(bit(crack_ab, 0) | bit(c_yb, 2));
+    faces_.push_back({m, a, y});
+    adj_.push_back({int32_t(f1), n4, f2});
+    crack_.push_back(uint8_t(bit(crack_ab, 0) | bit(c_ay, 1)));
+    stress_.push_back(stress_[size_t(f2)]);
+    repoint(n4, uint32_t(f2), g2);
+    if (vface_[a] == f2) vface_[a] = int32_t(g2);
+  }
+  *new_vertex = m;
+  return true;
+}
+
+void CrackSimulator::add_tip_stress(uint32_t v, const Vec3& opening, double amount) {
+  if (!(amount > 0)) return;
+  Sym3& t = tips_[ids_[v]];
+  add_outer(t, opening, amount);
+}
+
+// Cracks the node (v, sector) along the plane through v with normal `opening`: one new crack edge in
+// each of the two directions that lie inside the sector, snapped onto an existing edge or splitting the
+// edge it crosses. Returns the number of new crack edges; `tips` receives the far ends of the new edges.
+size_t CrackSimulator::crack_at(uint32_t v, double value, const std::vector<Corner>& sector, const Vec3& opening,
+                                std::vector<uint32_t>& tips, size_t& split_count) {
+  Vec3 N{0, 0, 0};
+  for (const Corner& c : sector) {
+    double a = 0;
+    const Vec3 n = face_normal(c.face, &a);
+    add_to(N, scale(n, a));
+  }
+  N = normalized(N);
+  Vec3 o = sub(opening, scale(N, dot(opening, N)));
+  if (norm(o) < 1e-9) return 0;
+  o = normalized(o);
+  const Vec3 d = cross(N, o);
+  const double snap_fraction = options_.snap_angle / kPi;
+  bool changed = false;
+  // Both directions are found first: the first split changes the fan.
+  struct Plan {
+    uint32_t face;
+    int corner;
+    int action;  // 0 snap onto edge (v, x1), 1 snap onto (v, x2), 2 split x1-x2
+    double t;
+    uint32_t x1, x2;
+  };
+  std::vector<Plan> plans;
+  for (int sgn = -1; sgn <= 1; sgn += 2) {
+    const Vec3 w = scale(d, sgn);
+    int best = -1;
+    double best_score = -1e300;
+    for (size_t i = 0; i < sector.size(); ++i) {
+      const Corner& c = sector[i];
+      const auto& fv = faces_[c.face];
+      const Vec3& p = pos_[v];
+      const Vec3 a = sub(pos_[fv[(c.corner + 1) % 3]], p), b = sub(pos_[fv[(c.corner + 2) % 3]], p);
+      const Vec3 nf = face_normal(c.face, nullptr);
+      const Vec3 wf = sub(w, scale(nf, dot(w, nf)));
+      const double A1 = dot(cross(a, wf), nf), A2 = dot(cross(wf, b), nf);
+      // Inside the wedge: both positive; otherwise score by how far outside (to pick the nearest).
+      const double score = std::min(A1 / (norm(a) + 1e-300), A2 / (norm(b) + 1e-300)) + (dot(wf, add(normalized(a), normalized(b))) > 0 ? 0 : -1e3);
+      if (score > best_score) best_score = score, best = int(i);
+    }
+    if (best < 0 || best_score < -1e-9 * mean_edge_) continue;  // the direction points out of the sector
+    const Corner& c = sector[size_t(best)];
+    const auto& fv = faces_[c.face];
+    const uint32_t x1 = fv[(c.corner + 1) % 3], x2 = fv[(c.corner + 2) % 3];
+    const Vec3 a = sub(pos_[x1], pos_[v]), b = sub(pos_[x2], pos_[v]);
+    const Vec3 nf = face_normal(c.face, nullptr);
+    const Vec3 wf = normalized(sub(w, scale(nf, dot(w, nf))));
+    const double A1 = std::max(0.0, dot(cross(a, wf), nf)), A2 = std::max(0.0, dot(cross(wf, b), nf));
+    const double t = A1 + A2 > 0 ? A1 / (A1 + A2) : 0.5;
+    const double ta = std::acos(std::clamp(dot(normalized(a), wf), -1.0, 1.0));
+    const double tb = std::acos(std::clamp(dot(normalized(b), wf), -1.0, 1.0));
+    const double lim = snap_fraction * (ta + tb) / 2;
+    int action = 2;
+    if ((ta <= lim || t < 0.2) && (ta <= tb)) action = 0;
+    else if (tb <= lim || t > 0.8) action = 1;
+    else if (ta <= lim || t < 0.2) action = 0;
+    plans.push_back({c.face, c.corner, action, t, x1, x2});
+  }
+  std::vector<uint32_t> new_ends;
+  for (const Plan& pl : plans) {
+    uint32_t q = UINT32_MAX;
+    if (pl.action == 2) {
+      // The face may have changed with the other direction's split: find the edge (x1, x2) again.
+      int32_t face = -1;
+      int e = -1;
+      std::vector<Corner> fv;
+      bool closed = false;
+      fan(v, fv, closed);
+      for (const Corner& c : fv) {
+        const int k = (c.corner + 1) % 3;
+        if (faces_[c.face][size_t(k)] == pl.x1 && faces_[c.face][size_t((k + 1) % 3)] == pl.x2) face = int32_t(c.face), e = k;
+      }
+      uint32_t m = 0;
+      if (face >= 0 && split_edge(uint32_t(face), e, pl.t, &m)) {
+        ++split_count;
+        q = m;
+      } else {
+        q = pl.t < 0.5 ? pl.x1 : pl.x2;  // the split was refused: snap instead
+      }
+    } else {
+      q = pl.action == 0 ? pl.x1 : pl.x2;
+    }
+    // Mark (v, q) as a crack edge unless it is one.
+    std::vector<Corner> fv;
+    bool closed = false;
+    fan(v, fv, closed);
+    bool done = false;
+    for (const Corner& c : fv) {
+      if (faces_[c.face][size_t((c.corner + 1) % 3)] != q) continue;
+      if (!is_crack(c.face, c.corner)) {
+        set_crack(c.face, c.corner);
+        changed = true;
+        new_ends.push_back(q);
+      }
+      done = true;
+      break;
+    }
+    if (!done) {
+      // q is reachable only across the corner's other edge (an open fan's last corner).
+      for (const Corner& c : fv) {
+        const int k = (c.corner + 2) % 3;
+        if (faces_[c.face][size_t(k)] != q) continue;
+        if (!is_crack(c.face, k)) {
+          set_crack(c.face, k);
+          changed = true;
+          new_ends.push_back(q);
+        }
+        break;
+      }
+    }
+  }
+  for (uint32_t q : new_ends) {
+    // A tip: exactly one crack edge at q.
+    std::vector<Corner> fv;
+    bool closed = false;
+    fan(q, fv, closed);
+    int count = 0;
+    for (const Corner& c : fv) count += is_crack(c.face, c.corner) ? 1 : 0;
+    if (!closed && !fv.empty()) count += is_crack(fv.back().face, (fv.back().corner + 2) % 3) ? 1 : 0;
+    inert_[q] = 0;
+    if (count == 1) {
+      add_tip_stress(q, o, options_.tip_stress * std::max(0.0, value));
+      tips.push_back(q);
+    }
+  }
+  (void)changed;
+  return new_ends.size();
+}
+
+CrackStats CrackSimulator::iterate() {
+  struct Item {
+    double value;
+    uint32_t v;
+    bool operator<(const Item& o) const { return value < o.value || (value == o.value && v > o.v); }
+  };
+  std::priority_queue<Item> queue;
+  const double tau = options_.threshold;
+  for (uint32_t v = 0; v < pos_.size(); ++v) {
+    if (vface_[v] < 0 || inert_[v]) continue;
+    const double s = best_separation(v, nullptr, nullptr);
+    if (s > tau) queue.push({s, v});
+  }
+  size_t inserted = 0, splits = 0;
+  const size_t cpi = size_t(options_.cracks_per_iteration);
+  std::vector<Corner> sector;
+  std::vector<uint32_t> tips;
+  while (!queue.empty() && inserted < cpi) {
+    const Item it = queue.top();
+    queue.pop();
+    Vec3 opening;
+    const double s = best_separation(it.v, &sector, &opening);
+    if (!(s > tau) || inert_[it.v]) continue;
+    if (s < it.value - 1e-12 * std::fabs(it.value) && !queue.empty() && s < queue.top().value) {
+      queue.push({s, it.v});  // it weakened since it was queued: wait its turn
+      continue;
+    }
+    tips.clear();
+    const size_t added = crack_at(it.v, s, sector, opening, tips, splits);
+    if (added == 0) {
+      inert_[it.v] = 1;
+      continue;
+    }
+    inserted += added;
+    tips_.erase(ids_[it.v]);  // no longer a tip: its extra stress went into the crack
+    for (uint32_t q : tips) {
+      const double sq = best_separation(q, nullptr, nullptr);
+      if (sq > tau) queue.push({sq, q});
+    }
+  }
+  relax(options_.relaxation_steps);
+  last_ = stats();
+  last_.new_edges = inserted;
+  last_.split_edges = splits;
+  return last_;
+}
+
+// ---- Queries --------------------------------------------------------------------------------------
+
+Mesh CrackSimulator::surface() const {
+  Mesh m;
+  m.positions.resize(pos_.size() * 3);
+  for (size_t i = 0; i < pos_.size(); ++i)
+    for (int k = 0; k < 3; ++k) m.positions[3 * i + size_t(k)] = float(pos_[i][size_t(k)]);
+  m.triangles.reserve(faces_.size() * 3);
+  for (const auto& f : faces_) m.triangles.insert(m.triangles.end(), f.begin(), f.end());
+  return m;
+}
+
+std::vector<std::array<uint32_t, 2>> CrackSimulator::crack_edges() const {
+  std::vector<std::array<uint32_t, 2>> out;
+  for (uint32_t f = 0; f < faces_.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      if (!is_crack(f, k)) continue;
+      const int32_t g = adj_[f][size_t(k)];
+      if (g >= 0 && uint32_t(g) < f) continue;  // once per edge
+      uint32_t a = faces_[f][size_t(k)], b = faces_[f][size_t((k + 1) % 3)];
+      if (a > b) std::swap(a, b);
+      out.push_back({a, b});
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::array<uint32_t, 2>> CrackSimulator::crack_edge_ids() const {
+  std::vector<std::array<uint32_t, 2>> out = crack_edges();
+  for (auto& e : out) {
+    e = {ids_[e[0]], ids_[e[1]]};
+    if (e[0] > e[1]) std::swap(e[0], e[1]);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<uint32_t> CrackSimulator::crack_vertex_ids() const {
+  std::vector<uint32_t> out;
+  for (const auto& e : crack_edges()) out.push_back(ids_[e[0]]), out.push_back(ids_[e[1]]);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+CrackStats CrackSimulator::stats() const {
+  CrackStats st;
+  const auto edges = crack_edges();
+  st.crack_edges = edges.size();
+  UnionFind uf(pos_.size());
+  std::vector<uint8_t> on(pos_.size(), 0);
+  for (const auto& e : edges) {
+    uf.unite(e[0], e[1]);
+    on[e[0]] = on[e[1]] = 1;
+    st.crack_length += norm(sub(pos_[e[0]], pos_[e[1]]));
+  }
+  for (uint32_t v = 0; v < pos_.size(); ++v)
+    if (on[v] && uf.find(v) == v) ++st.crack_components;
+  for (uint32_t f = 0; f < faces_.size(); ++f) {
+    double a = 0;
+    face_normal(f, &a);
+    st.total_stress += a * frobenius(stress_[f]);
+  }
+  for (uint32_t v = 0; v < pos_.size(); ++v)
+    if (vface_[v] >= 0) st.max_stress = std::max(st.max_stress, best_separation(v, nullptr, nullptr));
+  st.new_edges = last_.new_edges;
+  st.split_edges = last_.split_edges;
+  return st;
+}
+
+// ---- Following the growth complex -----------------------------------------------------------------
+
+CrackTransfer CrackSimulator::update_surface(const Mesh& surface, const std::vector<uint32_t>& vertex_ids,
+                                             const std::vector<ComplexEvent>& events, const CrackCoupling& coupling) {
+  if (!(coupling.gain >= 0) || !std::isfinite(coupling.gain)) throw Error("cracks: the growth stress gain must be >= 0");
+  if (!(coupling.curvature >= 0) || !std::isfinite(coupling.curvature)) throw Error("cracks: the curvature weight must be >= 0");
+  if (vertex_ids.size() != surface.vertex_count()) throw Error("cracks: one vertex id per vertex is needed");
+  CrackTransfer tr;
+  // The old state, by persistent id.
+  std::unordered_map<uint32_t, uint32_t> old_index;
+  old_index.reserve(ids_.size() * 2);
+  for (uint32_t i = 0; i < ids_.size(); ++i) old_index[ids_[i]] = i;
+  const std::vector<Vec3> old_pos = pos_;
+  const std::vector<std::array<uint32_t, 3>> old_faces = faces_;
+  const std::vector<Sym3> old_stress = stress_;
+  std::unordered_map<FaceKey, uint32_t, FaceKeyHash> old_face;
+  old_face.reserve(faces_.size() * 2);
+  for (uint32_t f = 0; f < faces_.size(); ++f) {
+    const auto& v = faces_[f];
+    old_face.emplace(face_key(ids_[v[0]], ids_[v[1]], ids_[v[2]]), f);
+  }
+  // Crack edges by id, each with its origin (index among the old edges) through splits and collapses.
+  const auto old_edges = crack_edges();
+  std::unordered_map<uint64_t, uint32_t> cracks;
+  std::vector<double> origin_length(old_edges.size());
+  for (uint32_t i = 0; i < old_edges.size(); ++i) {
+    cracks[pair_key(ids_[old_edges[i][0]], ids_[old_edges[i][1]])] = i;
+    origin_length[i] = norm(sub(pos_[old_edges[i][0]], pos_[old_edges[i][1]]));
+    tr.length_before += origin_length[i];
+  }
+  std::unordered_map<uint32_t, std::array<uint32_t, 2>> split_parent;
+  for (const ComplexEvent& e : events) {
+    if (e.kind == ComplexEvent::kSplit) {
+      split_parent[e.c] = {e.a, e.b};
+      auto it = cracks.find(pair_key(e.a, e.b));
+      if (it != cracks.end()) {
+        const uint32_t o = it->second;
+        cracks.erase(it);
+        cracks[pair_key(e.a, e.c)] = o;
+        cracks[pair_key(e.c, e.b)] = o;
+        ++tr.edges_split;
+      }
+    } else if (e.kind == ComplexEvent::kCollapse) {
+      std::vector<std::pair<uint64_t, uint32_t>> moved;
+      for (auto it = cracks.begin(); it != cracks.end();) {
+        const uint32_t x = uint32_t(it->first >> 32), y = uint32_t(it->first & 0xffffffffu);
+        if (x != e.a && y != e.a) {
+          ++it;
+          continue;
+        }
+        const uint32_t other = x == e.a ? y : x;
+        if (other != e.b) moved.push_back({pair_key(e.b, other), it->second});
+        else ++tr.edges_collapsed;
+        it = cracks.erase(it);
+      }
+      for (const auto& m : moved) cracks.emplace(m.first, m.second);
+    }
+  }
+  // The new surface.
+  check_consistent(surface);
+  const size_t n = surface.vertex_count();
+  pos_.resize(n);
+  for (size_t i = 0; i < n; ++i) pos_[i] = {surface.positions[3 * i], surface.positions[3 * i + 1], surface.positions[3 * i + 2]};
+  ids_ = vertex_ids;
+  for (uint32_t id : ids_) next_id_ = std::max(next_id_, id + 1);
+  faces_.resize(surface.triangle_count());
+  for (size_t f = 0; f < faces_.size(); ++f)
+    for (int k = 0; k < 3; ++k) faces_[f][size_t(k)] = surface.triangles[3 * f + size_t(k)];
+  stress_.assign(faces_.size(), Sym3{0, 0, 0, 0, 0, 0});
+  crack_.assign(faces_.size(), 0);
+  build_adjacency();
+  // Old faces around each old vertex (for faces without a predecessor).
+  std::vector<uint32_t> vstart(old_pos.size() + 1, 0), vlist;
+  for (const auto& f : old_faces)
+    for (uint32_t v : f) ++vstart[v + 1];
+  for (size_t i = 0; i < old_pos.size(); ++i) vstart[i + 1] += vstart[i];
+  vlist.resize(vstart.back());
+  {
+    std::vector<uint32_t> fill(vstart.begin(), vstart.end() - 1);
+    for (uint32_t f = 0; f < old_faces.size(); ++f)
+      for (uint32_t v : old_faces[f]) vlist[fill[v]++] = f;
+  }
+  auto old_vertices_of = [&](uint32_t id, std::vector<uint32_t>& out) {
+    std::vector<uint32_t> todo{id};
+    for (size_t guard = 0; !todo.empty() && guard < 64; ++guard) {
+      const uint32_t x = todo.back();
+      todo.pop_back();
+      auto it = old_index.find(x);
+      if (it != old_index.end()) {
+        out.push_back(it->second);
+        continue;
+      }
+      auto sp = split_parent.find(x);
+      if (sp != split_parent.end()) todo.push_back(sp->second[0]), todo.push_back(sp->second[1]);
+    }
+  };
+  const bool tension_only = coupling.mapping == CrackCoupling::Mapping::kTensionOnly;
+  std::vector<uint8_t> known(faces_.size(), 0);
+  std::vector<uint32_t> olds;
+  for (uint32_t f = 0; f < faces_.size(); ++f) {
+    const auto& v = faces_[f];
+    auto it = old_face.find(face_key(ids_[v[0]], ids_[v[1]], ids_[v[2]]));
+    double area = 0;
+    const Vec3 nn = face_normal(f, &area);
+    if (it != old_face.end()) {
+      const uint32_t of = it->second;
+      stress_[f] = old_stress[of];
+      known[f] = 1;
+      ++tr.faces_carried;
+      // The growth increment: the strain of the motion of this triangle since the last step.
+      if (coupling.gain > 0 && area > 0) {
+        Vec3 P0[3];
+        for (int k = 0; k < 3; ++k) P0[k] = old_pos[old_index[ids_[v[size_t(k)]]]];
+        const Vec3 d1 = sub(P0[1], P0[0]), d2 = sub(P0[2], P0[0]);
+        const Vec3 n0 = normalized(cross(d1, d2));
+        const Vec3 u0 = normalized(d1), w0 = cross(n0, u0);
+        const Vec3 e1 = sub(pos_[v[1]], pos_[v[0]]), e2 = sub(pos_[v[2]], pos_[v[0]]);
+        const Vec3 u1 = normalized(e1), w1 = cross(nn, u1);
+        // Edge matrices in each frame; F maps the old frame's coordinates to the new frame's.
+        const double a11 = dot(d1, u0), a21 = dot(d1, w0), a12 = dot(d2, u0), a22 = dot(d2, w0);
+        const double b11 = dot(e1, u1), b21 = dot(e1, w1), b12 = dot(e2, u1), b22 = dot(e2, w1);
+        const double det_a = a11 * a22 - a12 * a21, det_b = b11 * b22 - b12 * b21;
+        if (std::fabs(det_a) > 1e-30 && std::fabs(det_b) > 1e-30) {
+          // F^-1 = A B^-1; the spatial small strain is sym(I - F^-1).
+          const double i11 = b22 / det_b, i12 = -b12 / det_b, i21 = -b21 / det_b, i22 = b11 / det_b;
+          const double g11 = a11 * i11 + a12 * i21, g12 = a11 * i12 + a12 * i22;
+          const double g21 = a21 * i11 + a22 * i21, g22 = a21 * i12 + a22 * i22;
+          const double s11 = 1 - g11, s22 = 1 - g22, s12 = -0.5 * (g12 + g21);
+          Sym3 E{0, 0, 0, 0, 0, 0};
+          add_outer(E, u1, s11);
+          add_outer(E, w1, s22);
+          add_sym_outer(E, scale(u1, 2 * s12), w1);
+          const Sym3 inc = map_strain(E, nn, tension_only, coupling.gain);
+          for (int k = 0; k < 6; ++k) stress_[f][size_t(k)] += inc[size_t(k)];
+        }
+      }
+    } else {
+      // No predecessor: the area-weighted stress of the old faces at this face's vertices (or at the
+      // vertices they were split from).
+      olds.clear();
+      for (uint32_t w : v) old_vertices_of(ids_[w], olds);
+      std::sort(olds.begin(), olds.end());
+      olds.erase(std::unique(olds.begin(), olds.end()), olds.end());
+      Sym3 acc{0, 0, 0, 0, 0, 0};
+      double wsum = 0;
+      std::vector<uint32_t> seen;
+      for (uint32_t ov : olds)
+        for (uint32_t i = vstart[ov]; i < vstart[ov + 1]; ++i) {
+          const uint32_t of = vlist[i];
+          if (std::find(seen.begin(), seen.end(), of) != seen.end()) continue;
+          seen.push_back(of);
+          const auto& ofv = old_faces[of];
+          const double oa = 0.5 * norm(cross(sub(old_pos[ofv[1]], old_pos[ofv[0]]), sub(old_pos[ofv[2]], old_pos[ofv[0]])));
+          for (int k = 0; k < 6; ++k) acc[size_t(k)] += oa * old_stress[of][size_t(k)];
+          wsum += oa;
+        }
+      if (wsum > 0) {
+        for (int k = 0; k < 6; ++k) stress_[f][size_t(k)] = acc[size_t(k)] / wsum;
+        known[f] = 1;
+      }
+      ++tr.faces_interpolated;
+    }
+  }
+  // Faces still without stress take their known neighbours' mean (a few rounds).
+  for (int round = 0; round < 8; ++round) {
+    bool any = false;
+    for (uint32_t f = 0; f < faces_.size(); ++f) {
+      if (known[f]) continue;
+      Sym3 acc{0, 0, 0, 0, 0, 0};
+      int cnt = 0;
+      for (int32_t g : adj_[f])
+        if (g >= 0 && known[size_t(g)] == 1) {
+          for (int k = 0; k < 6; ++k) acc[size_t(k)] += stress_[size_t(g)][size_t(k)];
+          ++cnt;
+        }
+      if (cnt) {
+        for (int k = 0; k < 6; ++k) stress_[f][size_t(k)] = acc[size_t(k)] / cnt;
+        known[f] = 2;
+        any = true;
+      }
+    }
+    for (auto& k : known)
+      if (k == 2) k = 1;
+    if (!any) break;
+  }
+  if (coupling.curvature > 0) add_curvature_stress(coupling.curvature);
+  for (uint32_t f = 0; f < faces_.size(); ++f) project(f);
+  // Crack edges onto the new surface.
+  std::vector<uint8_t> carried(old_edges.size(), 0);
+  size_t found = 0;
+  for (uint32_t f = 0; f < faces_.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = faces_[f][size_t(k)], b = faces_[f][size_t((k + 1) % 3)];
+      auto it = cracks.find(pair_key(ids_[a], ids_[b]));
+      if (it == cracks.end()) continue;
+      crack_[f] |= uint8_t(1u << k);
+      const int32_t g = adj_[f][size_t(k)];
+      if (g < 0 || uint32_t(g) > f) {
+        ++found;
+        carried[it->second] = 1;
+      }
+    }
+  tr.edges_lost = cracks.size() > found ? cracks.size() - found : 0;
+  for (size_t i = 0; i < carried.size(); ++i)
+    if (carried[i]) tr.length_carried += origin_length[i];
+  tr.edges_carried = found;
+  return tr;
+}
+
+std::vector<std::vector<uint32_t>> crack_polylines(const std::vector<std::array<uint32_t, 2>>& edges) {
+  std::unordered_map<uint32_t, std::vector<uint32_t>> nb;
+  for (uint32_t i = 0; i < edges.size(); ++i) nb[edges[i][0]].push_back(i), nb[edges[i][1]].push_back(i);
+  std::vector<uint8_t> used(edges.size(), 0);
+  std::vector<std::vector<uint32_t>> out;
+  auto walk = [&](uint32_t start, uint32_t e0) {
+    std::vector<uint32_t> line{start};
+    uint32_t v = start, e = e0;
+    while (true) {
+      used[e] = 1;
+      v = edges[e][0] == v ? edges[e][1] : edges[e][0];
+      line.push_back(v);
+      const auto& ne = nb[v];
+      if (ne.size() != 2) break;  // an end or a junction
+      const uint32_t next = used[ne[0]] ? ne[1] : ne[0];
+      if (used[next]) break;  // a loop closed
+      e = next;
+    }
+    out.push_back(std::move(line));
+  };
+  // Start at ends and junctions first, then the remaining loops. Sorted for determinism.
+  std::vector<uint32_t> verts;
+  for (const auto& kv : nb) verts.push_back(kv.first);
+  std::sort(verts.begin(), verts.end());
+  for (uint32_t v : verts)
+    if (nb[v].size() != 2)
+      for (uint32_t e : nb[v])
+        if (!used[e]) walk(v, e);
+  for (uint32_t i = 0; i < edges.size(); ++i)
+    if (!used[i]) walk(edges[i][0], i);
+  return out;
+}
+
+}  // namespace formwerk::growth

@@ -1,0 +1,125 @@
+// Small symmetric-tensor helpers for the crack model (Sym3: xx, yy, zz, xy, xz, yz in world space).
+#pragma once
+#include <cmath>
+
+#include "formwerk/growth/cracks.h"
+#include "geometry.h"
+
+namespace formwerk::growth {
+
+inline Vec3 mul(const Sym3& S, const Vec3& x) {
+  return {S[0] * x[0] + S[3] * x[1] + S[4] * x[2], S[3] * x[0] + S[1] * x[1] + S[5] * x[2],
+          S[4] * x[0] + S[5] * x[1] + S[2] * x[2]};
+}
+
+// S += s a a^T.
+inline void add_outer(Sym3& S, const Vec3& a, double s) {
+  S[0] += s * a[0] * a[0];
+  S[1] += s * a[1] * a[1];
+  S[2] += s * a[2] * a[2];
+  S[3] += s * a[0] * a[1];
+  S[4] += s * a[0] * a[2];
+  S[5] += s * a[1] * a[2];
+}
+
+// S += sign m(f), m(f) = f f^T / |f| (m(0) = 0): the separation tensor's building block.
+inline void add_m(Sym3& S, const Vec3& f, double sign) {
+  const double l = norm(f);
+  if (l > 0) add_outer(S, f, sign / l);
+}
+
+// S += (u g^T + g u^T) / 2.
+inline void add_sym_outer(Sym3& S, const Vec3& u, const Vec3& g) {
+  S[0] += u[0] * g[0];
+  S[1] += u[1] * g[1];
+  S[2] += u[2] * g[2];
+  S[3] += 0.5 * (u[0] * g[1] + u[1] * g[0]);
+  S[4] += 0.5 * (u[0] * g[2] + u[2] * g[0]);
+  S[5] += 0.5 * (u[1] * g[2] + u[2] * g[1]);
+}
+
+// P S P with P = I - n n^T (n unit): the tangential part of S.
+inline Sym3 project_sym(const Sym3& S, const Vec3& n) {
+  const Vec3 Sn = mul(S, n);
+  const double nSn = dot(n, Sn);
+  Sym3 r = S;
+  const double* a = n.data();
+  const double* b = Sn.data();
+  // r -= n Sn^T + Sn n^T - nSn n n^T
+  r[0] += -2 * a[0] * b[0] + nSn * a[0] * a[0];
+  r[1] += -2 * a[1] * b[1] + nSn * a[1] * a[1];
+  r[2] += -2 * a[2] * b[2] + nSn * a[2] * a[2];
+  r[3] += -(a[0] * b[1] + b[0] * a[1]) + nSn * a[0] * a[1];
+  r[4] += -(a[0] * b[2] + b[0] * a[2]) + nSn * a[0] * a[2];
+  r[5] += -(a[1] * b[2] + b[1] * a[2]) + nSn * a[1] * a[2];
+  return r;
+}
+
+inline double frobenius(const Sym3& S) {
+  return std::sqrt(S[0] * S[0] + S[1] * S[1] + S[2] * S[2] + 2 * (S[3] * S[3] + S[4] * S[4] + S[5] * S[5]));
+}
+
+// An orthonormal tangent frame (u, v) for the unit normal n.
+inline void tangent_frame(const Vec3& n, Vec3& u, Vec3& v) {
+  const Vec3 h = std::fabs(n[0]) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  u = cross(h, n);
+  const double l = norm(u);
+  u = l > 0 ? scale(u, 1 / l) : Vec3{1, 0, 0};
+  v = cross(n, u);
+}
+
+// The tangential tensor's principal values and directions: l1 >= l2, e1 and e2 unit, in the plane of n.
+inline void principal(const Sym3& S, const Vec3& n, double& l1, double& l2, Vec3& e1, Vec3& e2) {
+  Vec3 u, v;
+  tangent_frame(n, u, v);
+  const Vec3 Su = mul(S, u), Sv = mul(S, v);
+  const double a = dot(u, Su), b = dot(u, Sv), c = dot(v, Sv);
+  const double m = 0.5 * (a + c), r = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+  l1 = m + r;
+  l2 = m - r;
+  const double th = 0.5 * std::atan2(2 * b, a - c);
+  const double cs = std::cos(th), sn = std::sin(th);
+  e1 = add(scale(u, cs), scale(v, sn));
+  e2 = add(scale(u, -sn), scale(v, cs));
+}
+
+// Tensile (positive eigenvalues) and compressive parts of the tangential tensor.
+inline void split_tensile(const Sym3& S, const Vec3& n, Sym3& plus, Sym3& minus) {
+  double l1, l2;
+  Vec3 e1, e2;
+  principal(S, n, l1, l2, e1, e2);
+  plus = Sym3{0, 0, 0, 0, 0, 0};
+  minus = Sym3{0, 0, 0, 0, 0, 0};
+  add_outer(l1 > 0 ? plus : minus, e1, l1);
+  add_outer(l2 > 0 ? plus : minus, e2, l2);
+}
+
+// From Cohen-Steiner and Morvan's tensor (its largest-magnitude eigenvector is the direction of
+// minimum curvature) to the curvature tensor with |kappa| along each principal direction.
+inline Sym3 curvature_from_csm(const Sym3& T, const Vec3& n) {
+  double l1, l2;
+  Vec3 e1, e2;
+  principal(T, n, l1, l2, e1, e2);
+  Sym3 K{0, 0, 0, 0, 0, 0};
+  add_outer(K, e2, std::fabs(l1));  // swapped directions
+  add_outer(K, e1, std::fabs(l2));
+  return K;
+}
+
+// Maps a tangential strain through the coupling (linear, or only its stretching part).
+inline Sym3 map_strain(const Sym3& E, const Vec3& n, bool tension_only, double gain) {
+  if (!tension_only) {
+    Sym3 r = E;
+    for (double& x : r) x *= gain;
+    return r;
+  }
+  double l1, l2;
+  Vec3 e1, e2;
+  principal(E, n, l1, l2, e1, e2);
+  Sym3 r{0, 0, 0, 0, 0, 0};
+  if (l1 > 0) add_outer(r, e1, gain * l1);
+  if (l2 > 0) add_outer(r, e2, gain * l2);
+  return r;
+}
+
+}  // namespace formwerk::growth

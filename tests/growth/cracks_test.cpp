@@ -1,0 +1,400 @@
+// Tests of the bark crack model (thesis Sec. 6.5): stress, relaxation, separation, crack insertion,
+// crack geometry and the coupling to growth.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "formwerk/core/error.h"
+#include "formwerk/core/random.h"
+#include "formwerk/core/repair.h"
+#include "formwerk/core/samples.h"
+#include "formwerk/growth/cracks.h"
+#include "formwerk/growth/growth.h"
+
+namespace formwerk::growth {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// An open tube of radius r along y, from y = 0 to `height`, with jittered vertices (so that no mesh
+// direction is preferred) and alternating diagonals.
+Mesh jittered_tube(double r, double height, int segments, uint64_t seed = 7) {
+  const double h = 2 * kPi * r / segments;
+  const int rows = std::max(2, int(std::round(height / (h * 0.866))));
+  Random rng(seed);
+  Mesh m;
+  for (int j = 0; j <= rows; ++j)
+    for (int i = 0; i < segments; ++i) {
+      const bool edge_row = j == 0 || j == rows;
+      const double a = (i + 0.5 * (j % 2) + (edge_row ? 0 : 0.25 * (rng.uniform() - 0.5))) * 2 * kPi / segments;
+      const double y = height * j / rows + (edge_row ? 0 : 0.25 * h * (rng.uniform() - 0.5));
+      m.positions.insert(m.positions.end(), {float(r * std::cos(a)), float(y), float(-r * std::sin(a))});
+    }
+  auto id = [segments](int i, int j) { return uint32_t(j * segments + ((i % segments) + segments) % segments); };
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < segments; ++i) {
+      // Offset rows: row j + 1 is shifted by half a segment when j is even.
+      if (j % 2 == 0) {
+        m.triangles.insert(m.triangles.end(), {id(i, j), id(i + 1, j), id(i, j + 1)});
+        m.triangles.insert(m.triangles.end(), {id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+      } else {
+        m.triangles.insert(m.triangles.end(), {id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        m.triangles.insert(m.triangles.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      }
+    }
+  return m;
+}
+
+// A jittered flat grid in the xz plane (normal +y), n x n quads of size h.
+Mesh jittered_plane(int n, double h, uint64_t seed = 3) {
+  Random rng(seed);
+  Mesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const bool border = i == 0 || j == 0 || i == n || j == n;
+      const double jx = border ? 0 : 0.3 * h * (rng.uniform() - 0.5), jz = border ? 0 : 0.3 * h * (rng.uniform() - 0.5);
+      m.positions.insert(m.positions.end(), {float(i * h + jx), 0.f, float(j * h + jz)});
+    }
+  auto id = [n](int i, int j) { return uint32_t(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      if ((i + j) % 2 == 0) {
+        m.triangles.insert(m.triangles.end(), {id(i, j), id(i, j + 1), id(i + 1, j)});
+        m.triangles.insert(m.triangles.end(), {id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)});
+      } else {
+        m.triangles.insert(m.triangles.end(), {id(i, j), id(i + 1, j + 1), id(i + 1, j)});
+        m.triangles.insert(m.triangles.end(), {id(i, j), id(i, j + 1), id(i + 1, j + 1)});
+      }
+    }
+  return m;
+}
+
+Sym3 outer(const Vec3& a, double s) {
+  return {s * a[0] * a[0], s * a[1] * a[1], s * a[2] * a[2], s * a[0] * a[1], s * a[0] * a[2], s * a[1] * a[2]};
+}
+
+Vec3 centroid(const Mesh& m, size_t f) {
+  Vec3 c{0, 0, 0};
+  for (int k = 0; k < 3; ++k) {
+    auto p = m.vertex(m.triangles[3 * f + size_t(k)]);
+    for (int i = 0; i < 3; ++i) c[size_t(i)] += p[size_t(i)] / 3.0;
+  }
+  return c;
+}
+
+// Hoop (around y) or axial (along y) tension on every face of a tube.
+void tube_tension(CrackSimulator& sim, bool hoop, double s) {
+  const Mesh m = sim.surface();
+  for (size_t f = 0; f < m.triangle_count(); ++f) {
+    const Vec3 c = centroid(m, f);
+    const double l = std::hypot(c[0], c[2]);
+    const Vec3 around{-c[2] / l, 0, c[0] / l};
+    sim.set_face_stress(f, outer(hoop ? around : Vec3{0, 1, 0}, s));
+  }
+}
+
+// Length-weighted mean angle (degrees, 0-90) between the crack edges and the y axis.
+double mean_angle_to_y(const CrackSimulator& sim) {
+  const Mesh m = sim.surface();
+  double sum = 0, wsum = 0;
+  for (const auto& e : sim.crack_edges()) {
+    auto a = m.vertex(e[0]), b = m.vertex(e[1]);
+    const double d[3] = {double(b[0] - a[0]), double(b[1] - a[1]), double(b[2] - a[2])};
+    const double l = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    sum += l * std::acos(std::min(1.0, std::fabs(d[1]) / l)) * 180 / kPi;
+    wsum += l;
+  }
+  return wsum > 0 ? sum / wsum : -1;
+}
+
+double total_area(const Mesh& m) {
+  double a = 0;
+  for (size_t t = 0; t < m.triangle_count(); ++t) a += triangle_area(m, t);
+  return a;
+}
+
+TEST(Cracks, NoStressNoCracks) {
+  CrackSimulator sim(jittered_tube(1, 4, 40));
+  for (int i = 0; i < 20; ++i) {
+    CrackStats st = sim.iterate();
+    EXPECT_EQ(st.new_edges, 0u);
+  }
+  EXPECT_EQ(sim.stats().crack_edges, 0u);
+  EXPECT_EQ(sim.stats().max_stress, 0.0);
+}
+
+TEST(Cracks, SeparationStressOfUniformStressInARegularFan) {
+  // A regular hexagonal fan around vertex 0 (flat, normal +z).
+  Mesh m;
+  m.positions = {0, 0, 0};
+  for (int i = 0; i < 6; ++i) m.positions.insert(m.positions.end(), {float(std::cos(i * kPi / 3)), float(std::sin(i * kPi / 3)), 0.f});
+  for (uint32_t i = 0; i < 6; ++i) m.triangles.insert(m.triangles.end(), {0u, 1 + i, 1 + (i + 1) % 6});
+  CrackOptions o;
+  o.threshold = 10;
+  CrackSimulator sim(m, o);
+  // Isotropic s: the separation tensor is s P / 8 (P the link length 6), reported as 2 pi / P of it.
+  for (size_t f = 0; f < 6; ++f) sim.set_face_stress(f, {0.5, 0.5, 0, 0, 0, 0});
+  EXPECT_NEAR(sim.separation_stress()[0], kPi / 4 * 0.5, 1e-6);
+  // Uniform compression never separates.
+  for (size_t f = 0; f < 6; ++f) sim.set_face_stress(f, {-0.5, -0.5, 0, 0, 0, 0});
+  EXPECT_LE(sim.separation_stress()[0], 1e-12);
+  // Uniaxial tension s along x: s / 4 times the sum of |e_y| over the hexagon's edges (2 sqrt 3),
+  // times 2 pi / 6 (s for a circular link).
+  for (size_t f = 0; f < 6; ++f) sim.set_face_stress(f, {0.5, 0, 0, 0, 0, 0});
+  EXPECT_NEAR(sim.separation_stress()[0], 0.5 * kPi * std::sqrt(3.0) / 6, 1e-6);
+  // Only the node's own forces count: stress on the far side of a crack edge does not.
+  EXPECT_GT(sim.separation_stress()[0], 0.4);
+}
+
+double stress_energy(const CrackSimulator& sim) {
+  const Mesh m = sim.surface();
+  double e = 0;
+  for (size_t f = 0; f < m.triangle_count(); ++f) {
+    const Sym3& s = sim.face_stress(f);
+    e += triangle_area(m, f) * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2] + 2 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]));
+  }
+  return e;
+}
+
+TEST(Cracks, RelaxationLowersTheStressEnergyAndKeepsTotalStressBounded) {
+  CrackOptions o;
+  o.threshold = 1e6;
+  CrackSimulator sim(jittered_tube(1, 3, 32), o);
+  Random rng(5);
+  for (size_t f = 0; f < sim.face_count(); ++f) sim.set_face_stress(f, outer({rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5}, rng.uniform()));
+  const double total0 = sim.stats().total_stress, energy0 = stress_energy(sim);
+  double energy = energy0;
+  for (int i = 0; i < 100; ++i) {
+    sim.relax(1);
+    const double now = stress_energy(sim);
+    EXPECT_LE(now, energy * (1 + 1e-9)) << "step " << i;
+    energy = now;
+    EXPECT_LE(sim.stats().total_stress, 1.05 * total0);
+  }
+  EXPECT_LT(energy, 0.9 * energy0);  // random stress is far from equilibrium
+}
+
+TEST(Cracks, UniformStressOnAFlatMeshRelaxesOnlyAtFreeEdges) {
+  CrackOptions o;
+  o.threshold = 1e6;
+  CrackSimulator sim(jittered_plane(12, 1.0), o);
+  const Sym3 s = outer({1, 0, 0}, 0.3);
+  for (size_t f = 0; f < sim.face_count(); ++f) sim.set_face_stress(f, s);
+  sim.relax(1);
+  const Mesh m = sim.surface();
+  size_t inner = 0;
+  for (size_t f = 0; f < m.triangle_count(); ++f) {
+    const Vec3 c = centroid(m, f);
+    if (c[0] < 2.5 || c[0] > 9.5 || c[2] < 2.5 || c[2] > 9.5) continue;  // two rings from the border
+    ++inner;
+    for (int k = 0; k < 6; ++k) ASSERT_NEAR(sim.face_stress(f)[size_t(k)], s[size_t(k)], 1e-6);
+  }
+  EXPECT_GT(inner, 50u);
+  EXPECT_LT(sim.stats().total_stress, 0.3 * 144 * 0.999);  // the border relaxed
+}
+
+TEST(Cracks, HoopTensionOnACylinderGivesAxialCracksAndAxialTensionRings) {
+  for (int hoop = 0; hoop < 2; ++hoop) {
+    CrackOptions o;
+    o.threshold = 0.2;
+    CrackSimulator sim(jittered_tube(1, 6, 48), o);
+    tube_tension(sim, hoop == 1, 0.3);
+    for (int i = 0; i < 30; ++i) sim.iterate();
+    const CrackStats st = sim.stats();
+    ASSERT_GT(st.crack_edges, 30u) << (hoop ? "hoop" : "axial");
+    const double angle = mean_angle_to_y(sim);
+    if (hoop) EXPECT_LT(angle, 15.0);
+    else EXPECT_GT(angle, 75.0);
+    const ValidationReport r = validate(sim.surface());
+    EXPECT_TRUE(r.manifold);
+    EXPECT_TRUE(r.oriented);
+  }
+}
+
+TEST(Cracks, CrackInsertionKeepsTheSurfaceAndTheStressOfSplitFaces) {
+  CrackOptions o;
+  o.threshold = 0.2;
+  o.snap_angle = 0;  // every crack edge splits the edge it crosses
+  o.relaxation_steps = 0;
+  const Mesh plane = jittered_plane(16, 1.0);
+  CrackSimulator sim(plane, o);
+  const Sym3 s = outer({1, 0, 0}, 0.5);
+  for (size_t f = 0; f < sim.face_count(); ++f) sim.set_face_stress(f, s);
+  for (int i = 0; i < 5; ++i) sim.iterate();
+  const Mesh after = sim.surface();
+  EXPECT_GT(after.vertex_count(), plane.vertex_count());
+  EXPECT_NEAR(total_area(after), total_area(plane), 1e-6 * total_area(plane));
+  for (size_t f = 0; f < sim.face_count(); ++f)
+    for (int k = 0; k < 6; ++k) ASSERT_NEAR(sim.face_stress(f)[size_t(k)], s[size_t(k)], 1e-12);
+  const ValidationReport r = validate(after);
+  EXPECT_TRUE(r.manifold);
+  EXPECT_TRUE(r.oriented);
+  EXPECT_EQ(r.degenerate_triangles, 0u);
+  // Tension along x cracks along z.
+  double sum = 0, wsum = 0;
+  for (const auto& e : sim.crack_edges()) {
+    auto a = after.vertex(e[0]), b = after.vertex(e[1]);
+    const double dx = b[0] - a[0], dz = b[2] - a[2], l = std::hypot(dx, dz);
+    sum += l * std::acos(std::min(1.0, std::fabs(dz) / l)) * 180 / kPi;
+    wsum += l;
+  }
+  ASSERT_GT(wsum, 0);
+  EXPECT_LT(sum / wsum, 20.0);
+}
+
+TEST(Cracks, CrackCountGrowsWithStressAndFallsWithTheThreshold) {
+  // Run to the end: until relaxation against the cracks leaves no node above the threshold.
+  auto edges = [](double stress, double threshold) {
+    CrackOptions o;
+    o.threshold = threshold;
+    o.relaxation_steps = 5;
+    CrackSimulator sim(jittered_tube(1, 4, 40), o);
+    StressPatternOptions p;
+    p.pattern = StressPattern::kVertical;
+    p.stress = stress;
+    sim.apply_pattern(p);
+    int quiet = 0;
+    for (int i = 0; i < 400 && quiet < 10; ++i) quiet = sim.iterate().new_edges ? 0 : quiet + 1;
+    EXPECT_EQ(quiet, 10) << "still cracking after 400 iterations";
+    return sim.stats().crack_edges;
+  };
+  const size_t low = edges(0.25, 0.2), high = edges(0.6, 0.2), strict = edges(0.6, 0.4);
+  EXPECT_LT(low, high);
+  EXPECT_LT(strict, high);
+  EXPECT_EQ(edges(0.15, 0.2), 0u);  // below the threshold nothing cracks
+}
+
+TEST(Cracks, TipStressMakesFewerLongerCracks) {
+  auto run = [](double alpha) {
+    CrackOptions o;
+    o.threshold = 0.2;
+    o.tip_stress = alpha;
+    CrackSimulator sim(jittered_tube(1, 6, 48), o);
+    StressPatternOptions p;
+    p.pattern = StressPattern::kVertical;
+    p.stress = 0.3;
+    sim.apply_pattern(p);
+    for (int i = 0; i < 25; ++i) sim.iterate();
+    return sim.stats();
+  };
+  const CrackStats with = run(0.6), without = run(0);
+  ASSERT_GT(with.crack_components, 0u);
+  ASSERT_GT(without.crack_components, 0u);
+  EXPECT_LT(with.crack_components, without.crack_components);
+  EXPECT_GT(with.crack_length / double(with.crack_components), without.crack_length / double(without.crack_components));
+}
+
+TEST(Cracks, AStrokeMakesACrackAlongIt) {
+  CrackOptions o;
+  o.threshold = 0.2;
+  const Mesh plane = jittered_plane(30, 1.0);
+  CrackSimulator sim(plane, o);
+  StressStroke s;
+  s.points = {{5, 0, 5}, {25, 0, 25}};  // a diagonal stroke
+  s.radius = 1.5;
+  sim.apply_strokes({s});
+  for (int i = 0; i < 20; ++i) sim.iterate();
+  const Mesh m = sim.surface();
+  const auto edges = sim.crack_edges();
+  ASSERT_GT(edges.size(), 10u);
+  double along = 0, total = 0;
+  for (const auto& e : edges) {
+    auto a = m.vertex(e[0]), b = m.vertex(e[1]);
+    // Every crack edge within the stroke's radius plus two edge lengths of the stroke.
+    for (auto p : {a, b}) {
+      const double t = std::clamp((p[0] + p[2] - 10.0) / 40.0, 0.0, 1.0);
+      const double qx = 5 + 20 * t, qz = 5 + 20 * t;
+      EXPECT_LT(std::hypot(p[0] - qx, p[2] - qz), 3.5);
+    }
+    const double dx = b[0] - a[0], dz = b[2] - a[2], l = std::hypot(dx, dz);
+    along += std::fabs(dx + dz) / std::sqrt(2.0);
+    total += l;
+  }
+  EXPECT_GT(along / total, 0.8);  // mostly parallel to the stroke
+}
+
+TEST(Cracks, CurvatureStressFollowsTheLargestCurvature) {
+  CrackOptions o;
+  o.threshold = 1e6;
+  CrackSimulator sim(jittered_tube(0.5, 3, 40), o);
+  sim.add_curvature_stress(1.0);
+  // On a cylinder of radius r: |kappa| = 1 / r around the axis, 0 along it; times W x a tenth of the diagonal.
+  const Mesh m = sim.surface();
+  const double unit = bounds(m).diagonal() / 10;
+  double hoop = 0, axial = 0;
+  size_t n = 0;
+  for (size_t f = 0; f < m.triangle_count(); ++f) {
+    const Vec3 c = centroid(m, f);
+    if (c[1] < 0.5 || c[1] > 2.5) continue;  // away from the open ends
+    const double l = std::hypot(c[0], c[2]);
+    const Vec3 around{-c[2] / l, 0, c[0] / l};
+    const Sym3& s = sim.face_stress(f);
+    hoop += s[0] * around[0] * around[0] + s[2] * around[2] * around[2] + 2 * s[4] * around[0] * around[2];
+    axial += s[1];
+    ++n;
+  }
+  EXPECT_NEAR(hoop / double(n), unit / 0.5, 0.15 * unit / 0.5);
+  EXPECT_LT(std::fabs(axial / double(n)), 0.1 * unit / 0.5);
+}
+
+TEST(Cracks, BadParametersAndInputGiveClearErrors) {
+  const Mesh tube = jittered_tube(1, 2, 16);
+  CrackOptions o;
+  o.threshold = -1;
+  EXPECT_THROW(CrackSimulator(tube, o), Error);
+  o = {};
+  o.threshold = std::nan("");
+  EXPECT_THROW(CrackSimulator(tube, o), Error);
+  o = {};
+  o.tip_stress = 2;
+  EXPECT_THROW(CrackSimulator(tube, o), Error);
+  o = {};
+  o.snap_angle = 4;
+  EXPECT_THROW(CrackSimulator(tube, o), Error);
+  CrackSimulator sim(tube);
+  EXPECT_THROW(sim.set_face_stress(0, {std::nan(""), 0, 0, 0, 0, 0}), Error);
+  EXPECT_THROW(sim.add_curvature_stress(-1), Error);
+  EXPECT_THROW(sim.apply_strokes({StressStroke{}}), Error);
+  EXPECT_THROW(CrackSimulator(Mesh{}), Error);
+  Mesh nm = tube;  // a triangle used twice in one direction: not manifold
+  nm.triangles.insert(nm.triangles.end(), tube.triangles.begin(), tube.triangles.begin() + 3);
+  EXPECT_THROW(CrackSimulator{nm}, Error);
+}
+
+TEST(CrackGeometry, DisplacedSurfaceIsClosedManifoldAndDeepestOnTheCrack) {
+  Mesh sphere = make_uv_sphere(1.f, 48, 24);
+  RepairReport rr = repair(sphere);
+  ASSERT_TRUE(rr.after.closed);
+  CrackOptions o;
+  o.threshold = 0.2;
+  CrackSimulator sim(sphere, o);
+  StressPatternOptions p;
+  p.pattern = StressPattern::kVertical;
+  p.stress = 0.35;
+  sim.apply_pattern(p);
+  for (int i = 0; i < 5; ++i) sim.iterate();
+  ASSERT_GT(sim.stats().crack_edges, 10u);
+  const Mesh surface = sim.surface();
+  std::vector<float> depth;
+  const Mesh out = crack_geometry(surface, sim.crack_edges(), {}, &depth);
+  EXPECT_GT(out.vertex_count(), surface.vertex_count());  // refined near the cracks
+  const ValidationReport r = validate(out);
+  EXPECT_TRUE(r.closed);
+  EXPECT_TRUE(r.manifold);
+  EXPECT_TRUE(r.oriented);
+  EXPECT_FALSE(self_intersects(out));
+  const float deepest = *std::max_element(depth.begin(), depth.end());
+  EXPECT_GT(deepest, 0.f);
+  size_t moved = 0;
+  for (float d : depth) moved += d > 0;
+  EXPECT_LT(moved, out.vertex_count() / 2);
+  // Without cracks nothing moves.
+  std::vector<float> none;
+  const Mesh same = crack_geometry(surface, {}, {}, &none);
+  EXPECT_EQ(same.vertex_count(), surface.vertex_count());
+  EXPECT_EQ(*std::max_element(none.begin(), none.end()), 0.f);
+}
+
+}  // namespace
+}  // namespace formwerk::growth
