@@ -396,5 +396,106 @@ TEST(CrackGeometry, DisplacedSurfaceIsClosedManifoldAndDeepestOnTheCrack) {
   EXPECT_EQ(*std::max_element(none.begin(), none.end()), 0.f);
 }
 
+// Mean angle (degrees) to the y axis of the crack edges on the side of a vertical trunk.
+double side_angle(const CrackSimulator& sim, double y0, double y1) {
+  const Mesh m = sim.surface();
+  double sum = 0, wsum = 0;
+  for (const auto& e : sim.crack_edges()) {
+    auto a = m.vertex(e[0]), b = m.vertex(e[1]);
+    if (a[1] < y0 || a[1] > y1 || b[1] < y0 || b[1] > y1) continue;
+    const double d[3] = {double(b[0] - a[0]), double(b[1] - a[1]), double(b[2] - a[2])};
+    const double l = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    sum += l * std::acos(std::min(1.0, std::fabs(d[1]) / l)) * 180 / kPi;
+    wsum += l;
+  }
+  return wsum > 0 ? sum / wsum : -1;
+}
+
+TEST(GrowthCracks, AGrowingTrunkCracksAlongItsAxisAndTheCracksSurviveTheRemeshing) {
+  const Mesh trunk = make_tube({0, 0, 0}, {0, 3, 0}, 0.5f, 0.5f, 24);
+  GrowthSimulator sim(trunk);
+  sim.enable_cracks();
+  ASSERT_TRUE(sim.cracks_enabled());
+  size_t splits = 0, edges_before = 0;
+  for (int k = 0; k < 100; ++k) {
+    const StepStats st = sim.step(false);
+    ASSERT_TRUE(st.cracks);
+    // No crack edge is lost without a remeshing event that explains it, and at least 90% of the
+    // crack length is carried from each step to the next.
+    ASSERT_EQ(st.transfer.edges_lost, 0u) << "step " << k + 1;
+    if (st.transfer.length_before > 0) ASSERT_GE(st.transfer.length_carried, 0.9 * st.transfer.length_before) << "step " << k + 1;
+    ASSERT_GE(st.crack.crack_edges + st.transfer.edges_collapsed, edges_before) << "step " << k + 1;
+    edges_before = st.crack.crack_edges;
+    splits += st.crack.split_edges;
+  }
+  const InvariantReport rep = sim.complex().check();
+  ASSERT_TRUE(rep.ok) << rep.message;
+  const CrackStats cs = sim.cracks()->stats();
+  EXPECT_GT(cs.crack_edges, 100u);
+  EXPECT_GT(splits, 0u);  // some crack edges split an edge of the complex
+  // The crack model's surface is the complex's interface: same vertex ids, same triangles.
+  std::vector<uint32_t> ids;
+  const Mesh s = sim.surface(&ids);
+  EXPECT_EQ(s.triangle_count(), sim.cracks()->face_count());
+  std::vector<uint32_t> a = ids, b = sim.cracks()->vertex_ids();
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  EXPECT_EQ(a, b);
+  for (uint32_t id : sim.cracks()->crack_vertex_ids()) EXPECT_TRUE(sim.complex().is_locked(id));
+  // Growth along the normals stretches the trunk around its axis: the cracks on its side run along it.
+  EXPECT_LT(side_angle(*sim.cracks(), 0.6, 2.4), 20.0);
+  // The displaced crack geometry is closed, manifold and does not intersect itself.
+  std::vector<float> depth;
+  const Mesh cracked = sim.cracked_surface({}, nullptr, &depth);
+  const ValidationReport r = validate(cracked);
+  EXPECT_TRUE(r.closed);
+  EXPECT_TRUE(r.oriented);
+  EXPECT_FALSE(self_intersects(cracked));
+  EXPECT_GT(*std::max_element(depth.begin(), depth.end()), 0.f);
+  EXPECT_EQ(sim.crack_lines().empty(), false);
+}
+
+TEST(GrowthCracks, NoGrowthStressNoCracksAndAPatternCracksAtOnce) {
+  const Mesh trunk = make_tube({0, 0, 0}, {0, 3, 0}, 0.5f, 0.5f, 24);
+  GrowthSimulator still(trunk);
+  CrackCoupling c;
+  c.gain = 0;
+  still.enable_cracks({}, c);
+  for (int k = 0; k < 20; ++k) EXPECT_EQ(still.step(false).crack.crack_edges, 0u);
+  GrowthSimulator patterned(trunk);
+  patterned.enable_cracks({}, c);
+  StressPatternOptions p;
+  p.pattern = StressPattern::kVertical;
+  patterned.cracks()->apply_pattern(p);
+  size_t edges = 0;
+  for (int k = 0; k < 20; ++k) edges = patterned.step(false).crack.crack_edges;
+  EXPECT_GT(edges, 50u);
+  CrackCoupling bad;
+  bad.gain = std::nan("");
+  EXPECT_THROW(patterned.set_crack_coupling(bad), Error);
+}
+
+TEST(GrowthCracks, GrowWritesTheDisplacedSurfaceAndCrackLines) {
+  GrowRun run;
+  run.steps = 40;
+  run.cracks = true;
+  run.pattern.pattern = StressPattern::kMixed;
+  int frames = 0;
+  run.frames_every = 20;
+  run.on_frame = [&](int, const Mesh& m, const std::vector<float>&) {
+    ++frames;
+    EXPECT_TRUE(validate(m).closed);
+  };
+  GrowthOptions go;
+  const GrowResult r = grow(make_tube({0, 0, 0}, {0, 2, 0}, 0.5f, 0.4f, 20), {}, go, run);
+  EXPECT_EQ(frames, 3);
+  EXPECT_FALSE(r.crack_lines.empty());
+  EXPECT_TRUE(validate(r.surface).closed);
+  EXPECT_GT(r.steps.back().crack.crack_edges, 0u);
+  const std::string json = stats_json(r.steps);
+  EXPECT_NE(json.find("\"crack_edges\""), std::string::npos);
+  EXPECT_NE(json.find("\"crack_length_carried\""), std::string::npos);
+}
+
 }  // namespace
 }  // namespace formwerk::growth

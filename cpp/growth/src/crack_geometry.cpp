@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/repair.h"
 #include "formwerk/core/union_find.h"
 #include "formwerk/growth/cracks.h"
 #include "geometry.h"
@@ -274,14 +275,100 @@ Mesh crack_geometry(const Mesh& surface, const std::vector<std::array<uint32_t, 
       depth[v] = best;
     }
 
+  // No deeper than half the local radius of curvature (the largest dihedral angle per edge length at
+  // the vertex), so the displaced surface stays regular on sharp features.
+  {
+    std::unordered_map<uint64_t, std::pair<uint32_t, uint32_t>> edge_faces;
+    edge_faces.reserve(w.tris.size() * 2);
+    for (uint32_t t = 0; t < w.tris.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        auto [it, fresh] = edge_faces.emplace(edge_key(w.tris[t][size_t(k)], w.tris[t][size_t((k + 1) % 3)]), std::make_pair(t, UINT32_MAX));
+        if (!fresh) it->second.second = t;
+      }
+    std::vector<double> kappa(nv, 0);
+    for (const auto& kv : edge_faces) {
+      if (kv.second.second == UINT32_MAX) continue;
+      const auto& t1 = w.tris[kv.second.first];
+      const auto& t2 = w.tris[kv.second.second];
+      const Vec3 n1 = cross(sub(w.pos[t1[1]], w.pos[t1[0]]), sub(w.pos[t1[2]], w.pos[t1[0]]));
+      const Vec3 n2 = cross(sub(w.pos[t2[1]], w.pos[t2[0]]), sub(w.pos[t2[2]], w.pos[t2[0]]));
+      const double l1 = norm(n1), l2 = norm(n2);
+      if (!(l1 > 0 && l2 > 0)) continue;
+      const double beta = std::acos(std::clamp(dot(n1, n2) / (l1 * l2), -1.0, 1.0));
+      const uint32_t a = uint32_t(kv.first >> 32), b = uint32_t(kv.first & 0xffffffffu);
+      const double le = norm(sub(w.pos[a], w.pos[b]));
+      if (!(le > 0)) continue;
+      kappa[a] = std::max(kappa[a], beta / le);
+      kappa[b] = std::max(kappa[b], beta / le);
+    }
+    for (uint32_t v = 0; v < nv; ++v)
+      if (kappa[v] > 0) depth[v] = std::min(depth[v], 0.5 / kappa[v]);
+  }
+  // Keep every triangle facing as before: where the displacement tilts one by more than about 70 degrees
+  // (two cracks a triangle apart, whose profiles meet in a sharp ridge), its corners' depths shrink.
+  std::vector<Vec3> moved(nv);
+  for (int round = 0; round < 12; ++round) {
+    for (uint32_t v = 0; v < nv; ++v) moved[v] = sub(w.pos[v], scale(normal[v], depth[v]));
+    bool any = false;
+    for (const auto& t : w.tris) {
+      if (depth[t[0]] == 0 && depth[t[1]] == 0 && depth[t[2]] == 0) continue;
+      const Vec3 n0 = cross(sub(w.pos[t[1]], w.pos[t[0]]), sub(w.pos[t[2]], w.pos[t[0]]));
+      const Vec3 n1 = cross(sub(moved[t[1]], moved[t[0]]), sub(moved[t[2]], moved[t[0]]));
+      if (dot(n0, n1) > 0.34 * norm(n0) * norm(n1)) continue;
+      for (uint32_t v : t) depth[v] *= 0.6;
+      any = true;
+    }
+    if (!any) break;
+    if (round == 11)
+      for (const auto& t : w.tris) {  // give up on what is left: flat there
+        const Vec3 n0 = cross(sub(w.pos[t[1]], w.pos[t[0]]), sub(w.pos[t[2]], w.pos[t[0]]));
+        const Vec3 n1 = cross(sub(moved[t[1]], moved[t[0]]), sub(moved[t[2]], moved[t[0]]));
+        if (dot(n0, n1) <= 0.34 * norm(n0) * norm(n1))
+          for (uint32_t v : t) depth[v] = 0;
+      }
+  }
   Mesh out;
   out.positions.resize(nv * 3);
-  for (uint32_t v = 0; v < nv; ++v) {
-    const Vec3 p = sub(w.pos[v], scale(normal[v], depth[v]));
-    for (int k = 0; k < 3; ++k) out.positions[3 * v + uint32_t(k)] = float(p[size_t(k)]);
-  }
+  auto place = [&]() {
+    for (uint32_t v = 0; v < nv; ++v) {
+      const Vec3 p = sub(w.pos[v], scale(normal[v], depth[v]));
+      for (int k = 0; k < 3; ++k) out.positions[3 * v + uint32_t(k)] = float(p[size_t(k)]);
+    }
+  };
+  place();
   out.triangles.reserve(w.tris.size() * 3);
   for (const auto& t : w.tris) out.triangles.insert(out.triangles.end(), t.begin(), t.end());
+  // Where the displaced surface still meets itself (a crack close to another sheet), the crack is made
+  // shallower there, then flat; a surface that intersected itself before keeps those intersections.
+  if (o.check_intersections && !segs.empty()) {
+    // Only the triangles near displaced vertices can meet something new: those with a vertex within
+    // three rings of one (a displacement is at most about an edge length).
+    std::vector<uint8_t> near(nv, 0);
+    for (uint32_t v = 0; v < nv; ++v) near[v] = depth[v] > 0;
+    for (int ring = 0; ring < 3; ++ring) {
+      std::vector<uint8_t> next = near;
+      for (const auto& t : w.tris)
+        if (near[t[0]] || near[t[1]] || near[t[2]]) next[t[0]] = next[t[1]] = next[t[2]] = 1;
+      near.swap(next);
+    }
+    std::vector<uint32_t> faces;
+    for (uint32_t f = 0; f < w.tris.size(); ++f)
+      if (near[w.tris[f][0]] || near[w.tris[f][1]] || near[w.tris[f][2]]) faces.push_back(f);
+    Mesh flat = out;  // the refined surface before displacement
+    for (uint32_t v = 0; v < nv; ++v)
+      for (int k = 0; k < 3; ++k) flat.positions[3 * v + uint32_t(k)] = float(w.pos[v][size_t(k)]);
+    size_t before = SIZE_MAX;  // intersections the surface had before displacement (found only if needed)
+    for (int round = 0; round < 6; ++round) {
+      const auto pairs = self_intersecting_pairs(out, &faces);
+      if (pairs.empty()) break;
+      if (before == SIZE_MAX) before = self_intersecting_pairs(flat, &faces).size();
+      if (pairs.size() <= before) break;
+      for (const auto& pr : pairs)
+        for (uint32_t f : {pr.first, pr.second})
+          for (uint32_t v : w.tris[f]) depth[v] = round < 5 ? 0.5 * depth[v] : 0;
+      place();
+    }
+  }
   if (w.has_uv) {
     out.uvs.resize(nv * 2);
     for (uint32_t v = 0; v < nv; ++v) out.uvs[2 * v] = w.uv[v][0], out.uvs[2 * v + 1] = w.uv[v][1];

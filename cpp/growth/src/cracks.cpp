@@ -243,7 +243,12 @@ double CrackSimulator::separation(const std::vector<Corner>& sector, Vec3* openi
     // f_i = -A sigma grad(phi_i), grad(phi_i) = n x e / (2A): f_i = -sigma (n x e) / 2.
     const Vec3 g = scale(cross(nn, e), 0.5);
     Sym3 plus, minus;
-    split_tensile(stress_[c.face], nn, plus, minus);
+    if (split_valid_) {
+      plus = plus_[c.face];
+      minus = minus_[c.face];
+    } else {
+      split_tensile(stress_[c.face], nn, plus, minus);
+    }
     const Vec3 fp = scale(mul(plus, g), -1), fm = scale(mul(minus, g), -1);
     add_to(Fp, fp);
     add_to(Fm, fm);
@@ -367,11 +372,10 @@ void CrackSimulator::apply_strokes(const std::vector<StressStroke>& strokes) {
   }
 }
 
-void CrackSimulator::add_curvature_stress(double weight) {
-  if (!(weight >= 0) || !std::isfinite(weight)) throw Error("cracks: the curvature weight must be >= 0");
-  if (weight == 0) return;
+std::vector<Sym3> CrackSimulator::face_curvature(bool absolute) const {
   // Cohen-Steiner and Morvan per vertex over its one-ring: sum over the edges at v of beta |e| / 2 e e^T
-  // over the vertex's barycentric area; a face takes the mean of its three vertices' tensors.
+  // over the vertex's barycentric area; a face takes the mean of its three vertices' tensors, with the
+  // principal directions swapped back (the tensor's largest eigenvector is the minimum curvature's).
   std::vector<Sym3> T(pos_.size(), Sym3{0, 0, 0, 0, 0, 0});
   std::vector<double> area(pos_.size(), 0);
   for (uint32_t f = 0; f < faces_.size(); ++f) {
@@ -397,14 +401,23 @@ void CrackSimulator::add_curvature_stress(double weight) {
       add_outer(T[vb], u, 0.5 * beta * le);
     }
   }
+  std::vector<Sym3> out(faces_.size());
   for (uint32_t f = 0; f < faces_.size(); ++f) {
     Sym3 t{0, 0, 0, 0, 0, 0};
     for (uint32_t v : faces_[f])
       if (area[v] > 0)
         for (int k = 0; k < 6; ++k) t[size_t(k)] += T[v][size_t(k)] / (3 * area[v]);
-    const Vec3 n = face_normal(f, nullptr);
-    const Sym3 k = curvature_from_csm(t, n);  // principal curvatures (absolute) along their own directions
-    for (int i = 0; i < 6; ++i) stress_[f][size_t(i)] += weight * unit_ * k[size_t(i)];
+    out[f] = curvature_from_csm(t, face_normal(f, nullptr), absolute);
+  }
+  return out;
+}
+
+void CrackSimulator::add_curvature_stress(double weight) {
+  if (!(weight >= 0) || !std::isfinite(weight)) throw Error("cracks: the curvature weight must be >= 0");
+  if (weight == 0) return;
+  const std::vector<Sym3> K = face_curvature(true);
+  for (uint32_t f = 0; f < faces_.size(); ++f) {
+    for (int i = 0; i < 6; ++i) stress_[f][size_t(i)] += weight * unit_ * K[f][size_t(i)];
     project(f);
   }
 }
@@ -530,6 +543,7 @@ bool CrackSimulator::split_edge(uint32_t f1, int k, double t, uint32_t* new_vert
   adj_.push_back({f2, n1, int32_t(f1)});
   crack_.push_back(uint8_t(bit(crack_ab, 0) | bit(c_bx, 1)));
   stress_.push_back(stress_[f1]);
+  if (split_valid_) plus_.push_back(plus_[f1]), minus_.push_back(minus_[f1]);
   repoint(n1, f1, g1);
   if (vface_[b] == int32_t(f1)) vface_[b] = int32_t(g1);
   if (f2 >= 0) {
@@ -547,6 +561,7 @@ bool CrackSimulator::split_edge(uint32_t f1, int k, double t, uint32_t* new_vert
     adj_.push_back({int32_t(f1), n4, f2});
     crack_.push_back(uint8_t(bit(crack_ab, 0) | bit(c_ay, 1)));
     stress_.push_back(stress_[size_t(f2)]);
+    if (split_valid_) plus_.push_back(plus_[size_t(f2)]), minus_.push_back(minus_[size_t(f2)]);
     repoint(n4, uint32_t(f2), g2);
     if (vface_[a] == f2) vface_[a] = int32_t(g2);
   }
@@ -700,10 +715,23 @@ CrackStats CrackSimulator::iterate() {
   };
   std::priority_queue<Item> queue;
   const double tau = options_.threshold;
+  // Tensile and compressive parts per face, kept while the stress does not change (cracking copies
+  // a split face's stress to its children; relaxation comes last).
+  plus_.resize(faces_.size());
+  minus_.resize(faces_.size());
+  std::vector<uint8_t> tense(pos_.size(), 0);
+  for (uint32_t f = 0; f < faces_.size(); ++f) {
+    split_tensile(stress_[f], face_normal(f, nullptr), plus_[f], minus_[f]);
+    if (plus_[f][0] + plus_[f][1] + plus_[f][2] > 0)
+      for (uint32_t v : faces_[f]) tense[v] = 1;
+  }
+  split_valid_ = true;
+  double max_stress = 0;
   for (uint32_t v = 0; v < pos_.size(); ++v) {
-    if (vface_[v] < 0 || inert_[v]) continue;
+    if (vface_[v] < 0 || (!tense[v] && tips_.empty())) continue;  // no tension at v: no separation
     const double s = best_separation(v, nullptr, nullptr);
-    if (s > tau) queue.push({s, v});
+    max_stress = std::max(max_stress, s);
+    if (s > tau && !inert_[v]) queue.push({s, v});
   }
   size_t inserted = 0, splits = 0;
   const size_t cpi = size_t(options_.cracks_per_iteration);
@@ -732,8 +760,10 @@ CrackStats CrackSimulator::iterate() {
       if (sq > tau) queue.push({sq, q});
     }
   }
+  split_valid_ = false;
   relax(options_.relaxation_steps);
-  last_ = stats();
+  last_ = stats(false);
+  last_.max_stress = max_stress;
   last_.new_edges = inserted;
   last_.split_edges = splits;
   return last_;
@@ -784,7 +814,9 @@ std::vector<uint32_t> CrackSimulator::crack_vertex_ids() const {
   return out;
 }
 
-CrackStats CrackSimulator::stats() const {
+CrackStats CrackSimulator::stats() const { return stats(true); }
+
+CrackStats CrackSimulator::stats(bool separation) const {
   CrackStats st;
   const auto edges = crack_edges();
   st.crack_edges = edges.size();
@@ -802,8 +834,9 @@ CrackStats CrackSimulator::stats() const {
     face_normal(f, &a);
     st.total_stress += a * frobenius(stress_[f]);
   }
-  for (uint32_t v = 0; v < pos_.size(); ++v)
-    if (vface_[v] >= 0) st.max_stress = std::max(st.max_stress, best_separation(v, nullptr, nullptr));
+  if (separation)
+    for (uint32_t v = 0; v < pos_.size(); ++v)
+      if (vface_[v] >= 0) st.max_stress = std::max(st.max_stress, best_separation(v, nullptr, nullptr));
   st.new_edges = last_.new_edges;
   st.split_edges = last_.split_edges;
   return st;
@@ -906,6 +939,7 @@ CrackTransfer CrackSimulator::update_surface(const Mesh& surface, const std::vec
     }
   };
   const bool tension_only = coupling.mapping == CrackCoupling::Mapping::kTensionOnly;
+  std::vector<Sym3> shape;  // signed curvature tensors of the new faces (normal-growth mapping)
   std::vector<uint8_t> known(faces_.size(), 0);
   std::vector<uint32_t> olds;
   for (uint32_t f = 0; f < faces_.size(); ++f) {
@@ -918,31 +952,39 @@ CrackTransfer CrackSimulator::update_surface(const Mesh& surface, const std::vec
       stress_[f] = old_stress[of];
       known[f] = 1;
       ++tr.faces_carried;
-      // The growth increment: the strain of the motion of this triangle since the last step.
+      // The growth increment from the motion of this triangle since the last step.
       if (coupling.gain > 0 && area > 0) {
         Vec3 P0[3];
         for (int k = 0; k < 3; ++k) P0[k] = old_pos[old_index[ids_[v[size_t(k)]]]];
-        const Vec3 d1 = sub(P0[1], P0[0]), d2 = sub(P0[2], P0[0]);
-        const Vec3 n0 = normalized(cross(d1, d2));
-        const Vec3 u0 = normalized(d1), w0 = cross(n0, u0);
-        const Vec3 e1 = sub(pos_[v[1]], pos_[v[0]]), e2 = sub(pos_[v[2]], pos_[v[0]]);
-        const Vec3 u1 = normalized(e1), w1 = cross(nn, u1);
-        // Edge matrices in each frame; F maps the old frame's coordinates to the new frame's.
-        const double a11 = dot(d1, u0), a21 = dot(d1, w0), a12 = dot(d2, u0), a22 = dot(d2, w0);
-        const double b11 = dot(e1, u1), b21 = dot(e1, w1), b12 = dot(e2, u1), b22 = dot(e2, w1);
-        const double det_a = a11 * a22 - a12 * a21, det_b = b11 * b22 - b12 * b21;
-        if (std::fabs(det_a) > 1e-30 && std::fabs(det_b) > 1e-30) {
-          // F^-1 = A B^-1; the spatial small strain is sym(I - F^-1).
-          const double i11 = b22 / det_b, i12 = -b12 / det_b, i21 = -b21 / det_b, i22 = b11 / det_b;
-          const double g11 = a11 * i11 + a12 * i21, g12 = a11 * i12 + a12 * i22;
-          const double g21 = a21 * i11 + a22 * i21, g22 = a21 * i12 + a22 * i22;
-          const double s11 = 1 - g11, s22 = 1 - g22, s12 = -0.5 * (g12 + g21);
-          Sym3 E{0, 0, 0, 0, 0, 0};
-          add_outer(E, u1, s11);
-          add_outer(E, w1, s22);
-          add_sym_outer(E, scale(u1, 2 * s12), w1);
-          const Sym3 inc = map_strain(E, nn, tension_only, coupling.gain);
-          for (int k = 0; k < 6; ++k) stress_[f][size_t(k)] += inc[size_t(k)];
+        if (coupling.mapping == CrackCoupling::Mapping::kNormalGrowth) {
+          if (shape.empty()) shape = face_curvature(false);
+          const Vec3 b0 = scale(add(add(P0[0], P0[1]), P0[2]), 1.0 / 3);
+          const Vec3 b1 = scale(add(add(pos_[v[0]], pos_[v[1]]), pos_[v[2]]), 1.0 / 3);
+          const double dn = dot(sub(b1, b0), nn);
+          for (int k = 0; k < 6; ++k) stress_[f][size_t(k)] += coupling.gain * dn * shape[f][size_t(k)];
+        } else {
+          const Vec3 d1 = sub(P0[1], P0[0]), d2 = sub(P0[2], P0[0]);
+          const Vec3 n0 = normalized(cross(d1, d2));
+          const Vec3 u0 = normalized(d1), w0 = cross(n0, u0);
+          const Vec3 e1 = sub(pos_[v[1]], pos_[v[0]]), e2 = sub(pos_[v[2]], pos_[v[0]]);
+          const Vec3 u1 = normalized(e1), w1 = cross(nn, u1);
+          // Edge matrices in each frame; F maps the old frame's coordinates to the new frame's.
+          const double a11 = dot(d1, u0), a21 = dot(d1, w0), a12 = dot(d2, u0), a22 = dot(d2, w0);
+          const double b11 = dot(e1, u1), b21 = dot(e1, w1), b12 = dot(e2, u1), b22 = dot(e2, w1);
+          const double det_a = a11 * a22 - a12 * a21, det_b = b11 * b22 - b12 * b21;
+          if (std::fabs(det_a) > 1e-30 && std::fabs(det_b) > 1e-30) {
+            // F^-1 = A B^-1; the spatial small strain is sym(I - F^-1).
+            const double i11 = b22 / det_b, i12 = -b12 / det_b, i21 = -b21 / det_b, i22 = b11 / det_b;
+            const double g11 = a11 * i11 + a12 * i21, g12 = a11 * i12 + a12 * i22;
+            const double g21 = a21 * i11 + a22 * i21, g22 = a21 * i12 + a22 * i22;
+            const double s11 = 1 - g11, s22 = 1 - g22, s12 = -0.5 * (g12 + g21);
+            Sym3 E{0, 0, 0, 0, 0, 0};
+            add_outer(E, u1, s11);
+            add_outer(E, w1, s22);
+            add_sym_outer(E, scale(u1, 2 * s12), w1);
+            const Sym3 inc = map_strain(E, nn, tension_only, coupling.gain);
+            for (int k = 0; k < 6; ++k) stress_[f][size_t(k)] += inc[size_t(k)];
+          }
         }
       }
     } else {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <unordered_map>
 
 #include "formwerk/core/error.h"
 #include "geometry.h"
@@ -79,21 +80,91 @@ GrowthSimulator::GrowthSimulator(const Mesh& model, const std::vector<Mesh>& obs
 
 double GrowthSimulator::speed_at(double t) const { return options_.allometric ? weibull(options_.c, t) : 1.0; }
 
-void GrowthSimulator::follow_events() {
-  last_events_ = complex_.take_events();
+void GrowthSimulator::follow_events(bool append) {
+  std::vector<ComplexEvent> events = complex_.take_events();
   const size_t n = complex_.vertex_capacity();
   magnitude_.resize(n, 1.f);
   direction_.resize(n, Vec3{0, 0, 0});
   if (!reference_scale_.empty()) reference_scale_.resize(n, 0.f);
-  for (const ComplexEvent& e : last_events_)
+  for (const ComplexEvent& e : events)
     if (e.kind == ComplexEvent::kSplit) {
-      magnitude_[e.c] = 0.5f * (magnitude_[e.a] + magnitude_[e.b]);
-      direction_[e.c] = scale(add(direction_[e.a], direction_[e.b]), 0.5);
+      const float t = e.t;
+      magnitude_[e.c] = (1 - t) * magnitude_[e.a] + t * magnitude_[e.b];
+      direction_[e.c] = lerp(direction_[e.a], direction_[e.b], t);
       if (!reference_scale_.empty()) {
         const float ra = reference_scale_[e.a], rb = reference_scale_[e.b];
-        reference_scale_[e.c] = ra > 0 && rb > 0 ? 0.5f * (ra + rb) : std::max(ra, rb);
+        reference_scale_[e.c] = ra > 0 && rb > 0 ? (1 - t) * ra + t * rb : std::max(ra, rb);
       }
     }
+  if (append) last_events_.insert(last_events_.end(), events.begin(), events.end());
+  else last_events_.swap(events);
+}
+
+void GrowthSimulator::attach_splitter() {
+  if (!cracks_) return;
+  cracks_->set_edge_splitter([this](uint32_t a, uint32_t b, double t, uint32_t* id) {
+    const uint32_t m = complex_.split_interface_edge(a, b, t);
+    if (m == UINT32_MAX) return false;
+    *id = m;
+    return true;
+  });
+}
+
+void GrowthSimulator::enable_cracks(const CrackOptions& options, const CrackCoupling& coupling) {
+  set_crack_coupling(coupling);
+  std::vector<uint32_t> ids;
+  const Mesh m = complex_.interface_mesh(&ids);
+  cracks_ = std::make_unique<CrackSimulator>(m, options, ids);
+  attach_splitter();
+}
+
+void GrowthSimulator::set_crack_coupling(const CrackCoupling& c) {
+  if (!(c.gain >= 0 && c.gain <= 1000)) throw Error("cracks: the growth stress gain must be in [0, 1000]");
+  if (!(c.curvature >= 0 && c.curvature <= 1000)) throw Error("cracks: the curvature weight must be in [0, 1000]");
+  if (c.iterations < 0 || c.iterations > 100) throw Error("cracks: crack iterations per step must be in [0, 100]");
+  coupling_ = c;
+}
+
+CrackSimulator* GrowthSimulator::cracks() {
+  attach_splitter();  // the simulator may have moved
+  return cracks_.get();
+}
+
+Mesh GrowthSimulator::cracked_surface(const CrackGeometryOptions& geometry, std::vector<float>* magnification,
+                                      std::vector<float>* crack_depth) const {
+  std::vector<uint32_t> ids;
+  std::vector<float> mag;
+  Mesh m = surface(&ids, &mag);
+  if (!cracks_) {
+    if (magnification) *magnification = mag;
+    if (crack_depth) crack_depth->assign(m.vertex_count(), 0.f);
+    return m;
+  }
+  std::unordered_map<uint32_t, uint32_t> index;
+  index.reserve(ids.size() * 2);
+  for (uint32_t i = 0; i < ids.size(); ++i) index[ids[i]] = i;
+  std::vector<std::array<uint32_t, 2>> edges;
+  for (const auto& e : cracks_->crack_edge_ids()) {
+    auto a = index.find(e[0]), b = index.find(e[1]);
+    if (a != index.end() && b != index.end()) edges.push_back({a->second, b->second});
+  }
+  std::vector<float> mag_out;
+  const bool carry = !mag.empty();
+  Mesh out = crack_geometry(m, edges, geometry, crack_depth, carry ? &mag : nullptr, carry ? &mag_out : nullptr);
+  if (magnification) *magnification = std::move(mag_out);
+  return out;
+}
+
+std::vector<std::vector<Vec3>> GrowthSimulator::crack_lines() const {
+  std::vector<std::vector<Vec3>> out;
+  if (!cracks_) return out;
+  const Mesh m = cracks_->surface();
+  for (const auto& line : crack_polylines(cracks_->crack_edges())) {
+    std::vector<Vec3> pts;
+    for (uint32_t v : line) pts.push_back({m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]});
+    out.push_back(std::move(pts));
+  }
+  return out;
 }
 
 void GrowthSimulator::paint(const GrowthBrush& b) {
@@ -151,7 +222,20 @@ StepStats GrowthSimulator::step(bool full_stats) {
   st.deform = complex_.deform(displacement_, &geometry_, options_.sub_iterations);
   ++steps_;
   follow_events();
-  st.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const auto t1 = std::chrono::steady_clock::now();
+  st.ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  if (cracks_) {
+    std::vector<uint32_t> ids;
+    const Mesh m = complex_.interface_mesh(&ids);
+    attach_splitter();
+    st.cracks = true;
+    st.transfer = cracks_->update_surface(m, ids, last_events_, coupling_);
+    for (int i = 0; i < coupling_.iterations; ++i) st.crack = cracks_->iterate();
+    if (coupling_.iterations == 0) st.crack = cracks_->stats();
+    for (uint32_t id : cracks_->crack_vertex_ids()) complex_.lock(id);
+    follow_events(true);  // the crack model's splits
+    st.crack_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+  }
   st.step = steps_;
   st.speed = base;
   if (full_stats) {
@@ -194,11 +278,16 @@ GrowResult grow(const Mesh& model, const std::vector<Mesh>& obstacles, const Gro
   GrowthSimulator sim(model, obstacles, options);
   for (const GrowthBrush& b : run.field) sim.paint(b);
   if (run.frames_every < 0) throw Error("frames-every must be >= 0");
+  if (run.cracks) {
+    sim.enable_cracks(run.crack, run.coupling);
+    sim.cracks()->apply_pattern(run.pattern);
+    sim.cracks()->apply_strokes(run.strokes);
+  }
   GrowResult r;
   if (run.rings_every > 0) r.rings.push_back(sim.surface());
   std::vector<float> mag;
   auto frame = [&](int step) {
-    const Mesh m = sim.surface(nullptr, &mag);
+    const Mesh m = run.cracks ? sim.cracked_surface(run.crack_geometry, &mag) : sim.surface(nullptr, &mag);
     run.on_frame(step, m, mag);
   };
   if (run.frames_every > 0 && run.on_frame) frame(0);
@@ -213,7 +302,12 @@ GrowResult grow(const Mesh& model, const std::vector<Mesh>& obstacles, const Gro
     if (run.frames_every > 0 && run.on_frame && (k + 1) % run.frames_every == 0) frame(k + 1);
   }
   if (run.progress) run.progress(run.steps, run.steps);
-  r.surface = sim.surface(nullptr, &r.magnification);
+  if (run.cracks) {
+    r.surface = sim.cracked_surface(run.crack_geometry, &r.magnification);
+    r.crack_lines = sim.crack_lines();
+  } else {
+    r.surface = sim.surface(nullptr, &r.magnification);
+  }
   return r;
 }
 
@@ -272,6 +366,17 @@ std::string stats_json(const std::vector<StepStats>& steps) {
     e["multi_face_removals"] = s.deform.multi_face_removals;
     e["splits"] = s.deform.splits;
     e["collapses"] = s.deform.collapses;
+    if (s.cracks) {
+      e["crack_ms"] = s.crack_ms;
+      e["crack_edges"] = s.crack.crack_edges;
+      e["crack_components"] = s.crack.crack_components;
+      e["crack_length"] = s.crack.crack_length;
+      e["max_stress"] = s.crack.max_stress;
+      e["total_stress"] = s.crack.total_stress;
+      e["new_crack_edges"] = s.crack.new_edges;
+      e["crack_edges_lost"] = s.transfer.edges_lost;
+      e["crack_length_carried"] = s.transfer.length_before > 0 ? s.transfer.length_carried / s.transfer.length_before : 1.0;
+    }
     j["steps"].push_back(e);
   }
   return j.dump();

@@ -524,8 +524,8 @@ struct ComplexOps {
     return m;
   }
 
-  // Splits the edge (a, b) at its midpoint. Returns the new vertex or -1.
-  int32_t split(int32_t a, int32_t b, int32_t start) {
+  // Splits the edge (a, b) at a + t (b - a) (the midpoint by default). Returns the new vertex or -1.
+  int32_t split(int32_t a, int32_t b, int32_t start, double t = 0.5) {
     int32_t ring[kMaxRing + 1], rt[kMaxRing];
     const int n = edge_ring(a, b, start, ring, rt);
     if (n < 3) return -1;
@@ -536,7 +536,7 @@ struct ComplexOps {
       wood |= l == kWood;
       air |= l == kAir;
     }
-    const Vec3 mid = scale(add(P(a), P(b)), 0.5);
+    const Vec3 mid = lerp(P(a), P(b), t);
     uint8_t flags = 0;
     if (wood && air) flags |= DeformableComplex::kInterfaceFlag;
     if ((F(a) & DeformableComplex::kFrozenFlag) && (F(b) & DeformableComplex::kFrozenFlag)) flags |= DeformableComplex::kFrozenFlag;
@@ -566,11 +566,12 @@ struct ComplexOps {
       return -1;
     }
     if (!c.uv_.empty()) {
-      c.uv_[2 * size_t(m)] = 0.5f * (c.uv_[2 * size_t(a)] + c.uv_[2 * size_t(b)]);
-      c.uv_[2 * size_t(m) + 1] = 0.5f * (c.uv_[2 * size_t(a) + 1] + c.uv_[2 * size_t(b) + 1]);
+      const float tf = float(t);
+      c.uv_[2 * size_t(m)] = (1 - tf) * c.uv_[2 * size_t(a)] + tf * c.uv_[2 * size_t(b)];
+      c.uv_[2 * size_t(m) + 1] = (1 - tf) * c.uv_[2 * size_t(a) + 1] + tf * c.uv_[2 * size_t(b) + 1];
     }
     if (flags & DeformableComplex::kInterfaceFlag) c.interface_list_.push_back(uint32_t(m));
-    c.events_.push_back({ComplexEvent::kSplit, uint32_t(a), uint32_t(b), uint32_t(m), 0.5f});
+    c.events_.push_back({ComplexEvent::kSplit, uint32_t(a), uint32_t(b), uint32_t(m), float(t)});
     if (st) ++st->splits;
     return m;
   }
@@ -587,7 +588,7 @@ struct ComplexOps {
     using DC = DeformableComplex;
     if (!c.alive(uint32_t(a)) || !c.alive(uint32_t(b)) || a == b) return false;
     const uint8_t fixed = DC::kHullFlag | DC::kFrozenFlag | DC::kObstacleFlag;
-    if (F(a) & fixed) return false;
+    if (F(a) & (fixed | DC::kLockedFlag)) return false;  // a locked (crack) vertex is never removed
     const bool move_b = target != P(b);
     if (move_b && (F(b) & fixed)) return false;
     const bool ia = F(a) & DC::kInterfaceFlag, ib = F(b) & DC::kInterfaceFlag;
@@ -1124,6 +1125,25 @@ DeformStats DeformableComplex::deform(const std::vector<Vec3>& displacement, con
     interface_list_.resize(w);
   }
   return st;
+}
+
+uint32_t DeformableComplex::split_interface_edge(uint32_t a, uint32_t b, double t) {
+  if (a >= pos_.size() || b >= pos_.size() || a == b || !alive(a) || !alive(b) || !is_interface(a) || !is_interface(b))
+    return UINT32_MAX;
+  if (!(t > 0 && t < 1)) return UINT32_MAX;
+  ComplexOps ops(*this);
+  std::vector<int32_t> star;
+  ops.star(int32_t(a), star);
+  const int32_t start = ops.tet_with(star, int32_t(b));
+  if (start < 0) return UINT32_MAX;
+  const int32_t m = ops.split(int32_t(a), int32_t(b), start, t);
+  if (m < 0) return UINT32_MAX;
+  if (!is_interface(uint32_t(m))) return UINT32_MAX;  // (a, b) was not an interface edge; the split stays valid
+  return uint32_t(m);
+}
+
+void DeformableComplex::lock(uint32_t v) {
+  if (v < pos_.size() && alive(v)) flags_[v] |= kLockedFlag;
 }
 
 void DeformableComplex::improve_all() {

@@ -94,15 +94,15 @@ inline void split_tensile(const Sym3& S, const Vec3& n, Sym3& plus, Sym3& minus)
   add_outer(l2 > 0 ? plus : minus, e2, l2);
 }
 
-// From Cohen-Steiner and Morvan's tensor (its largest-magnitude eigenvector is the direction of
-// minimum curvature) to the curvature tensor with |kappa| along each principal direction.
-inline Sym3 curvature_from_csm(const Sym3& T, const Vec3& n) {
+// From Cohen-Steiner and Morvan's tensor (its eigenvectors are the principal directions swapped) to
+// the curvature tensor: kappa (or |kappa|) along each principal direction (positive where convex).
+inline Sym3 curvature_from_csm(const Sym3& T, const Vec3& n, bool absolute) {
   double l1, l2;
   Vec3 e1, e2;
   principal(T, n, l1, l2, e1, e2);
   Sym3 K{0, 0, 0, 0, 0, 0};
-  add_outer(K, e2, std::fabs(l1));  // swapped directions
-  add_outer(K, e1, std::fabs(l2));
+  add_outer(K, e2, absolute ? std::fabs(l1) : l1);  // swapped directions
+  add_outer(K, e1, absolute ? std::fabs(l2) : l2);
   return K;
 }
 

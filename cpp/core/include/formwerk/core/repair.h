@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "formwerk/core/mesh.h"
@@ -49,6 +50,9 @@ RepairReport repair(Mesh& mesh, const RepairOptions& options = {});
 // Whether two triangles that share no vertex intersect, or two that share some touch elsewhere (CGAL's
 // does_self_intersect). Degenerate triangles count as self-intersections.
 bool self_intersects(const Mesh& mesh);
+// The intersecting triangle pairs (indices) of an oriented manifold mesh (throws Error otherwise);
+// with `faces`, only among those triangles.
+std::vector<std::pair<uint32_t, uint32_t>> self_intersecting_pairs(const Mesh& mesh, const std::vector<uint32_t>* faces = nullptr);
 
 // Gives every connected component (triangles sharing a welded vertex) its own element id, named
 // "<prefix><index>", ordered by the first triangle of each component.

@@ -127,6 +127,13 @@ class DeformableComplex {
                      int max_sub_iterations = 6);
   // Quality passes alone, over every tet (e.g. once after construction).
   void improve_all();
+  // Splits the interface edge (a, b) at a + t (b - a), t in (0, 1), without lowering any tet below the
+  // quality floor (logged as a split event). Returns the new vertex, or UINT32_MAX when (a, b) is not an
+  // interface edge or a half would be too flat. Used by the crack model, whose vertices the complex has.
+  uint32_t split_interface_edge(uint32_t a, uint32_t b, double t);
+  // A locked vertex is never collapsed away (crack vertices; their edges are the cracks).
+  void lock(uint32_t v);
+  bool is_locked(uint32_t v) const { return flags_[v] & kLockedFlag; }
 
   // The wood's surface, outward, welded, with UVs if present; `vertex_ids` (if given) receives the
   // persistent id of every output vertex.
@@ -158,7 +165,7 @@ class DeformableComplex {
   const std::vector<Tet>& tets() const { return tets_; }
 
  private:
-  static constexpr uint8_t kInterfaceFlag = 1, kHullFlag = 2, kFrozenFlag = 4, kObstacleFlag = 8, kDeadFlag = 128;
+  static constexpr uint8_t kInterfaceFlag = 1, kHullFlag = 2, kFrozenFlag = 4, kObstacleFlag = 8, kLockedFlag = 16, kDeadFlag = 128;
   friend struct ComplexOps;
 
   ComplexOptions options_;

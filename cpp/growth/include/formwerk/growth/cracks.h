@@ -78,11 +78,15 @@ struct StressStroke {
 // subsequent time steps" through a user-set mapping, plus the curvature tensor).
 struct CrackCoupling {
   enum class Mapping {
-    kLinear,      // stress += gain x the strain of the motion (the gradient of the vertices' displacement
-                  // over the triangle, so a rigid translation adds nothing)
-    kTensionOnly  // as linear, only the stretching part (negative principal strains dropped)
+    kNormalGrowth,  // linear in the barycenter's displacement along the normal, d: stress += gain x d x the
+                    // triangle's curvature tensor (the stretch of a surface moving along its normals: on a
+                    // trunk of radius r, d / r around it and nothing along it). Tangential motion and
+                    // remeshing add nothing. The default.
+    kStrain,        // stress += gain x the strain of the whole motion (the gradient of the vertices'
+                    // displacement over the triangle, tangential smoothing included)
+    kTensionOnly    // as kStrain, only the stretching part (negative principal strains dropped)
   };
-  Mapping mapping = Mapping::kLinear;
+  Mapping mapping = Mapping::kNormalGrowth;
   double gain = 1.0;           // >= 0
   double curvature = 0.0;      // W >= 0: each step adds W x |curvature tensor| (Cohen-Steiner and Morvan)
                                // x a tenth of the bounding-box diagonal: strongly curved regions crack more
@@ -93,7 +97,7 @@ struct CrackStats {
   size_t crack_edges = 0;
   size_t crack_components = 0;   // connected components of crack edges (one per crack)
   double crack_length = 0;       // total, mesh units
-  double max_stress = 0;         // the largest separation stress of any node
+  double max_stress = 0;         // the largest separation stress of any node (after iterate(): at its start)
   double total_stress = 0;       // sum over triangles of area x the Frobenius norm of the stress
   size_t new_edges = 0;          // crack edges inserted by the last iteration
   size_t split_edges = 0;        // ... of which split an edge (the rest snapped onto one)
@@ -158,11 +162,13 @@ class CrackSimulator {
   CrackStats stats() const;
 
  private:
+  CrackStats stats(bool separation) const;
   struct Corner {
     uint32_t face;
     uint8_t corner;
   };
   void build_adjacency();
+  std::vector<Sym3> face_curvature(bool absolute) const;
   void fan(uint32_t v, std::vector<Corner>& out, bool& closed) const;
   void sectors(uint32_t v, std::vector<std::vector<Corner>>& out) const;
   double separation(const std::vector<Corner>& sector, Vec3* opening) const;
@@ -184,6 +190,8 @@ class CrackSimulator {
   std::vector<std::array<int32_t, 3>> adj_;  // face across edge k = (v[k], v[k+1]), -1 on a boundary
   std::vector<uint8_t> crack_;               // bit k: edge k is a crack edge
   std::vector<Sym3> stress_;
+  std::vector<Sym3> plus_, minus_;           // tensile and compressive parts, during an iteration's cracking
+  bool split_valid_ = false;
   std::vector<int32_t> vface_;               // one face per vertex
   std::unordered_map<uint32_t, Sym3> tips_;  // stress added at crack tips (by vertex id), until they crack
   std::vector<uint8_t> inert_;               // per vertex: cracking it changed nothing (until its fan changes)
@@ -200,6 +208,8 @@ struct CrackGeometryOptions {
   double noise = 0.35;       // relative seeded variation of width and depth along the crack, [0, 1]
   int refine_levels = 2;     // 1-to-4 refinements of the triangles near cracks before displacement (0-3)
   uint64_t seed = 1;
+  bool check_intersections = true;  // find self-intersections (CGAL) and make the cracks there shallower
+                                    // until there are none (the depth is also capped by the local curvature)
 };
 
 // The displaced crack geometry (Sec. 6.5): crack edges grouped into connected components; the width at

@@ -5,11 +5,13 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "formwerk/core/mesh.h"
 #include "formwerk/growth/complex.h"
+#include "formwerk/growth/cracks.h"
 
 namespace formwerk::growth {
 
@@ -54,6 +56,11 @@ struct StepStats {
   double speed = 0;  // s_e without the field, mesh units per step
   double ms = 0;     // wall time of the step (motion and quality passes), milliseconds
   DeformStats deform;
+  // With bark cracking (GrowthSimulator::enable_cracks):
+  bool cracks = false;
+  double crack_ms = 0;     // wall time of the crack model this step (transfer, increments, iterations)
+  CrackStats crack;        // after this step's iterations
+  CrackTransfer transfer;  // what the transfer onto the remeshed surface carried over
 };
 
 class GrowthSimulator {
@@ -87,8 +94,29 @@ class GrowthSimulator {
   // The events (splits, collapses, freezes) of the last step.
   const std::vector<ComplexEvent>& last_events() const { return last_events_; }
 
+  // Bark cracking coupled to the growth (Sec. 6.5): from now on, after every step the crack model
+  // follows the remeshed surface (stress and cracks by persistent vertex ids and the event log), adds
+  // the coupling's stress increments and runs `coupling.iterations` crack iterations. Its crack vertices
+  // and edges are vertices and edges of the complex (the complex splits the edges it crosses and never
+  // collapses a crack vertex). Initial stress (patterns, strokes) goes through cracks().
+  void enable_cracks(const CrackOptions& options = {}, const CrackCoupling& coupling = {});
+  void set_crack_coupling(const CrackCoupling& coupling);
+  bool cracks_enabled() const { return bool(cracks_); }
+  CrackSimulator* cracks();  // null unless enabled
+  const CrackSimulator* cracks() const { return cracks_.get(); }
+  // The surface with the crack geometry displaced into it (crack_geometry(); the surface itself when
+  // cracking is off). `magnification` as in surface(), interpolated onto the refined vertices;
+  // `crack_depth` per output vertex (0 away from cracks).
+  Mesh cracked_surface(const CrackGeometryOptions& geometry = {}, std::vector<float>* magnification = nullptr,
+                       std::vector<float>* crack_depth = nullptr) const;
+  // The cracks as polylines of undisplaced surface points (mesh units).
+  std::vector<std::vector<Vec3>> crack_lines() const;
+
  private:
-  void follow_events();
+  void follow_events(bool append = false);
+  void attach_splitter();
+  std::unique_ptr<CrackSimulator> cracks_;
+  CrackCoupling coupling_;
   GrowthOptions options_;
   DeformableComplex complex_;
   double unit_ = 0;  // a tenth of the bounding-box diagonal
@@ -109,10 +137,18 @@ struct GrowRun {
   std::function<void(int step, const Mesh& surface, const std::vector<float>& magnification)> on_frame;
   std::vector<GrowthBrush> field;  // painted before the first step
   std::function<bool(int step, int steps)> progress;  // return false to cancel (throws Cancelled)
+  // Bark cracking (Sec. 6.5): with `cracks`, the frames and the result are the displaced crack geometry.
+  bool cracks = false;
+  CrackOptions crack;
+  CrackCoupling coupling;
+  StressPatternOptions pattern;      // initial stress: a species pattern ...
+  std::vector<StressStroke> strokes;  // ... and strokes painted on the input
+  CrackGeometryOptions crack_geometry;
 };
 
 struct GrowResult {
-  Mesh surface;
+  Mesh surface;                      // with cracks: the displaced crack geometry
+  std::vector<std::vector<Vec3>> crack_lines;  // with cracks: the cracks as polylines
   std::vector<float> magnification;  // texture magnification per surface vertex (empty without UVs)
   std::vector<StepStats> steps;
   std::vector<Mesh> rings;  // the nested snapshots, oldest first
