@@ -24,6 +24,7 @@
 #include "formwerk/core/samples.h"
 #include "formwerk/core/tetrahedralize.h"
 #include "formwerk/core/tree_generator.h"
+#include "formwerk/growth/cracks.h"
 #include "formwerk/gestalt/abstraction.h"
 #include "formwerk/gestalt/evaluation.h"
 #include "formwerk/gestalt/grouping.h"
@@ -194,6 +195,27 @@ Usage:
       --stats STATS.json                  per step: interface vertices and triangles, tets, minimum tet
                                           quality, inverted tets (always 0), volume, milliseconds, ...
       --check                             run the full invariant checker after every step
+      --cracks                            bark cracking coupled to the growth (Sec. 6.5): OUT.glb and the frames
+                                          are the displaced crack geometry; the crack options below apply
+  formwerk crack IN -o OUT.glb [options]  bark cracks on a static mesh (Iben and O'Brien; thesis Sec. 6.5)
+      --iterations N                      crack iterations (default 100)
+  crack options (grow --cracks and crack):
+      --crack-threshold T                 material toughness: separation stress to crack (default 0.2)
+      --cpi N --rpi N                     crack edges and relaxation steps per iteration (default 10, 1)
+      --tip-stress A                      share of the stress added at new crack tips, [0, 1] (default 0.4)
+      --snap-angle R                      ESA, radians or e.g. 0.4pi, [0, pi] (default 0.4pi)
+      --stress-pattern P                  vertical|horizontal|mixed|none initial stress (default none)
+      --pattern-stress S                  its magnitude (default 1.5 x the threshold)
+      --stress-strokes S.json             {"strokes": [{"points": [[x,y,z], ...], "radius": r, "stress": s}]}:
+                                          stress across each stroke, so a crack runs along it
+      --curvature-stress W                curvature tensor x W added (grow: per step; crack: once)
+      --growth-stress G                   grow: stress per unit of normal growth x curvature (default 1)
+      --stress-mapping normal|strain|tension  grow: how the motion becomes stress (default normal)
+      --crack-iterations N                grow: crack iterations per growth step (default 1)
+      --crack-width W --crack-depth D     widest opening (mesh units; default 0.8 edge lengths) and depth
+                                          over width (default 0.6) of the displaced cracks
+      --crack-seed S                      seed of the width and depth noise (default 1)
+      --crack-lines L.json                write the cracks as polylines {"cracks": [[[x,y,z], ...], ...]}
   formwerk --help | --version
 
 Readers: .obj .ply .stl .off .gltf .glb   Writers: .glb .gltf .obj .stl
@@ -1091,6 +1113,184 @@ int cmd_gestalt_scene(int argc, char** argv) {
   return 0;
 }
 
+// ---- Bark cracks: the options grow --cracks and crack share --------------------------------------
+const std::vector<std::string> kCrackValueOptions = {"--crack-threshold", "--cpi", "--rpi", "--tip-stress", "--snap-angle",
+                                                     "--stress-pattern", "--pattern-stress", "--stress-strokes", "--curvature-stress",
+                                                     "--growth-stress", "--stress-mapping", "--crack-iterations", "--crack-width",
+                                                     "--crack-depth", "--crack-seed", "--crack-lines"};
+
+struct CrackSetup {
+  growth::CrackOptions options;
+  growth::StressPatternOptions pattern;
+  std::vector<growth::StressStroke> strokes;
+  growth::CrackCoupling coupling;
+  growth::CrackGeometryOptions geometry;
+  double curvature = 0;
+};
+
+int whole_option(const Args& a, const std::string& name, int fallback, int lo, int hi) {
+  const double v = number_option(a, name, fallback);
+  if (!(v >= lo && v <= hi) || v != std::floor(v))
+    throw Error(name + " must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return int(v);
+}
+
+CrackSetup crack_setup(const Args& a) {
+  CrackSetup c;
+  c.options.threshold = number_option(a, "--crack-threshold", c.options.threshold);
+  if (!(c.options.threshold > 0)) throw Error("--crack-threshold must be a positive number");
+  c.options.cracks_per_iteration = whole_option(a, "--cpi", c.options.cracks_per_iteration, 1, 100000);
+  c.options.relaxation_steps = whole_option(a, "--rpi", c.options.relaxation_steps, 0, 100);
+  c.options.tip_stress = number_option(a, "--tip-stress", c.options.tip_stress);
+  if (a.options.count("--snap-angle")) {
+    std::string v = a.options.at("--snap-angle");
+    double factor = 1;
+    if (v.size() > 2 && v.compare(v.size() - 2, 2, "pi") == 0) v.resize(v.size() - 2), factor = 3.14159265358979323846;
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !std::isfinite(x)) throw Error("--snap-angle needs radians or a multiple of pi (e.g. 0.4pi)");
+    c.options.snap_angle = x * factor;
+  }
+  if (a.options.count("--stress-pattern")) {
+    const std::string p = a.options.at("--stress-pattern");
+    if (p == "vertical") c.pattern.pattern = growth::StressPattern::kVertical;
+    else if (p == "horizontal") c.pattern.pattern = growth::StressPattern::kHorizontal;
+    else if (p == "mixed") c.pattern.pattern = growth::StressPattern::kMixed;
+    else if (p != "none") throw Error("--stress-pattern must be vertical, horizontal, mixed or none");
+  }
+  c.pattern.stress = number_option(a, "--pattern-stress", 0);
+  if (c.pattern.stress < 0) throw Error("--pattern-stress must be >= 0");
+  c.curvature = number_option(a, "--curvature-stress", 0);
+  if (c.curvature < 0) throw Error("--curvature-stress must be >= 0");
+  c.coupling.curvature = c.curvature;
+  c.coupling.gain = number_option(a, "--growth-stress", c.coupling.gain);
+  if (c.coupling.gain < 0) throw Error("--growth-stress must be >= 0");
+  if (a.options.count("--stress-mapping")) {
+    const std::string m = a.options.at("--stress-mapping");
+    if (m == "normal") c.coupling.mapping = growth::CrackCoupling::Mapping::kNormalGrowth;
+    else if (m == "strain") c.coupling.mapping = growth::CrackCoupling::Mapping::kStrain;
+    else if (m == "tension") c.coupling.mapping = growth::CrackCoupling::Mapping::kTensionOnly;
+    else throw Error("--stress-mapping must be normal, strain or tension");
+  }
+  c.coupling.iterations = whole_option(a, "--crack-iterations", 1, 0, 100);
+  c.geometry.width = number_option(a, "--crack-width", 0);
+  if (c.geometry.width < 0) throw Error("--crack-width must be >= 0");
+  c.geometry.depth = number_option(a, "--crack-depth", c.geometry.depth);
+  c.geometry.seed = uint64_t(whole_option(a, "--crack-seed", 1, 0, 2000000000));
+  if (a.options.count("--stress-strokes")) {
+    const std::vector<uint8_t> bytes = read_file_bytes(a.options.at("--stress-strokes"));
+    nlohmann::json j = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("strokes") || !j["strokes"].is_array())
+      throw Error("--stress-strokes: expected a JSON object with a \"strokes\" array");
+    for (const auto& st : j["strokes"]) {
+      if (!st.is_object() || !st.contains("points") || !st["points"].is_array())
+        throw Error("--stress-strokes: every stroke needs a \"points\" array");
+      growth::StressStroke s;
+      for (const auto& p : st["points"]) {
+        if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
+          throw Error("--stress-strokes: a point must be [x, y, z]");
+        s.points.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+      }
+      if (st.contains("radius")) {
+        if (!st["radius"].is_number()) throw Error("--stress-strokes: \"radius\" must be a number");
+        s.radius = st["radius"].get<double>();
+      }
+      if (st.contains("stress")) {
+        if (!st["stress"].is_number()) throw Error("--stress-strokes: \"stress\" must be a number");
+        s.stress = st["stress"].get<double>();
+      }
+      c.strokes.push_back(std::move(s));
+    }
+  }
+  return c;
+}
+
+void write_crack_lines(const std::string& path, const std::vector<std::vector<growth::Vec3>>& lines) {
+  nlohmann::json j;
+  j["cracks"] = nlohmann::json::array();
+  for (const auto& l : lines) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& p : l) pts.push_back({p[0], p[1], p[2]});
+    j["cracks"].push_back(pts);
+  }
+  const std::string text = j.dump();
+  write_file_atomically(path, std::vector<uint8_t>(text.begin(), text.end()));
+}
+
+nlohmann::ordered_json crack_stats_json(const growth::CrackStats& s) {
+  nlohmann::ordered_json j;
+  j["crack_edges"] = s.crack_edges;
+  j["crack_components"] = s.crack_components;
+  j["crack_length"] = s.crack_length;
+  j["max_stress"] = s.max_stress;
+  j["total_stress"] = s.total_stress;
+  return j;
+}
+
+int cmd_crack(int argc, char** argv) {
+  std::vector<std::string> values = kCrackValueOptions;
+  values.insert(values.end(), {"-o", "--iterations", "--stats"});
+  Args a = parse(argc, argv, 2, values, {});
+  if (a.positional.size() != 1 || !a.options.count("-o"))
+    throw Error("usage: formwerk crack IN -o OUT.glb [--iterations N] [--crack-threshold T] [--cpi N] [--rpi N] [--tip-stress A] "
+                "[--snap-angle R] [--stress-pattern P] [--stress-strokes S.json] [--curvature-stress W] [--crack-lines L.json]");
+  const CrackSetup c = crack_setup(a);
+  const int iterations = whole_option(a, "--iterations", 100, 1, 100000);
+  progress("reading " + a.positional[0]);
+  Mesh mesh = read_mesh_file(a.positional[0]);
+  RepairOptions ro;
+  ro.keep_attribute_seams = false;  // the crack model needs one vertex per position
+  const RepairReport rr = repair(mesh, ro);
+  if (mesh.triangle_count() == 0) throw Error("the mesh has no triangles");
+  if (!rr.after.manifold || !rr.after.oriented)
+    throw Error("the mesh is not an oriented manifold (" + std::to_string(rr.after.non_manifold_edges) + " non-manifold edges, " +
+                std::to_string(rr.after.non_manifold_vertices) + " non-manifold vertices); cracks need one");
+  mesh.normals.clear();
+  growth::CrackSimulator sim(mesh, c.options);
+  sim.apply_pattern(c.pattern);
+  sim.apply_strokes(c.strokes);
+  sim.add_curvature_stress(c.curvature);
+  const bool tty = isatty(STDERR_FILENO);
+  const auto t0 = std::chrono::steady_clock::now();
+  nlohmann::ordered_json per = nlohmann::ordered_json::array();
+  for (int i = 0; i < iterations; ++i) {
+    if (tty && (i % 10 == 0)) std::fprintf(stderr, "\rformwerk: cracking, iteration %d of %d", i, iterations);
+    const growth::CrackStats st = sim.iterate();
+    nlohmann::ordered_json e = crack_stats_json(st);
+    e["iteration"] = i + 1;
+    e["new_edges"] = st.new_edges;
+    per.push_back(e);
+  }
+  if (tty) std::fprintf(stderr, "\rformwerk: cracking, iteration %d of %d\n", iterations, iterations);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  progress("displacing the cracks");
+  const Mesh surface = sim.surface();
+  Mesh out = growth::crack_geometry(surface, sim.crack_edges(), c.geometry);
+  out.element_names = {"bark"};
+  out.element_ids.assign(out.triangle_count(), 0);
+  write_mesh_file(out, a.options["-o"]);
+  if (a.options.count("--crack-lines")) {
+    std::vector<std::vector<growth::Vec3>> lines;
+    for (const auto& l : growth::crack_polylines(sim.crack_edges())) {
+      std::vector<growth::Vec3> pts;
+      for (uint32_t v : l) pts.push_back({surface.positions[3 * v], surface.positions[3 * v + 1], surface.positions[3 * v + 2]});
+      lines.push_back(std::move(pts));
+    }
+    write_crack_lines(a.options["--crack-lines"], lines);
+  }
+  if (a.options.count("--stats")) {
+    const std::string text = nlohmann::ordered_json{{"iterations", per}}.dump();
+    write_file_atomically(a.options["--stats"], std::vector<uint8_t>(text.begin(), text.end()));
+  }
+  nlohmann::ordered_json j = crack_stats_json(sim.stats());
+  j["iterations"] = iterations;
+  j["vertices"] = out.vertex_count();
+  j["triangles"] = out.triangle_count();
+  j["seconds"] = seconds;
+  std::printf("%s\n", j.dump().c_str());
+  return 0;
+}
+
 int cmd_grow(int argc, char** argv) {
   // --obstacle repeats: take them out before the common parser.
   std::vector<std::string> obstacle_paths;
@@ -1103,14 +1303,15 @@ int cmd_grow(int argc, char** argv) {
     }
     rest.push_back(argv[i]);
   }
-  Args a = parse(int(rest.size()), rest.data(), 2,
-                 {"-o", "--steps", "--speed", "--subdivision", "--edge-length", "--c", "--age-start", "--age-step",
-                  "--eccentricity", "--field", "--rings-every", "--rings-out", "--stats", "--animation-every", "--animation-out"},
-                 {"--reverse", "--constant-speed", "--check", "--with-obstacles"});
+  std::vector<std::string> values = {"-o", "--steps", "--speed", "--subdivision", "--edge-length", "--c", "--age-start", "--age-step",
+                                     "--eccentricity", "--field", "--rings-every", "--rings-out", "--stats", "--animation-every",
+                                     "--animation-out"};
+  values.insert(values.end(), kCrackValueOptions.begin(), kCrackValueOptions.end());
+  Args a = parse(int(rest.size()), rest.data(), 2, values, {"--reverse", "--constant-speed", "--check", "--with-obstacles", "--cracks"});
   if (a.positional.size() != 1 || !a.options.count("-o"))
     throw Error("usage: formwerk grow IN -o OUT.glb [--steps N] [--speed SG] [--subdivision SL] [--c C] [--eccentricity E] "
                 "[--reverse] [--obstacle MESH]... [--field FIELD.json] [--rings-every N --rings-out RINGS.glb] "
-                "[--animation-every N --animation-out ANIM.zip] [--stats STATS.json]");
+                "[--animation-every N --animation-out ANIM.zip] [--stats STATS.json] [--cracks [crack options]]");
   growth::GrowthOptions o;
   o.speed = number_option(a, "--speed", o.speed);
   o.subdivision = number_option(a, "--subdivision", o.subdivision);
@@ -1139,6 +1340,18 @@ int cmd_grow(int argc, char** argv) {
   if (run.frames_every > 0 && run.steps / run.frames_every + 1 > 10000)
     throw Error("--animation-every: at most 10000 frames (take a larger N)");
   run.check_invariants = a.options.count("--check") > 0;
+  run.cracks = a.options.count("--cracks") > 0;
+  {
+    const CrackSetup c = crack_setup(a);
+    if (!run.cracks)
+      for (const std::string& k : kCrackValueOptions)
+        if (a.options.count(k)) throw Error(k + " needs --cracks");
+    run.crack = c.options;
+    run.pattern = c.pattern;
+    run.strokes = c.strokes;
+    run.coupling = c.coupling;
+    run.crack_geometry = c.geometry;
+  }
   if (a.options.count("--field")) {
     const std::vector<uint8_t> bytes = read_file_bytes(a.options["--field"]);
     nlohmann::json j = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
@@ -1242,6 +1455,7 @@ int cmd_grow(int argc, char** argv) {
     frames.insert(frames.begin(), ZipEntry{"animation.json", std::vector<uint8_t>(text.begin(), text.end())});
     write_file_atomically(a.options["--animation-out"], write_zip(frames));
   }
+  if (run.cracks && a.options.count("--crack-lines")) write_crack_lines(a.options["--crack-lines"], r.crack_lines);
   if (a.options.count("--stats")) {
     const std::string text = growth::stats_json(r.steps);
     write_file_atomically(a.options["--stats"], std::vector<uint8_t>(text.begin(), text.end()));
@@ -1273,6 +1487,24 @@ int cmd_grow(int argc, char** argv) {
     j["texture_magnification_max"] = double(*std::max_element(r.magnification.begin(), r.magnification.end()));
   }
   if (run.frames_every > 0) j["animation_frames"] = frames.size() - 1;
+  if (run.cracks) {
+    const growth::StepStats& last = r.steps.back();
+    j["cracks"] = crack_stats_json(last.crack);
+    std::vector<double> cms;
+    size_t lost = 0;
+    double carried = 1;
+    for (const auto& st : r.steps) {
+      cms.push_back(st.crack_ms);
+      lost += st.transfer.edges_lost;
+      if (st.transfer.length_before > 0) carried = std::min(carried, st.transfer.length_carried / st.transfer.length_before);
+    }
+    std::sort(cms.begin(), cms.end());
+    j["cracks"]["crack_ms_per_step_median"] = cms[cms.size() / 2];
+    j["cracks"]["edges_lost_unexplained"] = lost;
+    j["cracks"]["length_carried_min"] = carried;
+    j["vertices"] = out.vertex_count();
+    j["triangles"] = out.triangle_count();
+  }
   j["seconds"] = seconds;
   std::printf("%s\n", j.dump().c_str());
   return 0;
@@ -1309,6 +1541,7 @@ int main(int argc, char** argv) {
     if (cmd == "stylize") return cmd_stylize(argc, argv);
     if (cmd == "stylize-features") return cmd_stylize_features(argc, argv);
     if (cmd == "grow") return cmd_grow(argc, argv);
+    if (cmd == "crack") return cmd_crack(argc, argv);
     throw Error("unknown command '" + cmd + "' (see formwerk --help)");
   } catch (const Error& e) {
     std::cerr << "formwerk: " << e.what() << std::endl;

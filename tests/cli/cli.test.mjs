@@ -728,3 +728,80 @@ test('grow follows a painted field: a brush with magnitude 3 grows its side furt
   const grownPlus = g.bounds.max[0] - 1, grownMinus = -1 - g.bounds.min[0];
   assert.ok(grownPlus > 1.8 * grownMinus, `+x grew ${grownPlus}, -x ${grownMinus}`);
 });
+
+// ---- bark cracks (thesis Sec. 6.5) ----
+
+test('grow --cracks writes closed displaced bark, crack lines and crack stats per step', () => {
+  const trunk = join(dir, 'crack-trunk.glb');
+  assert.equal(run('sample', 'trunk', '-o', trunk).code, 0);
+  const out = join(dir, 'cracked-trunk.glb'), lines = join(dir, 'crack-lines.json'), stats = join(dir, 'crack-stats.json');
+  const plain = json('grow', trunk, '-o', join(dir, 'uncracked.glb'), '--steps', '60');
+  const j = json('grow', trunk, '-o', out, '--steps', '60', '--cracks', '--cpi', '8', '--snap-angle', '0.4pi',
+    '--crack-lines', lines, '--stats', stats, '--animation-every', '30', '--animation-out', join(dir, 'crack-anim.zip'));
+  assert.ok(j.cracks.crack_edges > 50, `cracks formed (${j.cracks.crack_edges})`);
+  assert.equal(j.cracks.edges_lost_unexplained, 0);
+  assert.ok(j.cracks.length_carried_min >= 0.9, `crack length carried between steps (${j.cracks.length_carried_min})`);
+  assert.ok(j.vertices > plain.interface_vertices, 'the cracked surface is refined near the cracks');
+  const info = json('info', out);
+  assert.equal(info.closed, true);
+  assert.equal(info.manifold, true);
+  const c = JSON.parse(readFileSync(lines, 'utf8'));
+  assert.ok(c.cracks.length >= j.cracks.crack_components);
+  let edges = 0;
+  for (const l of c.cracks) edges += l.length - 1;
+  assert.equal(edges, j.cracks.crack_edges, 'the polylines hold every crack edge once');
+  const s = JSON.parse(readFileSync(stats, 'utf8'));
+  assert.equal(s.steps.length, 60);
+  for (const e of s.steps) {
+    assert.ok('crack_edges' in e && 'crack_components' in e && 'max_stress' in e);
+    assert.equal(e.crack_edges_lost, 0);
+  }
+  assert.ok(s.steps[59].crack_edges >= s.steps[30].crack_edges, 'cracks stay');
+  // Cracking is seeded: the same run gives the same cracks.
+  const again = json('grow', trunk, '-o', join(dir, 'cracked-again.glb'), '--steps', '60', '--cracks', '--cpi', '8', '--snap-angle', '0.4pi');
+  assert.equal(again.cracks.crack_edges, j.cracks.crack_edges);
+  assert.equal(again.vertices, j.vertices);
+});
+
+test('crack cracks a static mesh along a pattern or a stroke, and rejects bad parameters', () => {
+  const trunk = join(dir, 'crack-static.glb');
+  assert.equal(run('sample', 'trunk', '-o', trunk).code, 0);
+  const none = json('crack', trunk, '-o', join(dir, 'c0.glb'), '--iterations', '10');
+  assert.equal(none.crack_edges, 0, 'no stress, no cracks');
+  const v = json('crack', trunk, '-o', join(dir, 'cv.glb'), '--iterations', '60', '--stress-pattern', 'vertical', '--cpi', '100', '--rpi', '3');
+  assert.ok(v.crack_edges > 30);
+  const strict = json('crack', trunk, '-o', join(dir, 'cs.glb'), '--iterations', '60', '--stress-pattern', 'vertical',
+    '--cpi', '100', '--rpi', '3', '--pattern-stress', '0.3', '--crack-threshold', '0.25');
+  assert.ok(strict.crack_edges < v.crack_edges, 'a tougher bark cracks less');
+  const info = json('info', join(dir, 'cv.glb'));
+  assert.equal(info.closed, true);
+  // A stroke across the trunk's side: the crack follows it.
+  const strokes = file('strokes.json', JSON.stringify({ strokes: [{ points: [[0.3, 0.5, 0], [0.3, 1.2, 0]], radius: 0.15 }] }));
+  const lines = join(dir, 'stroke-lines.json');
+  const st = json('crack', trunk, '-o', join(dir, 'cst.glb'), '--iterations', '30', '--stress-strokes', strokes, '--crack-lines', lines);
+  assert.ok(st.crack_edges > 3, `the stroke cracked (${st.crack_edges})`);
+  let along = 0, total = 0;
+  for (const l of JSON.parse(readFileSync(lines, 'utf8')).cracks) {
+    for (const p of l) assert.ok(Math.hypot(p[0] - 0.3, p[2]) < 0.2, `crack points stay near the stroke (${p})`);
+    for (let i = 1; i < l.length; ++i) {
+      const d = [0, 1, 2].map((k) => l[i][k] - l[i - 1][k]);
+      along += Math.abs(d[1]);
+      total += Math.hypot(...d);
+    }
+  }
+  assert.ok(along / total > 0.85, `the cracks run along the stroke (${along / total})`);
+  for (const [opt, val, msg] of [['--crack-threshold', '-1', /threshold/], ['--tip-stress', '2', /tip stress/],
+    ['--snap-angle', '5', /snap angle/], ['--stress-pattern', 'zigzag', /stress-pattern/], ['--cpi', '0', /--cpi/],
+    ['--crack-threshold', 'nan', /--crack-threshold/]]) {
+    const r = run('crack', trunk, '-o', join(dir, 'bad.glb'), opt, val);
+    assert.equal(r.code, 2, `${opt} ${val}`);
+    assert.match(r.err, msg);
+  }
+  const r = run('crack', trunk, '-o', join(dir, 'bad.glb'), '--stress-strokes', file('bad-strokes.json', '{"strokes": [{"points": [[0, 0]]}]}'));
+  assert.equal(r.code, 2);
+  assert.match(r.err, /\[x, y, z\]/);
+  assert.ok(!existsSync(join(dir, 'bad.glb')));
+  const g = run('grow', trunk, '-o', join(dir, 'bad.glb'), '--cpi', '3');
+  assert.equal(g.code, 2);
+  assert.match(g.err, /needs --cracks/);
+});
