@@ -669,12 +669,124 @@ class GrowthHandle {
       return j.dump();
     });
   }
+  // Bark cracking (Sec. 6.5). Options {threshold, cpi, rpi, tipStress, snapAngle (radians), pattern:
+  // "none"|"vertical"|"horizontal"|"mixed", patternStress, patternSeed, gain, mapping: "normal"|"strain"|
+  // "tension", curvature, iterations}; the pattern is applied once, to the current surface.
+  void enable_cracks(const std::string& options_json) {
+    guarded([&] {
+      const nlohmann::json j = parse_options(options_json);
+      namespace g = formwerk::growth;
+      g::CrackOptions o;
+      o.threshold = option(j, "threshold", o.threshold);
+      o.cracks_per_iteration = option(j, "cpi", o.cracks_per_iteration);
+      o.relaxation_steps = option(j, "rpi", o.relaxation_steps);
+      o.tip_stress = option(j, "tipStress", o.tip_stress);
+      o.snap_angle = option(j, "snapAngle", o.snap_angle);
+      g::CrackCoupling c;
+      c.gain = option(j, "gain", c.gain);
+      c.curvature = option(j, "curvature", c.curvature);
+      c.iterations = option(j, "iterations", c.iterations);
+      const std::string mapping = option(j, "mapping", std::string("normal"));
+      if (mapping == "strain") c.mapping = g::CrackCoupling::Mapping::kStrain;
+      else if (mapping == "tension") c.mapping = g::CrackCoupling::Mapping::kTensionOnly;
+      else if (mapping != "normal") throw formwerk::Error("cracks: mapping must be normal, strain or tension");
+      g::StressPatternOptions p;
+      const std::string pattern = option(j, "pattern", std::string("none"));
+      if (pattern == "vertical") p.pattern = g::StressPattern::kVertical;
+      else if (pattern == "horizontal") p.pattern = g::StressPattern::kHorizontal;
+      else if (pattern == "mixed") p.pattern = g::StressPattern::kMixed;
+      else if (pattern != "none") throw formwerk::Error("cracks: pattern must be none, vertical, horizontal or mixed");
+      p.stress = option(j, "patternStress", 0.0);
+      p.seed = uint64_t(option(j, "patternSeed", 1.0));
+      if (sim_.cracks_enabled()) {
+        sim_.cracks()->set_options(o);
+        sim_.set_crack_coupling(c);
+      } else {
+        sim_.enable_cracks(o, c);
+      }
+      sim_.cracks()->apply_pattern(p);
+      return 0;
+    });
+  }
+  void disable_cracks() { sim_.disable_cracks(); }
+  bool cracks_enabled() const { return sim_.cracks_enabled(); }
+  // Stress strokes [{points: [[x,y,z], ...], radius, stress}] (Fig. 6.12).
+  void crack_strokes(const std::string& strokes_json) {
+    guarded([&] {
+      const nlohmann::json j = nlohmann::json::parse(strokes_json, nullptr, false);
+      if (j.is_discarded() || !j.is_array()) throw formwerk::Error("strokes must be a JSON array");
+      if (!sim_.cracks_enabled()) throw formwerk::Error("cracks: enable cracking first");
+      std::vector<formwerk::growth::StressStroke> strokes;
+      for (const auto& st : j) {
+        if (!st.is_object() || !st.contains("points") || !st["points"].is_array()) throw formwerk::Error("a stroke needs points");
+        formwerk::growth::StressStroke s;
+        for (const auto& p : st["points"]) {
+          if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
+            throw formwerk::Error("a stroke point must be [x, y, z]");
+          s.points.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+        }
+        s.radius = option(st, "radius", 0.0);
+        s.stress = option(st, "stress", 0.0);
+        strokes.push_back(std::move(s));
+      }
+      sim_.cracks()->apply_strokes(strokes);
+      return 0;
+    });
+  }
+  // The crack model's stats now (without iterating).
+  std::string crack_stats() const {
+    return guarded([&] {
+      if (!sim_.cracks_enabled()) throw formwerk::Error("cracks: cracking is not enabled");
+      return crack_json(sim_.cracks()->stats());
+    });
+  }
+  // Crack iterations without growth; returns their stats as JSON.
+  std::string crack(int count) {
+    return guarded([&] { return crack_json(sim_.crack_iterations(count)); });
+  }
+  static std::string crack_json(const formwerk::growth::CrackStats& st) {
+    nlohmann::json j;
+    j["crack_edges"] = st.crack_edges;
+    j["crack_components"] = st.crack_components;
+    j["crack_length"] = st.crack_length;
+    j["max_stress"] = st.max_stress;
+    j["new_crack_edges"] = st.new_edges;
+    return j.dump();
+  }
+  // The surface with the cracks displaced into it ({width, depth, noise, refineLevels, seed,
+  // checkIntersections}); magnification() and crackDepth() then refer to its vertices.
+  MeshHandle* cracked_surface(const std::string& options_json) {
+    return guarded([&] {
+      const nlohmann::json j = parse_options(options_json);
+      formwerk::growth::CrackGeometryOptions g;
+      g.width = option(j, "width", g.width);
+      g.depth = option(j, "depth", g.depth);
+      g.noise = option(j, "noise", g.noise);
+      g.refine_levels = option(j, "refineLevels", g.refine_levels);
+      g.seed = uint64_t(option(j, "seed", 1.0));
+      g.check_intersections = option(j, "checkIntersections", g.check_intersections);
+      formwerk::Mesh m = sim_.cracked_surface(g, &magnification_, &crack_depth_);
+      return new MeshHandle(std::move(m));
+    });
+  }
+  val crack_depth() { return val(typed_memory_view(crack_depth_.size(), crack_depth_.data())); }
+  // The cracks as line segments on the undisplaced surface, 6 floats per segment.
+  val crack_lines() {
+    lines_.clear();
+    for (const auto& l : sim_.crack_lines())
+      for (size_t i = 1; i < l.size(); ++i)
+        for (const auto* p : {&l[i - 1], &l[i]})
+          for (int k = 0; k < 3; ++k) lines_.push_back(float((*p)[size_t(k)]));
+    return val(typed_memory_view(lines_.size(), lines_.data()));
+  }
 
  private:
   formwerk::growth::GrowthSimulator sim_;
   std::vector<uint32_t> ids_;
   std::vector<float> magnification_;
   std::vector<float> vectors_;
+  std::vector<float> crack_depth_;
+  std::vector<float> lines_;
 };
 
 GrowthHandle* growth_session(const MeshHandle& m, val obstacles, const std::string& options_json) {
@@ -770,6 +882,15 @@ EMSCRIPTEN_BINDINGS(formwerk) {
       .function("clearField", &GrowthHandle::clear_field)
       .function("fieldVectors", &GrowthHandle::field_vectors)
       .function("stats", &GrowthHandle::stats)
-      .function("check", &GrowthHandle::check);
+      .function("check", &GrowthHandle::check)
+      .function("enableCracks", &GrowthHandle::enable_cracks)
+      .function("disableCracks", &GrowthHandle::disable_cracks)
+      .function("cracksEnabled", &GrowthHandle::cracks_enabled)
+      .function("crackStrokes", &GrowthHandle::crack_strokes)
+      .function("crack", &GrowthHandle::crack)
+      .function("crackStats", &GrowthHandle::crack_stats)
+      .function("crackedSurface", &GrowthHandle::cracked_surface, allow_raw_pointers())
+      .function("crackDepth", &GrowthHandle::crack_depth)
+      .function("crackLines", &GrowthHandle::crack_lines);
   function("growthSession", &growth_session, allow_raw_pointers());
 }

@@ -360,7 +360,47 @@ export declare class GrowthSession {
   fieldVectors(): Float32Array;
   stats(): { [key: string]: number };
   check(): { ok: boolean; message: string; inverted_tets: number };
+  /** Throws Error for absurd options (negative threshold, tip stress outside [0, 1], ...). */
+  enableCracks(options?: CrackOptions): void;
+  disableCracks(): void;
+  cracksEnabled(): boolean;
+  /** Throws Error for a stroke with fewer than two points or before enableCracks(). */
+  crackStrokes(strokes: { points: [number, number, number][]; radius?: number; stress?: number }[]): void;
+  crack(count?: number): CrackStats;
+  crackStats(): CrackStats;
+  crackedSurface(options?: CrackGeometryOptions): FormwerkMesh;
+  crackDepth(): Float32Array;
+  crackLines(): Float32Array;
   delete(): void;
+}
+export interface CrackOptions {
+  threshold?: number;
+  cpi?: number;
+  rpi?: number;
+  tipStress?: number;
+  snapAngle?: number;
+  pattern?: 'none' | 'vertical' | 'horizontal' | 'mixed';
+  patternStress?: number;
+  patternSeed?: number;
+  gain?: number;
+  mapping?: 'normal' | 'strain' | 'tension';
+  curvature?: number;
+  iterations?: number;
+}
+export interface CrackGeometryOptions {
+  width?: number;
+  depth?: number;
+  noise?: number;
+  refineLevels?: number;
+  seed?: number;
+  checkIntersections?: boolean;
+}
+export interface CrackStats {
+  crack_edges: number;
+  crack_components: number;
+  crack_length: number;
+  max_stress: number;
+  new_crack_edges: number;
 }
 export declare class StylizeSession {
   private constructor();

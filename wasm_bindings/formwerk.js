@@ -243,6 +243,29 @@ export class GrowthSession {
   stats() { return JSON.parse(this._handle().stats()); }
   /** The full invariant check (orientation, adjacency, closed manifold interface). */
   check() { return JSON.parse(this._handle().check()); }
+  /**
+   * Bark cracking coupled to the growth (thesis Sec. 6.5); again to change its options (the pattern is
+   * added to the stress each time).
+   * @param {{threshold?: number, cpi?: number, rpi?: number, tipStress?: number, snapAngle?: number,
+   *   pattern?: 'none'|'vertical'|'horizontal'|'mixed', patternStress?: number, patternSeed?: number,
+   *   gain?: number, mapping?: 'normal'|'strain'|'tension', curvature?: number, iterations?: number}} [options]
+   */
+  enableCracks(options = {}) { this._handle().enableCracks(JSON.stringify(options)); }
+  /** Drops the crack model: its cracks and stress. */
+  disableCracks() { this._handle().disableCracks(); }
+  cracksEnabled() { return this._handle().cracksEnabled(); }
+  /** Stress strokes painted on the surface: the cracks follow them (Fig. 6.12). */
+  crackStrokes(strokes) { this._handle().crackStrokes(JSON.stringify(strokes)); }
+  /** Crack iterations without growth; returns {crack_edges, crack_components, crack_length, max_stress, new_crack_edges}. */
+  crack(count = 1) { return JSON.parse(this._handle().crack(count)); }
+  /** The crack model's stats now, without iterating. */
+  crackStats() { return JSON.parse(this._handle().crackStats()); }
+  /** The surface with the cracks displaced into it; magnification() and crackDepth() then refer to it. */
+  crackedSurface(options = {}) { return new FormwerkMesh(this._handle().crackedSurface(JSON.stringify(options))); }
+  /** Displacement depth per vertex of the last crackedSurface() (0 away from cracks). */
+  crackDepth() { return this._handle().crackDepth().slice(); }
+  /** The cracks as line segments (6 floats each) on the undisplaced surface. */
+  crackLines() { return this._handle().crackLines().slice(); }
   delete() {
     if (this._h) {
       this._h.delete();

@@ -1456,7 +1456,11 @@ const growthView = {
 renderer.localClippingEnabled = true;
 const sectionPlane = new THREE.Plane(new THREE.Vector3(0, 0, -1), 0);
 for (const [id, fmt] of [['growth-eccentricity', (v) => v], ['growth-obstacle-angle', (v) => `${v}°`],
-  ['growth-obstacle-gap', (v) => Number(v).toFixed(2)], ['growth-brush-magnitude', (v) => v], ['growth-brush-radius', (v) => v]]) {
+  ['growth-obstacle-gap', (v) => Number(v).toFixed(2)], ['growth-brush-magnitude', (v) => v], ['growth-brush-radius', (v) => v],
+  ['growth-crack-threshold', (v) => Number(v).toFixed(2)], ['growth-crack-alpha', (v) => Number(v).toFixed(2)],
+  ['growth-crack-esa', (v) => `${Number(v).toFixed(2)}π`], ['growth-crack-gain', (v) => Number(v).toFixed(1)],
+  ['growth-crack-curvature', (v) => Number(v).toFixed(2)], ['growth-crack-width', (v) => Number(v).toFixed(1)],
+  ['growth-crack-depth', (v) => Number(v).toFixed(2)]]) {
   $(id).addEventListener('input', () => { $(`${id}-value`).textContent = fmt($(id).value); });
 }
 
@@ -1523,6 +1527,136 @@ function barkTexture() {
   growthView.bark = repeatingTexture(c);
   return growthView.bark;
 }
+
+// ---- Bark cracks (Sec. 6.5) ---------------------------------------------------------------------
+// Species presets: the initial stress pattern (Fig. 6.13) with cracking parameters from Table 6.2.
+const crackPresets = {
+  none: { cpi: 10, rpi: 1, alpha: 0.4, esa: 0.4 },
+  vertical: { cpi: 10, rpi: 1, alpha: 0.6, esa: 0.4 },     // Table 6.2 "Tree close-up" (RPI 0 there)
+  horizontal: { cpi: 8, rpi: 1, alpha: 0.4, esa: 0.5 },    // "Hand"
+  mixed: { cpi: 15, rpi: 5, alpha: 0.3, esa: 0.3 },        // "Kitten"
+};
+$('growth-crack-preset').addEventListener('change', () => {
+  const p = crackPresets[$('growth-crack-preset').value];
+  $('growth-crack-cpi').value = p.cpi;
+  $('growth-crack-rpi').value = p.rpi;
+  for (const [id, v] of [['growth-crack-alpha', p.alpha], ['growth-crack-esa', p.esa]]) {
+    $(id).value = v;
+    $(id).dispatchEvent(new Event('input'));
+  }
+  sendCrackOptions();
+});
+function crackSpec() {
+  const num = (id) => Number($(id).value);
+  const edge = growthView.edgeLength || 0;
+  return {
+    enabled: $('growth-cracks').checked,
+    pattern: $('growth-crack-preset').value,
+    options: {
+      threshold: num('growth-crack-threshold'), cpi: Math.max(1, Math.round(num('growth-crack-cpi'))),
+      rpi: Math.max(0, Math.round(num('growth-crack-rpi'))), tipStress: num('growth-crack-alpha'),
+      snapAngle: num('growth-crack-esa') * Math.PI, gain: num('growth-crack-gain'), curvature: num('growth-crack-curvature'),
+    },
+    geometry: { width: edge > 0 ? num('growth-crack-width') * edge : 0, depth: num('growth-crack-depth') },
+  };
+}
+// While growing, a changed parameter goes to the worker at once (the surface is redrawn).
+let crackOptionsPending = false;
+async function sendCrackOptions() {
+  if (!growthView.active) return;
+  if (crackOptionsPending) return;
+  crackOptionsPending = true;
+  await Promise.resolve();
+  crackOptionsPending = false;
+  try {
+    const r = await client.call('growthCracks', { cracks: crackSpec() });
+    showGrowthSurface(r);
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+  setGrowthButtons();
+}
+for (const id of ['growth-cracks', 'growth-crack-threshold', 'growth-crack-cpi', 'growth-crack-rpi', 'growth-crack-alpha',
+  'growth-crack-esa', 'growth-crack-gain', 'growth-crack-curvature', 'growth-crack-width', 'growth-crack-depth'])
+  $(id).addEventListener('change', sendCrackOptions);
+$('growth-crack-lines').addEventListener('change', () => showCrackLines(growthView.crackLines));
+
+function showCrackLines(lines) {
+  disposeObject(growthView.cracks);
+  growthView.cracks = null;
+  growthView.crackLines = lines || null;
+  if (!lines || !$('growth-crack-lines').checked) return;
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(lines, 3));
+  growthView.cracks = new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: 0xffd54a, depthTest: false }));
+  growthView.cracks.renderOrder = 2;
+  scene.add(growthView.cracks);
+}
+
+function showCrackStats(result) {
+  const c = result.cracks;
+  if (!c) {
+    $('growth-crack-stats').textContent = '';
+    delete document.body.dataset.growthCrackEdges;
+    showCrackLines(null);
+    return;
+  }
+  const s = c.stats;
+  document.body.dataset.growthCrackEdges = String(s.crack_edges);
+  document.body.dataset.growthCrackComponents = String(s.crack_components);
+  document.body.dataset.growthCrackSegments = String(c.lines.length / 6);
+  let deepest = 0;
+  for (const d of c.depth) deepest = Math.max(deepest, d);
+  document.body.dataset.growthCrackDepth = deepest.toFixed(5);
+  $('growth-crack-stats').textContent = `${s.crack_edges} crack edges in ${s.crack_components} crack${s.crack_components === 1 ? '' : 's'}, ` +
+    `length ${Number(s.crack_length).toFixed(3)}, largest separation stress ${Number(s.max_stress).toFixed(3)}.`;
+  showCrackLines(c.lines);
+}
+
+$('growth-crack-now').addEventListener('click', async () => {
+  try {
+    showGrowthSurface(await client.call('growthCrackStroke', { stroke: null, iterations: 10 }));
+  } catch (e) {
+    if (!e.cancelled) showError(e.message);
+  }
+});
+$('growth-crack-stroke').addEventListener('click', () => {
+  growthView.crackStroke = !growthView.crackStroke;
+  if (growthView.crackStroke && growthView.brush) $('growth-brush').click();  // one tool at a time
+  $('growth-crack-stroke').setAttribute('aria-pressed', String(growthView.crackStroke));
+  document.body.dataset.growthCrackStroke = String(growthView.crackStroke);
+});
+// The stroke tool: a drag along the surface collects its points; on release the stroke's stress is set
+// and the bark cracks along it. Capture phase: the view stays still.
+$('viewport').addEventListener('pointerdown', (e) => {
+  if (!growthView.crackStroke || !growthView.surface || e.button !== 0) return;
+  const hit = growthSurfaceHit(e);
+  if (!hit) return;
+  controls.enabled = false;
+  growthView.crackPath = [hit.point.toArray()];
+  e.stopPropagation();
+}, true);
+renderer.domElement.addEventListener('pointermove', (e) => {
+  if (!growthView.crackPath) return;
+  const hit = growthSurfaceHit(e);
+  if (!hit) return;
+  const last = growthView.crackPath[growthView.crackPath.length - 1];
+  if (hit.point.distanceTo(new THREE.Vector3(...last)) > 0.005 * growthView.diag) growthView.crackPath.push(hit.point.toArray());
+});
+window.addEventListener('pointerup', async () => {
+  const path = growthView.crackPath;
+  if (!path) return;
+  growthView.crackPath = null;
+  controls.enabled = true;
+  if (path.length < 2) return;
+  try {
+    const r = await client.call('growthCrackStroke', { stroke: { points: path, radius: 0.02 * growthView.diag }, iterations: 20 });
+    showGrowthSurface(r);
+    document.body.dataset.growthCrackStrokes = String(Number(document.body.dataset.growthCrackStrokes || 0) + 1);
+  } catch (err) {
+    if (!err.cancelled) showError(err.message);
+  }
+});
 
 function growthMaterial() {
   const checker = $('growth-checker').checked, bark = $('growth-bark').checked && !checker;
@@ -1592,6 +1726,8 @@ function showGrowthSurface(result) {
       (result.animation.full ? ' (recording stopped: 512 MB of frames).' : '.') : '');
   growthView.frames = result.animation?.frames ?? 0;
   document.body.dataset.growthFrames = String(growthView.frames);
+  if (s.edge_length) growthView.edgeLength = s.edge_length;
+  showCrackStats(result);
   // Ring snapshots: the surface every N steps (and the start).
   const every = Number($('growth-rings-every').value);
   if (every > 0 && (growthView.stepsDone === 0 || growthView.stepsDone - growthView.lastRing >= every)) {
@@ -1674,6 +1810,8 @@ function setGrowthButtons() {
   $('growth-brush').disabled = !a;
   $('growth-brush-clear').disabled = !a;
   $('growth-export').disabled = !a;
+  $('growth-crack-stroke').disabled = !a || !$('growth-cracks').checked;
+  $('growth-crack-now').disabled = !a || !$('growth-cracks').checked;
   $('growth-export-anim').disabled = !a || !growthView.frames;
   $('growth-start').disabled = growthView.playing;
   $('growth-play').textContent = growthView.playing ? 'Pause' : 'Play';
@@ -1687,8 +1825,11 @@ function clearGrowthView() {
   disposeObject(growthView.surface);
   disposeObject(growthView.obstacle);
   disposeObject(growthView.vectors);
+  disposeObject(growthView.cracks);
   for (const r of growthView.rings) disposeObject(r);
-  Object.assign(growthView, { surface: null, obstacle: null, vectors: null, rings: [], stepsDone: 0, lastRing: 0, frames: 0 });
+  Object.assign(growthView, { surface: null, obstacle: null, vectors: null, cracks: null, crackLines: null, rings: [], stepsDone: 0, lastRing: 0, frames: 0 });
+  delete document.body.dataset.growthCrackEdges;
+  if ($('growth-crack-stats')) $('growth-crack-stats').textContent = '';
   if (model) model.mesh.visible = true;
   delete document.body.dataset.growthStep;
   delete document.body.dataset.growthFrames;
@@ -1793,7 +1934,8 @@ $('growth-start').addEventListener('click', async () => {
   const animationEvery = Math.max(0, Math.round(Number($('growth-anim-every').value) || 0));
   try {
     ++growthView.previewToken;  // a preview still on its way is not shown
-    const r = await client.call('growthStart', { options: growthOptions(), obstacle, animationEvery });
+    growthView.edgeLength = 0;
+    const r = await client.call('growthStart', { options: growthOptions(), obstacle, animationEvery, cracks: crackSpec() });
     growthView.active = true;
     disposeObject(growthView.preview);  // the embedded obstacle replaces the preview
     growthView.preview = null;

@@ -21,9 +21,13 @@ let growthSurface = null; // FormwerkMesh: the last grown surface
 // Animation frames recorded while growing: {step, name, glb, vertices, triangles, magnification}.
 const animation = { every: 0, frames: [], bytes: 0, full: false, step: 0 };
 const kMaxAnimationBytes = 512 * 1024 * 1024;
+// Bark cracks (thesis Sec. 6.5): the displayed surface is the displaced crack geometry with these
+// options ({width, depth} in mesh units and over the width); exports check it for self-intersections.
+let crackGeometry = null;
 function clearGrowth() {
   growth?.delete();
   growth = null;
+  crackGeometry = null;
   growthSurface?.delete();
   growthSurface = null;
   Object.assign(animation, { every: 0, frames: [], bytes: 0, full: false, step: 0 });
@@ -232,6 +236,13 @@ function obstacleGeometry(mesh) {
   return { value: { positions: g.positions, indices: g.indices }, transfer: [g.positions.buffer, g.indices.buffer] };
 }
 
+// The surface to show: the grown wood, with the cracks displaced into it when cracking is on.
+function refreshGrowthSurface(checked = false) {
+  growthSurface?.delete();
+  growthSurface = null;
+  growthSurface = crackGeometry ? growth.crackedSurface({ ...crackGeometry, checkIntersections: checked }) : growth.surface();
+}
+
 // Records the current surface as an animation frame (a GLB) when recording.
 function recordFrame(stats) {
   if (!animation.every || animation.full) return;
@@ -240,12 +251,13 @@ function recordFrame(stats) {
     return;
   }
   const step = stats.step ?? 0;
+  if (crackGeometry) refreshGrowthSurface(true);  // exported frames are free of self-intersections
   const glb = growthSurface.export('frame.glb');
   const mag = growth.magnification();
   let sum = 0, max = 0;
   for (const x of mag) { sum += x; max = Math.max(max, x); }
   animation.frames.push({ step, name: `step_${String(step).padStart(5, '0')}.glb`, glb,
-    vertices: stats.interface_vertices, triangles: stats.interface_triangles,
+    vertices: growthSurface.vertexCount, triangles: growthSurface.triangleCount,
     magnification: mag.length ? { mean: sum / mag.length, max } : null });
   animation.bytes += glb.length;
 }
@@ -259,7 +271,26 @@ function growthMessage(stats) {
     msg.transfer.push(mag.buffer);
   }
   msg.value.animation = { frames: animation.frames.length, every: animation.every, full: animation.full };
+  if (crackGeometry) {
+    const lines = growth.crackLines();
+    const depth = growth.crackDepth();
+    msg.value.cracks = { lines, depth, stats: growth.crackStats() };
+    msg.transfer.push(lines.buffer, depth.buffer);
+  }
   return msg;
+}
+
+// Crack options from the page: {enabled, options: {threshold, cpi, ...}, pattern, geometry: {width, depth}}.
+function applyCracks(cracks, initial) {
+  if (!cracks?.enabled) {
+    if (growth.cracksEnabled()) growth.disableCracks();
+    crackGeometry = null;
+    return;
+  }
+  const first = !growth.cracksEnabled();
+  // The pattern is added to the stress once: when cracking starts.
+  growth.enableCracks({ ...cracks.options, pattern: first || initial ? (cracks.pattern || 'none') : 'none' });
+  crackGeometry = { ...(cracks.geometry || {}) };
 }
 
 const ops = {
@@ -494,7 +525,7 @@ const ops = {
       m.delete();
     }
   },
-  async growthStart({ options, obstacle, animationEvery = 0 }, progress) {
+  async growthStart({ options, obstacle, animationEvery = 0, cracks = null }, progress) {
     const fw = await formwerkReady;
     if (!current) throw new Error('there is no model to grow');
     if (!(Number.isInteger(animationEvery) && animationEvery >= 0 && animationEvery <= 100000))
@@ -509,7 +540,8 @@ const ops = {
     } finally {
       for (const o of obstacles) o.delete();
     }
-    growthSurface = growth.surface();
+    applyCracks(cracks, true);
+    refreshGrowthSurface();
     const stats = growth.stats();
     animation.every = animationEvery;
     recordFrame(stats);
@@ -537,11 +569,26 @@ const ops = {
       stats = growth.step(n);
       animation.step = stats.step;
       left -= n;
-      growthSurface?.delete();
-      growthSurface = growth.surface();
       if (animation.every && stats.step % animation.every === 0) recordFrame(stats);
     }
+    refreshGrowthSurface();
     return growthMessage(stats);
+  },
+  // Cracking on or off and its parameters, during a growth (Sec. 6.5).
+  async growthCracks({ cracks }) {
+    if (!growth) throw new Error('start the growth first');
+    applyCracks(cracks, false);
+    refreshGrowthSurface();
+    return growthMessage(growth.stats());
+  },
+  // A stress stroke painted on the surface (Fig. 6.12), then `iterations` crack iterations without growth.
+  async growthCrackStroke({ stroke, iterations = 20 }) {
+    if (!growth) throw new Error('start the growth first');
+    if (!crackGeometry) throw new Error('turn bark cracking on first');
+    if (stroke) growth.crackStrokes([stroke]);
+    const st = growth.crack(iterations);
+    refreshGrowthSurface();
+    return growthMessage({ ...growth.stats(), ...st });
   },
   // The recorded frames as a zip: one GLB per frame and animation.json (steps, counts, magnification).
   async growthExportAnimation({ fileName }) {
@@ -575,6 +622,7 @@ const ops = {
   },
   async growthExport({ fileName }) {
     if (!growthSurface) throw new Error('nothing has grown yet');
+    if (crackGeometry) refreshGrowthSurface(true);  // the displaced surface, free of self-intersections
     const bytes = growthSurface.export(fileName);
     return { value: { bytes, fileName }, transfer: [bytes.buffer] };
   },

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "formwerk/core/repair.h"
 #include "formwerk/core/samples.h"
 #include "formwerk/growth/growth.h"
 
@@ -97,17 +98,88 @@ nlohmann::ordered_json run_case(const std::string& name, const Mesh& model, int 
   j["components"] = end.components;
   return j;
 }
+// Bark cracking (Sec. 6.5) on a 10k-triangle interface: the same growth without and with cracks (default
+// crack options), the crack model's share of the step time, the continuity of the cracks between steps,
+// and every 25th step's displaced surface (as exported) checked: closed, manifold, no self-intersection.
+nlohmann::ordered_json crack_case(const std::string& name, const Mesh& model, int steps) {
+  GrowthSimulator plain(model, {}, {});
+  std::vector<double> plain_ms;
+  for (int k = 1; k <= steps; ++k) plain_ms.push_back(plain.step(false).ms);
+  GrowthSimulator sim(model, {}, {});
+  sim.enable_cracks();
+  std::vector<double> grow_ms, crack_ms, total_ms;
+  size_t lost = 0, collapsed = 0, frames = 0, bad_frames = 0;
+  double min_carried = 1, geometry_ms = 0;
+  std::string first_bad;
+  for (int k = 1; k <= steps; ++k) {
+    const StepStats st = sim.step(false);
+    grow_ms.push_back(st.ms);
+    crack_ms.push_back(st.crack_ms);
+    total_ms.push_back(st.ms + st.crack_ms);
+    lost += st.transfer.edges_lost;
+    collapsed += st.transfer.edges_collapsed;
+    if (st.transfer.length_before > 0) min_carried = std::min(min_carried, st.transfer.length_carried / st.transfer.length_before);
+    if (k % 25 == 0) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const Mesh frame = sim.cracked_surface();
+      geometry_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      ++frames;
+      const ValidationReport r = validate(frame);
+      const bool ok = r.closed && r.manifold && r.oriented && !self_intersects(frame);
+      if (!ok) {
+        ++bad_frames;
+        if (first_bad.empty()) first_bad = "step " + std::to_string(k);
+      }
+      std::fprintf(stderr, "%s: step %d, %.1f + %.1f ms, %zu crack edges\n", name.c_str(), k, st.ms, st.crack_ms, st.crack.crack_edges);
+    }
+  }
+  const CrackStats cs = sim.cracks()->stats();
+  const InvariantReport rep = sim.complex().check();
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  nlohmann::ordered_json j;
+  j["name"] = name;
+  j["steps"] = steps;
+  j["initial_interface_triangles"] = model.triangle_count();
+  j["final_interface_triangles"] = sim.cracks()->face_count();
+  j["ms_per_step_median_without_cracks"] = median(plain_ms);
+  j["ms_per_step_median_growth"] = median(grow_ms);
+  j["ms_per_step_median_cracks"] = median(crack_ms);
+  j["ms_per_step_median_total"] = median(total_ms);
+  j["crack_share_of_growth"] = median(crack_ms) / median(grow_ms);
+  j["added_over_growth_without_cracks"] = median(total_ms) / median(plain_ms) - 1;
+  j["crack_edges"] = cs.crack_edges;
+  j["crack_components"] = cs.crack_components;
+  j["crack_edges_lost_unexplained"] = lost;
+  j["crack_edges_collapsed"] = collapsed;
+  j["crack_length_carried_min"] = min_carried;
+  j["frames_checked"] = frames;
+  j["frames_not_closed_manifold_or_self_intersecting"] = bad_frames;
+  j["first_bad_frame"] = first_bad;
+  j["displaced_geometry_ms_mean"] = frames ? geometry_ms / double(frames) : 0;
+  j["invariants_ok"] = rep.ok;
+  return j;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
-  for (int i = 1; i < argc; ++i) quick |= std::strcmp(argv[i], "--quick") == 0;
+  bool quick = false, cracks_only = false;
+  for (int i = 1; i < argc; ++i) {
+    quick |= std::strcmp(argv[i], "--quick") == 0;
+    cracks_only |= std::strcmp(argv[i], "--cracks") == 0;  // only the crack case
+  }
   nlohmann::ordered_json out;
   out["options"] = {{"speed", GrowthOptions{}.speed}, {"subdivision", GrowthOptions{}.subdivision}, {"c", GrowthOptions{}.c}};
   out["cases"] = nlohmann::ordered_json::array();
   // 4k: a UV sphere of 3962 vertices; 10k: a torus of 10240 vertices.
-  out["cases"].push_back(run_case("sphere_4k", make_uv_sphere(1.f, 90, 45), quick ? 200 : 1000, 200));
-  out["cases"].push_back(run_case("torus_10k", make_torus(1.f, 0.35f, 128, 80), 200, 200));
+  if (!cracks_only) {
+    out["cases"].push_back(run_case("sphere_4k", make_uv_sphere(1.f, 90, 45), quick ? 200 : 1000, 200));
+    out["cases"].push_back(run_case("torus_10k", make_torus(1.f, 0.35f, 128, 80), 200, 200));
+  }
+  // Cracks: a torus with a 10k-triangle interface, 100 steps.
+  out["cracks"] = crack_case("cracks_torus_10k_triangles", make_torus(1.f, 0.35f, 100, 50), quick ? 50 : 100);
   std::printf("%s\n", out.dump(2).c_str());
   return 0;
 }

@@ -28,24 +28,6 @@ uint64_t pair_key(uint32_t a, uint32_t b) {
   return (uint64_t(a) << 32) | b;
 }
 
-struct FaceKey {
-  uint32_t v[3];
-  bool operator==(const FaceKey& o) const { return v[0] == o.v[0] && v[1] == o.v[1] && v[2] == o.v[2]; }
-};
-struct FaceKeyHash {
-  size_t operator()(const FaceKey& k) const {
-    uint64_t h = k.v[0] * 0x9E3779B97F4A7C15ull;
-    h ^= (k.v[1] + 0x632BE59BD9B4E019ull + (h << 6) + (h >> 2));
-    h ^= (k.v[2] * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2));
-    return size_t(h);
-  }
-};
-FaceKey face_key(uint32_t a, uint32_t b, uint32_t c) {
-  FaceKey k{{a, b, c}};
-  std::sort(k.v, k.v + 3);
-  return k;
-}
-
 void check_options(const CrackOptions& o) {
   if (!(o.threshold > 0) || !std::isfinite(o.threshold)) throw Error("cracks: the threshold must be a positive number");
   if (o.cracks_per_iteration < 1 || o.cracks_per_iteration > 100000) throw Error("cracks: cracks per iteration (CPI) must be in [1, 100000]");
@@ -85,7 +67,7 @@ CrackSimulator::CrackSimulator(const Mesh& surface, const CrackOptions& options,
     for (int k = 0; k < 3; ++k) faces_[f][size_t(k)] = surface.triangles[3 * f + size_t(k)];
   stress_.assign(faces_.size(), Sym3{0, 0, 0, 0, 0, 0});
   crack_.assign(faces_.size(), 0);
-  build_adjacency();
+  build_adjacency(true);
   const Bounds b = bounds(surface);
   unit_ = std::max(1e-12, b.diagonal() / 10);
   double sum = 0;
@@ -100,36 +82,55 @@ void CrackSimulator::set_options(const CrackOptions& options) {
   options_ = options;
 }
 
-void CrackSimulator::build_adjacency() {
+void CrackSimulator::build_adjacency(bool check_fans) {
+  const size_t n = pos_.size();
   adj_.assign(faces_.size(), {-1, -1, -1});
-  vface_.assign(pos_.size(), -1);
-  inert_.assign(pos_.size(), 0);
-  std::unordered_map<uint64_t, uint32_t> half;  // directed edge (a, b) -> face * 3 + k
-  half.reserve(faces_.size() * 3);
+  vface_.assign(n, -1);
+  inert_.assign(n, 0);
+  // The faces around each vertex (CSR); an edge's twin is found among its head vertex's faces.
+  std::vector<uint32_t> start(n + 1, 0), list(faces_.size() * 3);
+  for (const auto& f : faces_)
+    for (uint32_t v : f) {
+      if (v >= n) throw Error("cracks: a triangle's vertex index is out of range");
+      ++start[v + 1];
+    }
+  for (size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (uint32_t f = 0; f < faces_.size(); ++f)
+      for (uint32_t v : faces_[f]) list[fill[v]++] = f;
+  }
   for (uint32_t f = 0; f < faces_.size(); ++f)
     for (int k = 0; k < 3; ++k) {
       const uint32_t a = faces_[f][size_t(k)], b = faces_[f][size_t((k + 1) % 3)];
-      if (a == b) throw Error("cracks: the surface has a degenerate triangle");
-      if (!half.emplace((uint64_t(a) << 32) | b, f * 3 + uint32_t(k)).second)
-        throw Error("cracks: the surface is not manifold or not consistently oriented (an edge is used twice in one direction)");
+      if (a == b || a == faces_[f][size_t((k + 2) % 3)]) throw Error("cracks: the surface has a degenerate triangle");
       vface_[a] = int32_t(f);
+      if (adj_[f][size_t(k)] >= 0 && !check_fans) continue;  // set from the twin's side
+      int same = 0;
+      for (uint32_t i = start[b]; i < start[b + 1]; ++i) {
+        const uint32_t g = list[i];
+        const auto& t = faces_[g];
+        for (int j = 0; j < 3; ++j) {
+          const uint32_t x = t[size_t(j)], y = t[size_t((j + 1) % 3)];
+          if (x == b && y == a) {
+            if (adj_[f][size_t(k)] >= 0 && adj_[f][size_t(k)] != int32_t(g))
+              throw Error("cracks: the surface is not manifold (an edge has more than two triangles)");
+            adj_[f][size_t(k)] = int32_t(g);
+            adj_[g][size_t(j)] = int32_t(f);
+          }
+          if (check_fans && x == a && y == b) ++same;
+        }
+      }
+      if (same > 1) throw Error("cracks: the surface is not manifold or not consistently oriented (an edge is used twice in one direction)");
     }
-  for (uint32_t f = 0; f < faces_.size(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = faces_[f][size_t(k)], b = faces_[f][size_t((k + 1) % 3)];
-      auto it = half.find((uint64_t(b) << 32) | a);
-      if (it != half.end()) adj_[f][size_t(k)] = int32_t(it->second / 3);
-    }
+  if (!check_fans) return;
   // Every vertex must have one fan (a manifold vertex).
   std::vector<Corner> fanv;
-  std::vector<uint32_t> count(pos_.size(), 0);
-  for (const auto& f : faces_)
-    for (uint32_t v : f) ++count[v];
-  for (uint32_t v = 0; v < pos_.size(); ++v) {
+  for (uint32_t v = 0; v < n; ++v) {
     if (vface_[v] < 0) continue;
     bool closed = false;
     fan(v, fanv, closed);
-    if (fanv.size() != count[v]) throw Error("cracks: the surface has a non-manifold vertex (several fans of triangles meet there)");
+    if (fanv.size() != start[v + 1] - start[v]) throw Error("cracks: the surface has a non-manifold vertex (several fans of triangles meet there)");
   }
 }
 
@@ -373,20 +374,23 @@ void CrackSimulator::apply_strokes(const std::vector<StressStroke>& strokes) {
 }
 
 std::vector<Sym3> CrackSimulator::face_curvature(bool absolute) const {
+  std::vector<Vec3> normal(faces_.size());
+  std::vector<double> farea(faces_.size());
+  for (uint32_t f = 0; f < faces_.size(); ++f) normal[f] = face_normal(f, &farea[f]);
   // Cohen-Steiner and Morvan per vertex over its one-ring: sum over the edges at v of beta |e| / 2 e e^T
   // over the vertex's barycentric area; a face takes the mean of its three vertices' tensors, with the
   // principal directions swapped back (the tensor's largest eigenvector is the minimum curvature's).
   std::vector<Sym3> T(pos_.size(), Sym3{0, 0, 0, 0, 0, 0});
   std::vector<double> area(pos_.size(), 0);
   for (uint32_t f = 0; f < faces_.size(); ++f) {
-    double a = 0;
-    const Vec3 nf = face_normal(f, &a);
+    const double a = farea[f];
+    const Vec3& nf = normal[f];
     for (int k = 0; k < 3; ++k) area[faces_[f][size_t(k)]] += a / 3;
     for (int k = 0; k < 3; ++k) {
       const int32_t g = adj_[f][size_t(k)];
       if (g < 0 || uint32_t(g) < f) continue;  // each interior edge once
       const uint32_t va = faces_[f][size_t(k)], vb = faces_[f][size_t((k + 1) % 3)];
-      const Vec3 ng = face_normal(uint32_t(g), nullptr);
+      const Vec3& ng = normal[size_t(g)];
       uint32_t opp = 0;
       for (uint32_t w : faces_[size_t(g)])
         if (w != va && w != vb) opp = w;
@@ -407,7 +411,7 @@ std::vector<Sym3> CrackSimulator::face_curvature(bool absolute) const {
     for (uint32_t v : faces_[f])
       if (area[v] > 0)
         for (int k = 0; k < 6; ++k) t[size_t(k)] += T[v][size_t(k)] / (3 * area[v]);
-    out[f] = curvature_from_csm(t, face_normal(f, nullptr), absolute);
+    out[f] = curvature_from_csm(t, normal[f], absolute);
   }
   return out;
 }
@@ -719,16 +723,20 @@ CrackStats CrackSimulator::iterate() {
   // a split face's stress to its children; relaxation comes last).
   plus_.resize(faces_.size());
   minus_.resize(faces_.size());
-  std::vector<uint8_t> tense(pos_.size(), 0);
+  // A node's separation stress is at most pi / 2 times the largest sum of its faces' absolute principal
+  // stresses (|f_i| <= |s| |e_i| / 2 for each force), plus its tip stress: nodes below the threshold by
+  // that bound are not evaluated.
+  std::vector<float> bound(pos_.size(), 0.f);
   for (uint32_t f = 0; f < faces_.size(); ++f) {
     split_tensile(stress_[f], face_normal(f, nullptr), plus_[f], minus_[f]);
-    if (plus_[f][0] + plus_[f][1] + plus_[f][2] > 0)
-      for (uint32_t v : faces_[f]) tense[v] = 1;
+    const double q = 0.5 * kPi * (std::fabs(plus_[f][0] + plus_[f][1] + plus_[f][2]) + std::fabs(minus_[f][0] + minus_[f][1] + minus_[f][2]));
+    for (uint32_t v : faces_[f]) bound[v] = std::max(bound[v], float(q));
   }
   split_valid_ = true;
   double max_stress = 0;
   for (uint32_t v = 0; v < pos_.size(); ++v) {
-    if (vface_[v] < 0 || (!tense[v] && tips_.empty())) continue;  // no tension at v: no separation
+    if (vface_[v] < 0) continue;
+    if (double(bound[v]) * 1.0001 < tau && (tips_.empty() || !tips_.count(ids_[v]))) continue;  // cannot reach the threshold
     const double s = best_separation(v, nullptr, nullptr);
     max_stress = std::max(max_stress, s);
     if (s > tau && !inert_[v]) queue.push({s, v});
@@ -850,19 +858,17 @@ CrackTransfer CrackSimulator::update_surface(const Mesh& surface, const std::vec
   if (!(coupling.curvature >= 0) || !std::isfinite(coupling.curvature)) throw Error("cracks: the curvature weight must be >= 0");
   if (vertex_ids.size() != surface.vertex_count()) throw Error("cracks: one vertex id per vertex is needed");
   CrackTransfer tr;
-  // The old state, by persistent id.
-  std::unordered_map<uint32_t, uint32_t> old_index;
-  old_index.reserve(ids_.size() * 2);
-  for (uint32_t i = 0; i < ids_.size(); ++i) old_index[ids_[i]] = i;
+  // The old state, by persistent id (ids are the complex's vertex indices: dense enough for a table).
+  uint32_t max_id = 0;
+  for (uint32_t id : ids_) max_id = std::max(max_id, id);
+  for (uint32_t id : vertex_ids) max_id = std::max(max_id, id);
+  if (max_id > 500000000u) throw Error("cracks: vertex ids are too large");
+  std::vector<uint32_t> old_of(size_t(max_id) + 1, UINT32_MAX);
+  for (uint32_t i = 0; i < ids_.size(); ++i) old_of[ids_[i]] = i;
+  const std::vector<uint32_t> old_ids = ids_;
   const std::vector<Vec3> old_pos = pos_;
   const std::vector<std::array<uint32_t, 3>> old_faces = faces_;
   const std::vector<Sym3> old_stress = stress_;
-  std::unordered_map<FaceKey, uint32_t, FaceKeyHash> old_face;
-  old_face.reserve(faces_.size() * 2);
-  for (uint32_t f = 0; f < faces_.size(); ++f) {
-    const auto& v = faces_[f];
-    old_face.emplace(face_key(ids_[v[0]], ids_[v[1]], ids_[v[2]]), f);
-  }
   // Crack edges by id, each with its origin (index among the old edges) through splits and collapses.
   const auto old_edges = crack_edges();
   std::unordered_map<uint64_t, uint32_t> cracks;
@@ -912,8 +918,8 @@ CrackTransfer CrackSimulator::update_surface(const Mesh& surface, const std::vec
     for (int k = 0; k < 3; ++k) faces_[f][size_t(k)] = surface.triangles[3 * f + size_t(k)];
   stress_.assign(faces_.size(), Sym3{0, 0, 0, 0, 0, 0});
   crack_.assign(faces_.size(), 0);
-  build_adjacency();
-  // Old faces around each old vertex (for faces without a predecessor).
+  build_adjacency(false);  // the complex's interface is a closed manifold (its invariant)
+  // Old faces around each old vertex (to find predecessors and to interpolate).
   std::vector<uint32_t> vstart(old_pos.size() + 1, 0), vlist;
   for (const auto& f : old_faces)
     for (uint32_t v : f) ++vstart[v + 1];
@@ -929,9 +935,8 @@ CrackTransfer CrackSimulator::update_surface(const Mesh& surface, const std::vec
     for (size_t guard = 0; !todo.empty() && guard < 64; ++guard) {
       const uint32_t x = todo.back();
       todo.pop_back();
-      auto it = old_index.find(x);
-      if (it != old_index.end()) {
-        out.push_back(it->second);
+      if (x < old_of.size() && old_of[x] != UINT32_MAX) {
+        out.push_back(old_of[x]);
         continue;
       }
       auto sp = split_parent.find(x);
@@ -942,20 +947,31 @@ CrackTransfer CrackSimulator::update_surface(const Mesh& surface, const std::vec
   std::vector<Sym3> shape;  // signed curvature tensors of the new faces (normal-growth mapping)
   std::vector<uint8_t> known(faces_.size(), 0);
   std::vector<uint32_t> olds;
+  // The old face with the same three vertex ids, or UINT32_MAX.
+  auto predecessor = [&](uint32_t a, uint32_t b, uint32_t c) {
+    if (a >= old_of.size() || old_of[a] == UINT32_MAX) return UINT32_MAX;
+    const uint32_t oa = old_of[a];
+    for (uint32_t i = vstart[oa]; i < vstart[oa + 1]; ++i) {
+      const auto& t = old_faces[vlist[i]];
+      bool hb = false, hc = false;
+      for (uint32_t w : t) hb |= old_ids[w] == b, hc |= old_ids[w] == c;
+      if (hb && hc) return vlist[i];
+    }
+    return UINT32_MAX;
+  };
   for (uint32_t f = 0; f < faces_.size(); ++f) {
     const auto& v = faces_[f];
-    auto it = old_face.find(face_key(ids_[v[0]], ids_[v[1]], ids_[v[2]]));
+    const uint32_t of = predecessor(ids_[v[0]], ids_[v[1]], ids_[v[2]]);
     double area = 0;
     const Vec3 nn = face_normal(f, &area);
-    if (it != old_face.end()) {
-      const uint32_t of = it->second;
+    if (of != UINT32_MAX) {
       stress_[f] = old_stress[of];
       known[f] = 1;
       ++tr.faces_carried;
       // The growth increment from the motion of this triangle since the last step.
       if (coupling.gain > 0 && area > 0) {
         Vec3 P0[3];
-        for (int k = 0; k < 3; ++k) P0[k] = old_pos[old_index[ids_[v[size_t(k)]]]];
+        for (int k = 0; k < 3; ++k) P0[k] = old_pos[old_of[ids_[v[size_t(k)]]]];
         if (coupling.mapping == CrackCoupling::Mapping::kNormalGrowth) {
           if (shape.empty()) shape = face_curvature(false);
           const Vec3 b0 = scale(add(add(P0[0], P0[1]), P0[2]), 1.0 / 3);
@@ -999,12 +1015,12 @@ CrackTransfer CrackSimulator::update_surface(const Mesh& surface, const std::vec
       std::vector<uint32_t> seen;
       for (uint32_t ov : olds)
         for (uint32_t i = vstart[ov]; i < vstart[ov + 1]; ++i) {
-          const uint32_t of = vlist[i];
-          if (std::find(seen.begin(), seen.end(), of) != seen.end()) continue;
-          seen.push_back(of);
-          const auto& ofv = old_faces[of];
+          const uint32_t near = vlist[i];
+          if (std::find(seen.begin(), seen.end(), near) != seen.end()) continue;
+          seen.push_back(near);
+          const auto& ofv = old_faces[near];
           const double oa = 0.5 * norm(cross(sub(old_pos[ofv[1]], old_pos[ofv[0]]), sub(old_pos[ofv[2]], old_pos[ofv[0]])));
-          for (int k = 0; k < 6; ++k) acc[size_t(k)] += oa * old_stress[of][size_t(k)];
+          for (int k = 0; k < 6; ++k) acc[size_t(k)] += oa * old_stress[near][size_t(k)];
           wsum += oa;
         }
       if (wsum > 0) {

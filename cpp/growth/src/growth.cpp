@@ -125,6 +125,17 @@ void GrowthSimulator::set_crack_coupling(const CrackCoupling& c) {
   coupling_ = c;
 }
 
+CrackStats GrowthSimulator::crack_iterations(int count) {
+  if (!cracks_) throw Error("cracks: cracking is not enabled");
+  if (count < 1 || count > 100000) throw Error("cracks: iterations must be in [1, 100000]");
+  attach_splitter();
+  CrackStats st;
+  for (int i = 0; i < count; ++i) st = cracks_->iterate();
+  for (uint32_t id : cracks_->crack_vertex_ids()) complex_.lock(id);
+  follow_events(true);
+  return st;
+}
+
 CrackSimulator* GrowthSimulator::cracks() {
   attach_splitter();  // the simulator may have moved
   return cracks_.get();

@@ -77,10 +77,20 @@ inline void principal(const Sym3& S, const Vec3& n, double& l1, double& l2, Vec3
   const double m = 0.5 * (a + c), r = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
   l1 = m + r;
   l2 = m - r;
-  const double th = 0.5 * std::atan2(2 * b, a - c);
-  const double cs = std::cos(th), sn = std::sin(th);
-  e1 = add(scale(u, cs), scale(v, sn));
-  e2 = add(scale(u, -sn), scale(v, cs));
+  // The eigenvector of l1: (b, l1 - a) or (l1 - c, b), whichever is longer (no trigonometry).
+  double x = b, y = l1 - a;
+  const double x2 = l1 - c, y2 = b;
+  if (x2 * x2 + y2 * y2 > x * x + y * y) x = x2, y = y2;
+  const double len = std::sqrt(x * x + y * y);
+  if (len > 1e-300) {
+    x /= len;
+    y /= len;
+  } else {
+    x = 1;
+    y = 0;
+  }
+  e1 = add(scale(u, x), scale(v, y));
+  e2 = add(scale(u, -y), scale(v, x));
 }
 
 // Tensile (positive eigenvalues) and compressive parts of the tangential tensor.

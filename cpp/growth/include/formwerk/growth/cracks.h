@@ -167,7 +167,7 @@ class CrackSimulator {
     uint32_t face;
     uint8_t corner;
   };
-  void build_adjacency();
+  void build_adjacency(bool check_fans);
   std::vector<Sym3> face_curvature(bool absolute) const;
   void fan(uint32_t v, std::vector<Corner>& out, bool& closed) const;
   void sectors(uint32_t v, std::vector<std::vector<Corner>>& out) const;
