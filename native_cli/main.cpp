@@ -212,7 +212,7 @@ Usage:
       --growth-stress G                   grow: stress per unit of normal growth x curvature (default 1)
       --stress-mapping normal|strain|tension  grow: how the motion becomes stress (default normal)
       --crack-iterations N                grow: crack iterations per growth step (default 1)
-      --crack-width W --crack-depth D     widest opening (mesh units; default 0.8 edge lengths) and depth
+      --crack-width W --crack-depth D     widest opening (mesh units; default 1.2 edge lengths) and depth
                                           over width (default 0.6) of the displaced cracks
       --crack-seed S                      seed of the width and depth noise (default 1)
       --crack-lines L.json                write the cracks as polylines {"cracks": [[[x,y,z], ...], ...]}

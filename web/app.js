@@ -1602,6 +1602,7 @@ function showCrackStats(result) {
     return;
   }
   const s = c.stats;
+  growthView.maxStress = s.max_stress;
   document.body.dataset.growthCrackEdges = String(s.crack_edges);
   document.body.dataset.growthCrackComponents = String(s.crack_components);
   document.body.dataset.growthCrackSegments = String(c.lines.length / 6);
@@ -1649,18 +1650,36 @@ window.addEventListener('pointerup', async () => {
   growthView.crackPath = null;
   controls.enabled = true;
   if (path.length < 2) return;
+  // The stroke's stress exceeds every node's now, so its crack goes first within the CPI budget.
+  const radius = 0.02 * growthView.diag;
+  const stress = Math.max(3 * Number($('growth-crack-threshold').value), 1.2 * (growthView.maxStress || 0));
   try {
-    const r = await client.call('growthCrackStroke', { stroke: { points: path, radius: 0.02 * growthView.diag }, iterations: 20 });
+    const r = await client.call('growthCrackStroke', { stroke: { points: path, radius, stress }, iterations: 20 });
     showGrowthSurface(r);
+    // Crack segments along the stroke: both ends within two radii of it.
+    const near = (p) => {
+      let best = Infinity;
+      for (let i = 1; i < path.length; ++i) {
+        const a = new THREE.Vector3(...path[i - 1]), b = new THREE.Vector3(...path[i]);
+        best = Math.min(best, new THREE.Line3(a, b).closestPointToPoint(p, true, new THREE.Vector3()).distanceTo(p));
+      }
+      return best < 2 * radius;
+    };
+    let along = 0;
+    const lines = growthView.crackLines || [];
+    for (let i = 0; i < lines.length; i += 6)
+      if (near(new THREE.Vector3(lines[i], lines[i + 1], lines[i + 2])) && near(new THREE.Vector3(lines[i + 3], lines[i + 4], lines[i + 5]))) ++along;
+    document.body.dataset.growthCrackAlongStroke = String(along);
     document.body.dataset.growthCrackStrokes = String(Number(document.body.dataset.growthCrackStrokes || 0) + 1);
   } catch (err) {
     if (!err.cancelled) showError(err.message);
   }
 });
 
-function growthMaterial() {
+function growthMaterial(crackShading = !!growthView.surface?.geometry.getAttribute('color')) {
   const checker = $('growth-checker').checked, bark = $('growth-bark').checked && !checker;
   const m = new THREE.MeshStandardMaterial({
+    vertexColors: crackShading,
     color: checker || bark ? 0xffffff : 0x9a7452, map: checker ? checkerTexture() : (bark ? barkTexture() : null), roughness: 0.9, metalness: 0,
     side: THREE.DoubleSide, clippingPlanes: $('growth-section').checked ? [sectionPlane] : [], wireframe,
   });
@@ -1698,6 +1717,18 @@ function showGrowthSurface(result) {
   geometry.setAttribute('position', new THREE.BufferAttribute(g.positions, 3));
   geometry.setAttribute('normal', new THREE.BufferAttribute(g.normals, 3));
   if (g.uvs) geometry.setAttribute('uv', new THREE.BufferAttribute(g.uvs, 2));
+  if (result.cracks?.depth?.length === g.positions.length / 3) {
+    // Darker inside the cracks: the displaced depth over the deepest.
+    const d = result.cracks.depth;
+    let deepest = 0;
+    for (const x of d) deepest = Math.max(deepest, x);
+    const colors = new Float32Array(d.length * 3);
+    for (let i = 0; i < d.length; ++i) {
+      const k = deepest > 0 ? 1 - 0.8 * Math.min(1, d[i] / (0.6 * deepest)) : 1;
+      colors[3 * i] = colors[3 * i + 1] = colors[3 * i + 2] = k;
+    }
+    geometry.setAttribute('color', new THREE.BufferAttribute(colors, 3));
+  }
   if (result.magnification) {
     geometry.setAttribute('magnification', new THREE.BufferAttribute(result.magnification, 1));
     let max = 0;
@@ -1707,7 +1738,7 @@ function showGrowthSurface(result) {
   geometry.setIndex(new THREE.BufferAttribute(g.indices, 1));
   geometry.computeBoundingSphere();
   disposeObject(growthView.surface);
-  growthView.surface = new THREE.Mesh(geometry, growthMaterial());
+  growthView.surface = new THREE.Mesh(geometry, growthMaterial(!!geometry.getAttribute('color')));
   scene.add(growthView.surface);
   if (model) {
     model.mesh.visible = false;

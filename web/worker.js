@@ -585,7 +585,7 @@ const ops = {
   async growthCrackStroke({ stroke, iterations = 20 }) {
     if (!growth) throw new Error('start the growth first');
     if (!crackGeometry) throw new Error('turn bark cracking on first');
-    if (stroke) growth.crackStrokes([stroke]);
+    if (stroke) growth.crackStrokes([stroke]);  // {points, radius, stress}
     const st = growth.crack(iterations);
     refreshGrowthSurface();
     return growthMessage({ ...growth.stats(), ...st });

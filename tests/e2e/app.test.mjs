@@ -772,6 +772,62 @@ test('the Growth tab grows the trunk around a sign, paints growth, shows UVs and
   await page.selectOption('#growth-obstacle', 'none');
 });
 
+test('the Growth tab cracks the bark as the trunk grows, draws crack lines, follows a stroke and exports the displaced bark', async () => {
+  await page.selectOption('#sample-select', 'trunk');
+  await page.waitForFunction(() => document.body.dataset.model === 'trunk', null, { timeout: 20000 });
+  await page.click('.tabs button[data-tab="growth"]');
+  await page.selectOption('#growth-obstacle', 'none');
+  await page.fill('#growth-speed', '0.08');
+  await page.fill('#growth-anim-every', '0');
+  await page.check('#growth-cracks');
+  await page.selectOption('#growth-crack-preset', 'vertical');
+  assert.equal(await page.inputValue('#growth-crack-alpha'), '0.6', 'the preset sets Table 6.2 parameters');
+  await page.click('#growth-start');
+  await page.waitForFunction(() => document.body.dataset.growthStep === '0', null, { timeout: 60000 });
+  const start = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'cracks-start.png') });
+  await page.click('#growth-play');
+  await page.waitForFunction(() => Number(document.body.dataset.growthStep) >= 10, null, { timeout: 120000 });
+  await page.click('#growth-play');
+  await page.waitForFunction(() => document.body.dataset.growthPlaying === 'false', null, { timeout: 30000 });
+  const edges = Number(await page.evaluate(() => document.body.dataset.growthCrackEdges));
+  assert.ok(edges > 20, `the bark cracked (${edges} crack edges)`);
+  assert.ok(Number(await page.evaluate(() => document.body.dataset.growthCrackDepth)) > 0, 'the cracks are displaced into the surface');
+  assert.match(await page.textContent('#growth-crack-stats'), /crack edges in \d+ crack/);
+  const cracked = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'cracks-grown.png') });
+  assert.ok(await pixelChange(start, cracked) > 0.005, 'the cracked bark shows');
+  await page.check('#growth-crack-lines');
+  await page.waitForTimeout(300);
+  assert.equal(Number(await page.evaluate(() => document.body.dataset.growthCrackSegments)), edges, 'one line segment per crack edge');
+  const lines = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'cracks-lines.png') });
+  assert.ok(await pixelChange(cracked, lines) > 0.002, 'the crack lines are drawn');
+  // A stroke across the trunk's front: its stress makes a crack follow it.
+  await page.click('#growth-crack-stroke');
+  const from = await page.evaluate(() => window.formwerkView.project(-0.15, 0.5, 0.3));
+  const to = await page.evaluate(() => window.formwerkView.project(0.15, 0.5, 0.3));
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  for (let k = 1; k <= 8; ++k) await page.mouse.move(from.x + (to.x - from.x) * k / 8, from.y + (to.y - from.y) * k / 8);
+  await page.mouse.up();
+  await page.waitForFunction(() => document.body.dataset.growthCrackStrokes === '1', null, { timeout: 60000 });
+  const after = Number(await page.evaluate(() => document.body.dataset.growthCrackEdges));
+  assert.ok(after > edges, `the stroke cracked the bark (${edges} -> ${after})`);
+  const along = Number(await page.evaluate(() => document.body.dataset.growthCrackAlongStroke));
+  assert.ok(along >= 3, `a crack runs along the stroke (${along} segments)`);
+  await page.click('#growth-crack-stroke');
+  await page.screenshot({ path: join(shots, 'cracks-stroke.png') });
+  const download = page.waitForEvent('download', { timeout: 60000 });
+  await page.click('#growth-export');
+  const glb = readFileSync(await (await download).path());
+  assert.equal(glb.subarray(0, 4).toString(), 'glTF');
+  // Cracking off drops the cracks; the grown surface stays.
+  await page.uncheck('#growth-crack-lines');
+  await page.uncheck('#growth-cracks');
+  await page.waitForFunction(() => document.body.dataset.growthCrackEdges === undefined, null, { timeout: 30000 });
+  assert.ok(Number(await page.evaluate(() => document.body.dataset.growthStep)) >= 10, 'the growth is kept');
+  await page.click('#growth-reset');
+  await page.selectOption('#growth-crack-preset', 'none');
+});
+
 test('no script errors were logged', () => {
   assert.deepEqual(consoleErrors, []);
 });

@@ -423,7 +423,9 @@ TEST(GrowthCracks, AGrowingTrunkCracksAlongItsAxisAndTheCracksSurviveTheRemeshin
     // No crack edge is lost without a remeshing event that explains it, and at least 90% of the
     // crack length is carried from each step to the next.
     ASSERT_EQ(st.transfer.edges_lost, 0u) << "step " << k + 1;
-    if (st.transfer.length_before > 0) ASSERT_GE(st.transfer.length_carried, 0.9 * st.transfer.length_before) << "step " << k + 1;
+    if (st.transfer.length_before > 0) {
+      ASSERT_GE(st.transfer.length_carried, 0.9 * st.transfer.length_before) << "step " << k + 1;
+    }
     ASSERT_GE(st.crack.crack_edges + st.transfer.edges_collapsed, edges_before) << "step " << k + 1;
     edges_before = st.crack.crack_edges;
     splits += st.crack.split_edges;

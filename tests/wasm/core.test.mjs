@@ -370,3 +370,46 @@ test('growth: obstacles must lie outside the model, and bad options are refused'
   g.delete();
   for (const m of [trunk, box, sign]) m.delete();
 });
+
+test('cracks: a growing trunk cracks, the displaced surface is closed, strokes and bad options', () => {
+  const trunk = fw.sample('trunk');
+  const g = fw.growthSession(trunk, [], { speed: 0.05 });
+  try {
+    assert.equal(g.cracksEnabled(), false);
+    assert.throws(() => g.crackStrokes([{ points: [[0, 0, 0], [0, 1, 0]] }]), /enable cracking/);
+    assert.throws(() => g.enableCracks({ threshold: -1 }), /threshold/);
+    assert.throws(() => g.enableCracks({ tipStress: 3 }), /tip stress/);
+    g.enableCracks({ threshold: 0.15, pattern: 'vertical' });
+    assert.equal(g.cracksEnabled(), true);
+    const st = g.step(10);
+    assert.ok(st.crack_edges > 20, `cracks (${st.crack_edges})`);
+    assert.equal(st.crack_edges_lost, 0);
+    const cs = g.crackStats();
+    assert.equal(cs.crack_edges, st.crack_edges);
+    const plain = g.surface();
+    const cracked = g.crackedSurface({ checkIntersections: true });
+    const info = cracked.info();
+    assert.equal(info.closed, true);
+    assert.equal(info.manifold, true);
+    assert.ok(info.vertices > plain.info().vertices, 'refined near the cracks');
+    const depth = g.crackDepth();
+    assert.equal(depth.length, info.vertices);
+    assert.ok(Math.max(...depth) > 0, 'displaced');
+    assert.equal(g.magnification().length, info.vertices, 'magnification on the refined vertices');
+    const lines = g.crackLines();
+    assert.equal(lines.length, 6 * cs.crack_edges, 'one segment per crack edge');
+    // A stroke, then iterations without growth.
+    g.crackStrokes([{ points: [[0.25, 0.4, 0.1], [0.25, 1.0, 0.1]], radius: 0.1 }]);
+    const after = g.crack(10);
+    assert.ok(after.crack_edges >= cs.crack_edges);
+    assert.equal(g.check().ok, true, 'the complex still holds every invariant');
+    assert.throws(() => g.crackStrokes([{ points: [[0, 0, 0]] }]), /two points/);
+    g.disableCracks();
+    assert.equal(g.cracksEnabled(), false);
+    plain.delete();
+    cracked.delete();
+  } finally {
+    g.delete();
+    trunk.delete();
+  }
+});

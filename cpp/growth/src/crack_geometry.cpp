@@ -164,7 +164,7 @@ Mesh crack_geometry(const Mesh& surface, const std::vector<std::array<uint32_t, 
     for (int k = 0; k < 3; ++k) w.tris[t][size_t(k)] = surface.triangles[3 * t + size_t(k)];
   if (!surface.material_ids.empty()) w.material = surface.material_ids;
   const double h = std::max(1e-12, mean_edge_length(surface));
-  const double width = o.width > 0 ? o.width : 0.8 * h;
+  const double width = o.width > 0 ? o.width : 1.2 * h;
   for (const auto& e : crack_edges) w.crack.emplace(edge_key(e[0], e[1]), 1);
   if (!w.crack.empty())
     for (int l = 0; l < o.refine_levels; ++l) refine(w);

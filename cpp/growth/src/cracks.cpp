@@ -225,32 +225,64 @@ void CrackSimulator::sectors(uint32_t v, std::vector<std::vector<Corner>>& out) 
 }
 
 // Separation stress of one node (the sector's fan) and the crack opening direction (unit).
+// The tensile and compressive parts of face f's stress (the split of Sec. "Separation tensor").
+std::pair<Sym3, Sym3> CrackSimulator::plus_scratch(uint32_t f) const {
+  Sym3 plus, minus;
+  split_tensile(stress_[f], face_normal(f, nullptr), plus, minus);
+  return {plus, minus};
+}
+
+// Corner c of face f: the tensile and compressive forces on its vertex, f = -sigma (n x e) / 2 (e the
+// opposite edge; grad(phi) = n x e / 2A), and the opposite edge's length.
+void CrackSimulator::corner_forces(uint32_t f, int c, const std::pair<Sym3, Sym3>& parts, CornerForce& out) const {
+  const auto& fv = faces_[f];
+  const Vec3& p = pos_[fv[size_t(c)]];
+  const Vec3& x1 = pos_[fv[size_t((c + 1) % 3)]];
+  const Vec3& x2 = pos_[fv[size_t((c + 2) % 3)]];
+  const Vec3 e = sub(x2, x1);
+  out.link = norm(e);
+  Vec3 nn = cross(sub(x1, p), sub(x2, p));
+  const double l = norm(nn);
+  out.valid = l > 0;
+  if (!out.valid) return;
+  nn = scale(nn, 1 / l);
+  const Vec3 g = scale(cross(nn, e), 0.5);
+  out.fp = scale(mul(parts.first, g), -1);
+  out.fm = scale(mul(parts.second, g), -1);
+}
+
+void CrackSimulator::cache_face(uint32_t f) {
+  const auto parts = plus_scratch(f);
+  plus_[f] = parts.first;
+  minus_[f] = parts.second;
+  for (int c = 0; c < 3; ++c) corner_forces(f, c, parts, corner_force_[size_t(f) * 3 + size_t(c)]);
+}
+
 double CrackSimulator::separation(const std::vector<Corner>& sector, Vec3* opening) const {
   const uint32_t vertex = sector.empty() ? 0 : faces_[sector[0].face][sector[0].corner];
   Vec3 Fp{0, 0, 0}, Fm{0, 0, 0};
   Sym3 sum{0, 0, 0, 0, 0, 0};
   double link = 0;
   for (const Corner& c : sector) {
-    const auto& fv = faces_[c.face];
-    const Vec3& p = pos_[fv[c.corner]];
-    const Vec3& x1 = pos_[fv[(c.corner + 1) % 3]];
-    const Vec3& x2 = pos_[fv[(c.corner + 2) % 3]];
-    const Vec3 e = sub(x2, x1);
-    link += norm(e);
-    Vec3 nn = cross(sub(x1, p), sub(x2, p));
-    const double l = norm(nn);
-    if (!(l > 0)) continue;
-    nn = scale(nn, 1 / l);
-    // f_i = -A sigma grad(phi_i), grad(phi_i) = n x e / (2A): f_i = -sigma (n x e) / 2.
-    const Vec3 g = scale(cross(nn, e), 0.5);
-    Sym3 plus, minus;
+    Vec3 fp, fm;
     if (split_valid_) {
-      plus = plus_[c.face];
-      minus = minus_[c.face];
+      if (!cached_[c.face]) {
+        const_cast<CrackSimulator*>(this)->cache_face(c.face);
+        const_cast<CrackSimulator*>(this)->cached_[c.face] = 1;
+      }
+      const CornerForce& cf = corner_force_[size_t(c.face) * 3 + c.corner];
+      link += cf.link;
+      if (!cf.valid) continue;
+      fp = cf.fp;
+      fm = cf.fm;
     } else {
-      split_tensile(stress_[c.face], nn, plus, minus);
+      CornerForce cf;
+      corner_forces(c.face, c.corner, plus_scratch(c.face), cf);
+      link += cf.link;
+      if (!cf.valid) continue;
+      fp = cf.fp;
+      fm = cf.fm;
     }
-    const Vec3 fp = scale(mul(plus, g), -1), fm = scale(mul(minus, g), -1);
     add_to(Fp, fp);
     add_to(Fm, fm);
     add_m(sum, fp, 1);
@@ -302,6 +334,7 @@ std::vector<double> CrackSimulator::separation_stress() const {
 // ---- Initial stress -------------------------------------------------------------------------------
 
 void CrackSimulator::set_face_stress(size_t face, const Sym3& s) {
+  std::fill(wait_.begin(), wait_.end(), uint8_t(0));
   if (face >= faces_.size()) throw Error("cracks: face index out of range");
   for (double x : s)
     if (!std::isfinite(x)) throw Error("cracks: a stress value is not finite");
@@ -310,6 +343,7 @@ void CrackSimulator::set_face_stress(size_t face, const Sym3& s) {
 }
 
 void CrackSimulator::apply_pattern(const StressPatternOptions& p) {
+  std::fill(wait_.begin(), wait_.end(), uint8_t(0));
   if (p.pattern == StressPattern::kNone) return;
   const double mag = p.stress > 0 ? p.stress : 1.5 * options_.threshold;
   if (!std::isfinite(mag) || mag > 1e6) throw Error("cracks: the pattern stress must be a finite number");
@@ -341,6 +375,7 @@ void CrackSimulator::apply_pattern(const StressPatternOptions& p) {
 }
 
 void CrackSimulator::apply_strokes(const std::vector<StressStroke>& strokes) {
+  std::fill(wait_.begin(), wait_.end(), uint8_t(0));
   for (const StressStroke& st : strokes) {
     if (st.points.size() < 2) throw Error("cracks: a stress stroke needs at least two points");
     for (const Vec3& p : st.points)
@@ -417,6 +452,7 @@ std::vector<Sym3> CrackSimulator::face_curvature(bool absolute) const {
 }
 
 void CrackSimulator::add_curvature_stress(double weight) {
+  std::fill(wait_.begin(), wait_.end(), uint8_t(0));
   if (!(weight >= 0) || !std::isfinite(weight)) throw Error("cracks: the curvature weight must be >= 0");
   if (weight == 0) return;
   const std::vector<Sym3> K = face_curvature(true);
@@ -547,7 +583,14 @@ bool CrackSimulator::split_edge(uint32_t f1, int k, double t, uint32_t* new_vert
   adj_.push_back({f2, n1, int32_t(f1)});
   crack_.push_back(uint8_t(bit(crack_ab, 0) | bit(c_bx, 1)));
   stress_.push_back(stress_[f1]);
-  if (split_valid_) plus_.push_back(plus_[f1]), minus_.push_back(minus_[f1]);
+  if (split_valid_) {
+    plus_.push_back(plus_[f1]), minus_.push_back(minus_[f1]);
+    corner_force_.resize(faces_.size() * 3);
+    cached_.resize(faces_.size(), 0);
+    cache_face(f1);
+    cache_face(g1);
+    cached_[f1] = cached_[g1] = 1;
+  }
   repoint(n1, f1, g1);
   if (vface_[b] == int32_t(f1)) vface_[b] = int32_t(g1);
   if (f2 >= 0) {
@@ -565,12 +608,27 @@ bool CrackSimulator::split_edge(uint32_t f1, int k, double t, uint32_t* new_vert
     adj_.push_back({int32_t(f1), n4, f2});
     crack_.push_back(uint8_t(bit(crack_ab, 0) | bit(c_ay, 1)));
     stress_.push_back(stress_[size_t(f2)]);
-    if (split_valid_) plus_.push_back(plus_[size_t(f2)]), minus_.push_back(minus_[size_t(f2)]);
+    if (split_valid_) {
+      plus_.push_back(plus_[size_t(f2)]), minus_.push_back(minus_[size_t(f2)]);
+      corner_force_.resize(faces_.size() * 3);
+      cached_.resize(faces_.size(), 0);
+      cache_face(uint32_t(f2));
+      cache_face(g2);
+      cached_[size_t(f2)] = cached_[g2] = 1;
+    }
     repoint(n4, uint32_t(f2), g2);
     if (vface_[a] == f2) vface_[a] = int32_t(g2);
   }
+  wake(a);
+  wake(b);
+  wake(x);
+  wake(m);
   *new_vertex = m;
   return true;
+}
+
+void CrackSimulator::wake(uint32_t v) {
+  if (v < ids_.size() && ids_[v] < wait_.size()) wait_[ids_[v]] = 0;
 }
 
 void CrackSimulator::add_tip_stress(uint32_t v, const Vec3& opening, double amount) {
@@ -702,6 +760,7 @@ size_t CrackSimulator::crack_at(uint32_t v, double value, const std::vector<Corn
     for (const Corner& c : fv) count += is_crack(c.face, c.corner) ? 1 : 0;
     if (!closed && !fv.empty()) count += is_crack(fv.back().face, (fv.back().corner + 2) % 3) ? 1 : 0;
     inert_[q] = 0;
+    wake(q);
     if (count == 1) {
       add_tip_stress(q, o, options_.tip_stress * std::max(0.0, value));
       tips.push_back(q);
@@ -727,17 +786,32 @@ CrackStats CrackSimulator::iterate() {
   // stresses (|f_i| <= |s| |e_i| / 2 for each force), plus its tip stress: nodes below the threshold by
   // that bound are not evaluated.
   std::vector<float> bound(pos_.size(), 0.f);
+  corner_force_.resize(faces_.size() * 3);
+  cached_.assign(faces_.size(), 0);  // the forces are computed when a node first needs them
   for (uint32_t f = 0; f < faces_.size(); ++f) {
-    split_tensile(stress_[f], face_normal(f, nullptr), plus_[f], minus_[f]);
-    const double q = 0.5 * kPi * (std::fabs(plus_[f][0] + plus_[f][1] + plus_[f][2]) + std::fabs(minus_[f][0] + minus_[f][1] + minus_[f][2]));
+    // |l1| + |l2| of the tangential stress from its invariants: trace l1 + l2, l1^2 + l2^2.
+    const Sym3& S = stress_[f];
+    const double tr = S[0] + S[1] + S[2];
+    const double fro2 = S[0] * S[0] + S[1] * S[1] + S[2] * S[2] + 2 * (S[3] * S[3] + S[4] * S[4] + S[5] * S[5]);
+    const double q = 0.5 * kPi * std::sqrt(fro2 + std::fabs(tr * tr - fro2));
     for (uint32_t v : faces_[f]) bound[v] = std::max(bound[v], float(q));
   }
   split_valid_ = true;
   double max_stress = 0;
+  if (wait_.size() < next_id_) wait_.resize(next_id_, 0);
   for (uint32_t v = 0; v < pos_.size(); ++v) {
     if (vface_[v] < 0) continue;
-    if (double(bound[v]) * 1.0001 < tau && (tips_.empty() || !tips_.count(ids_[v]))) continue;  // cannot reach the threshold
+    const bool tip = !tips_.empty() && tips_.count(ids_[v]);
+    if (double(bound[v]) * 1.0001 < tau && !tip) continue;  // cannot reach the threshold
+    // A node well below the threshold at its last evaluation waits a few iterations (stress changes
+    // little per iteration; a change to its fan or stress set by the user wakes it).
+    uint8_t& wait = wait_[ids_[v]];
+    if (wait > 0 && !tip) {
+      --wait;
+      continue;
+    }
     const double s = best_separation(v, nullptr, nullptr);
+    wait = s < 0.5 * tau ? 3 : (s < 0.75 * tau ? 1 : 0);
     max_stress = std::max(max_stress, s);
     if (s > tau && !inert_[v]) queue.push({s, v});
   }
@@ -1057,9 +1131,20 @@ CrackTransfer CrackSimulator::update_surface(const Mesh& surface, const std::vec
   // Crack edges onto the new surface.
   std::vector<uint8_t> carried(old_edges.size(), 0);
   size_t found = 0;
-  for (uint32_t f = 0; f < faces_.size(); ++f)
+  std::vector<uint8_t> on_crack(pos_.size(), 0);  // only edges between two crack vertices are looked up
+  {
+    std::vector<uint8_t> id_on(old_of.size(), 0);
+    for (const auto& kv : cracks) {
+      const uint32_t x = uint32_t(kv.first >> 32), y = uint32_t(kv.first & 0xffffffffu);
+      if (x < id_on.size()) id_on[x] = 1;
+      if (y < id_on.size()) id_on[y] = 1;
+    }
+    for (uint32_t v = 0; v < pos_.size(); ++v) on_crack[v] = ids_[v] < id_on.size() && id_on[ids_[v]];
+  }
+  for (uint32_t f = 0; f < faces_.size() && !cracks.empty(); ++f)
     for (int k = 0; k < 3; ++k) {
       const uint32_t a = faces_[f][size_t(k)], b = faces_[f][size_t((k + 1) % 3)];
+      if (!on_crack[a] || !on_crack[b]) continue;
       auto it = cracks.find(pair_key(ids_[a], ids_[b]));
       if (it == cracks.end()) continue;
       crack_[f] |= uint8_t(1u << k);

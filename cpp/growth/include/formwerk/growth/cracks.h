@@ -24,6 +24,7 @@
 #include <functional>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "formwerk/core/mesh.h"
@@ -97,7 +98,9 @@ struct CrackStats {
   size_t crack_edges = 0;
   size_t crack_components = 0;   // connected components of crack edges (one per crack)
   double crack_length = 0;       // total, mesh units
-  double max_stress = 0;         // the largest separation stress of any node (after iterate(): at its start)
+  double max_stress = 0;         // the largest separation stress of any node (after iterate(): of the nodes
+                                 // it evaluated, at its start; nodes below 75% of the threshold are
+                                 // evaluated every second or fourth iteration)
   double total_stress = 0;       // sum over triangles of area x the Frobenius norm of the stress
   size_t new_edges = 0;          // crack edges inserted by the last iteration
   size_t split_edges = 0;        // ... of which split an edge (the rest snapped onto one)
@@ -191,10 +194,22 @@ class CrackSimulator {
   std::vector<uint8_t> crack_;               // bit k: edge k is a crack edge
   std::vector<Sym3> stress_;
   std::vector<Sym3> plus_, minus_;           // tensile and compressive parts, during an iteration's cracking
+  struct CornerForce {
+    Vec3 fp{0, 0, 0}, fm{0, 0, 0};  // tensile and compressive force on the corner's vertex
+    double link = 0;                // length of the edge opposite the corner
+    bool valid = false;             // the face has area
+  };
+  std::vector<CornerForce> corner_force_;   // 3 per face, with plus_ and minus_
+  std::vector<uint8_t> cached_;              // per face: plus_, minus_ and corner_force_ are current
   bool split_valid_ = false;
+  std::pair<Sym3, Sym3> plus_scratch(uint32_t f) const;
+  void corner_forces(uint32_t f, int c, const std::pair<Sym3, Sym3>& parts, CornerForce& out) const;
+  void cache_face(uint32_t f);
   std::vector<int32_t> vface_;               // one face per vertex
   std::unordered_map<uint32_t, Sym3> tips_;  // stress added at crack tips (by vertex id), until they crack
-  std::vector<uint8_t> inert_;               // per vertex: cracking it changed nothing (until its fan changes)
+  std::vector<uint8_t> inert_;
+  std::vector<uint8_t> wait_;                // by vertex id: iterations until the node is evaluated again
+  void wake(uint32_t v);               // per vertex: cracking it changed nothing (until its fan changes)
   uint32_t next_id_ = 0;
   double unit_ = 1;                          // a tenth of the bounding-box diagonal
   double mean_edge_ = 1;
@@ -203,7 +218,7 @@ class CrackSimulator {
 };
 
 struct CrackGeometryOptions {
-  double width = 0;          // widest opening of a crack, mesh units; 0 = 0.8 x the mean edge length
+  double width = 0;          // widest opening of a crack, mesh units; 0 = 1.2 x the mean edge length
   double depth = 0.6;        // depth at the crack line over the local width
   double noise = 0.35;       // relative seeded variation of width and depth along the crack, [0, 1]
   int refine_levels = 2;     // 1-to-4 refinements of the triangles near cracks before displacement (0-3)
