@@ -1217,14 +1217,8 @@ void write_crack_lines(const std::string& path, const std::vector<std::vector<gr
   write_file_atomically(path, std::vector<uint8_t>(text.begin(), text.end()));
 }
 
-nlohmann::ordered_json crack_stats_json(const growth::CrackStats& s) {
-  nlohmann::ordered_json j;
-  j["crack_edges"] = s.crack_edges;
-  j["crack_components"] = s.crack_components;
-  j["crack_length"] = s.crack_length;
-  j["max_stress"] = s.max_stress;
-  j["total_stress"] = s.total_stress;
-  return j;
+nlohmann::ordered_json crack_json(const growth::CrackStats& s) {
+  return nlohmann::ordered_json::parse(growth::crack_stats_json(s));
 }
 
 int cmd_crack(int argc, char** argv) {
@@ -1256,9 +1250,8 @@ int cmd_crack(int argc, char** argv) {
   for (int i = 0; i < iterations; ++i) {
     if (tty && (i % 10 == 0)) std::fprintf(stderr, "\rformwerk: cracking, iteration %d of %d", i, iterations);
     const growth::CrackStats st = sim.iterate();
-    nlohmann::ordered_json e = crack_stats_json(st);
+    nlohmann::ordered_json e = crack_json(st);
     e["iteration"] = i + 1;
-    e["new_edges"] = st.new_edges;
     per.push_back(e);
   }
   if (tty) std::fprintf(stderr, "\rformwerk: cracking, iteration %d of %d\n", iterations, iterations);
@@ -1282,7 +1275,7 @@ int cmd_crack(int argc, char** argv) {
     const std::string text = nlohmann::ordered_json{{"iterations", per}}.dump();
     write_file_atomically(a.options["--stats"], std::vector<uint8_t>(text.begin(), text.end()));
   }
-  nlohmann::ordered_json j = crack_stats_json(sim.stats());
+  nlohmann::ordered_json j = crack_json(sim.stats());
   j["iterations"] = iterations;
   j["vertices"] = out.vertex_count();
   j["triangles"] = out.triangle_count();
@@ -1489,7 +1482,7 @@ int cmd_grow(int argc, char** argv) {
   if (run.frames_every > 0) j["animation_frames"] = frames.size() - 1;
   if (run.cracks) {
     const growth::StepStats& last = r.steps.back();
-    j["cracks"] = crack_stats_json(last.crack);
+    j["cracks"] = crack_json(last.crack);
     std::vector<double> cms;
     size_t lost = 0;
     double carried = 1;

@@ -744,15 +744,7 @@ class GrowthHandle {
   std::string crack(int count) {
     return guarded([&] { return crack_json(sim_.crack_iterations(count)); });
   }
-  static std::string crack_json(const formwerk::growth::CrackStats& st) {
-    nlohmann::json j;
-    j["crack_edges"] = st.crack_edges;
-    j["crack_components"] = st.crack_components;
-    j["crack_length"] = st.crack_length;
-    j["max_stress"] = st.max_stress;
-    j["new_crack_edges"] = st.new_edges;
-    return j.dump();
-  }
+  static std::string crack_json(const formwerk::growth::CrackStats& st) { return formwerk::growth::crack_stats_json(st); }
   // The surface with the cracks displaced into it ({width, depth, noise, refineLevels, seed,
   // checkIntersections}); magnification() and crackDepth() then refer to its vertices.
   MeshHandle* cracked_surface(const std::string& options_json) {

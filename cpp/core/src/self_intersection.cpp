@@ -14,18 +14,26 @@ namespace formwerk {
 namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using SM = CGAL::Surface_mesh<K::Point_3>;
-// The mesh as a CGAL surface mesh with the same face order; false if the soup needed reorienting.
-bool to_surface_mesh(const Mesh& mesh, SM& sm) {
-  namespace PMP = CGAL::Polygon_mesh_processing;
-  std::vector<K::Point_3> pts;
+void soup(const Mesh& mesh, std::vector<K::Point_3>& pts, std::vector<std::vector<std::size_t>>& polys) {
   pts.reserve(mesh.vertex_count());
   for (size_t i = 0; i < mesh.vertex_count(); ++i)
     pts.emplace_back(mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]);
-  std::vector<std::vector<std::size_t>> polys;
   polys.reserve(mesh.triangle_count());
   for (size_t t = 0; t < mesh.triangle_count(); ++t)
     polys.push_back({mesh.triangles[3 * t], mesh.triangles[3 * t + 1], mesh.triangles[3 * t + 2]});
-  if (!PMP::is_polygon_soup_a_polygon_mesh(polys)) return false;
+}
+
+// The mesh as a CGAL surface mesh with the same face order; false if it is no oriented manifold
+// (`orient`: then reorient the soup, duplicating non-manifold vertices, instead).
+bool to_surface_mesh(const Mesh& mesh, SM& sm, bool orient = false) {
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  std::vector<K::Point_3> pts;
+  std::vector<std::vector<std::size_t>> polys;
+  soup(mesh, pts, polys);
+  if (!PMP::is_polygon_soup_a_polygon_mesh(polys)) {
+    if (!orient) return false;
+    PMP::orient_polygon_soup(pts, polys);
+  }
   PMP::polygon_soup_to_polygon_mesh(pts, polys, sm);
   return true;
 }
@@ -51,20 +59,9 @@ std::vector<std::pair<uint32_t, uint32_t>> self_intersecting_pairs(const Mesh& m
 }
 
 bool self_intersects(const Mesh& mesh) {
-  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-  namespace PMP = CGAL::Polygon_mesh_processing;
-  std::vector<K::Point_3> pts;
-  pts.reserve(mesh.vertex_count());
-  for (size_t i = 0; i < mesh.vertex_count(); ++i)
-    pts.emplace_back(mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]);
-  std::vector<std::vector<std::size_t>> polys;
-  polys.reserve(mesh.triangle_count());
-  for (size_t t = 0; t < mesh.triangle_count(); ++t)
-    polys.push_back({mesh.triangles[3 * t], mesh.triangles[3 * t + 1], mesh.triangles[3 * t + 2]});
-  PMP::orient_polygon_soup(pts, polys);  // duplicates non-manifold vertices so the soup becomes a mesh
-  CGAL::Surface_mesh<K::Point_3> sm;
-  PMP::polygon_soup_to_polygon_mesh(pts, polys, sm);
-  return PMP::does_self_intersect(sm);
+  SM sm;
+  to_surface_mesh(mesh, sm, true);
+  return CGAL::Polygon_mesh_processing::does_self_intersect(sm);
 }
 
 }  // namespace formwerk

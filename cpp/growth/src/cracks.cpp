@@ -11,6 +11,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include <nlohmann/json.hpp>
+
 #include "formwerk/core/error.h"
 #include "formwerk/core/random.h"
 #include "formwerk/core/union_find.h"
@@ -54,19 +56,11 @@ CrackSimulator::CrackSimulator(const Mesh& surface, const CrackOptions& options,
   const size_t n = surface.vertex_count();
   if (surface.triangle_count() == 0) throw Error("cracks: the surface has no triangles");
   if (!vertex_ids.empty() && vertex_ids.size() != n) throw Error("cracks: one vertex id per vertex is needed");
-  pos_.resize(n);
-  for (size_t i = 0; i < n; ++i) pos_[i] = {surface.positions[3 * i], surface.positions[3 * i + 1], surface.positions[3 * i + 2]};
   if (vertex_ids.empty()) {
     vertex_ids.resize(n);
     std::iota(vertex_ids.begin(), vertex_ids.end(), 0u);
   }
-  ids_ = std::move(vertex_ids);
-  for (uint32_t id : ids_) next_id_ = std::max(next_id_, id + 1);
-  faces_.resize(surface.triangle_count());
-  for (size_t f = 0; f < faces_.size(); ++f)
-    for (int k = 0; k < 3; ++k) faces_[f][size_t(k)] = surface.triangles[3 * f + size_t(k)];
-  stress_.assign(faces_.size(), Sym3{0, 0, 0, 0, 0, 0});
-  crack_.assign(faces_.size(), 0);
+  load(surface, std::move(vertex_ids));
   build_adjacency(true);
   const Bounds b = bounds(surface);
   unit_ = std::max(1e-12, b.diagonal() / 10);
@@ -75,6 +69,31 @@ CrackSimulator::CrackSimulator(const Mesh& surface, const CrackOptions& options,
   for (const auto& f : faces_)
     for (int k = 0; k < 3; ++k) sum += length(sub(pos_[f[size_t(k)]], pos_[f[size_t((k + 1) % 3)]])), ++cnt;
   mean_edge_ = cnt ? std::max(1e-12, sum / double(cnt)) : 1;
+}
+
+// Positions, ids and triangles from the mesh; no stress, no cracks.
+void CrackSimulator::load(const Mesh& surface, std::vector<uint32_t> vertex_ids) {
+  const size_t n = surface.vertex_count();
+  pos_.resize(n);
+  for (size_t i = 0; i < n; ++i) pos_[i] = {surface.positions[3 * i], surface.positions[3 * i + 1], surface.positions[3 * i + 2]};
+  ids_ = std::move(vertex_ids);
+  for (uint32_t id : ids_) next_id_ = std::max(next_id_, id + 1);
+  faces_.resize(surface.triangle_count());
+  for (size_t f = 0; f < faces_.size(); ++f)
+    for (int k = 0; k < 3; ++k) faces_[f][size_t(k)] = surface.triangles[3 * f + size_t(k)];
+  stress_.assign(faces_.size(), Sym3{0, 0, 0, 0, 0, 0});
+  crack_.assign(faces_.size(), 0);
+}
+
+std::string crack_stats_json(const CrackStats& s) {
+  nlohmann::ordered_json j;
+  j["crack_edges"] = s.crack_edges;
+  j["crack_components"] = s.crack_components;
+  j["crack_length"] = s.crack_length;
+  j["max_stress"] = s.max_stress;
+  j["total_stress"] = s.total_stress;
+  j["new_crack_edges"] = s.new_edges;
+  return j.dump();
 }
 
 void CrackSimulator::set_options(const CrackOptions& options) {
@@ -982,16 +1001,7 @@ CrackTransfer CrackSimulator::update_surface(const Mesh& surface, const std::vec
   }
   // The new surface.
   check_consistent(surface);
-  const size_t n = surface.vertex_count();
-  pos_.resize(n);
-  for (size_t i = 0; i < n; ++i) pos_[i] = {surface.positions[3 * i], surface.positions[3 * i + 1], surface.positions[3 * i + 2]};
-  ids_ = vertex_ids;
-  for (uint32_t id : ids_) next_id_ = std::max(next_id_, id + 1);
-  faces_.resize(surface.triangle_count());
-  for (size_t f = 0; f < faces_.size(); ++f)
-    for (int k = 0; k < 3; ++k) faces_[f][size_t(k)] = surface.triangles[3 * f + size_t(k)];
-  stress_.assign(faces_.size(), Sym3{0, 0, 0, 0, 0, 0});
-  crack_.assign(faces_.size(), 0);
+  load(surface, vertex_ids);
   build_adjacency(false);  // the complex's interface is a closed manifold (its invariant)
   // Old faces around each old vertex (to find predecessors and to interpolate).
   std::vector<uint32_t> vstart(old_pos.size() + 1, 0), vlist;

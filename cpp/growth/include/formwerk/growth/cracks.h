@@ -170,6 +170,7 @@ class CrackSimulator {
     uint32_t face;
     uint8_t corner;
   };
+  void load(const Mesh& surface, std::vector<uint32_t> vertex_ids);
   void build_adjacency(bool check_fans);
   std::vector<Sym3> face_curvature(bool absolute) const;
   void fan(uint32_t v, std::vector<Corner>& out, bool& closed) const;
@@ -238,6 +239,10 @@ struct CrackGeometryOptions {
 Mesh crack_geometry(const Mesh& surface, const std::vector<std::array<uint32_t, 2>>& crack_edges,
                     const CrackGeometryOptions& options = {}, std::vector<float>* crack_depth = nullptr,
                     const std::vector<float>* attribute = nullptr, std::vector<float>* attribute_out = nullptr);
+
+// The stats as JSON: {"crack_edges", "crack_components", "crack_length", "max_stress", "total_stress",
+// "new_crack_edges"} (the CLI and the wasm module report them so).
+std::string crack_stats_json(const CrackStats& stats);
 
 // Crack edges grouped into polylines (each a list of vertex indices; a closed loop repeats its first).
 std::vector<std::vector<uint32_t>> crack_polylines(const std::vector<std::array<uint32_t, 2>>& crack_edges);
