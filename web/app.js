@@ -1650,11 +1650,12 @@ window.addEventListener('pointerup', async () => {
   growthView.crackPath = null;
   controls.enabled = true;
   if (path.length < 2) return;
-  // The stroke's stress exceeds every node's now, so its crack goes first within the CPI budget.
-  const radius = 0.02 * growthView.diag;
+  // The stroke's stress exceeds every node's now, so its crack goes first within the CPI budget; its
+  // radius is the core's default (two edge lengths: whole fans of triangles around the stroke).
+  const radius = 2 * (growthView.edgeLength || 0.02 * growthView.diag);
   const stress = Math.max(3 * Number($('growth-crack-threshold').value), 1.2 * (growthView.maxStress || 0));
   try {
-    const r = await client.call('growthCrackStroke', { stroke: { points: path, radius, stress }, iterations: 20 });
+    const r = await client.call('growthCrackStroke', { stroke: { points: path, radius: 0, stress }, iterations: 20 });
     showGrowthSurface(r);
     // Crack segments along the stroke: both ends within two radii of it.
     const near = (p) => {

@@ -793,15 +793,15 @@ test('crack cracks a static mesh along a pattern or a stroke, and rejects bad pa
   for (const [opt, val, msg] of [['--crack-threshold', '-1', /threshold/], ['--tip-stress', '2', /tip stress/],
     ['--snap-angle', '5', /snap angle/], ['--stress-pattern', 'zigzag', /stress-pattern/], ['--cpi', '0', /--cpi/],
     ['--crack-threshold', 'nan', /--crack-threshold/]]) {
-    const r = run('crack', trunk, '-o', join(dir, 'bad.glb'), opt, val);
+    const r = run('crack', trunk, '-o', join(dir, 'crack-bad.glb'), opt, val);
     assert.equal(r.code, 2, `${opt} ${val}`);
     assert.match(r.err, msg);
   }
-  const r = run('crack', trunk, '-o', join(dir, 'bad.glb'), '--stress-strokes', file('bad-strokes.json', '{"strokes": [{"points": [[0, 0]]}]}'));
+  const r = run('crack', trunk, '-o', join(dir, 'crack-bad.glb'), '--stress-strokes', file('bad-strokes.json', '{"strokes": [{"points": [[0, 0]]}]}'));
   assert.equal(r.code, 2);
   assert.match(r.err, /\[x, y, z\]/);
-  assert.ok(!existsSync(join(dir, 'bad.glb')));
-  const g = run('grow', trunk, '-o', join(dir, 'bad.glb'), '--cpi', '3');
+  assert.ok(!existsSync(join(dir, 'crack-bad.glb')), 'nothing is written for bad input');
+  const g = run('grow', trunk, '-o', join(dir, 'crack-bad.glb'), '--cpi', '3');
   assert.equal(g.code, 2);
   assert.match(g.err, /needs --cracks/);
 });

@@ -416,7 +416,7 @@ TEST(GrowthCracks, AGrowingTrunkCracksAlongItsAxisAndTheCracksSurviveTheRemeshin
   GrowthSimulator sim(trunk);
   sim.enable_cracks();
   ASSERT_TRUE(sim.cracks_enabled());
-  size_t splits = 0, edges_before = 0;
+  size_t splits = 0, edges_before = 0, rebuilds = 0;
   for (int k = 0; k < 100; ++k) {
     const StepStats st = sim.step(false);
     ASSERT_TRUE(st.cracks);
@@ -429,7 +429,27 @@ TEST(GrowthCracks, AGrowingTrunkCracksAlongItsAxisAndTheCracksSurviveTheRemeshin
     ASSERT_GE(st.crack.crack_edges + st.transfer.edges_collapsed, edges_before) << "step " << k + 1;
     edges_before = st.crack.crack_edges;
     splits += st.crack.split_edges;
+    rebuilds += st.transfer.rebuilt;
+    if (k % 10 == 9) {
+      // Followed in place, the crack model's triangles are the complex's interface triangles.
+      std::vector<uint32_t> iids;
+      const Mesh iface = sim.surface(&iids);
+      const Mesh own = sim.cracks()->surface();
+      auto keys = [](const Mesh& m, const std::vector<uint32_t>& ids) {
+        std::vector<std::array<uint32_t, 3>> out;
+        for (size_t f = 0; f < m.triangle_count(); ++f) {
+          std::array<uint32_t, 3> t{ids[m.triangles[3 * f]], ids[m.triangles[3 * f + 1]], ids[m.triangles[3 * f + 2]]};
+          std::sort(t.begin(), t.end());
+          out.push_back(t);
+        }
+        std::sort(out.begin(), out.end());
+        return out;
+      };
+      ASSERT_EQ(keys(iface, iids), keys(own, sim.cracks()->vertex_ids())) << "step " << k + 1;
+    }
   }
+  EXPECT_GE(rebuilds, 5u);
+  EXPECT_LE(rebuilds, 8u);  // every 16th step; the others followed the event log in place
   const InvariantReport rep = sim.complex().check();
   ASSERT_TRUE(rep.ok) << rep.message;
   const CrackStats cs = sim.cracks()->stats();

@@ -563,10 +563,12 @@ void CrackSimulator::relax(int steps) {
 
 // Splits edge `edge` of `face` at parameter t (from its first to its second vertex): both triangles
 // on the edge become two each; the children keep the parent's stress; crack bits are kept.
-bool CrackSimulator::split_edge(uint32_t f1, int k, double t, uint32_t* new_vertex) {
+bool CrackSimulator::split_edge(uint32_t f1, int k, double t, uint32_t* new_vertex, const uint32_t* given_id) {
   const uint32_t a = faces_[f1][size_t(k)], b = faces_[f1][size_t((k + 1) % 3)], x = faces_[f1][size_t((k + 2) % 3)];
   uint32_t id = 0;
-  if (splitter_) {
+  if (given_id) {
+    id = *given_id;
+  } else if (splitter_) {
     if (!splitter_(ids_[a], ids_[b], t, &id)) return false;
   } else {
     id = next_id_;
@@ -574,7 +576,9 @@ bool CrackSimulator::split_edge(uint32_t f1, int k, double t, uint32_t* new_vert
   next_id_ = std::max(next_id_, id + 1);
   const uint32_t m = uint32_t(pos_.size());
   pos_.push_back(lerp(pos_[a], pos_[b], t));
+  if (prev_.size() + 1 == pos_.size()) prev_.push_back(lerp(prev_[a], prev_[b], t));  // while following events
   ids_.push_back(id);
+  if (id < index_of_.size()) index_of_[id] = m;
   vface_.push_back(int32_t(f1));
   inert_.push_back(0);
   const int32_t f2 = adj_[f1][size_t(k)];
@@ -770,7 +774,9 @@ size_t CrackSimulator::crack_at(uint32_t v, double value, const std::vector<Corn
       }
     }
   }
+  if (!new_ends.empty()) newly_cracked_.push_back(ids_[v]);
   for (uint32_t q : new_ends) {
+    newly_cracked_.push_back(ids_[q]);
     // A tip: exactly one crack edge at q.
     std::vector<Corner> fv;
     bool closed = false;
@@ -870,6 +876,225 @@ CrackStats CrackSimulator::iterate() {
   return last_;
 }
 
+// ---- Following the complex's events in place ------------------------------------------------------
+
+// Removes face f (swap with the last face; references to the last are redirected).
+void CrackSimulator::remove_face(uint32_t f) {
+  const uint32_t last = uint32_t(faces_.size() - 1);
+  if (f != last) {
+    faces_[f] = faces_[last];
+    adj_[f] = adj_[last];
+    crack_[f] = crack_[last];
+    stress_[f] = stress_[last];
+    for (int32_t g : adj_[f])
+      if (g >= 0)
+        for (int32_t& x : adj_[size_t(g)])
+          if (x == int32_t(last)) x = int32_t(f);
+    for (uint32_t v : faces_[f])
+      if (vface_[v] == int32_t(last)) vface_[v] = int32_t(f);
+  }
+  faces_.pop_back();
+  adj_.pop_back();
+  crack_.pop_back();
+  stress_.pop_back();
+}
+
+// Collapses the edge (a, b) into b, as the complex did: the two triangles on it go, their outer
+// neighbours become neighbours (a crack on either merged edge stays), a's other triangles take b.
+bool CrackSimulator::collapse_edge(uint32_t a, uint32_t b, CrackTransfer& tr) {
+  std::vector<Corner> fa;
+  bool closed = false;
+  fan(a, fa, closed);
+  if (!closed || fa.empty()) return false;
+  std::vector<uint32_t> on_edge;
+  for (const Corner& c : fa)
+    for (uint32_t w : faces_[c.face])
+      if (w == b) on_edge.push_back(c.face);
+  if (on_edge.size() != 2) return false;
+  for (uint32_t f : on_edge) {
+    const int e = edge_index(f, a, b);
+    if (e < 0) return false;
+    if (is_crack(f, e)) {
+      ++tr.edges_collapsed;
+      tr.length_carried -= norm(sub(prev_[a], prev_[b]));
+    }
+  }
+  // Link the outer neighbours of each removed triangle across the merged edge (x, b).
+  for (uint32_t f : on_edge) {
+    uint32_t x = 0;
+    for (uint32_t w : faces_[f])
+      if (w != a && w != b) x = w;
+    const int ea = edge_index(f, x, a), eb = edge_index(f, x, b);
+    const int32_t na = adj_[f][size_t(ea)], nb = adj_[f][size_t(eb)];
+    const bool crack = is_crack(f, ea) || is_crack(f, eb);
+    if (is_crack(f, ea) && is_crack(f, eb)) ++tr.edges_collapsed;
+    for (int32_t n : {na, nb}) {
+      if (n < 0) return false;
+      for (int k = 0; k < 3; ++k)
+        if (adj_[size_t(n)][size_t(k)] == int32_t(f)) {
+          adj_[size_t(n)][size_t(k)] = n == na ? nb : na;
+          if (crack) crack_[size_t(n)] |= uint8_t(1u << k);
+        }
+    }
+    if (vface_[x] == int32_t(f)) vface_[x] = na;
+    if (vface_[b] == int32_t(f)) vface_[b] = nb;
+  }
+  for (const Corner& c : fa)
+    if (c.face != on_edge[0] && c.face != on_edge[1]) faces_[c.face][c.corner] = b;
+  for (const Corner& c : fa)
+    if (c.face != on_edge[0] && c.face != on_edge[1]) {
+      vface_[b] = int32_t(c.face);
+      break;
+    }
+  vface_[a] = -1;
+  index_of_[ids_[a]] = UINT32_MAX;
+  tips_.erase(ids_[a]);
+  remove_face(std::max(on_edge[0], on_edge[1]));
+  remove_face(std::min(on_edge[0], on_edge[1]));
+  return true;
+}
+
+bool CrackSimulator::follow_events(const std::vector<ComplexEvent>& events, const std::function<Vec3(uint32_t)>& position,
+                                   const CrackCoupling& coupling, CrackTransfer* out) {
+  CrackTransfer tr;
+  // An event that does not fit leaves the surface partly updated; update_surface then rebuilds it
+  // (re-applying the events to the crack edges changes nothing twice: split edges are gone, collapsed
+  // vertices renamed, and positions are still the old ones).
+  auto restore = [&] {
+    inert_.assign(pos_.size(), 0);
+    prev_.clear();
+    return false;
+  };
+  uint32_t max_id = next_id_;
+  for (const ComplexEvent& e : events) max_id = std::max({max_id, e.a + 1, e.b + 1, e.c + 1});
+  index_of_.assign(max_id, UINT32_MAX);
+  for (uint32_t i = 0; i < ids_.size(); ++i)
+    if (vface_[i] >= 0) index_of_[ids_[i]] = i;
+  prev_ = pos_;
+  for (const auto& e : crack_edges_unsorted()) tr.length_before += norm(sub(pos_[e[0]], pos_[e[1]]));
+  tr.length_carried = tr.length_before;
+  const size_t faces_before = faces_.size();
+  for (const ComplexEvent& e : events) {
+    if (e.kind == ComplexEvent::kFreeze) continue;
+    const uint32_t la = e.a < index_of_.size() ? index_of_[e.a] : UINT32_MAX;
+    const uint32_t lb = e.b < index_of_.size() ? index_of_[e.b] : UINT32_MAX;
+    // Events away from the surface (air and wood vertices, edges through the wood) leave it as it is.
+    if (la == UINT32_MAX) continue;
+    if (lb == UINT32_MAX) {
+      if (e.kind == ComplexEvent::kCollapse) return restore();  // a surface vertex into one off it: cannot be
+      continue;
+    }
+    if (e.kind == ComplexEvent::kSplit) {
+      std::vector<Corner> fa;
+      bool closed = false;
+      fan(la, fa, closed);
+      int32_t face = -1;
+      int edge = -1;
+      for (const Corner& c : fa) {
+        const int k = edge_index(c.face, la, lb);
+        if (k >= 0 && faces_[c.face][size_t(k)] == la) face = int32_t(c.face), edge = k;
+      }
+      if (face < 0) continue;  // both ends on the surface, the edge through the wood or the air
+      if (is_crack(uint32_t(face), edge)) {
+        ++tr.edges_split;
+        newly_cracked_.push_back(e.c);
+      }
+      uint32_t m = 0;
+      inert_.resize(pos_.size(), 0);
+      split_edge(uint32_t(face), edge, e.t, &m, &e.c);
+    } else if (e.kind == ComplexEvent::kCollapse) {
+      inert_.resize(pos_.size(), 0);
+      if (!collapse_edge(la, lb, tr)) return restore();
+    }
+  }
+  // New positions; then drop collapsed vertices.
+  for (uint32_t v = 0; v < pos_.size(); ++v)
+    if (vface_[v] >= 0) pos_[v] = position(ids_[v]);
+  bool dead = false;
+  for (int32_t f : vface_) dead |= f < 0;
+  if (dead) {
+    std::vector<uint32_t> remap(pos_.size(), UINT32_MAX);
+    uint32_t n = 0;
+    for (uint32_t v = 0; v < pos_.size(); ++v)
+      if (vface_[v] >= 0) {
+        remap[v] = n;
+        pos_[n] = pos_[v];
+        prev_[n] = prev_[v];
+        ids_[n] = ids_[v];
+        vface_[n] = vface_[v];
+        ++n;
+      }
+    pos_.resize(n);
+    prev_.resize(n);
+    ids_.resize(n);
+    vface_.resize(n);
+    for (auto& f : faces_)
+      for (uint32_t& v : f) v = remap[v];
+  }
+  inert_.assign(pos_.size(), 0);
+  tr.faces_interpolated = faces_.size() > faces_before ? faces_.size() - faces_before : 0;
+  tr.faces_carried = faces_.size() - tr.faces_interpolated;
+  add_growth_stress(prev_, coupling);
+  tr.edges_carried = crack_edges_unsorted().size();
+  prev_.clear();
+  if (out) *out = tr;
+  return true;
+}
+
+// The coupling's stress increment for every face from its vertices' positions before (`before`, by
+// local index) and now, then the curvature stress, then the projection onto each face's plane.
+void CrackSimulator::add_growth_stress(const std::vector<Vec3>& before, const CrackCoupling& coupling) {
+  const bool tension_only = coupling.mapping == CrackCoupling::Mapping::kTensionOnly;
+  std::vector<Sym3> shape;
+  if (coupling.gain > 0) {
+    if (coupling.mapping == CrackCoupling::Mapping::kNormalGrowth) shape = face_curvature(false);
+    for (uint32_t f = 0; f < faces_.size(); ++f) {
+      const auto& v = faces_[f];
+      double area = 0;
+      const Vec3 nn = face_normal(f, &area);
+      if (!(area > 0)) continue;
+      const Sym3 inc = growth_increment(before[v[0]], before[v[1]], before[v[2]], f, nn, coupling,
+                                        shape.empty() ? nullptr : &shape[f], tension_only);
+      for (int k = 0; k < 6; ++k) stress_[f][size_t(k)] += inc[size_t(k)];
+    }
+  }
+  if (coupling.curvature > 0) add_curvature_stress(coupling.curvature);
+  for (uint32_t f = 0; f < faces_.size(); ++f) project(f);
+}
+
+Sym3 CrackSimulator::growth_increment(const Vec3& p0, const Vec3& p1, const Vec3& p2, uint32_t f, const Vec3& nn,
+                                      const CrackCoupling& coupling, const Sym3* shape, bool tension_only) const {
+  const auto& v = faces_[f];
+  Sym3 inc{0, 0, 0, 0, 0, 0};
+  if (shape) {
+    const Vec3 b0 = scale(add(add(p0, p1), p2), 1.0 / 3);
+    const Vec3 b1 = scale(add(add(pos_[v[0]], pos_[v[1]]), pos_[v[2]]), 1.0 / 3);
+    const double dn = dot(sub(b1, b0), nn);
+    for (int k = 0; k < 6; ++k) inc[size_t(k)] = coupling.gain * dn * (*shape)[size_t(k)];
+    return inc;
+  }
+  const Vec3 d1 = sub(p1, p0), d2 = sub(p2, p0);
+  const Vec3 n0 = normalized(cross(d1, d2));
+  const Vec3 u0 = normalized(d1), w0 = cross(n0, u0);
+  const Vec3 e1 = sub(pos_[v[1]], pos_[v[0]]), e2 = sub(pos_[v[2]], pos_[v[0]]);
+  const Vec3 u1 = normalized(e1), w1 = cross(nn, u1);
+  // Edge matrices in each frame; F maps the old frame's coordinates to the new frame's.
+  const double a11 = dot(d1, u0), a21 = dot(d1, w0), a12 = dot(d2, u0), a22 = dot(d2, w0);
+  const double b11 = dot(e1, u1), b21 = dot(e1, w1), b12 = dot(e2, u1), b22 = dot(e2, w1);
+  const double det_a = a11 * a22 - a12 * a21, det_b = b11 * b22 - b12 * b21;
+  if (!(std::fabs(det_a) > 1e-30 && std::fabs(det_b) > 1e-30)) return inc;
+  // F^-1 = A B^-1; the spatial small strain is sym(I - F^-1).
+  const double i11 = b22 / det_b, i12 = -b12 / det_b, i21 = -b21 / det_b, i22 = b11 / det_b;
+  const double g11 = a11 * i11 + a12 * i21, g12 = a11 * i12 + a12 * i22;
+  const double g21 = a21 * i11 + a22 * i21, g22 = a21 * i12 + a22 * i22;
+  const double s11 = 1 - g11, s22 = 1 - g22, s12 = -0.5 * (g12 + g21);
+  Sym3 E{0, 0, 0, 0, 0, 0};
+  add_outer(E, u1, s11);
+  add_outer(E, w1, s22);
+  add_sym_outer(E, scale(u1, 2 * s12), w1);
+  return map_strain(E, nn, tension_only, coupling.gain);
+}
+
 // ---- Queries --------------------------------------------------------------------------------------
 
 Mesh CrackSimulator::surface() const {
@@ -883,6 +1108,12 @@ Mesh CrackSimulator::surface() const {
 }
 
 std::vector<std::array<uint32_t, 2>> CrackSimulator::crack_edges() const {
+  std::vector<std::array<uint32_t, 2>> out = crack_edges_unsorted();
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::array<uint32_t, 2>> CrackSimulator::crack_edges_unsorted() const {
   std::vector<std::array<uint32_t, 2>> out;
   for (uint32_t f = 0; f < faces_.size(); ++f)
     for (int k = 0; k < 3; ++k) {
@@ -893,7 +1124,6 @@ std::vector<std::array<uint32_t, 2>> CrackSimulator::crack_edges() const {
       if (a > b) std::swap(a, b);
       out.push_back({a, b});
     }
-  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -919,7 +1149,7 @@ CrackStats CrackSimulator::stats() const { return stats(true); }
 
 CrackStats CrackSimulator::stats(bool separation) const {
   CrackStats st;
-  const auto edges = crack_edges();
+  const auto edges = crack_edges_unsorted();
   st.crack_edges = edges.size();
   UnionFind uf(pos_.size());
   std::vector<uint8_t> on(pos_.size(), 0);
@@ -982,6 +1212,7 @@ CrackTransfer CrackSimulator::update_surface(const Mesh& surface, const std::vec
         cracks[pair_key(e.a, e.c)] = o;
         cracks[pair_key(e.c, e.b)] = o;
         ++tr.edges_split;
+        newly_cracked_.push_back(e.c);
       }
     } else if (e.kind == ComplexEvent::kCollapse) {
       std::vector<std::pair<uint64_t, uint32_t>> moved;
@@ -1056,36 +1287,10 @@ CrackTransfer CrackSimulator::update_surface(const Mesh& surface, const std::vec
       if (coupling.gain > 0 && area > 0) {
         Vec3 P0[3];
         for (int k = 0; k < 3; ++k) P0[k] = old_pos[old_of[ids_[v[size_t(k)]]]];
-        if (coupling.mapping == CrackCoupling::Mapping::kNormalGrowth) {
-          if (shape.empty()) shape = face_curvature(false);
-          const Vec3 b0 = scale(add(add(P0[0], P0[1]), P0[2]), 1.0 / 3);
-          const Vec3 b1 = scale(add(add(pos_[v[0]], pos_[v[1]]), pos_[v[2]]), 1.0 / 3);
-          const double dn = dot(sub(b1, b0), nn);
-          for (int k = 0; k < 6; ++k) stress_[f][size_t(k)] += coupling.gain * dn * shape[f][size_t(k)];
-        } else {
-          const Vec3 d1 = sub(P0[1], P0[0]), d2 = sub(P0[2], P0[0]);
-          const Vec3 n0 = normalized(cross(d1, d2));
-          const Vec3 u0 = normalized(d1), w0 = cross(n0, u0);
-          const Vec3 e1 = sub(pos_[v[1]], pos_[v[0]]), e2 = sub(pos_[v[2]], pos_[v[0]]);
-          const Vec3 u1 = normalized(e1), w1 = cross(nn, u1);
-          // Edge matrices in each frame; F maps the old frame's coordinates to the new frame's.
-          const double a11 = dot(d1, u0), a21 = dot(d1, w0), a12 = dot(d2, u0), a22 = dot(d2, w0);
-          const double b11 = dot(e1, u1), b21 = dot(e1, w1), b12 = dot(e2, u1), b22 = dot(e2, w1);
-          const double det_a = a11 * a22 - a12 * a21, det_b = b11 * b22 - b12 * b21;
-          if (std::fabs(det_a) > 1e-30 && std::fabs(det_b) > 1e-30) {
-            // F^-1 = A B^-1; the spatial small strain is sym(I - F^-1).
-            const double i11 = b22 / det_b, i12 = -b12 / det_b, i21 = -b21 / det_b, i22 = b11 / det_b;
-            const double g11 = a11 * i11 + a12 * i21, g12 = a11 * i12 + a12 * i22;
-            const double g21 = a21 * i11 + a22 * i21, g22 = a21 * i12 + a22 * i22;
-            const double s11 = 1 - g11, s22 = 1 - g22, s12 = -0.5 * (g12 + g21);
-            Sym3 E{0, 0, 0, 0, 0, 0};
-            add_outer(E, u1, s11);
-            add_outer(E, w1, s22);
-            add_sym_outer(E, scale(u1, 2 * s12), w1);
-            const Sym3 inc = map_strain(E, nn, tension_only, coupling.gain);
-            for (int k = 0; k < 6; ++k) stress_[f][size_t(k)] += inc[size_t(k)];
-          }
-        }
+        const bool normal_growth = coupling.mapping == CrackCoupling::Mapping::kNormalGrowth;
+        if (normal_growth && shape.empty()) shape = face_curvature(false);
+        const Sym3 inc = growth_increment(P0[0], P0[1], P0[2], f, nn, coupling, normal_growth ? &shape[f] : nullptr, tension_only);
+        for (int k = 0; k < 6; ++k) stress_[f][size_t(k)] += inc[size_t(k)];
       }
     } else {
       // No predecessor: the area-weighted stress of the old faces at this face's vertices (or at the

@@ -131,7 +131,7 @@ CrackStats GrowthSimulator::crack_iterations(int count) {
   attach_splitter();
   CrackStats st;
   for (int i = 0; i < count; ++i) st = cracks_->iterate();
-  for (uint32_t id : cracks_->crack_vertex_ids()) complex_.lock(id);
+  for (uint32_t id : cracks_->take_new_crack_vertex_ids()) complex_.lock(id);
   follow_events(true);
   return st;
 }
@@ -236,14 +236,21 @@ StepStats GrowthSimulator::step(bool full_stats) {
   const auto t1 = std::chrono::steady_clock::now();
   st.ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   if (cracks_) {
-    std::vector<uint32_t> ids;
-    const Mesh m = complex_.interface_mesh(&ids);
     attach_splitter();
     st.cracks = true;
-    st.transfer = cracks_->update_surface(m, ids, last_events_, coupling_);
+    // The crack model follows the complex's events in place; every 16th step (and whenever an event
+    // does not fit) it is rebuilt from the interface instead, which also checks that nothing was lost.
+    const bool followed = steps_ % 16 != 0 &&
+                          cracks_->follow_events(last_events_, [this](uint32_t id) { return complex_.position(id); }, coupling_, &st.transfer);
+    if (!followed) {
+      std::vector<uint32_t> ids;
+      const Mesh m = complex_.interface_mesh(&ids);
+      st.transfer = cracks_->update_surface(m, ids, last_events_, coupling_);
+      st.transfer.rebuilt = true;
+    }
     for (int i = 0; i < coupling_.iterations; ++i) st.crack = cracks_->iterate();
     if (coupling_.iterations == 0) st.crack = cracks_->stats();
-    for (uint32_t id : cracks_->crack_vertex_ids()) complex_.lock(id);
+    for (uint32_t id : cracks_->take_new_crack_vertex_ids()) complex_.lock(id);
     follow_events(true);  // the crack model's splits
     st.crack_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   }
@@ -386,6 +393,7 @@ std::string stats_json(const std::vector<StepStats>& steps) {
       e["total_stress"] = s.crack.total_stress;
       e["new_crack_edges"] = s.crack.new_edges;
       e["crack_edges_lost"] = s.transfer.edges_lost;
+      e["crack_surface_rebuilt"] = s.transfer.rebuilt;
       e["crack_length_carried"] = s.transfer.length_before > 0 ? s.transfer.length_carried / s.transfer.length_before : 1.0;
     }
     j["steps"].push_back(e);

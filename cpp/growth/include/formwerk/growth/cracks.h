@@ -116,6 +116,7 @@ struct CrackTransfer {
   size_t edges_lost = 0;           // crack edges gone without an event that explains it (should be 0)
   double length_before = 0;        // crack length before, mesh units
   double length_carried = 0;       // length now on edges descended from the edges before
+  bool rebuilt = false;            // update_surface (a rebuild from the interface) rather than follow_events
 };
 
 class CrackSimulator {
@@ -151,6 +152,13 @@ class CrackSimulator {
   CrackTransfer update_surface(const Mesh& surface, const std::vector<uint32_t>& vertex_ids,
                                const std::vector<ComplexEvent>& events, const CrackCoupling& coupling);
 
+  // The same, in place: applies the complex's events (splits and collapses, in order) to this surface,
+  // then takes the new positions by id (`position`). Much cheaper than a rebuild. Returns false when
+  // an event does not fit this surface (the surface may then be partly updated: the caller calls
+  // update_surface with the same events, which rebuilds it).
+  bool follow_events(const std::vector<ComplexEvent>& events, const std::function<Vec3(uint32_t id)>& position,
+                     const CrackCoupling& coupling, CrackTransfer* transfer = nullptr);
+
   // The current surface (its positions and triangles; new crack vertices included) and ids.
   Mesh surface() const;
   const std::vector<uint32_t>& vertex_ids() const { return ids_; }
@@ -160,12 +168,16 @@ class CrackSimulator {
   std::vector<std::array<uint32_t, 2>> crack_edge_ids() const;
   // The persistent ids of the vertices whose interface edges must not be collapsed (crack vertices).
   std::vector<uint32_t> crack_vertex_ids() const;
+  // The ids of the vertices that became crack vertices since the last call (for locking them).
+  std::vector<uint32_t> take_new_crack_vertex_ids() { return std::exchange(newly_cracked_, {}); }
   // Separation stress of the most stressed node at each vertex (0 at none).
   std::vector<double> separation_stress() const;
   CrackStats stats() const;
 
  private:
   CrackStats stats(bool separation) const;
+  std::vector<std::array<uint32_t, 2>> crack_edges_unsorted() const;
+  std::vector<uint32_t> newly_cracked_;
   struct Corner {
     uint32_t face;
     uint8_t corner;
@@ -179,7 +191,14 @@ class CrackSimulator {
   double best_separation(uint32_t v, std::vector<Corner>* sector, Vec3* opening) const;
   size_t crack_at(uint32_t v, double value, const std::vector<Corner>& sector, const Vec3& opening,
                   std::vector<uint32_t>& tips, size_t& split_count);
-  bool split_edge(uint32_t face, int edge, double t, uint32_t* new_vertex);
+  bool split_edge(uint32_t face, int edge, double t, uint32_t* new_vertex, const uint32_t* given_id = nullptr);
+  void remove_face(uint32_t f);
+  bool collapse_edge(uint32_t a, uint32_t b, CrackTransfer& transfer);
+  void add_growth_stress(const std::vector<Vec3>& before, const CrackCoupling& coupling);
+  Sym3 growth_increment(const Vec3& p0, const Vec3& p1, const Vec3& p2, uint32_t f, const Vec3& n,
+                        const CrackCoupling& coupling, const Sym3* shape, bool tension_only) const;
+  std::vector<Vec3> prev_;                   // positions before the growth step, while following events
+  std::vector<uint32_t> index_of_;           // local index by vertex id, while following events
   void add_tip_stress(uint32_t v, const Vec3& opening, double amount);
   bool is_crack(uint32_t f, int e) const { return (crack_[f] >> e) & 1u; }
   void set_crack(uint32_t f, int e);
