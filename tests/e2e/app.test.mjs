@@ -776,6 +776,8 @@ test('the Growth tab cracks the bark as the trunk grows, draws crack lines, foll
   await page.selectOption('#sample-select', 'trunk');
   await page.waitForFunction(() => document.body.dataset.model === 'trunk', null, { timeout: 20000 });
   await page.click('.tabs button[data-tab="growth"]');
+  await page.evaluate(() => document.querySelector('#error button')?.click());  // the last test's message
+  await page.uncheck('#growth-vectors');
   await page.selectOption('#growth-obstacle', 'none');
   await page.fill('#growth-speed', '0.08');
   await page.fill('#growth-anim-every', '0');
