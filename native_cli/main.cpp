@@ -1151,13 +1151,7 @@ CrackSetup crack_setup(const Args& a) {
     if (v.empty() || *end != '\0' || !std::isfinite(x)) throw Error("--snap-angle needs radians or a multiple of pi (e.g. 0.4pi)");
     c.options.snap_angle = x * factor;
   }
-  if (a.options.count("--stress-pattern")) {
-    const std::string p = a.options.at("--stress-pattern");
-    if (p == "vertical") c.pattern.pattern = growth::StressPattern::kVertical;
-    else if (p == "horizontal") c.pattern.pattern = growth::StressPattern::kHorizontal;
-    else if (p == "mixed") c.pattern.pattern = growth::StressPattern::kMixed;
-    else if (p != "none") throw Error("--stress-pattern must be vertical, horizontal, mixed or none");
-  }
+  if (a.options.count("--stress-pattern")) c.pattern.pattern = growth::stress_pattern_from_name(a.options.at("--stress-pattern"));
   c.pattern.stress = number_option(a, "--pattern-stress", 0);
   if (c.pattern.stress < 0) throw Error("--pattern-stress must be >= 0");
   c.curvature = number_option(a, "--curvature-stress", 0);
@@ -1165,13 +1159,7 @@ CrackSetup crack_setup(const Args& a) {
   c.coupling.curvature = c.curvature;
   c.coupling.gain = number_option(a, "--growth-stress", c.coupling.gain);
   if (c.coupling.gain < 0) throw Error("--growth-stress must be >= 0");
-  if (a.options.count("--stress-mapping")) {
-    const std::string m = a.options.at("--stress-mapping");
-    if (m == "normal") c.coupling.mapping = growth::CrackCoupling::Mapping::kNormalGrowth;
-    else if (m == "strain") c.coupling.mapping = growth::CrackCoupling::Mapping::kStrain;
-    else if (m == "tension") c.coupling.mapping = growth::CrackCoupling::Mapping::kTensionOnly;
-    else throw Error("--stress-mapping must be normal, strain or tension");
-  }
+  if (a.options.count("--stress-mapping")) c.coupling.mapping = growth::stress_mapping_from_name(a.options.at("--stress-mapping"));
   c.coupling.iterations = whole_option(a, "--crack-iterations", 1, 0, 100);
   c.geometry.width = number_option(a, "--crack-width", 0);
   if (c.geometry.width < 0) throw Error("--crack-width must be >= 0");
@@ -1179,27 +1167,10 @@ CrackSetup crack_setup(const Args& a) {
   c.geometry.seed = uint64_t(whole_option(a, "--crack-seed", 1, 0, 2000000000));
   if (a.options.count("--stress-strokes")) {
     const std::vector<uint8_t> bytes = read_file_bytes(a.options.at("--stress-strokes"));
-    nlohmann::json j = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("strokes") || !j["strokes"].is_array())
-      throw Error("--stress-strokes: expected a JSON object with a \"strokes\" array");
-    for (const auto& st : j["strokes"]) {
-      if (!st.is_object() || !st.contains("points") || !st["points"].is_array())
-        throw Error("--stress-strokes: every stroke needs a \"points\" array");
-      growth::StressStroke s;
-      for (const auto& p : st["points"]) {
-        if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
-          throw Error("--stress-strokes: a point must be [x, y, z]");
-        s.points.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
-      }
-      if (st.contains("radius")) {
-        if (!st["radius"].is_number()) throw Error("--stress-strokes: \"radius\" must be a number");
-        s.radius = st["radius"].get<double>();
-      }
-      if (st.contains("stress")) {
-        if (!st["stress"].is_number()) throw Error("--stress-strokes: \"stress\" must be a number");
-        s.stress = st["stress"].get<double>();
-      }
-      c.strokes.push_back(std::move(s));
+    try {
+      c.strokes = growth::stress_strokes_from_json(std::string(bytes.begin(), bytes.end()));
+    } catch (const Error& e) {
+      throw Error(std::string("--stress-strokes: ") + e.what());
     }
   }
   return c;

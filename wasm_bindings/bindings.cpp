@@ -686,16 +686,9 @@ class GrowthHandle {
       c.gain = option(j, "gain", c.gain);
       c.curvature = option(j, "curvature", c.curvature);
       c.iterations = option(j, "iterations", c.iterations);
-      const std::string mapping = option(j, "mapping", std::string("normal"));
-      if (mapping == "strain") c.mapping = g::CrackCoupling::Mapping::kStrain;
-      else if (mapping == "tension") c.mapping = g::CrackCoupling::Mapping::kTensionOnly;
-      else if (mapping != "normal") throw formwerk::Error("cracks: mapping must be normal, strain or tension");
+      c.mapping = g::stress_mapping_from_name(option(j, "mapping", std::string("normal")));
       g::StressPatternOptions p;
-      const std::string pattern = option(j, "pattern", std::string("none"));
-      if (pattern == "vertical") p.pattern = g::StressPattern::kVertical;
-      else if (pattern == "horizontal") p.pattern = g::StressPattern::kHorizontal;
-      else if (pattern == "mixed") p.pattern = g::StressPattern::kMixed;
-      else if (pattern != "none") throw formwerk::Error("cracks: pattern must be none, vertical, horizontal or mixed");
+      p.pattern = g::stress_pattern_from_name(option(j, "pattern", std::string("none")));
       p.stress = option(j, "patternStress", 0.0);
       p.seed = uint64_t(option(j, "patternSeed", 1.0));
       if (sim_.cracks_enabled()) {
@@ -713,22 +706,8 @@ class GrowthHandle {
   // Stress strokes [{points: [[x,y,z], ...], radius, stress}] (Fig. 6.12).
   void crack_strokes(const std::string& strokes_json) {
     guarded([&] {
-      const nlohmann::json j = nlohmann::json::parse(strokes_json, nullptr, false);
-      if (j.is_discarded() || !j.is_array()) throw formwerk::Error("strokes must be a JSON array");
       if (!sim_.cracks_enabled()) throw formwerk::Error("cracks: enable cracking first");
-      std::vector<formwerk::growth::StressStroke> strokes;
-      for (const auto& st : j) {
-        if (!st.is_object() || !st.contains("points") || !st["points"].is_array()) throw formwerk::Error("a stroke needs points");
-        formwerk::growth::StressStroke s;
-        for (const auto& p : st["points"]) {
-          if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
-            throw formwerk::Error("a stroke point must be [x, y, z]");
-          s.points.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
-        }
-        s.radius = option(st, "radius", 0.0);
-        s.stress = option(st, "stress", 0.0);
-        strokes.push_back(std::move(s));
-      }
+      const std::vector<formwerk::growth::StressStroke> strokes = formwerk::growth::stress_strokes_from_json(strokes_json);
       sim_.cracks()->apply_strokes(strokes);
       return 0;
     });

@@ -791,7 +791,7 @@ test('crack cracks a static mesh along a pattern or a stroke, and rejects bad pa
   }
   assert.ok(along / total > 0.85, `the cracks run along the stroke (${along / total})`);
   for (const [opt, val, msg] of [['--crack-threshold', '-1', /threshold/], ['--tip-stress', '2', /tip stress/],
-    ['--snap-angle', '5', /snap angle/], ['--stress-pattern', 'zigzag', /stress-pattern/], ['--cpi', '0', /--cpi/],
+    ['--snap-angle', '5', /snap angle/], ['--stress-pattern', 'zigzag', /stress pattern/], ['--cpi', '0', /--cpi/],
     ['--crack-threshold', 'nan', /--crack-threshold/]]) {
     const r = run('crack', trunk, '-o', join(dir, 'crack-bad.glb'), opt, val);
     assert.equal(r.code, 2, `${opt} ${val}`);

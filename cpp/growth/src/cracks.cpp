@@ -85,6 +85,46 @@ void CrackSimulator::load(const Mesh& surface, std::vector<uint32_t> vertex_ids)
   crack_.assign(faces_.size(), 0);
 }
 
+StressPattern stress_pattern_from_name(const std::string& name) {
+  if (name == "none") return StressPattern::kNone;
+  if (name == "vertical") return StressPattern::kVertical;
+  if (name == "horizontal") return StressPattern::kHorizontal;
+  if (name == "mixed") return StressPattern::kMixed;
+  throw Error("cracks: the stress pattern must be vertical, horizontal, mixed or none (got '" + name + "')");
+}
+
+CrackCoupling::Mapping stress_mapping_from_name(const std::string& name) {
+  if (name == "normal") return CrackCoupling::Mapping::kNormalGrowth;
+  if (name == "strain") return CrackCoupling::Mapping::kStrain;
+  if (name == "tension") return CrackCoupling::Mapping::kTensionOnly;
+  throw Error("cracks: the stress mapping must be normal, strain or tension (got '" + name + "')");
+}
+
+std::vector<StressStroke> stress_strokes_from_json(const std::string& text) {
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded()) throw Error("strokes: not valid JSON");
+  const nlohmann::json* list = &j;
+  if (j.is_object() && j.contains("strokes")) list = &j["strokes"];
+  if (!list->is_array()) throw Error("strokes: expected an array of strokes (or {\"strokes\": [...]})");
+  std::vector<StressStroke> out;
+  for (const auto& st : *list) {
+    if (!st.is_object() || !st.contains("points") || !st["points"].is_array()) throw Error("strokes: every stroke needs a \"points\" array");
+    StressStroke s;
+    for (const auto& p : st["points"]) {
+      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
+        throw Error("strokes: a point must be [x, y, z]");
+      s.points.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+    }
+    for (const char* key : {"radius", "stress"}) {
+      if (!st.contains(key) || st[key].is_null()) continue;
+      if (!st[key].is_number()) throw Error(std::string("strokes: \"") + key + "\" must be a number");
+      (std::string(key) == "radius" ? s.radius : s.stress) = st[key].get<double>();
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 std::string crack_stats_json(const CrackStats& s) {
   nlohmann::ordered_json j;
   j["crack_edges"] = s.crack_edges;

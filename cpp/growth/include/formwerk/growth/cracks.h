@@ -263,6 +263,13 @@ Mesh crack_geometry(const Mesh& surface, const std::vector<std::array<uint32_t, 
 // "new_crack_edges"} (the CLI and the wasm module report them so).
 std::string crack_stats_json(const CrackStats& stats);
 
+// Names as the CLI and the wasm module take them; throw formwerk::Error for others.
+StressPattern stress_pattern_from_name(const std::string& name);  // none, vertical, horizontal, mixed
+CrackCoupling::Mapping stress_mapping_from_name(const std::string& name);  // normal, strain, tension
+// Strokes from JSON: [{"points": [[x,y,z], ...], "radius": r, "stress": s}, ...], or that array as
+// {"strokes": [...]}. Throws formwerk::Error for anything else.
+std::vector<StressStroke> stress_strokes_from_json(const std::string& json);
+
 // Crack edges grouped into polylines (each a list of vertex indices; a closed loop repeats its first).
 std::vector<std::vector<uint32_t>> crack_polylines(const std::vector<std::array<uint32_t, 2>>& crack_edges);
 
