@@ -525,7 +525,7 @@ struct ComplexOps {
   }
 
   // Splits the edge (a, b) at a + t (b - a) (the midpoint by default). Returns the new vertex or -1.
-  int32_t split(int32_t a, int32_t b, int32_t start, double t = 0.5) {
+  int32_t split(int32_t a, int32_t b, int32_t start, double at = 0.5) {
     int32_t ring[kMaxRing + 1], rt[kMaxRing];
     const int n = edge_ring(a, b, start, ring, rt);
     if (n < 3) return -1;
@@ -536,7 +536,7 @@ struct ComplexOps {
       wood |= l == kWood;
       air |= l == kAir;
     }
-    const Vec3 mid = lerp(P(a), P(b), t);
+    const Vec3 mid = lerp(P(a), P(b), at);
     uint8_t flags = 0;
     if (wood && air) flags |= DeformableComplex::kInterfaceFlag;
     if ((F(a) & DeformableComplex::kFrozenFlag) && (F(b) & DeformableComplex::kFrozenFlag)) flags |= DeformableComplex::kFrozenFlag;
@@ -566,12 +566,12 @@ struct ComplexOps {
       return -1;
     }
     if (!c.uv_.empty()) {
-      const float tf = float(t);
+      const float tf = float(at);
       c.uv_[2 * size_t(m)] = (1 - tf) * c.uv_[2 * size_t(a)] + tf * c.uv_[2 * size_t(b)];
       c.uv_[2 * size_t(m) + 1] = (1 - tf) * c.uv_[2 * size_t(a) + 1] + tf * c.uv_[2 * size_t(b) + 1];
     }
     if (flags & DeformableComplex::kInterfaceFlag) c.interface_list_.push_back(uint32_t(m));
-    c.events_.push_back({ComplexEvent::kSplit, uint32_t(a), uint32_t(b), uint32_t(m), float(t)});
+    c.events_.push_back({ComplexEvent::kSplit, uint32_t(a), uint32_t(b), uint32_t(m), float(at)});
     if (st) ++st->splits;
     return m;
   }
