@@ -411,6 +411,52 @@ double side_angle(const CrackSimulator& sim, double y0, double y1) {
   return wsum > 0 ? sum / wsum : -1;
 }
 
+// Mean hoop-and-axial stress (s_xx + s_yy + s_zz) over the faces: the trace, twice the mean principal stress.
+double mean_trace(const CrackSimulator& sim) {
+  double sum = 0;
+  for (size_t f = 0; f < sim.face_count(); ++f) sum += sim.face_stress(f)[0] + sim.face_stress(f)[1] + sim.face_stress(f)[2];
+  return sum / double(sim.face_count());
+}
+
+TEST(GrowthCracks, EachStressMappingTurnsAScaledSphereIntoItsStretch) {
+  // The sphere scaled by k about its centre, as a growth step would move it (same ids, no events).
+  const Mesh sphere = make_uv_sphere(1.f, 40, 20);
+  std::vector<uint32_t> ids(sphere.vertex_count());
+  for (uint32_t i = 0; i < ids.size(); ++i) ids[i] = i;
+  auto scaled = [&](double k) {
+    Mesh m = sphere;
+    for (float& x : m.positions) x = float(x * k);
+    return m;
+  };
+  CrackOptions o;
+  o.threshold = 1e6;
+  auto after = [&](CrackCoupling::Mapping mapping, double k) {
+    CrackSimulator sim(sphere, o, ids);
+    CrackCoupling c;
+    c.mapping = mapping;
+    const CrackTransfer t = sim.update_surface(scaled(k), ids, {}, c);
+    EXPECT_EQ(t.faces_carried, sphere.triangle_count());
+    return mean_trace(sim) / 2;  // the mean principal stress
+  };
+  // Normal growth: the displacement along the normal (0.1) times the curvature now (1 / 1.1).
+  EXPECT_NEAR(after(CrackCoupling::Mapping::kNormalGrowth, 1.1), 0.1 / 1.1, 0.005);
+  // Strain: 1 - 1 / k, stretched or squeezed; tension only drops the squeeze.
+  EXPECT_NEAR(after(CrackCoupling::Mapping::kStrain, 1.1), 1 - 1 / 1.1, 0.005);
+  EXPECT_NEAR(after(CrackCoupling::Mapping::kStrain, 0.9), 1 - 1 / 0.9, 0.005);
+  EXPECT_NEAR(after(CrackCoupling::Mapping::kTensionOnly, 1.1), 1 - 1 / 1.1, 0.005);
+  EXPECT_NEAR(after(CrackCoupling::Mapping::kTensionOnly, 0.9), 0.0, 1e-9);
+  // Curvature stress W: |kappa| x a tenth of the diagonal per step, on top.
+  CrackSimulator sim(sphere, o, ids);
+  CrackCoupling c;
+  c.gain = 0;
+  c.curvature = 1;
+  sim.update_surface(sphere, ids, {}, c);
+  EXPECT_NEAR(mean_trace(sim) / 2, bounds(sphere).diagonal() / 10, 0.05 * bounds(sphere).diagonal() / 10);
+  CrackCoupling bad;
+  bad.gain = -1;
+  EXPECT_THROW(sim.update_surface(sphere, ids, {}, bad), Error);
+}
+
 TEST(GrowthCracks, AGrowingTrunkCracksAlongItsAxisAndTheCracksSurviveTheRemeshing) {
   const Mesh trunk = make_tube({0, 0, 0}, {0, 3, 0}, 0.5f, 0.5f, 24);
   GrowthSimulator sim(trunk);

@@ -717,7 +717,6 @@ size_t CrackSimulator::crack_at(uint32_t v, double value, const std::vector<Corn
   o = normalized(o);
   const Vec3 d = cross(N, o);
   const double snap_fraction = options_.snap_angle / kPi;
-  bool changed = false;
   // Both directions are found first: the first split changes the fan.
   struct Plan {
     uint32_t face;
@@ -794,7 +793,6 @@ size_t CrackSimulator::crack_at(uint32_t v, double value, const std::vector<Corn
       if (faces_[c.face][size_t((c.corner + 1) % 3)] != q) continue;
       if (!is_crack(c.face, c.corner)) {
         set_crack(c.face, c.corner);
-        changed = true;
         new_ends.push_back(q);
       }
       done = true;
@@ -807,8 +805,7 @@ size_t CrackSimulator::crack_at(uint32_t v, double value, const std::vector<Corn
         if (faces_[c.face][size_t(k)] != q) continue;
         if (!is_crack(c.face, k)) {
           set_crack(c.face, k);
-          changed = true;
-          new_ends.push_back(q);
+            new_ends.push_back(q);
         }
         break;
       }
@@ -831,7 +828,6 @@ size_t CrackSimulator::crack_at(uint32_t v, double value, const std::vector<Corn
       tips.push_back(q);
     }
   }
-  (void)changed;
   return new_ends.size();
 }
 
