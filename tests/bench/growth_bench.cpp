@@ -102,17 +102,27 @@ nlohmann::ordered_json run_case(const std::string& name, const Mesh& model, int 
 // crack options), the crack model's share of the step time, the continuity of the cracks between steps,
 // and every 25th step's displaced surface (as exported) checked: closed, manifold, no self-intersection.
 nlohmann::ordered_json crack_case(const std::string& name, const Mesh& model, int steps) {
+  // The two runs take turns step by step, so that a change in the machine's speed during the run
+  // (this matters on shared VMs) affects both alike.
   GrowthSimulator plain(model, {}, {});
   std::vector<double> plain_ms;
-  for (int k = 1; k <= steps; ++k) plain_ms.push_back(plain.step(false).ms);
   GrowthSimulator sim(model, {}, {});
   sim.enable_cracks();
-  std::vector<double> grow_ms, crack_ms, total_ms;
+  std::vector<double> grow_ms, crack_ms, total_ms, ratio;
   size_t lost = 0, collapsed = 0, frames = 0, bad_frames = 0;
   double min_carried = 1, geometry_ms = 0;
   std::string first_bad;
+  // Continuity measured geometrically too: the share of the crack polylines' length before a step that
+  // lies within half a mean edge of a crack after it.
+  double min_matched = 1;
+  std::vector<std::vector<Vec3>> lines = sim.crack_lines();
   for (int k = 1; k <= steps; ++k) {
+    plain_ms.push_back(plain.step(false).ms);
     const StepStats st = sim.step(false);
+    std::vector<std::vector<Vec3>> now = sim.crack_lines();
+    min_matched = std::min(min_matched, crack_length_matched(lines, now, 0.5 * sim.cracks()->mean_edge_length()));
+    lines = std::move(now);
+    ratio.push_back((st.ms + st.crack_ms) / plain_ms.back());
     grow_ms.push_back(st.ms);
     crack_ms.push_back(st.crack_ms);
     total_ms.push_back(st.ms + st.crack_ms);
@@ -144,17 +154,21 @@ nlohmann::ordered_json crack_case(const std::string& name, const Mesh& model, in
   j["steps"] = steps;
   j["initial_interface_triangles"] = model.triangle_count();
   j["final_interface_triangles"] = sim.cracks()->face_count();
+  j["final_interface_triangles_without_cracks"] = plain.complex().stats().interface_triangles;
+  j["crack_vertices_locked"] = sim.cracks()->crack_vertex_ids().size();
   j["ms_per_step_median_without_cracks"] = median(plain_ms);
   j["ms_per_step_median_growth"] = median(grow_ms);
   j["ms_per_step_median_cracks"] = median(crack_ms);
   j["ms_per_step_median_total"] = median(total_ms);
   j["crack_share_of_growth"] = median(crack_ms) / median(grow_ms);
   j["added_over_growth_without_cracks"] = median(total_ms) / median(plain_ms) - 1;
+  j["added_per_step_median"] = median(ratio) - 1;
   j["crack_edges"] = cs.crack_edges;
   j["crack_components"] = cs.crack_components;
   j["crack_edges_lost_unexplained"] = lost;
   j["crack_edges_collapsed"] = collapsed;
   j["crack_length_carried_min"] = min_carried;
+  j["crack_polyline_length_matched_min"] = min_matched;
   j["frames_checked"] = frames;
   j["frames_not_closed_manifold_or_self_intersecting"] = bad_frames;
   j["first_bad_frame"] = first_bad;

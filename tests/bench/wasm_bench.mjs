@@ -78,5 +78,30 @@ const growthNative = cli.status === 0 ? JSON.parse(cli.stdout) : { error: cli.st
 results.push({ name: 'Growth4kSphereStep', iterations: growthSteps, ms_per_iteration: growthWasm.ms_per_step_median,
   wasm: growthWasm, native_cli: { ms_per_step_median: growthNative.ms_per_step_median, ms_per_step_max: growthNative.ms_per_step_max },
   wasm_over_native: growthWasm.ms_per_step_median / growthNative.ms_per_step_median });
+// Bark cracks (Sec. 6.5): 100 steps of the torus sample (4,096 triangles) with cracking at the default
+// options, in wasm and natively through the CLI: the crack model's ms per step (median).
+const crackSteps = Number(process.env.FORMWERK_CRACK_STEPS || 100);
+const torusPath = join(root, 'build', 'bench', 'torus.glb');
+spawnSync(join(root, 'build', 'native', 'bin', 'formwerk'), ['sample', 'torus', '-o', torusPath]);
+const crackSession = fw.growthSession(torus, [], {});
+crackSession.enableCracks({});
+const crackMs = [], crackGrowMs = [];
+let crackLast;
+for (let k = 0; k < crackSteps; ++k) {
+  crackLast = crackSession.step(1);
+  crackMs.push(crackLast.crack_ms);
+  crackGrowMs.push(crackLast.ms);
+}
+crackSession.delete();
+const median = (a) => [...a].sort((x, y) => x - y)[a.length >> 1];
+const crackCli = spawnSync(join(root, 'build', 'native', 'bin', 'formwerk'),
+  ['grow', torusPath, '-o', join(root, 'build', 'bench', 'torus-cracked.glb'), '--steps', String(crackSteps), '--cracks'], { encoding: 'utf8' });
+const crackNative = crackCli.status === 0 ? JSON.parse(crackCli.stdout) : { error: crackCli.stderr };
+const crackNativeMs = crackNative.cracks ? crackNative.cracks.crack_ms_per_step_median : NaN;
+results.push({ name: 'Cracks4kTorusStep', iterations: crackSteps, ms_per_iteration: median(crackMs),
+  wasm: { crack_ms_per_step_median: median(crackMs), growth_ms_per_step_median: median(crackGrowMs), crack_edges: crackLast.crack_edges },
+  native_cli: { crack_ms_per_step_median: crackNativeMs, growth_ms_per_step_median: crackNative.ms_per_step_median,
+    crack_edges: crackNative.cracks ? crackNative.cracks.crack_edges : undefined },
+  wasm_over_native: median(crackMs) / crackNativeMs });
 console.log(JSON.stringify({ context: { runtime: `node ${process.version}`, wasm_bytes: readFileSync(join(wasmDir, 'formwerk.wasm')).length,
   startup_ms: startupMs }, benchmarks: results }, null, 2));

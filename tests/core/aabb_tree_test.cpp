@@ -58,3 +58,17 @@ TEST(AabbTree, EmptyMeshGivesErrorsNotCrashes) {
   EXPECT_FALSE(tree.first_hit({0, 0, 0}, {1, 0, 0}).has_value());
   EXPECT_FALSE(tree.inside({0, 0, 0}));
 }
+
+TEST(SegmentTree, DistanceToTheNearestSegment) {
+  using P = SegmentTree::Point;
+  const SegmentTree tree({{P{0, 0, 0}, P{1, 0, 0}}, {P{0, 2, 0}, P{0, 2, 1}}, {P{5, 5, 5}, P{5, 5, 5}}});
+  EXPECT_FALSE(tree.empty());
+  EXPECT_NEAR(tree.distance({0.5, 0.3, 0}), 0.3, 1e-12);    // beside the first
+  EXPECT_NEAR(tree.distance({2, 0, 0}), 1.0, 1e-12);        // beyond its end
+  EXPECT_NEAR(tree.distance({0, 2.5, 0.5}), 0.5, 1e-12);    // the second
+  EXPECT_GT(tree.distance({5, 5, 5}), 5.0);                 // the zero-length one is skipped
+  const SegmentTree none({});
+  EXPECT_TRUE(none.empty());
+  EXPECT_TRUE(std::isinf(none.distance({0, 0, 0})));
+  EXPECT_THROW(SegmentTree({{P{0, 0, 0}, P{std::nan(""), 0, 0}}}), Error);
+}

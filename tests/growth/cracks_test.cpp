@@ -463,9 +463,15 @@ TEST(GrowthCracks, AGrowingTrunkCracksAlongItsAxisAndTheCracksSurviveTheRemeshin
   sim.enable_cracks();
   ASSERT_TRUE(sim.cracks_enabled());
   size_t splits = 0, edges_before = 0, rebuilds = 0;
+  std::vector<std::vector<Vec3>> lines = sim.crack_lines();
   for (int k = 0; k < 100; ++k) {
     const StepStats st = sim.step(false);
     ASSERT_TRUE(st.cracks);
+    // Matched geometrically too: at least 90% of the crack polylines' length lies within half a mean
+    // edge of the cracks after the step.
+    std::vector<std::vector<Vec3>> now = sim.crack_lines();
+    ASSERT_GE(crack_length_matched(lines, now, 0.5 * sim.cracks()->mean_edge_length()), 0.9) << "step " << k + 1;
+    lines = std::move(now);
     // No crack edge is lost without a remeshing event that explains it, and at least 90% of the
     // crack length is carried from each step to the next.
     ASSERT_EQ(st.transfer.edges_lost, 0u) << "step " << k + 1;
@@ -521,6 +527,52 @@ TEST(GrowthCracks, AGrowingTrunkCracksAlongItsAxisAndTheCracksSurviveTheRemeshin
   EXPECT_FALSE(self_intersects(cracked));
   EXPECT_GT(*std::max_element(depth.begin(), depth.end()), 0.f);
   EXPECT_EQ(sim.crack_lines().empty(), false);
+}
+
+TEST(Cracks, PolylineMatchingMeasuresTheShareOfLengthNearTheOtherCracks) {
+  const std::vector<std::vector<Vec3>> a = {{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}};
+  EXPECT_NEAR(crack_length_matched(a, a, 0.1), 1.0, 1e-12);
+  // Moved by less than the tolerance: matched; by more: not.
+  EXPECT_NEAR(crack_length_matched(a, {{{0, 0.05, 0}, {2, 0.05, 0}}}, 0.1), 1.0, 1e-12);
+  EXPECT_NEAR(crack_length_matched(a, {{{0, 0.2, 0}, {2, 0.2, 0}}}, 0.1), 0.0, 1e-12);
+  // Half of it is still there: that half, plus the tolerance beyond its end (samples every 0.05).
+  EXPECT_NEAR(crack_length_matched(a, {{{0, 0, 0}, {1, 0, 0}}}, 0.1), 0.55, 1e-9);
+  // Nothing before: all carried; nothing after: none.
+  EXPECT_EQ(crack_length_matched({}, a, 0.1), 1.0);
+  EXPECT_EQ(crack_length_matched(a, {}, 0.1), 0.0);
+  EXPECT_THROW(crack_length_matched(a, a, 0), Error);
+  EXPECT_THROW(crack_length_matched(a, a, std::nan("")), Error);
+}
+
+// The trunk beside the sign post (the growth issue's sample) with bark: the front freezes against the
+// plate while the cracks are carried through the remeshing around it.
+TEST(GrowthCracks, TheTrunkBesideTheSignCracksWhileItWrapsThePlate) {
+  GrowthSimulator sim(make_sample("trunk"), {make_sample("sign")});
+  sim.enable_cracks();
+  std::vector<std::vector<Vec3>> lines = sim.crack_lines();
+  size_t lost = 0;
+  double worst = 1;
+  for (int k = 0; k < 40; ++k) {
+    const StepStats st = sim.step(false);
+    lost += st.transfer.edges_lost;
+    std::vector<std::vector<Vec3>> now = sim.crack_lines();
+    worst = std::min(worst, crack_length_matched(lines, now, 0.5 * sim.cracks()->mean_edge_length()));
+    lines = std::move(now);
+  }
+  EXPECT_EQ(lost, 0u);
+  EXPECT_GE(worst, 0.9);
+  EXPECT_GT(sim.complex().stats().frozen_vertices, 0u);  // it reached the plate
+  const CrackStats cs = sim.cracks()->stats();
+  EXPECT_GT(cs.crack_edges, 20u);
+  for (uint32_t id : sim.cracks()->crack_vertex_ids()) EXPECT_TRUE(sim.complex().is_locked(id));
+  const InvariantReport rep = sim.complex().check();
+  ASSERT_TRUE(rep.ok) << rep.message;
+  const Mesh cracked = sim.cracked_surface();
+  const ValidationReport r = validate(cracked);
+  EXPECT_TRUE(r.closed);
+  EXPECT_TRUE(r.manifold);
+  EXPECT_TRUE(r.oriented);
+  EXPECT_FALSE(self_intersects(cracked));
 }
 
 TEST(GrowthCracks, NoGrowthStressNoCracksAndAPatternCracksAtOnce) {

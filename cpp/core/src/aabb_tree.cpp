@@ -5,10 +5,12 @@
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_segment_primitive.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Simple_cartesian.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "formwerk/core/error.h"
@@ -23,6 +25,9 @@ using Iterator = std::vector<Triangle>::const_iterator;
 using Primitive = CGAL::AABB_triangle_primitive<K, Iterator>;
 using Traits = CGAL::AABB_traits<K, Primitive>;
 using Tree = CGAL::AABB_tree<Traits>;
+using Segment = K::Segment_3;
+using SegmentIterator = std::vector<Segment>::const_iterator;
+using SegmentTraits = CGAL::AABB_traits<K, CGAL::AABB_segment_primitive<K, SegmentIterator>>;
 }  // namespace
 
 struct AabbTree::Impl {
@@ -117,6 +122,33 @@ bool AabbTree::inside(const std::array<double, 3>& q) const {
   int votes = 0;
   for (const auto& d : dirs) votes += int(count_hits(q, d) % 2 == 1);
   return votes >= 2;
+}
+
+struct SegmentTree::Impl {
+  std::vector<Segment> segments;
+  CGAL::AABB_tree<SegmentTraits> tree;
+};
+
+SegmentTree::SegmentTree(const std::vector<std::array<Point, 2>>& segments) : impl_(std::make_unique<Impl>()) {
+  for (const auto& s : segments) {
+    const K::Point_3 a(s[0][0], s[0][1], s[0][2]), b(s[1][0], s[1][1], s[1][2]);
+    if (!std::isfinite(a.x() + a.y() + a.z() + b.x() + b.y() + b.z())) throw Error("segment with a non-finite coordinate");
+    if (a != b) impl_->segments.emplace_back(a, b);
+  }
+  impl_->tree.insert(impl_->segments.cbegin(), impl_->segments.cend());
+  impl_->tree.build();
+  if (!impl_->segments.empty()) impl_->tree.accelerate_distance_queries();
+}
+
+SegmentTree::~SegmentTree() = default;
+SegmentTree::SegmentTree(SegmentTree&&) noexcept = default;
+SegmentTree& SegmentTree::operator=(SegmentTree&&) noexcept = default;
+
+bool SegmentTree::empty() const { return impl_->segments.empty(); }
+
+double SegmentTree::distance(const Point& q) const {
+  if (empty()) return std::numeric_limits<double>::infinity();
+  return std::sqrt(impl_->tree.squared_distance(K::Point_3(q[0], q[1], q[2])));
 }
 
 }  // namespace formwerk

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "formwerk/core/aabb_tree.h"
 #include "formwerk/core/error.h"
 #include "formwerk/core/random.h"
 #include "formwerk/core/union_find.h"
@@ -311,60 +312,74 @@ void CrackSimulator::corner_forces(uint32_t f, int c, const std::pair<Sym3, Sym3
 }
 
 void CrackSimulator::cache_face(uint32_t f) {
-  const auto parts = plus_scratch(f);
-  plus_[f] = parts.first;
-  minus_[f] = parts.second;
-  for (int c = 0; c < 3; ++c) corner_forces(f, c, parts, corner_force_[size_t(f) * 3 + size_t(c)]);
+  double area = 0;
+  const Vec3 n = face_normal(f, &area);
+  Sym3& plus = plus_[f];
+  Sym3& minus = minus_[f];
+  split_tensile(stress_[f], n, plus, minus);
+  const auto& fv = faces_[f];
+  for (int c = 0; c < 3; ++c) {
+    CornerForce& out = corner_force_[size_t(f) * 3 + size_t(c)];
+    const Vec3 e = sub(pos_[fv[size_t((c + 2) % 3)]], pos_[fv[size_t((c + 1) % 3)]]);
+    out.link = norm(e);
+    out.valid = area > 0;
+    const Vec3 g = scale(cross(n, e), 0.5);
+    out.fp = scale(mul(plus, g), -1);
+    out.fm = scale(mul(minus, g), -1);
+  }
+}
+
+// The forces of one corner added to a node's sums.
+void CrackSimulator::NodeSum::add(const CornerForce& cf) {
+  link += cf.link;
+  if (!cf.valid) return;
+  add_to(Fp, cf.fp);
+  add_to(Fm, cf.fm);
+  add_m(sum, cf.fp, 1);
+  add_m(sum, cf.fm, -1);
 }
 
 double CrackSimulator::separation(const std::vector<Corner>& sector, Vec3* opening) const {
   const uint32_t vertex = sector.empty() ? 0 : faces_[sector[0].face][sector[0].corner];
-  Vec3 Fp{0, 0, 0}, Fm{0, 0, 0};
-  Sym3 sum{0, 0, 0, 0, 0, 0};
-  double link = 0;
+  NodeSum node;
   for (const Corner& c : sector) {
-    Vec3 fp, fm;
     if (split_valid_) {
       if (!cached_[c.face]) {
         const_cast<CrackSimulator*>(this)->cache_face(c.face);
         const_cast<CrackSimulator*>(this)->cached_[c.face] = 1;
       }
-      const CornerForce& cf = corner_force_[size_t(c.face) * 3 + c.corner];
-      link += cf.link;
-      if (!cf.valid) continue;
-      fp = cf.fp;
-      fm = cf.fm;
+      node.add(corner_force_[size_t(c.face) * 3 + c.corner]);
     } else {
       CornerForce cf;
       corner_forces(c.face, c.corner, plus_scratch(c.face), cf);
-      link += cf.link;
-      if (!cf.valid) continue;
-      fp = cf.fp;
-      fm = cf.fm;
+      node.add(cf);
     }
-    add_to(Fp, fp);
-    add_to(Fm, fm);
-    add_m(sum, fp, 1);
-    add_m(sum, fm, -1);
   }
-  add_m(sum, Fp, -1);
-  add_m(sum, Fm, 1);
-  if (!(link > 0)) return 0;
+  return separation(node, vertex, opening);
+}
+
+double CrackSimulator::separation(const NodeSum& node, uint32_t vertex, Vec3* opening) const {
+  Sym3 sum = node.sum;
+  add_m(sum, node.Fp, -1);
+  add_m(sum, node.Fm, 1);
+  if (!(node.link > 0)) return 0;
   // Stress added at a crack tip (in stress units; the tensor is 2 x the separation tensor here).
-  auto tip = tips_.find(ids_[vertex]);
-  if (tip != tips_.end())
-    for (int k = 0; k < 6; ++k) sum[size_t(k)] += 2 * link / (2 * kPi) * tip->second[size_t(k)];
+  if (!tips_.empty()) {
+    auto tip = tips_.find(ids_[vertex]);
+    if (tip != tips_.end())
+      for (int k = 0; k < 6; ++k) sum[size_t(k)] += 2 * node.link / (2 * kPi) * tip->second[size_t(k)];
+  }
   Eigen::Matrix3d M;
   M << sum[0], sum[3], sum[4], sum[3], sum[1], sum[5], sum[4], sum[5], sum[2];
   M *= 0.5;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-  es.computeDirect(M);
+  es.computeDirect(M, opening ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
   const double lambda = es.eigenvalues()(2);
   if (opening) {
     const Eigen::Vector3d e = es.eigenvectors().col(2);
     *opening = {e(0), e(1), e(2)};
   }
-  return 2 * kPi * lambda / link;
+  return 2 * kPi * lambda / node.link;
 }
 
 double CrackSimulator::best_separation(uint32_t v, std::vector<Corner>* sector, Vec3* opening) const {
@@ -499,12 +514,12 @@ std::vector<Sym3> CrackSimulator::face_curvature(bool absolute) const {
       add_outer(T[vb], u, 0.5 * beta * le);
     }
   }
+  for (uint32_t v = 0; v < pos_.size(); ++v) area[v] = area[v] > 0 ? 1 / (3 * area[v]) : 0;
   std::vector<Sym3> out(faces_.size());
   for (uint32_t f = 0; f < faces_.size(); ++f) {
     Sym3 t{0, 0, 0, 0, 0, 0};
     for (uint32_t v : faces_[f])
-      if (area[v] > 0)
-        for (int k = 0; k < 6; ++k) t[size_t(k)] += T[v][size_t(k)] / (3 * area[v]);
+      for (int k = 0; k < 6; ++k) t[size_t(k)] += T[v][size_t(k)] * area[v];
     out[f] = curvature_from_csm(t, normal[f], absolute);
   }
   return out;
@@ -525,28 +540,21 @@ void CrackSimulator::add_curvature_stress(double weight) {
 
 void CrackSimulator::relax(int steps) {
   if (steps <= 0) return;
+  // The nodes: each corner's node is its vertex, except at vertices on cracks, whose fans split into
+  // sectors (the first keeps the vertex's number, the others are numbered after the vertices).
   const size_t nc = faces_.size() * 3;
-  UnionFind uf(nc);
+  std::vector<uint32_t>& node = scratch_node_;
+  node.resize(nc);
   for (uint32_t f = 0; f < faces_.size(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int32_t g = adj_[f][size_t(k)];
-      if (g < 0 || uint32_t(g) < f || is_crack(f, k)) continue;
-      const uint32_t a = faces_[f][size_t(k)], b = faces_[f][size_t((k + 1) % 3)];
-      int ja = -1, jb = -1;
-      for (int j = 0; j < 3; ++j) {
-        if (faces_[size_t(g)][size_t(j)] == a) ja = j;
-        if (faces_[size_t(g)][size_t(j)] == b) jb = j;
-      }
-      uf.unite(f * 3 + uint32_t(k), uint32_t(g) * 3 + uint32_t(ja));
-      uf.unite(f * 3 + uint32_t((k + 1) % 3), uint32_t(g) * 3 + uint32_t(jb));
-    }
-  std::vector<uint32_t> node(nc);
-  std::vector<uint32_t> root_id(nc, UINT32_MAX);
-  uint32_t nodes = 0;
-  for (uint32_t i = 0; i < nc; ++i) {
-    const uint32_t r = uf.find(i);
-    if (root_id[r] == UINT32_MAX) root_id[r] = nodes++;
-    node[i] = root_id[r];
+    for (int k = 0; k < 3; ++k) node[f * 3 + uint32_t(k)] = faces_[f][size_t(k)];
+  mark_crack_vertices(scratch_on_crack_);
+  uint32_t nodes = uint32_t(pos_.size());
+  std::vector<std::vector<Corner>> secs;
+  for (uint32_t v = 0; v < pos_.size(); ++v) {
+    if (!scratch_on_crack_[v]) continue;
+    sectors(v, secs);
+    for (size_t i = 1; i < secs.size(); ++i, ++nodes)
+      for (const Corner& c : secs[i]) node[c.face * 3 + c.corner] = nodes;
   }
   // Per face: unit normal, area and the gradients of the hat functions.
   struct FaceGeo {
@@ -831,6 +839,16 @@ size_t CrackSimulator::crack_at(uint32_t v, double value, const std::vector<Corn
   return new_ends.size();
 }
 
+// 1 for each vertex on a crack edge (its fan may hold several nodes).
+void CrackSimulator::mark_crack_vertices(std::vector<uint8_t>& out) const {
+  out.assign(pos_.size(), 0);
+  for (uint32_t f = 0; f < faces_.size(); ++f) {
+    if (!crack_[f]) continue;
+    for (int k = 0; k < 3; ++k)
+      if (is_crack(f, k)) out[faces_[f][size_t(k)]] = out[faces_[f][size_t((k + 1) % 3)]] = 1;
+  }
+}
+
 CrackStats CrackSimulator::iterate() {
   struct Item {
     double value;
@@ -860,7 +878,12 @@ CrackStats CrackSimulator::iterate() {
   split_valid_ = true;
   double max_stress = 0;
   if (wait_.size() < next_id_) wait_.resize(next_id_, 0);
-  for (uint32_t v = 0; v < pos_.size(); ++v) {
+  // The nodes to evaluate; a vertex on no crack edge is one node (its whole fan), whose sums are
+  // gathered face by face below; the sectors of a vertex on a crack are evaluated one by one.
+  const size_t nv = pos_.size();
+  std::vector<uint8_t>& need = scratch_need_;
+  need.assign(nv, 0);
+  for (uint32_t v = 0; v < nv; ++v) {
     if (vface_[v] < 0) continue;
     const bool tip = !tips_.empty() && tips_.count(ids_[v]);
     if (double(bound[v]) * 1.0001 < tau && !tip) continue;  // cannot reach the threshold
@@ -871,8 +894,24 @@ CrackStats CrackSimulator::iterate() {
       --wait;
       continue;
     }
-    const double s = best_separation(v, nullptr, nullptr);
-    wait = s < 0.5 * tau ? 3 : (s < 0.75 * tau ? 1 : 0);
+    need[v] = 1;
+  }
+  mark_crack_vertices(scratch_on_crack_);
+  const std::vector<uint8_t>& on_crack = scratch_on_crack_;
+  std::vector<NodeSum>& sums = scratch_sums_;
+  sums.assign(nv, NodeSum{});
+  for (uint32_t f = 0; f < faces_.size(); ++f) {
+    const auto& fv = faces_[f];
+    if (!(need[fv[0]] | need[fv[1]] | need[fv[2]])) continue;
+    cache_face(f);
+    cached_[f] = 1;
+    for (int c = 0; c < 3; ++c)
+      if (need[fv[size_t(c)]] && !on_crack[fv[size_t(c)]]) sums[fv[size_t(c)]].add(corner_force_[size_t(f) * 3 + size_t(c)]);
+  }
+  for (uint32_t v = 0; v < nv; ++v) {
+    if (!need[v]) continue;
+    const double s = on_crack[v] ? best_separation(v, nullptr, nullptr) : separation(sums[v], v, nullptr);
+    wait_[ids_[v]] = s < 0.5 * tau ? 3 : (s < 0.75 * tau ? 1 : 0);
     max_stress = std::max(max_stress, s);
     if (s > tau && !inert_[v]) queue.push({s, v});
   }
@@ -1443,6 +1482,29 @@ std::vector<std::vector<uint32_t>> crack_polylines(const std::vector<std::array<
   for (uint32_t i = 0; i < edges.size(); ++i)
     if (!used[i]) walk(edges[i][0], i);
   return out;
+}
+
+double crack_length_matched(const std::vector<std::vector<Vec3>>& before, const std::vector<std::vector<Vec3>>& after,
+                            double tolerance) {
+  if (!(tolerance > 0) || !std::isfinite(tolerance)) throw Error("cracks: the matching tolerance must be > 0");
+  std::vector<std::array<SegmentTree::Point, 2>> segments;
+  for (const auto& line : after)
+    for (size_t i = 0; i + 1 < line.size(); ++i) segments.push_back({line[i], line[i + 1]});
+  const SegmentTree tree(segments);
+  double total = 0, matched = 0;
+  for (const auto& line : before)
+    for (size_t i = 0; i + 1 < line.size(); ++i) {
+      const Vec3 d = sub(line[i + 1], line[i]);
+      const double len = norm(d);
+      if (!(len > 0)) continue;
+      total += len;
+      const int n = int(std::ceil(len / (0.5 * tolerance)));
+      for (int k = 0; k < n; ++k) {
+        const Vec3 q = add(line[i], scale(d, (k + 0.5) / n));
+        if (tree.distance(q) <= tolerance) matched += len / n;
+      }
+    }
+  return total > 0 ? matched / total : 1.0;
 }
 
 }  // namespace formwerk::growth

@@ -1,5 +1,6 @@
 // Small symmetric-tensor helpers for the crack model (Sym3: xx, yy, zz, xy, xz, yz in world space).
 #pragma once
+#include <algorithm>
 #include <cmath>
 
 #include "formwerk/growth/cracks.h"
@@ -93,20 +94,41 @@ inline void principal(const Sym3& S, const Vec3& n, double& l1, double& l2, Vec3
   e2 = add(scale(u, -y), scale(v, x));
 }
 
-// Tensile (positive eigenvalues) and compressive parts of the tangential tensor.
+// Tensile (positive eigenvalues) and compressive parts of the tangential tensor. With eigenvalues
+// l1 >= l2 of T = P S P (P = I - n n^T): e1 e1^T = (T - l2 P) / (l1 - l2), so no eigenvectors are needed.
 inline void split_tensile(const Sym3& S, const Vec3& n, Sym3& plus, Sym3& minus) {
-  double l1, l2;
-  Vec3 e1, e2;
-  principal(S, n, l1, l2, e1, e2);
-  plus = Sym3{0, 0, 0, 0, 0, 0};
-  minus = Sym3{0, 0, 0, 0, 0, 0};
-  add_outer(l1 > 0 ? plus : minus, e1, l1);
-  add_outer(l2 > 0 ? plus : minus, e2, l2);
+  const Sym3 T = project_sym(S, n);
+  const double tr = T[0] + T[1] + T[2];
+  const double fro2 = T[0] * T[0] + T[1] * T[1] + T[2] * T[2] + 2 * (T[3] * T[3] + T[4] * T[4] + T[5] * T[5]);
+  const double r = 0.5 * std::sqrt(std::max(0.0, 2 * fro2 - tr * tr));
+  const double l1 = 0.5 * tr + r, l2 = 0.5 * tr - r;
+  const Sym3 zero{0, 0, 0, 0, 0, 0};
+  if (l2 >= 0) {
+    plus = T;
+    minus = zero;
+  } else if (l1 <= 0) {
+    plus = zero;
+    minus = T;
+  } else {
+    const double k = l1 / (l1 - l2);
+    const Sym3 P{1 - n[0] * n[0], 1 - n[1] * n[1], 1 - n[2] * n[2], -n[0] * n[1], -n[0] * n[2], -n[1] * n[2]};
+    for (int i = 0; i < 6; ++i) {
+      plus[size_t(i)] = k * (T[size_t(i)] - l2 * P[size_t(i)]);
+      minus[size_t(i)] = T[size_t(i)] - plus[size_t(i)];
+    }
+  }
 }
 
 // From Cohen-Steiner and Morvan's tensor (its eigenvectors are the principal directions swapped) to
 // the curvature tensor: kappa (or |kappa|) along each principal direction (positive where convex).
 inline Sym3 curvature_from_csm(const Sym3& T, const Vec3& n, bool absolute) {
+  if (!absolute) {
+    // l1 e2 e2^T + l2 e1 e1^T = (l1 + l2) P - P T P, with P = I - n n^T.
+    const Sym3 Tt = project_sym(T, n);
+    const double tr = Tt[0] + Tt[1] + Tt[2];
+    return {tr * (1 - n[0] * n[0]) - Tt[0], tr * (1 - n[1] * n[1]) - Tt[1], tr * (1 - n[2] * n[2]) - Tt[2],
+            -tr * n[0] * n[1] - Tt[3],      -tr * n[0] * n[2] - Tt[4],      -tr * n[1] * n[2] - Tt[5]};
+  }
   double l1, l2;
   Vec3 e1, e2;
   principal(T, n, l1, l2, e1, e2);

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "formwerk/core/mesh.h"
 
@@ -42,6 +43,27 @@ class AabbTree {
   // Inside/outside of a closed mesh: majority vote of crossing parity over three fixed,
   // non-axis-aligned rays. Meaningful only for closed meshes.
   bool inside(const std::array<double, 3>& query) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Distances to a set of line segments (CGAL's AABB tree over segments), e.g. to compare polylines.
+class SegmentTree {
+ public:
+  using Point = std::array<double, 3>;
+  // Zero-length segments are skipped.
+  explicit SegmentTree(const std::vector<std::array<Point, 2>>& segments);
+  ~SegmentTree();
+  SegmentTree(SegmentTree&&) noexcept;
+  SegmentTree& operator=(SegmentTree&&) noexcept;
+  SegmentTree(const SegmentTree&) = delete;
+  SegmentTree& operator=(const SegmentTree&) = delete;
+
+  bool empty() const;
+  // Distance from `query` to the nearest segment, mesh units; +infinity when there is none.
+  double distance(const Point& query) const;
 
  private:
   struct Impl;

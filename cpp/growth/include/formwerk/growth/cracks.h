@@ -173,6 +173,8 @@ class CrackSimulator {
   // Separation stress of the most stressed node at each vertex (0 at none).
   std::vector<double> separation_stress() const;
   CrackStats stats() const;
+  // Mean edge length of the surface it was made from, mesh units (the scale of crack widths).
+  double mean_edge_length() const { return mean_edge_; }
 
  private:
   CrackStats stats(bool separation) const;
@@ -188,6 +190,19 @@ class CrackSimulator {
   void fan(uint32_t v, std::vector<Corner>& out, bool& closed) const;
   void sectors(uint32_t v, std::vector<std::vector<Corner>>& out) const;
   double separation(const std::vector<Corner>& sector, Vec3* opening) const;
+  struct CornerForce;
+  // A node's sums over its corners: the tensile and compressive forces, their m() terms, the link.
+  struct NodeSum {
+    Vec3 Fp{0, 0, 0}, Fm{0, 0, 0};
+    Sym3 sum{0, 0, 0, 0, 0, 0};
+    double link = 0;
+    void add(const CornerForce& cf);
+  };
+  double separation(const NodeSum& node, uint32_t vertex, Vec3* opening) const;
+  void mark_crack_vertices(std::vector<uint8_t>& out) const;
+  std::vector<uint8_t> scratch_need_, scratch_on_crack_;  // per iteration (kept to save allocations)
+  std::vector<NodeSum> scratch_sums_;
+  std::vector<uint32_t> scratch_node_;
   double best_separation(uint32_t v, std::vector<Corner>* sector, Vec3* opening) const;
   size_t crack_at(uint32_t v, double value, const std::vector<Corner>& sector, const Vec3& opening,
                   std::vector<uint32_t>& tips, size_t& split_count);
@@ -272,5 +287,11 @@ std::vector<StressStroke> stress_strokes_from_json(const std::string& json);
 
 // Crack edges grouped into polylines (each a list of vertex indices; a closed loop repeats its first).
 std::vector<std::vector<uint32_t>> crack_polylines(const std::vector<std::array<uint32_t, 2>>& crack_edges);
+
+// Continuity of cracks between two states, measured on their polylines (positions): the share of the
+// crack length in `before` that lies within `tolerance` (mesh units) of a crack in `after`. Each segment
+// of `before` is sampled at a spacing of at most tolerance / 2. 1 when `before` has no length.
+double crack_length_matched(const std::vector<std::vector<Vec3>>& before, const std::vector<std::vector<Vec3>>& after,
+                            double tolerance);
 
 }  // namespace formwerk::growth
