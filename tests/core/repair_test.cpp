@@ -1,3 +1,7 @@
+#include <algorithm>
+#include <array>
+#include <cmath>
+
 #include "formwerk/core/error.h"
 #include "formwerk/core/repair.h"
 #include "formwerk/core/samples.h"
@@ -178,4 +182,85 @@ TEST(Repair, ElementOrComponentGroupsFollowTheFileThenTheConnectivity) {
   flat.positions = {0, 0, 0, 1, 0, 0, 2, 0, 0};
   flat.triangles = {0, 1, 2};
   EXPECT_TRUE(element_or_component_groups(flat).triangles.empty());
+}
+
+namespace {
+double enclosed_volume(const Mesh& m) {
+  double v = 0;
+  for (size_t t = 0; t < m.triangle_count(); ++t) {
+    const auto a = m.vertex(m.triangles[3 * t]), b = m.vertex(m.triangles[3 * t + 1]), c = m.vertex(m.triangles[3 * t + 2]);
+    v += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) - double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
+          double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) / 6;
+  }
+  return v;
+}
+}  // namespace
+
+// A long thin post (a 12-triangle box): remeshed isotropically it keeps its shape, corners and sharp
+// edges, and its triangles are well shaped (no needles).
+TEST(Remesh, IsotropicRemeshingKeepsABoxAndItsCornersWithWellShapedTriangles) {
+  const Mesh post = make_box({-0.05f, 0.f, -0.05f}, {0.05f, 2.2f, 0.05f});
+  RemeshOptions o;
+  o.edge_length = 0.09;
+  const Mesh r = isotropic_remeshed(post, o);
+  const ValidationReport v = validate(r);
+  EXPECT_TRUE(v.closed);
+  EXPECT_TRUE(v.manifold);
+  EXPECT_TRUE(v.oriented);
+  EXPECT_FALSE(self_intersects(r));
+  EXPECT_NEAR(enclosed_volume(r), 0.1 * 2.2 * 0.1, 1e-5);
+  EXPECT_GT(r.triangle_count(), 200u);
+  double longest = 0, min_angle = 180;
+  for (size_t t = 0; t < r.triangle_count(); ++t) {
+    std::array<std::array<double, 3>, 3> p;
+    for (int i = 0; i < 3; ++i) {
+      const auto q = r.vertex(r.triangles[3 * t + size_t(i)]);
+      p[size_t(i)] = {q[0], q[1], q[2]};
+    }
+    for (int i = 0; i < 3; ++i) {
+      const auto& a = p[size_t(i)];
+      const auto& b = p[size_t((i + 1) % 3)];
+      const auto& c = p[size_t((i + 2) % 3)];
+      double ab[3], ac[3], lab = 0, lac = 0, d = 0;
+      for (int k = 0; k < 3; ++k) {
+        ab[k] = b[size_t(k)] - a[size_t(k)];
+        ac[k] = c[size_t(k)] - a[size_t(k)];
+        lab += ab[k] * ab[k];
+        lac += ac[k] * ac[k];
+        d += ab[k] * ac[k];
+      }
+      longest = std::max(longest, std::sqrt(lab));
+      min_angle = std::min(min_angle, std::acos(d / std::sqrt(lab * lac)) * 180 / 3.14159265358979);
+    }
+    // Every vertex on the box's surface.
+    for (const auto& q : p) {
+      const double dx = std::min(std::fabs(q[0] + 0.05), std::fabs(q[0] - 0.05));
+      const double dy = std::min(std::fabs(q[1]), std::fabs(q[1] - 2.2));
+      const double dz = std::min(std::fabs(q[2] + 0.05), std::fabs(q[2] - 0.05));
+      EXPECT_LT(std::min({dx, dy, dz}), 1e-6);
+    }
+  }
+  EXPECT_LT(longest, 4.0 / 3.0 * 0.09 * 1.4);
+  EXPECT_GT(min_angle, 5.0);
+  // The eight corners are still vertices.
+  for (float x : {-0.05f, 0.05f})
+    for (float y : {0.f, 2.2f})
+      for (float z : {-0.05f, 0.05f}) {
+        bool found = false;
+        for (size_t i = 0; i < r.vertex_count(); ++i) {
+          const auto q = r.vertex(uint32_t(i));
+          found |= std::fabs(q[0] - x) < 1e-6f && std::fabs(q[1] - y) < 1e-6f && std::fabs(q[2] - z) < 1e-6f;
+        }
+        EXPECT_TRUE(found) << x << " " << y << " " << z;
+      }
+  // The triangle cap raises the edge length.
+  o.max_triangles = 100;
+  EXPECT_LT(isotropic_remeshed(post, o).triangle_count(), 300u);
+  // Bad input.
+  o.max_triangles = 200000;
+  EXPECT_THROW(isotropic_remeshed(unit_square(), o), Error);
+  o.edge_length = 0;
+  EXPECT_THROW(isotropic_remeshed(post, o), Error);
+  o.edge_length = std::nan("");
+  EXPECT_THROW(isotropic_remeshed(post, o), Error);
 }

@@ -778,7 +778,9 @@ test('the Growth tab cracks the bark as the trunk grows, draws crack lines, foll
   await page.click('.tabs button[data-tab="growth"]');
   await page.evaluate(() => document.querySelector('#error button')?.click());  // the last test's message
   await page.uncheck('#growth-vectors');
-  await page.selectOption('#growth-obstacle', 'none');
+  // The trunk beside the sign post (the growth sample), now with bark.
+  await page.selectOption('#growth-obstacle', 'sign');
+  await page.waitForFunction(() => document.body.dataset.growthObstacleCenter, null, { timeout: 30000 });
   await page.fill('#growth-speed', '0.08');
   await page.fill('#growth-anim-every', '0');
   await page.check('#growth-cracks');
@@ -793,6 +795,8 @@ test('the Growth tab cracks the bark as the trunk grows, draws crack lines, foll
   await page.waitForFunction(() => document.body.dataset.growthPlaying === 'false', null, { timeout: 30000 });
   const edges = Number(await page.evaluate(() => document.body.dataset.growthCrackEdges));
   assert.ok(edges > 20, `the bark cracked (${edges} crack edges)`);
+  const frozen = Number((await page.textContent('#growth-stats')).match(/(\d+) frozen/)[1]);
+  assert.ok(frozen > 0, `the bark reached the sign (${frozen} vertices frozen)`);
   assert.ok(Number(await page.evaluate(() => document.body.dataset.growthCrackDepth)) > 0, 'the cracks are displaced into the surface');
   assert.match(await page.textContent('#growth-crack-stats'), /crack edges in \d+ crack/);
   const cracked = await page.locator('#viewport canvas').screenshot({ path: join(shots, 'cracks-grown.png') });
@@ -828,6 +832,7 @@ test('the Growth tab cracks the bark as the trunk grows, draws crack lines, foll
   assert.ok(Number(await page.evaluate(() => document.body.dataset.growthStep)) >= 10, 'the growth is kept');
   await page.click('#growth-reset');
   await page.selectOption('#growth-crack-preset', 'none');
+  await page.selectOption('#growth-obstacle', 'none');
 });
 
 test('no script errors were logged', () => {

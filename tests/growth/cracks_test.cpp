@@ -552,7 +552,7 @@ TEST(GrowthCracks, TheTrunkBesideTheSignCracksWhileItWrapsThePlate) {
   std::vector<std::vector<Vec3>> lines = sim.crack_lines();
   size_t lost = 0;
   double worst = 1;
-  for (int k = 0; k < 40; ++k) {
+  for (int k = 0; k < 100; ++k) {
     const StepStats st = sim.step(false);
     lost += st.transfer.edges_lost;
     std::vector<std::vector<Vec3>> now = sim.crack_lines();
@@ -573,6 +573,12 @@ TEST(GrowthCracks, TheTrunkBesideTheSignCracksWhileItWrapsThePlate) {
   EXPECT_TRUE(r.manifold);
   EXPECT_TRUE(r.oriented);
   EXPECT_FALSE(self_intersects(cracked));
+  // Turning cracking off unlocks the crack vertices again (they may be collapsed).
+  const std::vector<uint32_t> locked = sim.cracks()->crack_vertex_ids();
+  ASSERT_FALSE(locked.empty());
+  sim.disable_cracks();
+  EXPECT_FALSE(sim.cracks_enabled());
+  for (uint32_t id : locked) EXPECT_FALSE(sim.complex().is_locked(id));
 }
 
 TEST(GrowthCracks, NoGrowthStressNoCracksAndAPatternCracksAtOnce) {

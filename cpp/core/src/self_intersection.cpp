@@ -1,43 +1,14 @@
 // Self-intersection test of a triangle mesh through CGAL's Polygon Mesh Processing.
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
-#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
-#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
-#include <CGAL/Surface_mesh.h>
 
 #include "formwerk/core/error.h"
 #include "formwerk/core/repair.h"
+#include "cgal_surface_mesh.h"
 
 namespace formwerk {
 
-namespace {
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using SM = CGAL::Surface_mesh<K::Point_3>;
-void soup(const Mesh& mesh, std::vector<K::Point_3>& pts, std::vector<std::vector<std::size_t>>& polys) {
-  pts.reserve(mesh.vertex_count());
-  for (size_t i = 0; i < mesh.vertex_count(); ++i)
-    pts.emplace_back(mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]);
-  polys.reserve(mesh.triangle_count());
-  for (size_t t = 0; t < mesh.triangle_count(); ++t)
-    polys.push_back({mesh.triangles[3 * t], mesh.triangles[3 * t + 1], mesh.triangles[3 * t + 2]});
-}
-
-// The mesh as a CGAL surface mesh with the same face order; false if it is no oriented manifold
-// (`orient`: then reorient the soup, duplicating non-manifold vertices, instead).
-bool to_surface_mesh(const Mesh& mesh, SM& sm, bool orient = false) {
-  namespace PMP = CGAL::Polygon_mesh_processing;
-  std::vector<K::Point_3> pts;
-  std::vector<std::vector<std::size_t>> polys;
-  soup(mesh, pts, polys);
-  if (!PMP::is_polygon_soup_a_polygon_mesh(polys)) {
-    if (!orient) return false;
-    PMP::orient_polygon_soup(pts, polys);
-  }
-  PMP::polygon_soup_to_polygon_mesh(pts, polys, sm);
-  return true;
-}
-}  // namespace
+using cgal_mesh::SM;
+using cgal_mesh::to_surface_mesh;
 
 std::vector<std::pair<uint32_t, uint32_t>> self_intersecting_pairs(const Mesh& mesh, const std::vector<uint32_t>* faces) {
   SM sm;

@@ -14,9 +14,8 @@
 namespace formwerk::growth {
 
 namespace {
-// Obstacles are refined (1-to-4 midpoint subdivision, which keeps their shape exactly) until no edge
-// is longer than max_edge, so that the air next to them is meshed finely enough for the front to
-// approach them through flips.
+// A model much coarser than the target edge length is refined (1-to-4 midpoint subdivision, which
+// keeps its shape exactly and interpolates its UVs) until no edge is longer than max_edge.
 Mesh subdivided(const Mesh& in, double max_edge) {
   Mesh m;
   m.positions = in.positions;
@@ -71,9 +70,14 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
   const Mesh& wood = refined.triangle_count() > model.triangle_count() ? refined : model;
   surfaces.push_back({wood, kWood});
   if (!obstacles.empty()) {
+    // Obstacles are remeshed isotropically at 1.5 edge lengths (their sharp edges and corners kept),
+    // so that the air next to them is meshed finely enough for the front to approach them through
+    // flips. (Uniform subdivision made needles of a post's long faces, and TetGen four times the tets.)
     for (const Mesh& m : obstacles) {
       check_consistent(m);
-      surfaces.push_back({subdivided(m, 1.5 * target), kObstacle});
+      RemeshOptions ro;
+      ro.edge_length = 1.5 * target;
+      surfaces.push_back({isotropic_remeshed(m, ro), kObstacle});
     }
   }
   DomainOptions dopt;

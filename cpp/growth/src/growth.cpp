@@ -118,6 +118,12 @@ void GrowthSimulator::enable_cracks(const CrackOptions& options, const CrackCoup
   attach_splitter();
 }
 
+void GrowthSimulator::disable_cracks() {
+  if (!cracks_) return;
+  for (uint32_t id : cracks_->crack_vertex_ids()) complex_.unlock(id);
+  cracks_.reset();
+}
+
 void GrowthSimulator::set_crack_coupling(const CrackCoupling& c) {
   if (!(c.gain >= 0 && c.gain <= 1000)) throw Error("cracks: the growth stress gain must be in [0, 1000]");
   if (!(c.curvature >= 0 && c.curvature <= 1000)) throw Error("cracks: the curvature weight must be in [0, 1000]");

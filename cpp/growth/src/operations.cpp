@@ -1146,6 +1146,10 @@ void DeformableComplex::lock(uint32_t v) {
   if (v < pos_.size() && alive(v)) flags_[v] |= kLockedFlag;
 }
 
+void DeformableComplex::unlock(uint32_t v) {
+  if (v < pos_.size()) flags_[v] &= uint8_t(~kLockedFlag);
+}
+
 void DeformableComplex::improve_all() {
   ComplexOps ops(*this);
   ++work_stamp_;

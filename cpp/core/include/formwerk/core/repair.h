@@ -54,6 +54,20 @@ bool self_intersects(const Mesh& mesh);
 // with `faces`, only among those triangles.
 std::vector<std::pair<uint32_t, uint32_t>> self_intersecting_pairs(const Mesh& mesh, const std::vector<uint32_t>* faces = nullptr);
 
+// Isotropic remeshing (CGAL's Polygon Mesh Processing, after Botsch and Kobbelt 2004) of a closed,
+// oriented manifold (welded exactly first): edges near `edge_length` (mesh units), sharp edges (a
+// dihedral angle beyond `feature_angle_deg` from flat) kept as polylines with their corners, every
+// vertex on the input surface. The edge length is raised where the result would exceed
+// `max_triangles`. Only positions and triangles are kept. Throws formwerk::Error for an open or
+// non-manifold mesh or absurd parameters.
+struct RemeshOptions {
+  double edge_length = 0;         // target edge length, mesh units (> 0)
+  double feature_angle_deg = 60;  // sharper edges are kept, degrees in (0, 180)
+  int iterations = 3;             // remeshing passes, [1, 20]
+  size_t max_triangles = 200000;  // about at most this many triangles
+};
+Mesh isotropic_remeshed(const Mesh& mesh, const RemeshOptions& options);
+
 // Gives every connected component (triangles sharing a welded vertex) its own element id, named
 // "<prefix><index>", ordered by the first triangle of each component.
 // Returns the number of components.

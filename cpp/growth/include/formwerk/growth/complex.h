@@ -133,6 +133,7 @@ class DeformableComplex {
   uint32_t split_interface_edge(uint32_t a, uint32_t b, double t);
   // A locked vertex is never collapsed away (crack vertices; their edges are the cracks).
   void lock(uint32_t v);
+  void unlock(uint32_t v);
   bool is_locked(uint32_t v) const { return flags_[v] & kLockedFlag; }
 
   // The wood's surface, outward, welded, with UVs if present; `vertex_ids` (if given) receives the

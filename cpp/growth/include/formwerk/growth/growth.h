@@ -101,7 +101,8 @@ class GrowthSimulator {
   // collapses a crack vertex). Initial stress (patterns, strokes) goes through cracks().
   void enable_cracks(const CrackOptions& options = {}, const CrackCoupling& coupling = {});
   void set_crack_coupling(const CrackCoupling& coupling);
-  void disable_cracks() { cracks_.reset(); }  // drops the crack model (its cracks and stress)
+  // Drops the crack model (its cracks and stress) and unlocks its crack vertices in the complex.
+  void disable_cracks();
   bool cracks_enabled() const { return bool(cracks_); }
   // Crack iterations without growth (e.g. after painting stress strokes); returns the last one's stats.
   CrackStats crack_iterations(int count);
