@@ -255,7 +255,12 @@ TEST(Cracks, CrackCountGrowsWithStressAndFallsWithTheThreshold) {
     p.stress = stress;
     sim.apply_pattern(p);
     int quiet = 0;
-    for (int i = 0; i < 400 && quiet < 10; ++i) quiet = sim.iterate().new_edges ? 0 : quiet + 1;
+    for (int i = 0; i < 400 && quiet < 10; ++i) {
+      const CrackStats st = sim.iterate();
+      quiet = st.new_edges ? 0 : quiet + 1;
+      // At rest no node that can still crack is above the threshold.
+      if (!st.new_edges) EXPECT_LE(st.max_stress, threshold) << "iteration " << i;
+    }
     EXPECT_EQ(quiet, 10) << "still cracking after 400 iterations";
     return sim.stats().crack_edges;
   };

@@ -856,6 +856,7 @@ CrackStats CrackSimulator::iterate() {
     bool operator<(const Item& o) const { return value < o.value || (value == o.value && v > o.v); }
   };
   std::priority_queue<Item> queue;
+  std::vector<Item> above;  // the nodes evaluated above the threshold
   const double tau = options_.threshold;
   // Tensile and compressive parts per face, kept while the stress does not change (cracking copies
   // a split face's stress to its children; relaxation comes last).
@@ -912,8 +913,12 @@ CrackStats CrackSimulator::iterate() {
     if (!need[v]) continue;
     const double s = on_crack[v] ? best_separation(v, nullptr, nullptr) : separation(sums[v], v, nullptr);
     wait_[ids_[v]] = s < 0.5 * tau ? 3 : (s < 0.75 * tau ? 1 : 0);
-    max_stress = std::max(max_stress, s);
-    if (s > tau && !inert_[v]) queue.push({s, v});
+    if (s > tau) {
+      above.push_back({s, v});
+      if (!inert_[v]) queue.push({s, v});
+    } else {
+      max_stress = std::max(max_stress, s);
+    }
   }
   size_t inserted = 0, splits = 0;
   const size_t cpi = size_t(options_.cracks_per_iteration);
@@ -942,6 +947,10 @@ CrackStats CrackSimulator::iterate() {
       if (sq > tau) queue.push({sq, q});
     }
   }
+  // Nodes above the threshold count unless cracking them changed nothing (inert: every crack
+  // direction lies along an existing crack), so that at rest the largest stress is the threshold's.
+  for (const Item& a : above)
+    if (!inert_[a.v]) max_stress = std::max(max_stress, a.value);
   split_valid_ = false;
   relax(options_.relaxation_steps);
   last_ = stats(false);
@@ -1242,7 +1251,7 @@ CrackStats CrackSimulator::stats(bool separation) const {
   }
   if (separation)
     for (uint32_t v = 0; v < pos_.size(); ++v)
-      if (vface_[v] >= 0) st.max_stress = std::max(st.max_stress, best_separation(v, nullptr, nullptr));
+      if (vface_[v] >= 0 && !(v < inert_.size() && inert_[v])) st.max_stress = std::max(st.max_stress, best_separation(v, nullptr, nullptr));
   st.new_edges = last_.new_edges;
   st.split_edges = last_.split_edges;
   return st;

@@ -98,9 +98,12 @@ struct CrackStats {
   size_t crack_edges = 0;
   size_t crack_components = 0;   // connected components of crack edges (one per crack)
   double crack_length = 0;       // total, mesh units
-  double max_stress = 0;         // the largest separation stress of any node (after iterate(): of the nodes
-                                 // it evaluated, at its start; nodes below 75% of the threshold are
-                                 // evaluated every second or fourth iteration)
+  double max_stress = 0;         // the largest separation stress of any node that can still crack (nodes
+                                 // whose every crack direction lies along an existing crack are left
+                                 // out); after iterate(): of the nodes it evaluated, at its start (nodes
+                                 // below 75% of the threshold are evaluated every second or fourth
+                                 // iteration), so an iteration that inserts nothing reports at most
+                                 // the threshold
   double total_stress = 0;       // sum over triangles of area x the Frobenius norm of the stress
   size_t new_edges = 0;          // crack edges inserted by the last iteration
   size_t split_edges = 0;        // ... of which split an edge (the rest snapped onto one)
