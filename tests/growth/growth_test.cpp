@@ -375,6 +375,17 @@ TEST(Growth, BadInputGivesClearErrors) {
   EXPECT_THROW(GrowthSimulator{two}, Error);
   // An obstacle through the model.
   EXPECT_THROW(GrowthSimulator(make_uv_sphere(1.f, 12, 6), {make_box({0.5f, -0.2f, -0.2f}, {1.5f, 0.2f, 0.2f})}), Error);
+  // An open obstacle is named in the message.
+  try {
+    Mesh lid = make_box({2.f, -0.2f, -0.2f}, {2.4f, 0.2f, 0.2f});
+    lid.triangles.resize(lid.triangles.size() - 3);
+    if (!lid.element_ids.empty()) lid.element_ids.pop_back();
+    if (!lid.material_ids.empty()) lid.material_ids.pop_back();
+    GrowthSimulator g(make_uv_sphere(1.f, 12, 6), {lid});
+    ADD_FAILURE() << "an open obstacle was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("obstacle 1"), std::string::npos) << e.what();
+  }
   GrowthOptions o;
   o.speed = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(GrowthSimulator(make_uv_sphere(1.f, 12, 6), {}, o), Error);

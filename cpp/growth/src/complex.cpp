@@ -77,7 +77,11 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
       check_consistent(m);
       RemeshOptions ro;
       ro.edge_length = 1.5 * target;
-      surfaces.push_back({isotropic_remeshed(m, ro), kObstacle});
+      try {
+        surfaces.push_back({isotropic_remeshed(m, ro), kObstacle});
+      } catch (const Error& e) {
+        throw Error("obstacle " + std::to_string(surfaces.size()) + ": " + e.what());
+      }
     }
   }
   DomainOptions dopt;
