@@ -1977,7 +1977,8 @@ $('growth-start').addEventListener('click', async () => {
       geometry.setAttribute('position', new THREE.BufferAttribute(r.obstacle.positions, 3));
       geometry.setIndex(new THREE.BufferAttribute(r.obstacle.indices, 1));
       geometry.computeVertexNormals();
-      growthView.obstacle = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color: 0xc0392b, roughness: 0.6, transparent: true, opacity: 0.85 }));
+      // Flat: the remeshed obstacle's sharp edges would otherwise shade as smooth blobs.
+      growthView.obstacle = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color: 0xc0392b, roughness: 0.6, transparent: true, opacity: 0.85, flatShading: true }));
       scene.add(growthView.obstacle);
       geometry.computeBoundingBox();
       document.body.dataset.growthEmbeddedCenter = geometry.boundingBox.getCenter(new THREE.Vector3()).toArray().map((x) => x.toFixed(4)).join(',');
