@@ -259,7 +259,9 @@ TEST(Cracks, CrackCountGrowsWithStressAndFallsWithTheThreshold) {
       const CrackStats st = sim.iterate();
       quiet = st.new_edges ? 0 : quiet + 1;
       // At rest no node that can still crack is above the threshold.
-      if (!st.new_edges) EXPECT_LE(st.max_stress, threshold) << "iteration " << i;
+      if (!st.new_edges) {
+        EXPECT_LE(st.max_stress, threshold) << "iteration " << i;
+      }
     }
     EXPECT_EQ(quiet, 10) << "still cracking after 400 iterations";
     return sim.stats().crack_edges;
