@@ -72,6 +72,7 @@ Usage:
       --budget TRIANGLES                  a single level within this many triangles (a quad counts 2)
       --threshold Q                       quality threshold (default 0.7)
       --no-occlusion                      quality by coverage alone (no metaball occlusion weighting)
+      --wood-error F                      the kept wood is simplified within F x epsilon (default 0.5; 0 = as is)
       --atlas-texels N                    billboard texture budget per level (default 1048576)
       --evaluate                          add F1 (40 views, 256^2, alpha mode), coverage error, close-up F1
                                           and popping F1 against the previous level to report.json
@@ -363,7 +364,7 @@ int cmd_sample(int argc, char** argv) {
 }
 
 int cmd_lod(int argc, char** argv) {
-  Args a = parse(argc, argv, 2, {"-o", "--levels", "--epsilon", "--budget", "--threshold", "--atlas-texels"},
+  Args a = parse(argc, argv, 2, {"-o", "--levels", "--epsilon", "--budget", "--threshold", "--atlas-texels", "--wood-error"},
                  {"--no-occlusion", "--evaluate"});
   if (a.positional.size() != 1 || !a.options.count("-o"))
     throw Error("usage: formwerk lod IN -o OUT_DIR [--levels E1,E2,..] [--epsilon E] [--budget T] [--no-occlusion] [--atlas-texels N]");
@@ -371,6 +372,7 @@ int cmd_lod(int argc, char** argv) {
   lod::LodOptions base;
   base.occlusion = a.options.count("--no-occlusion") == 0;
   base.quality_threshold = number_option(a, "--threshold", base.quality_threshold);
+  base.wood_error = number_option(a, "--wood-error", base.wood_error);
   const double texels = number_option(a, "--atlas-texels", double(base.atlas_texels));
   if (texels < 1024 || texels > double(size_t(1) << 26) || texels != std::floor(texels))
     throw Error("--atlas-texels must be a whole number between 1024 and 67108864");

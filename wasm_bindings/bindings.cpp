@@ -206,6 +206,7 @@ LodResultHandle* build_lod(MeshHandle& m, const std::string& options_json) {
     o.quality_threshold = option(j, "threshold", o.quality_threshold);
     o.triangle_budget = option<size_t>(j, "budget", 0);
     o.occlusion = option(j, "occlusion", o.occlusion);
+    o.wood_error = option(j, "woodError", o.wood_error);
     o.atlas_texels = option<size_t>(j, "atlasTexels", o.atlas_texels);
     formwerk::lod::LodResult r = m.lod_builder().build(o);
     return new LodResultHandle(formwerk::lod::lod_stats_json(r.stats, -1), std::make_unique<MeshHandle>(std::move(r.mesh)));

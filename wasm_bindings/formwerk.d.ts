@@ -93,6 +93,8 @@ export interface LodOptions {
   threshold?: number;
   /** Metaball occlusion weighting (default true). */
   occlusion?: boolean;
+  /** The kept wood is simplified within this fraction of epsilon, in [0, 1] (default 0.5; 0 = as is). */
+  woodError?: number;
   /** Billboard atlas texel budget (default 1048576). */
   atlasTexels?: number;
 }

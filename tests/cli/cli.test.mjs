@@ -168,6 +168,12 @@ test('lod writes one GLB per level and a report; a budget gives one level within
   const budget = json('lod', tree, '-o', join(dir, 'budget'), '--budget', '600', '--no-occlusion');
   assert.equal(budget.levels.length, 1);
   assert.ok(budget.levels[0].stats.triangles <= 600);
+  // The kept wood is simplified within a fraction of epsilon (default half); 0 keeps it as it is.
+  const kept = json('lod', tree, '-o', join(dir, 'kept'), '--epsilon', '0.035', '--wood-error', '0');
+  const simple = json('lod', tree, '-o', join(dir, 'simple'), '--epsilon', '0.035');
+  const [k, s] = [kept.levels[0].stats, simple.levels[0].stats];
+  assert.ok(s.wood_triangles < k.wood_triangles / 2, `wood ${s.wood_triangles} of ${k.wood_triangles}`);
+  assert.equal(k.triangles - k.wood_triangles, s.triangles - s.wood_triangles);
 });
 
 test('tree samples take generator options; baselines and several models in one lod-eval', () => {
@@ -429,6 +435,7 @@ test('bad input exits with code 2 and one line on stderr, never a crash', () => 
     ['lod', join(dir, 'tree.glb'), '-o', join(dir, 'x'), '--budget', '1'],
     ['lod', join(dir, 'tree.glb'), '-o', join(dir, 'x'), '--levels', '0.01,abc'],
     ['lod', join(dir, 'tree.glb'), '-o', join(dir, 'x'), '--epsilon', '-2'],
+    ['lod', join(dir, 'tree.glb'), '-o', join(dir, 'x'), '--wood-error', '3'],
     ['lod', join(dir, 'tree.glb')],
     ['lod-eval', join(dir, 'torus.obj'), join(dir, 'torus.obj'), '--mode', 'fancy'],
     ['lod-eval', join(dir, 'torus.obj'), join(dir, 'torus.obj'), '--resolution', '2'],

@@ -264,3 +264,129 @@ TEST(Remesh, IsotropicRemeshingKeepsABoxAndItsCornersWithWellShapedTriangles) {
   o.edge_length = std::nan("");
   EXPECT_THROW(isotropic_remeshed(post, o), Error);
 }
+
+namespace {
+// A closed cylinder along y (radius r, height h) of `sides` x `rings` quads with flat caps, with
+// UVs (u around, v along) and radial normals; the caps use material 1, the side material 0.
+Mesh closed_cylinder(int sides, int rings, float r, float h) {
+  Mesh m;
+  m.materials = {Material{"side"}, Material{"cap"}};
+  auto add = [&](float x, float y, float z, float u, float v, float nx, float ny, float nz) {
+    m.positions.insert(m.positions.end(), {x, y, z});
+    m.uvs.insert(m.uvs.end(), {u, v});
+    m.normals.insert(m.normals.end(), {nx, ny, nz});
+    return uint32_t(m.vertex_count() - 1);
+  };
+  auto tri = [&](uint32_t a, uint32_t b, uint32_t c, uint32_t mat) {
+    m.triangles.insert(m.triangles.end(), {a, b, c});
+    m.material_ids.push_back(mat);
+  };
+  for (int i = 0; i <= rings; ++i)
+    for (int k = 0; k < sides; ++k) {
+      const float a = float(2 * M_PI * k / sides);
+      add(r * std::cos(a), h * float(i) / float(rings), r * std::sin(a), float(k) / float(sides), float(i) / float(rings),
+          std::cos(a), 0, std::sin(a));
+    }
+  auto idx = [&](int i, int k) { return uint32_t(i * sides + (k + sides) % sides); };
+  for (int i = 0; i < rings; ++i)
+    for (int k = 0; k < sides; ++k) {
+      tri(idx(i, k), idx(i + 1, k), idx(i + 1, k + 1), 0);
+      tri(idx(i, k), idx(i + 1, k + 1), idx(i, k + 1), 0);
+    }
+  const uint32_t bottom = add(0, 0, 0, 0.5f, 0.5f, 0, -1, 0), top = add(0, h, 0, 0.5f, 0.5f, 0, 1, 0);
+  for (int k = 0; k < sides; ++k) {
+    tri(bottom, idx(0, k), idx(0, k + 1), 1);
+    tri(top, idx(rings, k + 1), idx(rings, k), 1);
+  }
+  return m;
+}
+}  // namespace
+
+// Error-bounded edge collapse: a straight cylinder loses its rings along the length (they are
+// coplanar) but keeps its cross-section at a small bound, every vertex stays within the bound of the
+// original surface, attributes and materials carry over, and a larger bound simplifies further.
+TEST(Decimate, CylinderLosesRedundantRingsWithinTheErrorBound) {
+  const float r = 0.1f, h = 2.f;
+  const int sides = 16, rings = 40;
+  const Mesh cyl = closed_cylinder(sides, rings, r, h);
+  const Mesh fine = decimated(cyl, {1e-4});
+  // The side's quads along the length are coplanar per column: they merge into long strips.
+  EXPECT_LT(fine.triangle_count(), cyl.triangle_count() / 4);
+  EXPECT_TRUE(IsClosedManifold(fine));
+  EXPECT_TRUE(HasNoDegenerateTriangles(fine));
+  EXPECT_FALSE(self_intersects(fine));
+  EXPECT_NEAR(enclosed_volume(fine), enclosed_volume(cyl), 1e-3 * enclosed_volume(cyl));
+  // The cross-section is kept: every side vertex of the original direction count survives.
+  int on_rim = 0;
+  for (size_t v = 0; v < fine.vertex_count(); ++v) {
+    const auto p = fine.vertex(v);
+    const double radial = std::hypot(p[0], p[2]);
+    // Within the bound of the original surface: the side (a 16-gon prism) or a cap.
+    const double side_gap = r * std::cos(M_PI / sides);
+    const bool on_cap = std::fabs(p[1]) < 1e-4 || std::fabs(p[1] - h) < 1e-4;
+    EXPECT_TRUE(on_cap || (radial > side_gap - 1e-4 && radial < r + 1e-4)) << v;
+    if (radial > r - 1e-4) ++on_rim;
+  }
+  EXPECT_GE(on_rim, 2 * sides);
+  // Attributes: every vertex keeps the UV and normal of an original vertex; both materials remain.
+  ASSERT_EQ(fine.uvs.size(), 2 * fine.vertex_count());
+  ASSERT_EQ(fine.normals.size(), 3 * fine.vertex_count());
+  ASSERT_EQ(fine.material_ids.size(), fine.triangle_count());
+  for (size_t v = 0; v < fine.vertex_count(); ++v) {
+    bool found = false;
+    for (size_t w = 0; w < cyl.vertex_count() && !found; ++w)
+      found = fine.uvs[2 * v] == cyl.uvs[2 * w] && fine.uvs[2 * v + 1] == cyl.uvs[2 * w + 1] &&
+              fine.normals[3 * v] == cyl.normals[3 * w] && fine.normals[3 * v + 2] == cyl.normals[3 * w + 2];
+    EXPECT_TRUE(found) << v;
+  }
+  EXPECT_NE(std::count(fine.material_ids.begin(), fine.material_ids.end(), 1u), 0);
+  EXPECT_NE(std::count(fine.material_ids.begin(), fine.material_ids.end(), 0u), 0);
+  EXPECT_EQ(fine.materials.size(), 2u);
+  // Edges between materials are kept; with one material, a bound of a tenth of the radius also
+  // thins the cross-section (and the rim), still within the bound.
+  Mesh one = cyl;
+  one.material_ids.clear();
+  one.materials.resize(1);
+  EXPECT_EQ(decimated(one, {1e-4}).triangle_count(), fine.triangle_count());
+  const Mesh coarse = decimated(one, {0.01});
+  EXPECT_TRUE(IsClosedManifold(coarse));
+  EXPECT_LT(coarse.triangle_count(), fine.triangle_count());
+  for (size_t v = 0; v < coarse.vertex_count(); ++v) {
+    const auto p = coarse.vertex(v);
+    EXPECT_LT(std::hypot(p[0], p[2]), r + 0.01 + 1e-4) << v;
+    EXPECT_GT(p[1], -0.01 - 1e-4);
+    EXPECT_LT(p[1], h + 0.01 + 1e-4);
+  }
+}
+
+TEST(Decimate, OpenNonManifoldAndBadInput) {
+  // A flat 10 x 10 grid collapses to a few triangles and keeps its outline.
+  Mesh grid;
+  for (int j = 0; j <= 10; ++j)
+    for (int i = 0; i <= 10; ++i) grid.positions.insert(grid.positions.end(), {float(i) / 10, float(j) / 10, 0});
+  for (uint32_t j = 0; j < 10; ++j)
+    for (uint32_t i = 0; i < 10; ++i) {
+      const uint32_t a = j * 11 + i;
+      grid.triangles.insert(grid.triangles.end(), {a, a + 1, a + 12, a, a + 12, a + 11});
+    }
+  const Mesh flat = decimated(grid, {1e-3});
+  EXPECT_LT(flat.triangle_count(), 40u);
+  const Bounds b = bounds(flat);
+  EXPECT_NEAR(b.min[0], 0, 1e-3);
+  EXPECT_NEAR(b.max[0], 1, 1e-3);
+  EXPECT_NEAR(b.max[1], 1, 1e-3);
+  double area = 0;
+  for (size_t t = 0; t < flat.triangle_count(); ++t) area += triangle_area(flat, t);
+  EXPECT_NEAR(area, 1.0, 1e-3);
+  // Three triangles on one edge (non-manifold) and a degenerate one: no crash, nothing invented.
+  Mesh fan;
+  fan.positions = {0, 0, 0, 1, 0, 0, 0.5f, 1, 0, 0.5f, -1, 0, 0.5f, 0, 1, 2, 0, 0};
+  fan.triangles = {0, 1, 2, 1, 0, 3, 0, 1, 4, 0, 1, 5};
+  const Mesh f = decimated(fan, {1e-3});
+  EXPECT_GE(f.triangle_count(), 3u);
+  EXPECT_LE(f.triangle_count(), 4u);
+  EXPECT_EQ(decimated(Mesh{}, {1e-3}).triangle_count(), 0u);
+  EXPECT_THROW(decimated(grid, {0}), Error);
+  EXPECT_THROW(decimated(grid, {std::nan("")}), Error);
+  EXPECT_THROW(decimated(grid, {-1}), Error);
+}

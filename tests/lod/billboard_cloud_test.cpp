@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <cmath>
 
 #include "core/test_util.h"
+#include "formwerk/core/aabb_tree.h"
 #include "formwerk/core/error.h"
 #include "formwerk/core/tree_generator.h"
 #include "lod/lod_test_util.h"
@@ -26,6 +28,8 @@ TEST(LodBillboardCloud, LargerEpsilonGivesFewerTrianglesAtHighQuality) {
   LodOptions fine, coarse;
   fine.epsilon = 0.01;
   coarse.epsilon = 0.035;
+  // The billboards alone: the kept wood's simplification is tested below (KeptWoodIsSimplified...).
+  fine.wood_error = coarse.wood_error = 0;
   LodResult a = build_billboard_cloud(tree, fine), b = build_billboard_cloud(tree, coarse);
   EXPECT_LT(b.stats.triangles, a.stats.triangles);
   EXPECT_LT(b.stats.triangles, tree.triangle_count() / 2);
@@ -83,6 +87,59 @@ TEST(LodBillboardCloud, OcclusionWeightingCanBeSwitchedOff) {
   EXPECT_NE(a.stats.triangles, b.stats.triangles);
 }
 
+namespace {
+Mesh element(const Mesh& m, uint32_t id) {
+  Mesh out;
+  std::vector<int64_t> remap(m.vertex_count(), -1);
+  for (size_t t = 0; t < m.triangle_count(); ++t) {
+    if (m.element_of(t) != id) continue;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = m.triangles[3 * t + size_t(k)];
+      if (remap[v] < 0) {
+        remap[v] = int64_t(out.vertex_count());
+        out.positions.insert(out.positions.end(), &m.positions[3 * v], &m.positions[3 * v] + 3);
+      }
+      out.triangles.push_back(uint32_t(remap[v]));
+    }
+  }
+  return out;
+}
+}  // namespace
+
+// The wood that stays polygonal is simplified within epsilon: fewer triangles, every vertex within
+// epsilon of the unsimplified wood and every unsimplified vertex near the simplified wood (the trunk
+// and limbs are all still there), at about the same silhouette F1.
+TEST(LodBillboardCloud, KeptWoodIsSimplifiedWithinEpsilon) {
+  const Mesh tree = small_tree();
+  const auto ext = bounds(tree).extent();
+  const double unit = std::max({ext[0], ext[1], ext[2]});
+  LodOptions simple, kept;
+  simple.epsilon = kept.epsilon = 0.035;
+  kept.wood_error = 0;
+  const LodResult a = build_billboard_cloud(tree, simple), b = build_billboard_cloud(tree, kept);
+  const Mesh wa = element(a.mesh, 0), wb = element(b.mesh, 0);
+  ASSERT_GT(wb.triangle_count(), 0u);
+  EXPECT_EQ(a.stats.wood_triangles, wa.triangle_count());
+  EXPECT_EQ(b.stats.wood_triangles, wb.triangle_count());
+  EXPECT_LT(wa.triangle_count(), wb.triangle_count() / 2);
+  EXPECT_EQ(a.stats.triangles, b.stats.triangles - wb.triangle_count() + wa.triangle_count());
+  const double eps = simple.wood_error * simple.epsilon * unit;
+  const AabbTree original(wb), simplified(wa);
+  double out_most = 0, in_most = 0;
+  for (size_t v = 0; v < wa.vertex_count(); ++v) {
+    const auto p = wa.vertex(v);
+    out_most = std::max(out_most, original.closest_point({p[0], p[1], p[2]}).distance);
+  }
+  for (size_t v = 0; v < wb.vertex_count(); ++v) {
+    const auto p = wb.vertex(v);
+    in_most = std::max(in_most, simplified.closest_point({p[0], p[1], p[2]}).distance);
+  }
+  EXPECT_LE(out_most, eps);
+  EXPECT_LE(in_most, 2 * eps);
+  const SilhouetteReport ea = evaluate_silhouettes(tree, a.mesh, quick_eval()), eb = evaluate_silhouettes(tree, b.mesh, quick_eval());
+  EXPECT_GT(ea.f1.mean, eb.f1.mean - 0.01);
+}
+
 TEST(LodBillboardCloud, BadInputGivesClearErrorsOrSensibleResults) {
   TreeOptions bare;
   bare.leaf_count = 0;
@@ -104,6 +161,9 @@ TEST(LodBillboardCloud, BadInputGivesClearErrorsOrSensibleResults) {
   LodOptions bad;
   bad.epsilon = -1;
   EXPECT_THROW(build_billboard_cloud(small_tree(), bad), Error);
+  LodOptions bad_wood;
+  bad_wood.wood_error = std::nan("");
+  EXPECT_THROW(build_billboard_cloud(small_tree(), bad_wood), Error);
 }
 
 TEST(LodBillboardCloud, SmallBudgetsAreFilledWithSeveralSubgraphs) {

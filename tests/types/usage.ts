@@ -21,7 +21,7 @@ async function main(): Promise<void> {
   const { stats, boundary } = fw.tetrahedralize(mesh, { quality: 1.5, maxVolume: 0.01 });
   const tets: number = (stats as TetStats).tets;
   boundary.delete();
-  const lod: { stats: LodStats; mesh: FormwerkMesh } = fw.buildLod(mesh, { epsilon: 0.025, occlusion: false });
+  const lod: { stats: LodStats; mesh: FormwerkMesh } = fw.buildLod(mesh, { epsilon: 0.025, occlusion: false, woodError: 0.5 });
   const f1: number = fw.evaluateLod(mesh, lod.mesh, { mode: 'alpha', views: 10 }).f1.mean;
   const chain: Uint8Array = fw.lodChainGLB([mesh, lod.mesh], [0.4, 0.1]);
   const overlay: Uint8Array = fw.lodOverlay(mesh, lod.mesh, [0, 0, 1], 128);

@@ -14,6 +14,7 @@
 #include "formwerk/core/error.h"
 #include "formwerk/core/parallel.h"
 #include "formwerk/core/rasterizer.h"
+#include "formwerk/core/repair.h"
 #include "formwerk/lod/billboard.h"
 #include "formwerk/lod/billboard_atlas.h"
 #include "formwerk/lod/skeleton.h"
@@ -393,6 +394,7 @@ void check_lod_options(const LodOptions& o) {
   if (!(o.quality_threshold > 0 && o.quality_threshold <= 1)) throw Error("the quality threshold must be in (0, 1]");
   if (!(o.influence_radius > 0 && o.influence_radius < 1)) throw Error("the influence radius must be in (0, 1) unit-cube units");
   if (!(o.initial_size > 0 && o.initial_size <= 2)) throw Error("the initial sub-graph size must be in (0, 2] unit-cube units");
+  if (!(o.wood_error >= 0 && o.wood_error <= 1)) throw Error("the wood error must be in [0, 1] (a fraction of epsilon)");
   if (o.strip_sections < 1 || o.strip_sections > 16) throw Error("strip sections must be between 1 and 16");
   if (o.atlas_texels < 1024 || o.atlas_texels > (size_t(1) << 26)) throw Error("the atlas texel budget must be between 1024 and 64M");
   if (!(o.bake_view_spread >= 0 && o.bake_view_spread < 80)) throw Error("the baking view spread must be in [0, 80) degrees");
@@ -514,6 +516,17 @@ LodResult BillboardCloudBuilder::build(const LodOptions& o) {
   for (size_t n = 0; n < sk.nodes.size(); ++n)
     if (sk.nodes[n].radius >= keep * unit) wood.insert(wood.end(), sk.wood[n].begin(), sk.wood[n].end());
   copy_triangles(m, tree, wood, 0, 0);
+  if (o.wood_error > 0 && o.triangle_budget == 0 && !wood.empty()) {
+    // The kept wood within (a fraction of) epsilon of itself, as the billboards of the foliage.
+    Mesh simple = decimated(m, DecimateOptions{o.wood_error * o.epsilon * unit});
+    m.positions = std::move(simple.positions);
+    m.normals = std::move(simple.normals);
+    m.uvs = std::move(simple.uvs);
+    m.triangles = std::move(simple.triangles);
+    m.material_ids = std::move(simple.material_ids);
+    m.element_ids.assign(m.triangle_count(), 0);
+    st.wood_triangles = m.triangle_count();
+  }
   for (const Subgraph& g : r.polygonal) copy_triangles(m, tree, geometry(c, g, keep * unit), 1, 0);
 
   std::vector<BillboardGroup> groups;

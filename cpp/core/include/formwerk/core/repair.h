@@ -68,6 +68,18 @@ struct RemeshOptions {
 };
 Mesh isotropic_remeshed(const Mesh& mesh, const RemeshOptions& options);
 
+// Simplification by edge collapse (CGAL's Surface Mesh Simplification with Garland-Heckbert plane
+// quadrics, normal flips refused) within an error bound: collapses go cheapest first and stop
+// before one whose quadric error (the sum of squared distances of the new vertex to the planes of
+// the original faces merged into it) exceeds max_error^2, so no vertex leaves the original surface's
+// planes by more than max_error. Positions are welded exactly first; each material's triangles are
+// simplified on their own; a surviving vertex keeps its original normal and UV (at a UV seam one
+// side's). Element ids are not kept (one element). Throws formwerk::Error for absurd parameters.
+struct DecimateOptions {
+  double max_error = 0;  // largest quadric distance, mesh units (> 0)
+};
+Mesh decimated(const Mesh& mesh, const DecimateOptions& options);
+
 // Gives every connected component (triangles sharing a welded vertex) its own element id, named
 // "<prefix><index>", ordered by the first triangle of each component.
 // Returns the number of components.

@@ -30,6 +30,11 @@ struct LodOptions {
   double keep_wood_radius = 0.004;  // wood thicker than this (unit-cube units) stays polygonal; thinner
                                     // twigs inside billboarded sub-graphs are baked into the billboards
                                     // (under a budget: the thickest wood within a tenth of the budget)
+  double wood_error = 0.5;          // the kept wood is simplified by edge collapse within this
+                                    // fraction of epsilon (quadric distance, Garland-Heckbert; half,
+                                    // as its opaque outline is seen from every side where the
+                                    // billboards' error hides in the foliage); 0 = kept as it is.
+                                    // Not under a budget, where the kept wood is a tenth of it
   double bake_view_spread = 45;     // degrees: billboard alpha is at least the mean coverage over the
                                     // quad's normal and four views tilted by this much, so gaps that
                                     // most views see covered close (0 = along the normal only)
