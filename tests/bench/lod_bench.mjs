@@ -131,8 +131,8 @@ for (const tree of trees) {
   for (let i = 0; i < occFiles.length; ++i) {
     entry.occlusion.push({
       level: i + 1,
-      with: { triangles: levels.levels[i].stats.triangles, f1: occEval[i].views.f1.mean },
-      without: { triangles: plain.levels[i].stats.triangles, f1: occEval[i + occFiles.length].views.f1.mean },
+      with: { triangles: levels.levels[i].stats.triangles, wood: levels.levels[i].stats.wood_triangles, f1: occEval[i].views.f1.mean },
+      without: { triangles: plain.levels[i].stats.triangles, wood: plain.levels[i].stats.wood_triangles, f1: occEval[i + occFiles.length].views.f1.mean },
     });
   }
 
@@ -196,7 +196,13 @@ const occ = results.flatMap((r) => r.occlusion);
 const report = {
   machine: { cpus: cpus().length, model: cpus()[0]?.model, node: process.version },
   views, quick, trees: results, summary,
-  occlusion_saving: occ.map((o) => ({ level: o.level, saving: 1 - o.with.triangles / o.without.triangles, f1_delta: o.with.f1 - o.without.f1 })),
+  // Saving of all triangles, and of the foliage's (billboards and polygonal leaves: the kept wood,
+  // the same with and without, is what occlusion cannot change).
+  occlusion_saving: occ.map((o) => ({
+    level: o.level, saving: 1 - o.with.triangles / o.without.triangles,
+    foliage_saving: 1 - (o.with.triangles - o.with.wood) / (o.without.triangles - o.without.wood),
+    f1_delta: o.with.f1 - o.without.f1,
+  })),
   build_seconds: { native_max: Math.max(...results.map((r) => r.build.native_s)), wasm_max: Math.max(...results.map((r) => r.build.wasm_s ?? 0)) },
 };
 mkdirSync(join(root, 'build', 'bench'), { recursive: true });
