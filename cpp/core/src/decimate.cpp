@@ -7,7 +7,6 @@
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 
 #include <cmath>
-#include <map>
 #include <unordered_map>
 
 #include "cgal_surface_mesh.h"
