@@ -382,9 +382,21 @@ TEST(Decimate, OpenNonManifoldAndBadInput) {
   Mesh fan;
   fan.positions = {0, 0, 0, 1, 0, 0, 0.5f, 1, 0, 0.5f, -1, 0, 0.5f, 0, 1, 2, 0, 0};
   fan.triangles = {0, 1, 2, 1, 0, 3, 0, 1, 4, 0, 1, 5};
+  fan.uvs = {0, 0, 0.1f, 0, 0.2f, 0, 0.3f, 0, 0.4f, 0, 0.5f, 0};  // u = vertex / 10
   const Mesh f = decimated(fan, {1e-3});
   EXPECT_GE(f.triangle_count(), 3u);
   EXPECT_LE(f.triangle_count(), 4u);
+  // Points duplicated at the non-manifold edge keep their own vertex's UV.
+  ASSERT_EQ(f.uvs.size(), 2 * f.vertex_count());
+  EXPECT_GT(f.vertex_count(), 6u);
+  for (size_t v = 0; v < f.vertex_count(); ++v) {
+    const auto p = f.vertex(v);
+    size_t same = 6;
+    for (size_t w = 0; w < 6; ++w)
+      if (fan.positions[3 * w] == p[0] && fan.positions[3 * w + 1] == p[1] && fan.positions[3 * w + 2] == p[2]) same = w;
+    ASSERT_LT(same, 6u) << v;
+    EXPECT_FLOAT_EQ(f.uvs[2 * v], 0.1f * float(same)) << v;
+  }
   EXPECT_EQ(decimated(Mesh{}, {1e-3}).triangle_count(), 0u);
   EXPECT_THROW(decimated(grid, {0}), Error);
   EXPECT_THROW(decimated(grid, {std::nan("")}), Error);

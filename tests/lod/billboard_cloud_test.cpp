@@ -87,25 +87,6 @@ TEST(LodBillboardCloud, OcclusionWeightingCanBeSwitchedOff) {
   EXPECT_NE(a.stats.triangles, b.stats.triangles);
 }
 
-namespace {
-Mesh element(const Mesh& m, uint32_t id) {
-  Mesh out;
-  std::vector<int64_t> remap(m.vertex_count(), -1);
-  for (size_t t = 0; t < m.triangle_count(); ++t) {
-    if (m.element_of(t) != id) continue;
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t v = m.triangles[3 * t + size_t(k)];
-      if (remap[v] < 0) {
-        remap[v] = int64_t(out.vertex_count());
-        out.positions.insert(out.positions.end(), &m.positions[3 * v], &m.positions[3 * v] + 3);
-      }
-      out.triangles.push_back(uint32_t(remap[v]));
-    }
-  }
-  return out;
-}
-}  // namespace
-
 // The wood that stays polygonal is simplified within epsilon: fewer triangles, every vertex within
 // epsilon of the unsimplified wood and every unsimplified vertex near the simplified wood (the trunk
 // and limbs are all still there), at about the same silhouette F1.
@@ -117,7 +98,7 @@ TEST(LodBillboardCloud, KeptWoodIsSimplifiedWithinEpsilon) {
   simple.epsilon = kept.epsilon = 0.035;
   kept.wood_error = 0;
   const LodResult a = build_billboard_cloud(tree, simple), b = build_billboard_cloud(tree, kept);
-  const Mesh wa = element(a.mesh, 0), wb = element(b.mesh, 0);
+  const Mesh wa = extract_element(a.mesh, 0), wb = extract_element(b.mesh, 0);
   ASSERT_GT(wb.triangle_count(), 0u);
   EXPECT_EQ(a.stats.wood_triangles, wa.triangle_count());
   EXPECT_EQ(b.stats.wood_triangles, wb.triangle_count());

@@ -140,6 +140,11 @@ test('billboard clouds and their evaluation through wasm', () => {
   assert.ok(new TextDecoder().decode(chain).includes('MSFT_lod'));
   assert.throws(() => fw.buildLod(fw.sample('torus')), /foliage/);
   assert.throws(() => fw.buildLod(tree, { epsilon: 'big' }), /wrong type/);
+  // The kept wood as it is (woodError 0) has more triangles than simplified (the default).
+  const kept = fw.buildLod(tree, { epsilon: 0.035, woodError: 0 });
+  assert.ok(stats.wood_triangles < kept.stats.wood_triangles, `wood ${stats.wood_triangles} vs ${kept.stats.wood_triangles}`);
+  kept.mesh.delete();
+  assert.throws(() => fw.buildLod(tree, { woodError: 2 }), /wood error/);
   assert.throws(() => fw.evaluateLod(tree, mesh, { mode: 'x' }), /mode/);
   assert.throws(() => fw.lodChainGLB([mesh, within.mesh], [0.1, 0.4]), /decrease/);
   within.mesh.delete();

@@ -7,7 +7,6 @@
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 
 #include <cmath>
-#include <unordered_map>
 
 #include "cgal_surface_mesh.h"
 #include "formwerk/core/error.h"
@@ -30,14 +29,12 @@ struct QuadricErrorStop {
   }
 };
 
-struct PointKey {
-  float x, y, z;
-  bool operator==(const PointKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct PointKeyHash {
-  size_t operator()(const PointKey& k) const {
-    const std::hash<float> h;
-    return h(k.x) * 73856093u ^ h(k.y) * 19349663u ^ h(k.z) * 83492791u;
+// Keeps each soup point's mesh vertex when the orientation duplicates non-manifold points.
+struct OriginVisitor : CGAL::Polygon_mesh_processing::Default_orientation_visitor {
+  std::vector<uint32_t>* origin;
+  void duplicated_vertex(std::size_t old_id, std::size_t new_id) {
+    if (origin->size() <= new_id) origin->resize(new_id + 1);
+    (*origin)[new_id] = (*origin)[old_id];
   }
 };
 
@@ -46,33 +43,39 @@ Mesh decimate_all(const Mesh& mesh, double max_error) {
   out.materials = mesh.materials;
   out.textures = mesh.textures;
   namespace PMP = CGAL::Polygon_mesh_processing;
-  // Exact weld: one soup point per distinct position, remembering the first vertex there.
-  std::unordered_map<PointKey, size_t, PointKeyHash> index;
+  // Exact weld (core's): one soup point per distinct position used by a non-degenerate triangle,
+  // remembering the first vertex there.
+  const std::vector<uint32_t> weld = exact_weld_map(mesh);
+  std::vector<int64_t> point_index(mesh.vertex_count(), -1);
   std::vector<K::Point_3> pts;
   std::vector<uint32_t> origin;  // soup point -> mesh vertex
   std::vector<std::vector<size_t>> polys;
-  auto point_of = [&](uint32_t v) {
-    const PointKey key{mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2]};
-    const auto [it, fresh] = index.emplace(key, pts.size());
-    if (fresh) {
-      pts.emplace_back(key.x, key.y, key.z);
-      origin.push_back(v);
-    }
-    return it->second;
-  };
   std::vector<uint32_t> poly_material;
+  auto position = [&](uint32_t v) { return K::Point_3(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2]); };
   for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-    const size_t a = point_of(mesh.triangles[3 * size_t(t)]), b = point_of(mesh.triangles[3 * size_t(t) + 1]),
-                 c = point_of(mesh.triangles[3 * size_t(t) + 2]);
-    if (a == b || b == c || a == c || CGAL::collinear(pts[a], pts[b], pts[c])) continue;  // degenerate
-    polys.push_back({a, b, c});
+    const uint32_t a = weld[mesh.triangles[3 * t]], b = weld[mesh.triangles[3 * t + 1]], c = weld[mesh.triangles[3 * t + 2]];
+    if (a == b || b == c || a == c || CGAL::collinear(position(a), position(b), position(c))) continue;  // degenerate
+    std::vector<size_t> poly;
+    for (uint32_t v : {a, b, c}) {
+      if (point_index[v] < 0) {
+        point_index[v] = int64_t(pts.size());
+        pts.push_back(position(v));
+        origin.push_back(v);
+      }
+      poly.push_back(size_t(point_index[v]));
+    }
+    polys.push_back(std::move(poly));
     poly_material.push_back(mesh.material_of(t));
   }
   if (polys.empty()) return out;
   // Non-manifold or inconsistently oriented parts: reoriented, with non-manifold points duplicated
-  // (the copies are appended and keep their origin through the position).
-  // Orientation keeps the polygons' order, so their materials stay in step.
-  if (!PMP::is_polygon_soup_a_polygon_mesh(polys)) PMP::orient_polygon_soup(pts, polys);
+  // (appended; the visitor gives them their origin). Orientation keeps the polygons' order, so
+  // their materials stay in step.
+  if (!PMP::is_polygon_soup_a_polygon_mesh(polys)) {
+    OriginVisitor visitor;
+    visitor.origin = &origin;
+    PMP::orient_polygon_soup(pts, polys, CGAL::parameters::visitor(visitor));
+  }
   SM sm;
   PMP::polygon_soup_to_polygon_mesh(pts, polys, sm);
   auto face_material = sm.add_property_map<SM::Face_index, uint32_t>("f:material", 0).first;
@@ -86,11 +89,11 @@ Mesh decimate_all(const Mesh& mesh, double max_error) {
     const SM::Halfedge_index h = sm.halfedge(e), o = sm.opposite(h);
     if (!sm.is_border(h) && !sm.is_border(o) && face_material[sm.face(h)] != face_material[sm.face(o)]) constrained[e] = true;
   }
+  // Every soup point is used, so the surface mesh's vertex i is soup point i.
+  if (sm.number_of_vertices() != pts.size() || origin.size() != pts.size())
+    throw Error("simplification: the polygon soup did not convert one to one");
   auto orig = sm.add_property_map<SM::Vertex_index, uint32_t>("v:origin", 0).first;
-  for (SM::Vertex_index v : sm.vertices()) {
-    const K::Point_3& p = sm.point(v);
-    orig[v] = origin[index.at(PointKey{float(p.x()), float(p.y()), float(p.z())})];
-  }
+  for (SM::Vertex_index v : sm.vertices()) orig[v] = origin[size_t(v)];
   if (CGAL::is_triangle_mesh(sm) && sm.number_of_faces() > 1) {
     SMS::GarlandHeckbert_plane_policies<SM, K> gh(sm);
     using Placement = SMS::Constrained_placement<SMS::LindstromTurk_placement<SM>, decltype(constrained)>;
