@@ -151,6 +151,7 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
       low.width = std::max(1, (t.w + oblique_step - 1) / oblique_step);
       low.height = std::max(1, (t.h + oblique_step - 1) / oblique_step);
       low.samples_per_axis = 1;
+      low.coverage_only = true;  // the same covered samples as a depth-tested render, without sorting
       const RasterResult front_low = rasterize(src, cam, low);
       std::vector<double> mean(size_t(low.width) * low.height, 0.0);
       for (const auto& sh : shears) {
