@@ -51,7 +51,18 @@ if(EMSCRIPTEN)
   # GMP and MPFR built for wasm (scripts/build-wasm-deps): CGAL's exact fallbacks use them, as
   # natively. Without them CGAL falls back to Boost's cpp_int, 50x slower than native and worse in
   # exact constructions.
-  set(FORMWERK_WASM_DEPS ${CMAKE_SOURCE_DIR}/.deps/wasm CACHE PATH "GMP and MPFR built for wasm")
+  # Threads (pthreads on Web Workers and shared memory): the parallel loops run on every core, but
+  # the page must be cross-origin isolated (COOP/COEP headers), so this is a second build
+  # (build/wasm-threads) beside the single-threaded one, which runs anywhere.
+  option(FORMWERK_WASM_THREADS "Build the wasm module with threads (needs a cross-origin isolated page)" OFF)
+  if(FORMWERK_WASM_THREADS)
+    add_compile_options(-pthread)
+    add_link_options(-pthread)
+    set(_wasm_deps_default ${CMAKE_SOURCE_DIR}/.deps/wasm-threads)
+  else()
+    set(_wasm_deps_default ${CMAKE_SOURCE_DIR}/.deps/wasm)
+  endif()
+  set(FORMWERK_WASM_DEPS ${_wasm_deps_default} CACHE PATH "GMP and MPFR built for wasm")
   if(EXISTS ${FORMWERK_WASM_DEPS}/lib/libgmp.a AND EXISTS ${FORMWERK_WASM_DEPS}/lib/libmpfr.a)
     target_include_directories(formwerk_thirdparty SYSTEM INTERFACE ${FORMWERK_WASM_DEPS}/include)
     target_link_libraries(formwerk_thirdparty INTERFACE ${FORMWERK_WASM_DEPS}/lib/libmpfr.a ${FORMWERK_WASM_DEPS}/lib/libgmp.a)
@@ -70,6 +81,12 @@ if(EMSCRIPTEN)
     add_link_options(-msimd128)
   endif()
   option(FORMWERK_WASM_EXCEPTIONS "Use -fwasm-exceptions instead of -fexceptions" ON)
+  if(FORMWERK_WASM_THREADS AND FORMWERK_WASM_EXCEPTIONS)
+    # With -pthread, Emscripten 3.1.6 does not catch C++ exceptions thrown as wasm exceptions (every
+    # error would reach JS as an opaque WebAssembly.Exception): the threaded build uses JS-based ones.
+    message(STATUS "FORMWERK_WASM_THREADS: using -fexceptions (wasm exceptions are not caught with -pthread here)")
+    set(FORMWERK_WASM_EXCEPTIONS OFF)
+  endif()
   if(FORMWERK_WASM_EXCEPTIONS)
     add_compile_options(-fwasm-exceptions)
     add_link_options(-fwasm-exceptions)

@@ -20,6 +20,7 @@
 #include "formwerk/core/error.h"
 #include "formwerk/core/io.h"
 #include "formwerk/core/normalize.h"
+#include "formwerk/core/parallel.h"
 #include "formwerk/core/repair.h"
 #include "formwerk/core/samples.h"
 #include "formwerk/core/tetrahedralize.h"
@@ -73,6 +74,8 @@ Usage:
       --threshold Q                       quality threshold (default 0.7)
       --no-occlusion                      quality by coverage alone (no metaball occlusion weighting)
       --wood-error F                      the kept wood is simplified within F x epsilon (default 0.5; 0 = as is)
+      --influence-radius R                metaball influence radius, unit-cube units (default 0.01; at least
+                                          twice the median leaf size is used)
       --atlas-texels N                    billboard texture budget per level (default 1048576)
       --evaluate                          add F1 (40 views, 256^2, alpha mode), coverage error, close-up F1
                                           and popping F1 against the previous level to report.json
@@ -221,6 +224,7 @@ Usage:
 
 Readers: .obj .ply .stl .off .gltf .glb   Writers: .glb .gltf .obj .stl
 Exit codes: 0 success, 2 bad input or usage (message on stderr), 1 internal error.
+Environment: FORMWERK_THREADS=N runs the parallel parts on N threads (default: all hardware threads).
 )";
 
 struct Args {
@@ -364,7 +368,7 @@ int cmd_sample(int argc, char** argv) {
 }
 
 int cmd_lod(int argc, char** argv) {
-  Args a = parse(argc, argv, 2, {"-o", "--levels", "--epsilon", "--budget", "--threshold", "--atlas-texels", "--wood-error"},
+  Args a = parse(argc, argv, 2, {"-o", "--levels", "--epsilon", "--budget", "--threshold", "--atlas-texels", "--wood-error", "--influence-radius"},
                  {"--no-occlusion", "--evaluate"});
   if (a.positional.size() != 1 || !a.options.count("-o"))
     throw Error("usage: formwerk lod IN -o OUT_DIR [--levels E1,E2,..] [--epsilon E] [--budget T] [--no-occlusion] [--atlas-texels N]");
@@ -373,6 +377,7 @@ int cmd_lod(int argc, char** argv) {
   base.occlusion = a.options.count("--no-occlusion") == 0;
   base.quality_threshold = number_option(a, "--threshold", base.quality_threshold);
   base.wood_error = number_option(a, "--wood-error", base.wood_error);
+  base.influence_radius = number_option(a, "--influence-radius", base.influence_radius);
   const double texels = number_option(a, "--atlas-texels", double(base.atlas_texels));
   if (texels < 1024 || texels > double(size_t(1) << 26) || texels != std::floor(texels))
     throw Error("--atlas-texels must be a whole number between 1024 and 67108864");
@@ -1493,6 +1498,7 @@ int main(int argc, char** argv) {
       std::cout << "formwerk 0.1.0\n";
       return 0;
     }
+    default_threads();  // a bad FORMWERK_THREADS is reported before any work
     if (cmd == "info") return cmd_info(argc, argv);
     if (cmd == "convert") return cmd_convert(argc, argv);
     if (cmd == "tetra") return cmd_tetra(argc, argv);

@@ -1,6 +1,9 @@
 // Static file server for the web app (no dependencies). Serves the repository's web/ folder, the
 // wasm build and three.js; "/" opens the app.
-// Usage: node scripts/server.mjs [--port N] [--host H] [--open]   (--open starts the desktop browser)
+// Usage: node scripts/server.mjs [--port N] [--host H] [--open] [--no-isolation]
+//   --open starts the desktop browser. Pages are cross-origin isolated (COOP/COEP headers), so the
+//   app's worker can run the threaded wasm build; --no-isolation leaves the headers out (the app
+//   then runs the single-threaded build, as on a page that embeds it without them).
 import { spawn } from 'node:child_process';
 import { createServer } from 'node:http';
 import { stat, readFile } from 'node:fs/promises';
@@ -16,9 +19,13 @@ const opt = (name, fallback) => {
 const port = Number(opt('--port', process.env.PORT || 8080));
 const host = opt('--host', '127.0.0.1');
 // Only these folders are reachable: nothing else of the checkout is published.
-const allowed = ['web/', 'build/wasm/', 'node_modules/three/'];
+const allowed = ['web/', 'build/wasm/', 'build/wasm-threads/', 'node_modules/three/'];
+const isolation = args.includes('--no-isolation')
+  ? {}
+  : { 'Cross-Origin-Opener-Policy': 'same-origin', 'Cross-Origin-Embedder-Policy': 'require-corp' };
 const types = {
   '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8',
+  '.cjs': 'text/javascript; charset=utf-8',
   '.css': 'text/css; charset=utf-8', '.wasm': 'application/wasm', '.json': 'application/json', '.png': 'image/png',
   '.glb': 'model/gltf-binary', '.gltf': 'model/gltf+json', '.obj': 'text/plain', '.ts': 'text/plain', '.map': 'application/json',
 };
@@ -47,6 +54,7 @@ const server = createServer(async (req, res) => {
       'Content-Type': types[extname(file)] || 'application/octet-stream',
       'Content-Length': s.size,
       'Cache-Control': 'no-cache',
+      ...isolation,
     });
     res.end(await readFile(file));
   } catch (e) {

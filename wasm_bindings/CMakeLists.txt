@@ -7,6 +7,17 @@ target_link_options(formwerk_wasm PRIVATE
   -lembind -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createFormwerkModule
   -sENVIRONMENT=web,worker,node -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB
   -sINITIAL_MEMORY=64MB -sTOTAL_STACK=5MB)
+if(FORMWERK_WASM_THREADS)
+  # One worker per hardware thread but the caller's (at most 15), started with the module:
+  # parallel_for never asks for more (formwerk::default_threads), so a blocked caller never waits
+  # for a worker to load. The workers' script is CommonJS; as .cjs it also loads under a
+  # package.json that declares ES modules (formwerk.js asks for it by that name).
+  target_link_options(formwerk_wasm PRIVATE
+    "-sPTHREAD_POOL_SIZE=Math.min(15,Math.max(1,((typeof navigator=='object'&&navigator.hardwareConcurrency)||require('os').cpus().length)-1))"
+    -sDEFAULT_PTHREAD_STACK_SIZE=2MB -Wno-pthreads-mem-growth)
+  add_custom_command(TARGET formwerk_wasm POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_BINARY_DIR}/formwerk.worker.js ${CMAKE_BINARY_DIR}/formwerk.worker.cjs)
+endif()
 
 # The wrapper and its .d.ts sit beside the module so that `import ... from "build/wasm/formwerk.js"` works.
 foreach(_f formwerk.js formwerk.d.ts)

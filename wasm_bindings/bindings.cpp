@@ -18,6 +18,7 @@
 #include "formwerk/gestalt/sketch.h"
 #include "formwerk/growth/growth.h"
 #include "formwerk/core/zip.h"
+#include "formwerk/core/parallel.h"
 #include "formwerk/lod/billboard_cloud.h"
 #include "formwerk/lod/evaluation.h"
 #include "formwerk/stylize/repetition.h"
@@ -207,6 +208,7 @@ LodResultHandle* build_lod(MeshHandle& m, const std::string& options_json) {
     o.triangle_budget = option<size_t>(j, "budget", 0);
     o.occlusion = option(j, "occlusion", o.occlusion);
     o.wood_error = option(j, "woodError", o.wood_error);
+    o.influence_radius = option(j, "influenceRadius", o.influence_radius);
     o.atlas_texels = option<size_t>(j, "atlasTexels", o.atlas_texels);
     formwerk::lod::LodResult r = m.lod_builder().build(o);
     return new LodResultHandle(formwerk::lod::lod_stats_json(r.stats, -1), std::make_unique<MeshHandle>(std::move(r.mesh)));
@@ -811,6 +813,7 @@ EMSCRIPTEN_BINDINGS(formwerk) {
       .function("stats", &TetResultHandle::stats)
       .function("takeBoundary", &TetResultHandle::take_boundary, allow_raw_pointers());
   function("loadMesh", &load_mesh, allow_raw_pointers());
+  function("threads", &formwerk::default_threads);
   function("makeSample", &make_sample, allow_raw_pointers());
   function("sampleNames", &sample_names);
   function("tetrahedralize", &tetrahedralize, allow_raw_pointers());

@@ -4,7 +4,8 @@
 export interface FormwerkModuleOptions {
   /** The .wasm bytes (needed under Node, where the loader cannot fetch a file path). */
   wasmBinary?: ArrayBuffer | Uint8Array;
-  /** Maps "formwerk.wasm" to its URL when it is not beside formwerk.mjs. */
+  /** Maps "formwerk.wasm" (and, in the threaded build, "formwerk.worker.cjs") to its URL when it is
+   * not beside formwerk.mjs. */
   locateFile?: (path: string, prefix: string) => string;
 }
 
@@ -95,6 +96,9 @@ export interface LodOptions {
   occlusion?: boolean;
   /** The kept wood is simplified within this fraction of epsilon, in [0, 1] (default 0.5; 0 = as is). */
   woodError?: number;
+  /** Metaball influence radius, unit-cube units in (0, 1) (default 0.01; at least twice the median
+   * leaf size is used). */
+  influenceRadius?: number;
   /** Billboard atlas texel budget (default 1048576). */
   atlasTexels?: number;
 }
@@ -439,6 +443,9 @@ export declare class FormwerkMesh {
 
 export declare class Formwerk {
   private constructor();
+  /** Threads the parallel loops run on: 1 in build/wasm; in build/wasm-threads (pthreads: the page
+   * must be cross-origin isolated) one per hardware thread, at most 16. Results do not depend on it. */
+  readonly threads: number;
   /** Throws Error with a readable message for malformed or unsupported files. */
   loadMesh(data: Uint8Array | ArrayBuffer, fileName: string): FormwerkMesh;
   sampleNames(): string[];

@@ -5,11 +5,17 @@
 import createFormwerkModule from './formwerk.mjs';
 
 /**
- * @param {{wasmBinary?: ArrayBuffer|Uint8Array, locateFile?: (path: string) => string}} [options]
+ * @param {{wasmBinary?: ArrayBuffer|Uint8Array, locateFile?: (path: string, prefix: string) => string}} [options]
  * @returns {Promise<Formwerk>}
  */
 export async function createFormwerk(options = {}) {
-  const module = await createFormwerkModule(options);
+  // The threaded build (build/wasm-threads) starts its workers from formwerk.worker.cjs: CommonJS,
+  // named so that it loads under a package.json that declares ES modules.
+  const locate = options.locateFile ?? ((path, prefix) => prefix + path);
+  const locateFile = (path, prefix) => locate(path.endsWith('.worker.js') ? path.replace(/\.js$/, '.cjs') : path, prefix);
+  const module = await createFormwerkModule({ ...options, locateFile });
+  // Under Node, the threaded build's idle workers must not keep the process alive.
+  for (const w of module.PThread?.unusedWorkers ?? []) w.unref?.();
   return new Formwerk(module);
 }
 
@@ -278,6 +284,9 @@ export class Formwerk {
   constructor(module) {
     this.module = module;
   }
+  /** Threads the parallel loops run on: 1 in the default build; in build/wasm-threads (which needs
+   * a cross-origin isolated page) one per hardware thread, at most 16. */
+  get threads() { return this.module.threads(); }
   /** Reads OBJ, PLY, STL, OFF, glTF (embedded buffers) or GLB; the format comes from the name. */
   loadMesh(data, fileName) {
     return new FormwerkMesh(this.module.loadMesh(toBytes(data), String(fileName)));

@@ -1432,7 +1432,8 @@ window.formwerkApp = {
 // ---- start ------------------------------------------------------------------------------------
 (async () => {
   try {
-    const { samples } = await client.call('init');
+    const { samples, threads } = await client.call('init');
+    $('engine-info').textContent = `wasm · ${threads} thread${threads === 1 ? '' : 's'}`;
     const select = $('sample-select');
     select.replaceChildren(...samples.map((s) => Object.assign(document.createElement('option'), { value: s, textContent: s })));
     const initial = new URLSearchParams(location.search).get('sample') || 'tree';

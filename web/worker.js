@@ -4,9 +4,17 @@
 //   worker -> page: {id, type: 'progress', stage, value?} | {id, type: 'result', value} |
 //                   {id, type: 'error', message}
 // A model that fails to load never replaces the current one.
-import { createFormwerk } from '/build/wasm/formwerk.js';
-
-const formwerkReady = createFormwerk();
+//
+// On a cross-origin isolated page (scripts/serve sends COOP/COEP) the threaded build runs the core's
+// parallel loops on every core; elsewhere, or where it was not built, the single-threaded one.
+async function loadFormwerk() {
+  if (self.crossOriginIsolated) {
+    const threaded = await import('/build/wasm-threads/formwerk.js').catch(() => null);
+    if (threaded) return threaded.createFormwerk();
+  }
+  return (await import('/build/wasm/formwerk.js')).createFormwerk();
+}
+const formwerkReady = loadFormwerk();
 let current = null; // FormwerkMesh
 let currentName = '';
 let lodLevels = []; // FormwerkMesh per level of the current model, finest first
@@ -296,7 +304,7 @@ function applyCracks(cracks, initial) {
 const ops = {
   async init() {
     const fw = await formwerkReady;
-    return { value: { samples: fw.sampleNames() } };
+    return { value: { samples: fw.sampleNames(), threads: fw.threads } };
   },
   async load({ bytes, name }, progress) {
     const fw = await formwerkReady;

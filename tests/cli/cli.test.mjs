@@ -132,6 +132,36 @@ test('lod-eval scores a model against itself perfectly and opaque leaf cards low
   assert.match(text.out, /F1: mean 1\.0000/);
 });
 
+test('FORMWERK_THREADS: one thread gives the same LoD bytes as all; a bad value is refused; --influence-radius', () => {
+  const tree = join(dir, 'threads-tree.glb');
+  assert.equal(run('sample', 'tree', '--leaves', '3000', '-o', tree).code, 0);
+  const withEnv = (value, ...args) => {
+    const r = spawnSync(bin, args, { encoding: 'utf8', timeout: 120000, env: { ...process.env, FORMWERK_THREADS: value } });
+    return { code: r.status, out: r.stdout, err: r.stderr };
+  };
+  const outs = {};
+  for (const n of ['1', '3']) {
+    const out = join(dir, `threads-${n}`);
+    const r = withEnv(n, 'lod', tree, '-o', out, '--levels', '0.01,0.035');
+    assert.equal(r.code, 0, r.err);
+    outs[n] = out;
+  }
+  for (const f of ['lod1.glb', 'lod2.glb', 'chain.glb'])
+    assert.ok(readFileSync(join(outs['1'], f)).equals(readFileSync(join(outs['3'], f))), `${f} differs between 1 and 3 threads`);
+  // The metaball influence radius (a user parameter in the thesis): a crown-sized one changes the
+  // occlusion and so the level; 0 is refused.
+  const level = (r) => json('lod', tree, '-o', join(dir, `radius-${r}`), '--levels', '0.025', '--influence-radius', r).levels[0].stats;
+  assert.notDeepEqual(level('0.3').triangles, level('0.01').triangles);
+  const zero = run('lod', tree, '-o', join(dir, 'radius-0'), '--influence-radius', '0');
+  assert.equal(zero.code, 2);
+  assert.match(zero.err, /influence radius must be in \(0, 1\)/);
+  for (const bad of ['0', 'many', '-1', '5000']) {
+    const r = withEnv(bad, 'info', tree);
+    assert.equal(r.code, 2, `FORMWERK_THREADS=${bad}`);
+    assert.match(r.err, /FORMWERK_THREADS must be a whole number from 1 to 1024/);
+  }
+});
+
 test('lod writes one GLB per level and a report; a budget gives one level within it', () => {
   const tree = join(dir, 'tree.glb');
   assert.equal(run('sample', 'tree', '-o', tree).code, 0);

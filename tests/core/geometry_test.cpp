@@ -1,5 +1,11 @@
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
 
 #include "formwerk/core/error.h"
 #include "formwerk/core/normalize.h"
@@ -168,6 +174,37 @@ TEST(Parallel, EveryItemRunsOnceAndErrorsReachTheCaller) {
   size_t serial = 0;
   parallel_for(10, [&](size_t i) { serial += i; }, 1);  // one thread: plain loop
   EXPECT_EQ(serial, 45u);
+}
+
+TEST(Parallel, FormwerkThreadsSetsTheDefaultThreadCount) {
+  const char* saved = std::getenv("FORMWERK_THREADS");
+  const std::string before = saved ? saved : "";
+  auto threads_seen = [] {
+    std::mutex m;
+    std::set<std::thread::id> ids;
+    parallel_for(64, [&](size_t) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      std::lock_guard<std::mutex> lock(m);
+      ids.insert(std::this_thread::get_id());
+    });
+    return ids;
+  };
+  setenv("FORMWERK_THREADS", "1", 1);
+  EXPECT_EQ(default_threads(), 1u);
+  const std::set<std::thread::id> one = threads_seen();
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(*one.begin(), std::this_thread::get_id());  // the caller's own thread, no pool
+  setenv("FORMWERK_THREADS", "3", 1);
+  EXPECT_EQ(default_threads(), 3u);
+  EXPECT_LE(threads_seen().size(), 3u);
+  for (const char* bad : {"0", "abc", "-2", "2x", "99999"}) {
+    setenv("FORMWERK_THREADS", bad, 1);
+    EXPECT_THROW(default_threads(), Error) << bad;
+    EXPECT_THROW(parallel_for(4, [](size_t) {}), Error) << bad;
+  }
+  unsetenv("FORMWERK_THREADS");
+  EXPECT_GE(default_threads(), 1u);
+  if (saved) setenv("FORMWERK_THREADS", before.c_str(), 1);
 }
 
 TEST(SurfaceSampling, PointsLieOnTheirTrianglesAndTheStreamIsUnchanged) {

@@ -132,6 +132,36 @@ test('the app loads and renders the built-in tree sample', async () => {
   const info = await page.locator('#info-list').innerText();
   assert.match(info, /Elements\s+3\b/);
   assert.equal(await page.locator('#error').isHidden(), true);
+  // The server isolates the page, so the worker runs the threaded build on every core (at most 16).
+  assert.equal(await page.evaluate(() => self.crossOriginIsolated), true);
+  const cores = await page.evaluate(() => navigator.hardwareConcurrency);
+  const n = Math.min(16, cores);
+  assert.equal(await page.locator('#engine-info').innerText(), `wasm · ${n} thread${n === 1 ? '' : 's'}`);
+});
+
+test('without cross-origin isolation the app runs the single-threaded build', async () => {
+  const plain = spawn(process.execPath, [join(root, 'scripts', 'server.mjs'), '--port', '0', '--no-isolation'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  const other = await context.newPage();
+  try {
+    const url = await new Promise((ok, fail) => {
+      let out = '';
+      plain.stdout.on('data', (d) => {
+        out += d;
+        const m = out.match(/http:\/\/localhost:(\d+)\//);
+        if (m) ok(m[0]);
+      });
+      plain.on('exit', (code) => fail(new Error(`server exited with ${code}`)));
+    });
+    await other.goto(url + '?sample=torus');
+    await other.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 60000 });
+    assert.equal(await other.evaluate(() => self.crossOriginIsolated), false);
+    assert.equal(await other.locator('#engine-info').innerText(), 'wasm · 1 thread');
+    assert.equal(await other.evaluate(() => document.body.dataset.model), 'torus');
+    assert.equal(await other.locator('#error').isHidden(), true);
+  } finally {
+    await other.close();
+    plain.kill();
+  }
 });
 
 test('clicking the model picks and names an element', async () => {

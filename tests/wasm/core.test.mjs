@@ -145,6 +145,7 @@ test('billboard clouds and their evaluation through wasm', () => {
   assert.ok(stats.wood_triangles < kept.stats.wood_triangles, `wood ${stats.wood_triangles} vs ${kept.stats.wood_triangles}`);
   kept.mesh.delete();
   assert.throws(() => fw.buildLod(tree, { woodError: 2 }), /wood error/);
+  assert.throws(() => fw.buildLod(tree, { influenceRadius: 0 }), /influence radius/);
   assert.throws(() => fw.evaluateLod(tree, mesh, { mode: 'x' }), /mode/);
   assert.throws(() => fw.lodChainGLB([mesh, within.mesh], [0.1, 0.4]), /decrease/);
   within.mesh.delete();
