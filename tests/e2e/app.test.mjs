@@ -15,17 +15,23 @@ mkdirSync(shots, { recursive: true });
 let server, baseUrl, context, page, profile;
 const consoleErrors = [];
 
-before(async () => {
-  server = spawn(process.execPath, [join(root, 'scripts', 'server.mjs'), '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
-  baseUrl = await new Promise((ok, fail) => {
+// The app's server on a free port: the process and the URL it prints.
+async function startServer(...extra) {
+  const proc = spawn(process.execPath, [join(root, 'scripts', 'server.mjs'), '--port', '0', ...extra], { stdio: ['ignore', 'pipe', 'inherit'] });
+  const url = await new Promise((ok, fail) => {
     let out = '';
-    server.stdout.on('data', (d) => {
+    proc.stdout.on('data', (d) => {
       out += d;
       const m = out.match(/http:\/\/localhost:(\d+)\//);
       if (m) ok(m[0]);
     });
-    server.on('exit', (code) => fail(new Error(`server exited with ${code}`)));
+    proc.on('exit', (code) => fail(new Error(`server exited with ${code}`)));
   });
+  return { proc, url };
+}
+
+before(async () => {
+  ({ proc: server, url: baseUrl } = await startServer());
   profile = mkdtempSync(join(tmpdir(), 'formwerk-chromium-'));
   context = await chromium.launchPersistentContext(profile, {
     executablePath: '/usr/bin/chromium',
@@ -140,18 +146,9 @@ test('the app loads and renders the built-in tree sample', async () => {
 });
 
 test('without cross-origin isolation the app runs the single-threaded build', async () => {
-  const plain = spawn(process.execPath, [join(root, 'scripts', 'server.mjs'), '--port', '0', '--no-isolation'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  const { proc: plain, url } = await startServer('--no-isolation');
   const other = await context.newPage();
   try {
-    const url = await new Promise((ok, fail) => {
-      let out = '';
-      plain.stdout.on('data', (d) => {
-        out += d;
-        const m = out.match(/http:\/\/localhost:(\d+)\//);
-        if (m) ok(m[0]);
-      });
-      plain.on('exit', (code) => fail(new Error(`server exited with ${code}`)));
-    });
     await other.goto(url + '?sample=torus');
     await other.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 60000 });
     assert.equal(await other.evaluate(() => self.crossOriginIsolated), false);
