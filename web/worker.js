@@ -9,8 +9,13 @@
 // parallel loops on every core; elsewhere, or where it was not built, the single-threaded one.
 async function loadFormwerk() {
   if (self.crossOriginIsolated) {
-    const threaded = await import('/build/wasm-threads/formwerk.js').catch(() => null);
-    if (threaded) return threaded.createFormwerk();
+    try {
+      const threaded = await import('/build/wasm-threads/formwerk.js');
+      return await threaded.createFormwerk();
+    } catch (e) {
+      // Not built, or its workers could not start: the single-threaded build does the same work.
+      console.warn('Formwerk: the threaded wasm build is unavailable, using one thread:', e?.message ?? e);
+    }
   }
   return (await import('/build/wasm/formwerk.js')).createFormwerk();
 }
