@@ -1,4 +1,5 @@
 add_subdirectory(third_party/tetgen)
+add_subdirectory(third_party/codecs)
 add_subdirectory(core)
 add_subdirectory(lod)
 add_subdirectory(gestalt)

@@ -222,10 +222,27 @@ Usage:
       --crack-lines L.json                write the cracks as polylines {"cracks": [[[x,y,z], ...], ...]}
   formwerk --help | --version
 
-Readers: .obj .ply .stl .off .gltf .glb   Writers: .glb .gltf .obj .stl
+Every command that reads a model:
+      --elements node|primitive|component what an element is (default node): glTF: one per node that carries
+                                          a mesh (all its primitives) | one per primitive; OBJ: its objects,
+                                          else its groups | one per object or group and material; any
+                                          format: connected components. PLY, STL, OFF: always components.
+Readers: .obj .ply .stl .off .gltf .glb (Draco, meshopt, quantized)   Writers: .glb .gltf .obj .stl
 Exit codes: 0 success, 2 bad input or usage (message on stderr), 1 internal error.
 Environment: FORMWERK_THREADS=N runs the parallel parts on N threads (default: all hardware threads).
 )";
+
+// How every command reads its models (--elements, taken out of argv before a command parses it).
+ReadOptions g_read_options;
+
+// Reads a model as --elements says; what the reader warns about goes to stderr.
+Mesh read_model(const std::string& path, ReadReport* report = nullptr) {
+  ReadReport local;
+  Mesh m = read_mesh_file(path, g_read_options, &local);
+  for (const std::string& w : local.warnings) std::cerr << "formwerk: warning: " << path << ": " << w << std::endl;
+  if (report) *report = std::move(local);
+  return m;
+}
 
 struct Args {
   std::vector<std::string> positional;
@@ -291,8 +308,9 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 int cmd_info(int argc, char** argv) {
   Args a = parse(argc, argv, 2, {}, {});
   if (a.positional.size() != 1) throw Error("usage: formwerk info FILE");
-  Mesh m = read_mesh_file(a.positional[0]);
-  std::cout << mesh_info_json(m) << std::endl;
+  ReadReport source;
+  Mesh m = read_model(a.positional[0], &source);
+  std::cout << mesh_info_json(m, 2, &source) << std::endl;
   return 0;
 }
 
@@ -300,7 +318,7 @@ int cmd_convert(int argc, char** argv) {
   Args a = parse(argc, argv, 2, {}, {"--repair", "--segment", "--normalize"});
   if (a.positional.size() != 2) throw Error("usage: formwerk convert IN OUT [--repair] [--segment] [--normalize]");
   format_from_filename(a.positional[1]);  // fail on an unknown output type before reading
-  Mesh m = read_mesh_file(a.positional[0]);
+  Mesh m = read_model(a.positional[0]);
   if (a.options.count("--repair")) repair(m);
   if (a.options.count("--segment")) segment_connected_components(m);
   if (a.options.count("--normalize")) normalize_to_unit_cube(m);
@@ -317,7 +335,7 @@ int cmd_tetra(int argc, char** argv) {
   std::string out = a.options.count("-o") ? a.options["-o"] : "";
   if (!out.empty() && !ends_with(out, ".vtk")) format_from_filename(out);
   progress("reading " + a.positional[0]);
-  Mesh m = read_mesh_file(a.positional[0]);
+  Mesh m = read_model(a.positional[0]);
   progress("tetrahedralising");
   auto t0 = std::chrono::steady_clock::now();
   TetMesh tets = tetrahedralize(m, o);
@@ -409,7 +427,7 @@ int cmd_lod(int argc, char** argv) {
     if (levels.empty() || levels.size() > 8) throw Error("--levels needs 1 to 8 epsilon values");
   }
   progress("reading " + a.positional[0]);
-  Mesh tree = read_mesh_file(a.positional[0]);
+  Mesh tree = read_model(a.positional[0]);
   struct stat st_dir;
   if (stat(dir.c_str(), &st_dir) != 0) {
     if (mkdir(dir.c_str(), 0755) != 0) throw Error("cannot create the output folder '" + dir + "'");
@@ -479,7 +497,7 @@ int cmd_lod_baseline(int argc, char** argv) {
   if (method != "cross2" && method != "cross3-top" && method != "kmeans")
     throw Error("--method must be cross2, cross3-top or kmeans, not '" + method + "'");
   progress("reading " + a.positional[0]);
-  Mesh tree = read_mesh_file(a.positional[0]);
+  Mesh tree = read_model(a.positional[0]);
   const auto t0 = std::chrono::steady_clock::now();
   Mesh result;
   if (method == "kmeans") {
@@ -527,10 +545,10 @@ int cmd_lod_eval(int argc, char** argv) {
   o.max_views = size_t(views);
   const bool close_up = a.options.count("--no-close-up") == 0;
   progress("reading models");
-  Mesh full = read_mesh_file(a.positional[0]);
+  Mesh full = read_model(a.positional[0]);
   std::vector<Mesh> simplified;
   std::vector<const Mesh*> tests;
-  for (size_t i = 1; i < a.positional.size(); ++i) simplified.push_back(read_mesh_file(a.positional[i]));
+  for (size_t i = 1; i < a.positional.size(); ++i) simplified.push_back(read_model(a.positional[i]));
   for (const Mesh& m : simplified) tests.push_back(&m);
   progress("rendering views");
   const std::vector<lod::SilhouetteReport> sphere = lod::evaluate_silhouettes(full, tests, o);
@@ -598,7 +616,7 @@ int cmd_gestalt(int argc, char** argv) {
   if (a.positional.size() != 1)
     throw Error("usage: formwerk gestalt IN [--groups-json G.json] [--neighbours K] [--restarts N] [--similarity T]");
   progress("reading " + a.positional[0]);
-  const Mesh scene = read_mesh_file(a.positional[0]);
+  const Mesh scene = read_model(a.positional[0]);
   gestalt::GroupingOptions o;
   const double k = number_option(a, "--neighbours", o.proximity.neighbours);
   if (k != std::floor(k) || !(std::fabs(k) < 1e6)) throw Error("--neighbours must be a whole number");
@@ -685,7 +703,7 @@ int cmd_abstract(int argc, char** argv) {
   go.use_visibility = !a.options.count("--no-visibility");
   grouping_view_options(a, go);
   progress("reading " + a.positional[0]);
-  const Mesh scene = read_mesh_file(a.positional[0]);
+  const Mesh scene = read_model(a.positional[0]);
   if (a.options.count("--auto")) {
     gestalt::AutoAbstractionOptions ao;
     const double target = number_option(a, "--target-elements", 0);
@@ -867,7 +885,7 @@ int cmd_stylize_features(int argc, char** argv) {
   if (in.empty()) throw Error("usage: formwerk stylize-features IN [--stroke x,y,z;x,y,z;...]... [--sharp-angle DEG] [--min-copies N]");
   std::vector<std::vector<std::array<double, 3>>> parsed;
   for (const std::string& st : strokes) parsed.push_back(parse_stroke(st));
-  const Mesh model = read_mesh_file(in);
+  const Mesh model = read_model(in);
   progress("sharp edges");
   const stylize::SharpEdges sharp = stylize::sharp_edges(model, ro.sharp);
   nlohmann::ordered_json j = {{"sharp_edges", sharp.edges.size()}, {"paths", sharp.paths.size()}};
@@ -906,7 +924,7 @@ int cmd_stylize_analyze(int argc, char** argv) {
   Args a = parse(argc, argv, 2, {"--threshold", "--seed", "--lobes", "--sdf", "--merge"}, {"--json", "--components"});
   if (a.positional.size() != 1)
     throw Error("usage: formwerk stylize-analyze IN [--json] [--components] [--lobes N] [--sdf K] [--merge A,B,...] [--threshold T] [--seed S]");
-  const Mesh model = read_mesh_file(a.positional[0]);
+  const Mesh model = read_model(a.positional[0]);
   stylize::SegmentOptions so;
   so.connected_components = a.options.count("--components") > 0;
   so.crown_lobes = lobes_option(a);
@@ -1015,7 +1033,7 @@ int cmd_stylize(int argc, char** argv) {
     align_strokes.emplace_back();
     for (const std::string& st : r.align) align_strokes.back().push_back(parse_stroke(st));
   }
-  const Mesh model = read_mesh_file(in);
+  const Mesh model = read_model(in);
   // Plane families aligned to the repetitions the strokes mark (Sec. 4.4.2).
   std::unique_ptr<stylize::SharpEdges> sharp;
   for (size_t q = 0; q < requests.size(); ++q)
@@ -1209,7 +1227,7 @@ int cmd_crack(int argc, char** argv) {
   const CrackSetup c = crack_setup(a);
   const int iterations = whole_option(a, "--iterations", 100, 1, 100000);
   progress("reading " + a.positional[0]);
-  Mesh mesh = read_mesh_file(a.positional[0]);
+  Mesh mesh = read_model(a.positional[0]);
   RepairOptions ro;
   ro.keep_attribute_seams = false;  // the crack model needs one vertex per position
   const RepairReport rr = repair(mesh, ro);
@@ -1357,9 +1375,9 @@ int cmd_grow(int argc, char** argv) {
     }
   }
   progress("reading " + a.positional[0]);
-  const Mesh model = read_mesh_file(a.positional[0]);
+  const Mesh model = read_model(a.positional[0]);
   std::vector<Mesh> obstacles;
-  for (const std::string& p : obstacle_paths) obstacles.push_back(read_mesh_file(p));
+  for (const std::string& p : obstacle_paths) obstacles.push_back(read_model(p));
   const bool tty = isatty(STDERR_FILENO);
   run.progress = [&](int k, int n) {
     if (tty && (k % 10 == 0 || k == n)) std::fprintf(stderr, "\rformwerk: growing, step %d of %d", k, n);
@@ -1490,6 +1508,15 @@ int main(int argc, char** argv) {
   }
   const std::string cmd = argv[1];
   try {
+    // --elements applies to every command: take it out before the command sees its arguments.
+    for (int i = 2; i < argc; ++i) {
+      if (std::strcmp(argv[i], "--elements") != 0) continue;
+      if (i + 1 >= argc) throw Error("option --elements needs a value (node, primitive or component)");
+      g_read_options.elements = element_mode_from_name(argv[i + 1]);
+      for (int k = i; k + 2 < argc; ++k) argv[k] = argv[k + 2];
+      argc -= 2;
+      --i;
+    }
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {
       std::cout << kUsage;
       return 0;

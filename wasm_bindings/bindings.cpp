@@ -52,7 +52,8 @@ auto guarded(F&& f) -> decltype(f()) {
 
 class MeshHandle {
  public:
-  explicit MeshHandle(formwerk::Mesh m) : mesh_(std::move(m)) {}
+  explicit MeshHandle(formwerk::Mesh m, formwerk::ReadReport source = {})
+      : mesh_(std::move(m)), source_(std::move(source)) {}
 
   // The tree analysis of the LoD module, made on the first buildLod and shared by later levels
   // (the mesh of a handle never changes).
@@ -62,7 +63,7 @@ class MeshHandle {
   }
 
   std::string info() const {
-    return guarded([&] { return formwerk::mesh_info_json(mesh_, -1); });
+    return guarded([&] { return formwerk::mesh_info_json(mesh_, -1, &source_); });
   }
   size_t vertex_count() const { return mesh_.vertex_count(); }
   size_t triangle_count() const { return mesh_.triangle_count(); }
@@ -126,6 +127,7 @@ class MeshHandle {
 
  private:
   formwerk::Mesh mesh_;
+  formwerk::ReadReport source_;  // where each element came from in the file, the reader's warnings
   std::unique_ptr<formwerk::lod::BillboardCloudBuilder> lod_builder_;
   std::vector<float> scratch_normals_;
   std::vector<uint32_t> scratch_ids_, scratch_mat_;
@@ -133,9 +135,24 @@ class MeshHandle {
 };
 
 // Bytes arrive as std::string: Embind copies a Uint8Array or ArrayBuffer straight into it.
-MeshHandle* load_mesh(const std::string& bytes, const std::string& filename) {
+// `elements` is "node", "primitive" or "component"; `files` an object of the files that came with
+// the model ({"Duck0.bin": Uint8Array, ...}), which its references resolve among.
+MeshHandle* load_mesh(const std::string& bytes, const std::string& filename, const std::string& elements, val files) {
   return guarded([&] {
-    return new MeshHandle(formwerk::read_mesh(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), filename));
+    formwerk::ReadOptions o;
+    o.elements = formwerk::element_mode_from_name(elements);
+    if (!files.isUndefined() && !files.isNull()) {
+      const val names = val::global("Object").call<val>("keys", files);
+      const size_t n = names["length"].as<size_t>();
+      for (size_t i = 0; i < n; ++i) {
+        const std::string name = names[i].as<std::string>();
+        const std::string data = files[name].as<std::string>();
+        o.side_files[name] = std::vector<uint8_t>(data.begin(), data.end());
+      }
+    }
+    formwerk::ReadReport source;
+    formwerk::Mesh m = formwerk::read_mesh(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), filename, o, &source);
+    return new MeshHandle(std::move(m), std::move(source));
   });
 }
 

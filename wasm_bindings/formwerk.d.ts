@@ -12,7 +12,11 @@ export interface FormwerkModuleOptions {
 export interface ElementInfo {
   id: number;
   name: string;
+  /** Where the element is in the file: a glTF node path ("Site/Storey/Window"), an OBJ "o NAME" or "g NAME"; "" if the format has none. */
+  path: string;
   triangles: number;
+  /** Names of the materials its triangles use. */
+  materials: string[];
 }
 
 export interface MeshInfo {
@@ -32,6 +36,15 @@ export interface MeshInfo {
   non_manifold_vertices: number;
   degenerate_triangles: number;
   bounds: { min: [number, number, number]; max: [number, number, number]; diagonal: number };
+  /** What the reader read differently from what the file asks (e.g. a WebP texture dropped); only for loaded files. */
+  warnings?: string[];
+}
+
+export interface LoadOptions {
+  /** What an element is (default 'node'): a glTF node with all its primitives, an OBJ object (else group); 'primitive': each glTF primitive, each OBJ object and material; 'component': connected components. */
+  elements?: 'node' | 'primitive' | 'component';
+  /** The files that came with the model (a .gltf's buffers and images, an OBJ's .mtl and textures), by the name the model refers to them with. */
+  files?: Record<string, Uint8Array | ArrayBuffer>;
 }
 
 export interface MaterialInfo {
@@ -447,7 +460,7 @@ export declare class Formwerk {
    * must be cross-origin isolated) one per hardware thread, at most 16. Results do not depend on it. */
   readonly threads: number;
   /** Throws Error with a readable message for malformed or unsupported files. */
-  loadMesh(data: Uint8Array | ArrayBuffer, fileName: string): FormwerkMesh;
+  loadMesh(data: Uint8Array | ArrayBuffer, fileName: string, options?: LoadOptions): FormwerkMesh;
   sampleNames(): string[];
   sample(name: string): FormwerkMesh;
   /** Throws Error for open, non-manifold or self-intersecting meshes. */

@@ -287,9 +287,26 @@ export class Formwerk {
   /** Threads the parallel loops run on: 1 in the default build; in build/wasm-threads (which needs
    * a cross-origin isolated page) one per hardware thread, at most 16. */
   get threads() { return this.module.threads(); }
-  /** Reads OBJ, PLY, STL, OFF, glTF (embedded buffers) or GLB; the format comes from the name. */
-  loadMesh(data, fileName) {
-    return new FormwerkMesh(this.module.loadMesh(toBytes(data), String(fileName)));
+  /**
+   * Reads OBJ, PLY, STL, OFF, glTF or GLB (Draco, meshopt, quantized); the format comes from the name.
+   * @param {{elements?: 'node'|'primitive'|'component', files?: Record<string, Uint8Array|ArrayBuffer>}} [options]
+   *   elements: what an element is (default 'node': a glTF node, an OBJ object, else its groups);
+   *   files: the files that came with the model (a .gltf's .bin and images, an OBJ's .mtl), by the
+   *   name the model refers to them with.
+   */
+  loadMesh(data, fileName, options = {}) {
+    if (options === null || typeof options !== 'object') throw new TypeError('loadMesh options must be an object');
+    for (const key of Object.keys(options))
+      if (key !== 'elements' && key !== 'files') throw new Error(`unknown loadMesh option '${key}' (elements, files)`);
+    const elements = options.elements ?? 'node';
+    if (!['node', 'primitive', 'component'].includes(elements))
+      throw new Error(`elements must be node, primitive or component, got '${elements}'`);
+    let files;
+    if (options.files !== undefined) {
+      files = {};
+      for (const [name, bytes] of Object.entries(options.files)) files[name] = toBytes(bytes);
+    }
+    return new FormwerkMesh(this.module.loadMesh(toBytes(data), String(fileName), elements, files));
   }
   /** Built-in sample models. */
   sampleNames() { return this.module.sampleNames().split(','); }

@@ -1,24 +1,37 @@
 #include "formwerk/core/describe.h"
 
+#include <set>
+
 #include <nlohmann/json.hpp>
 
 #include "formwerk/core/repair.h"
 
 namespace formwerk {
 
-std::string mesh_info_json(const Mesh& mesh, int indent) {
+std::string mesh_info_json(const Mesh& mesh, int indent, const ReadReport* source) {
   const ValidationReport v = validate(mesh);
   nlohmann::ordered_json j;
   j["vertices"] = mesh.vertex_count();
   j["triangles"] = mesh.triangle_count();
-  std::vector<size_t> per_element(std::max<size_t>(1, mesh.element_count()), 0);
-  for (size_t t = 0; t < mesh.triangle_count(); ++t) ++per_element[mesh.element_of(t)];
+  const size_t ne = std::max<size_t>(1, mesh.element_count());
+  std::vector<size_t> per_element(ne, 0);
+  std::vector<std::set<uint32_t>> materials_of(ne);
+  for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+    ++per_element[mesh.element_of(t)];
+    if (!mesh.materials.empty()) materials_of[mesh.element_of(t)].insert(mesh.material_of(t));
+  }
   nlohmann::ordered_json elements = nlohmann::ordered_json::array();
   for (size_t e = 0; e < mesh.element_count(); ++e) {
     nlohmann::ordered_json el;
     el["id"] = e;
     el["name"] = e < mesh.element_names.size() ? mesh.element_names[e] : "mesh";
+    el["path"] = source && e < source->element_paths.size() ? source->element_paths[e] : "";
     el["triangles"] = per_element[e];
+    nlohmann::ordered_json used = nlohmann::ordered_json::array();
+    std::set<std::string> names;
+    for (uint32_t m : materials_of[e])
+      if (names.insert(mesh.materials[m].name).second) used.push_back(mesh.materials[m].name);
+    el["materials"] = used;
     elements.push_back(el);
   }
   j["elements"] = elements;
@@ -38,6 +51,7 @@ std::string mesh_info_json(const Mesh& mesh, int indent) {
   j["degenerate_triangles"] = v.degenerate_triangles;
   Bounds b = bounds(mesh);
   j["bounds"] = {{"min", b.min}, {"max", b.max}, {"diagonal", b.diagonal()}};
+  if (source) j["warnings"] = source->warnings;
   return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 

@@ -3,9 +3,19 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <cerrno>
+#include <climits>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <map>
+
+#include <sys/stat.h>
 
 #include "formwerk/core/error.h"
+#include "formwerk/core/repair.h"
+#include "formwerk/core/union_find.h"
+#include "references.h"
 #include "text_scanner.h"
 
 namespace formwerk {
@@ -36,48 +46,113 @@ const char* format_name(MeshFormat format) {
   return "?";
 }
 
-static Mesh read_any(const uint8_t* data, size_t size, const std::string& filename, const std::string& base_dir) {
+ElementMode element_mode_from_name(const std::string& name) {
+  if (name == "node") return ElementMode::node;
+  if (name == "primitive") return ElementMode::primitive;
+  if (name == "component") return ElementMode::component;
+  throw Error("elements must be node, primitive or component, got '" + name + "'");
+}
+
+const char* element_mode_name(ElementMode mode) {
+  switch (mode) {
+    case ElementMode::node: return "node";
+    case ElementMode::primitive: return "primitive";
+    case ElementMode::component: return "component";
+  }
+  return "?";
+}
+
+namespace {
+
+// Each element's connected components (triangles sharing a welded vertex; triangles of different
+// elements never join). A component keeps its element's name, with "_<k>" when it has several.
+void split_into_components(Mesh& mesh, ReadReport& report) {
+  const std::vector<uint32_t> w = exact_weld_map(mesh);
+  const size_t nt = mesh.triangle_count();
+  // Vertices are per element first, so that elements sharing a position stay apart.
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> node_of;
+  std::vector<uint32_t> corner(3 * nt);
+  for (size_t t = 0; t < nt; ++t)
+    for (int i = 0; i < 3; ++i) {
+      auto key = std::make_pair(mesh.element_of(t), w[mesh.triangles[3 * t + i]]);
+      corner[3 * t + i] = node_of.emplace(key, uint32_t(node_of.size())).first->second;
+    }
+  UnionFind uf(node_of.size());
+  for (size_t t = 0; t < nt; ++t) {
+    uf.unite(corner[3 * t], corner[3 * t + 1]);
+    uf.unite(corner[3 * t], corner[3 * t + 2]);
+  }
+  std::map<uint32_t, uint32_t> component_of_root;
+  std::vector<uint32_t> component(nt), element_of_component;
+  for (size_t t = 0; t < nt; ++t) {
+    auto [it, inserted] = component_of_root.emplace(uf.find(corner[3 * t]), uint32_t(element_of_component.size()));
+    if (inserted) element_of_component.push_back(mesh.element_of(t));
+    component[t] = it->second;
+  }
+  std::vector<uint32_t> count(std::max<size_t>(1, mesh.element_names.size()), 0), seen(count.size(), 0);
+  for (uint32_t e : element_of_component) ++count[e];
+  std::vector<std::string> names, paths;
+  for (uint32_t e : element_of_component) {
+    const std::string base = e < mesh.element_names.size() ? mesh.element_names[e] : "component";
+    names.push_back(count[e] > 1 ? base + "_" + std::to_string(seen[e]++) : base);
+    paths.push_back(e < report.element_paths.size() ? report.element_paths[e] : "");
+  }
+  mesh.element_ids = std::move(component);
+  mesh.element_names = std::move(names);
+  report.element_paths = std::move(paths);
+}
+
+Mesh read_any(const uint8_t* data, size_t size, const std::string& filename, const ReadOptions& options,
+              ReadReport* report_out) {
   const MeshFormat f = format_from_filename(filename);
   if (size == 0) throw Error(filename + ": the file is empty");
   if (size > kMaxInputBytes) throw Error(filename + ": the file is larger than 1 GiB");
-  switch (f) {
-    case MeshFormat::obj: return read_obj(data, size, filename);
-    case MeshFormat::ply: return read_ply(data, size, filename);
-    case MeshFormat::stl: return read_stl(data, size, filename);
-    case MeshFormat::off: return read_off(data, size, filename);
-    case MeshFormat::gltf: return read_gltf(data, size, filename, false, base_dir);
-    case MeshFormat::glb: return read_gltf(data, size, filename, true, base_dir);
+  ReadReport report;
+  Mesh mesh;
+  try {
+    switch (f) {
+      case MeshFormat::obj: mesh = read_obj(data, size, filename, options, &report); break;
+      case MeshFormat::ply: mesh = read_ply(data, size, filename); break;
+      case MeshFormat::stl: mesh = read_stl(data, size, filename); break;
+      case MeshFormat::off: mesh = read_off(data, size, filename); break;
+      case MeshFormat::gltf: mesh = read_gltf(data, size, filename, false, options, &report); break;
+      case MeshFormat::glb: mesh = read_gltf(data, size, filename, true, options, &report); break;
+    }
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const Error& e) {
+    // Every message names the file, including those from the shared consistency check.
+    const std::string what = e.what();
+    if (what.compare(0, filename.size(), filename) == 0) throw;
+    throw Error(filename + ": " + what);
   }
-  throw Error("unreachable");
+  report.element_paths.resize(mesh.element_count());
+  if (options.elements == ElementMode::component) split_into_components(mesh, report);
+  if (report_out) *report_out = std::move(report);
+  return mesh;
 }
 
-Mesh read_mesh(const uint8_t* data, size_t size, const std::string& filename) {
-  return read_any(data, size, filename, "");
+}  // namespace
+
+Mesh read_mesh(const uint8_t* data, size_t size, const std::string& filename, const ReadOptions& options,
+               ReadReport* report) {
+  return read_any(data, size, filename, options, report);
 }
 
-Mesh read_mesh(const std::vector<uint8_t>& bytes, const std::string& filename) {
-  return read_any(bytes.data(), bytes.size(), filename, "");
+Mesh read_mesh(const std::vector<uint8_t>& bytes, const std::string& filename, const ReadOptions& options,
+               ReadReport* report) {
+  return read_any(bytes.data(), bytes.size(), filename, options, report);
 }
 
-std::vector<uint8_t> read_file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw Error("cannot open '" + path + "'");
-  std::streamoff n = in.tellg();
-  if (n < 0) throw Error("cannot read '" + path + "' (is it a folder?)");
-  if (size_t(n) > kMaxInputBytes) throw Error(path + ": the file is larger than 1 GiB");
-  std::vector<uint8_t> bytes(static_cast<size_t>(n));
-  in.seekg(0);
-  if (n > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), n)) throw Error("cannot read '" + path + "'");
-  return bytes;
-}
-
-Mesh read_mesh_file(const std::string& path) {
+Mesh read_mesh_file(const std::string& path, const ReadOptions& options, ReadReport* report) {
   format_from_filename(path);  // unknown extensions fail before the file is read
   std::vector<uint8_t> bytes = read_file_bytes(path);
   size_t slash = path.find_last_of("/\\");
-  std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
-  return read_any(bytes.data(), bytes.size(), path, dir);
+  ReadOptions o = options;
+  o.base_dir = slash == std::string::npos ? "." : path.substr(0, slash + 1 == 1 ? 1 : slash);
+  return read_any(bytes.data(), bytes.size(), path, o, report);
 }
+
 
 std::vector<uint8_t> write_mesh(const Mesh& mesh, MeshFormat format) {
   check_consistent(mesh);

@@ -1,10 +1,9 @@
-// glTF 2.0 / GLB reader and writer through tinygltf. Reading: every mesh primitive reached from the
-// scene's node hierarchy becomes an element (node name, plus "/<primitive>" when a mesh has several),
-// with the node's world transform applied. Materials keep base colour, base-colour texture (decoded to
-// RGBA8) and alpha mode; images are decoded by stb_image.
+// glTF 2.0 / GLB reader and writer through tinygltf. Reading: one element per node that carries a
+// mesh (ReadOptions::elements: or per primitive), with the node's world transform applied; materials
+// keep base colour, base-colour texture (decoded to RGBA8 by stb_image) and alpha mode. Compressed
+// geometry (Draco, meshopt) is decoded in gltf_codecs.cpp. Every size the file claims is checked
+// against the bytes it has before anything is read.
 #define TINYGLTF_IMPLEMENTATION
-#define STB_IMAGE_IMPLEMENTATION
-#define STB_IMAGE_WRITE_IMPLEMENTATION
 #define TINYGLTF_NO_INCLUDE_STB_IMAGE
 #define TINYGLTF_NO_INCLUDE_STB_IMAGE_WRITE
 #if defined(__GNUC__) && !defined(__clang__)
@@ -20,6 +19,7 @@
 #pragma GCC diagnostic pop
 #endif
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -29,6 +29,8 @@
 #include "formwerk/core/io.h"
 #include "formwerk/core/parallel.h"
 #include "formwerk/core/transform.h"
+#include "gltf_codecs.h"
+#include "references.h"
 #include "text_scanner.h"
 
 namespace formwerk {
@@ -62,14 +64,94 @@ M4 node_matrix(const tinygltf::Node& n) {
   return multiply(t, multiply(r, s));
 }
 
+// ---- Reading -------------------------------------------------------------------------------------
+
+// What the callbacks and passes of one read share.
+struct ReadContext {
+  const ReadOptions* options = nullptr;
+  std::string file;
+  std::vector<std::string> warnings;
+  std::string image_error;  // set by the image loader: the read fails with this message
+  const std::map<std::string, size_t>* fallback_buffers = nullptr;  // placeholder URI -> zero bytes
+};
+
+std::string trimmed_lines(std::string msg) {
+  while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+  for (char& c : msg)
+    if (c == '\n') c = ';';
+  return msg;
+}
+
+// Buffers and images resolve through ReadOptions only (side files, then inside the model's folder),
+// never through tinygltf's own file access, which expands "~" and environment variables and
+// follows any path.
+bool fs_file_exists(const std::string&, void*) { return true; }
+std::string fs_expand(const std::string& path, void*) { return path; }
+bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  auto* ctx = static_cast<ReadContext*>(user);
+  auto fallback = ctx->fallback_buffers->find(path);
+  if (fallback != ctx->fallback_buffers->end()) {
+    out->assign(fallback->second, 0);  // filled by decode_meshopt_buffer_views
+    return true;
+  }
+  std::string why;
+  if (detail::read_reference(*ctx->options, path, out, &why)) return true;
+  if (err) *err = why;
+  return false;
+}
+bool fs_write(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
+
+// Names the container of image bytes that stb cannot decode, with the glTF extension that brings it.
+std::string image_kind(const unsigned char* b, int size, const std::string& mime) {
+  if (size >= 12 && std::memcmp(b, "RIFF", 4) == 0 && std::memcmp(b + 8, "WEBP", 4) == 0)
+    return "WebP (EXT_texture_webp)";
+  if (size >= 12 && std::memcmp(b, "\xABKTX 20\xBB", 8) == 0) return "KTX2 (KHR_texture_basisu)";
+  if (mime == "image/webp") return "WebP (EXT_texture_webp)";
+  if (mime == "image/ktx2") return "KTX2 (KHR_texture_basisu)";
+  return mime.empty() ? "an unknown format" : mime;
+}
+
+// Decodes embedded and external images with stb_image. Images that fail to decode are dropped with
+// their texture and a warning (the geometry is still useful); an image larger than kMaxImagePixels
+// fails the read, since decoding it would exhaust memory.
+bool load_image(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
+                const unsigned char* bytes, int size, void* user) {
+  auto* ctx = static_cast<ReadContext*>(user);
+  int w = 0, h = 0, comp = 0;
+  if (size <= 0 || !stbi_info_from_memory(bytes, size, &w, &h, &comp)) {
+    ctx->warnings.push_back("image " + std::to_string(index) + " is " + image_kind(bytes, size, image->mimeType) +
+                            ", which cannot be decoded here: its texture is dropped");
+    return true;
+  }
+  if (w <= 0 || h <= 0 || size_t(w) * size_t(h) > kMaxImagePixels) {
+    ctx->image_error = "image " + std::to_string(index) + " claims " + std::to_string(w) + " x " + std::to_string(h) +
+                       " pixels, more than the limit of " + std::to_string(kMaxImagePixels / 1000000) + " megapixels";
+    return false;
+  }
+  unsigned char* px = stbi_load_from_memory(bytes, size, &w, &h, &comp, 4);
+  if (!px) {
+    ctx->warnings.push_back("image " + std::to_string(index) + " could not be decoded (" + stbi_failure_reason() +
+                            "): its texture is dropped");
+    return true;
+  }
+  image->width = w;
+  image->height = h;
+  image->component = 4;
+  image->bits = 8;
+  image->pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  image->image.assign(px, px + size_t(w) * h * 4);
+  stbi_image_free(px);
+  return true;
+}
+
 // Bounds-checked access to accessor data as doubles (normalised integers mapped to [0,1] / [-1,1]).
+// Sparse accessors are materialised: the base values (or zeros) with the sparse values substituted.
 class AccessorView {
  public:
   AccessorView(const tinygltf::Model& model, int index, const std::string& file, const char* what) {
     auto fail = [&](const std::string& m) { throw Error(file + ": " + what + " accessor " + std::to_string(index) + " " + m); };
     if (index < 0 || index >= int(model.accessors.size())) fail("does not exist");
     const tinygltf::Accessor& a = model.accessors[index];
-    if (a.sparse.isSparse) fail("is sparse, which Formwerk does not support");
     count_ = a.count;
     comps_ = tinygltf::GetNumComponentsInType(uint32_t(a.type));
     csize_ = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
@@ -77,44 +159,91 @@ class AccessorView {
     ctype_ = a.componentType;
     normalized_ = a.normalized;
     if (a.bufferView < 0) {
-      zero_ = true;  // all zeros per spec
-      return;
+      zero_ = true;  // all zeros per spec, unless sparse
+      // Nothing in the file backs these values: a claim beyond the file's size is hostile.
+      if (!a.sparse.isSparse || count_ > kMaxTriangles) fail("has no buffer view" + std::string(a.sparse.isSparse ? " and too many elements" : ""));
+    } else {
+      data_ = view_data(model, a.bufferView, a.byteOffset, count_, size_t(comps_) * size_t(csize_), fail, &stride_);
     }
-    if (a.bufferView >= int(model.bufferViews.size())) fail("refers to a missing buffer view");
-    const tinygltf::BufferView& bv = model.bufferViews[a.bufferView];
-    if (bv.buffer < 0 || bv.buffer >= int(model.buffers.size())) fail("refers to a missing buffer");
-    const auto& buf = model.buffers[bv.buffer].data;
-    size_t elem = size_t(comps_) * size_t(csize_);
-    stride_ = bv.byteStride ? bv.byteStride : elem;
-    size_t start = bv.byteOffset + a.byteOffset;
-    if (bv.byteOffset + bv.byteLength > buf.size()) fail("has a buffer view beyond its buffer");
-    if (count_ > 0 && (start + stride_ * (count_ - 1) + elem > bv.byteOffset + bv.byteLength))
-      fail("reads beyond its buffer view");
-    data_ = buf.data() + start;
+    if (a.sparse.isSparse) materialise_sparse(model, a, fail);
   }
   size_t count() const { return count_; }
   int components() const { return comps_; }
   double get(size_t i, int c) const {
+    if (!dense_.empty()) return dense_[i * size_t(comps_) + size_t(c)];
     if (zero_) return 0;
-    const unsigned char* p = data_ + i * stride_ + size_t(c) * size_t(csize_);
-    switch (ctype_) {
+    return decode(data_ + i * stride_ + size_t(c) * size_t(csize_), ctype_, normalized_);
+  }
+
+ private:
+  template <typename Fail>
+  static const unsigned char* view_data(const tinygltf::Model& model, int view, size_t offset, size_t count,
+                                        size_t elem, Fail& fail, size_t* stride) {
+    if (view < 0 || view >= int(model.bufferViews.size())) fail("refers to a missing buffer view");
+    const tinygltf::BufferView& bv = model.bufferViews[size_t(view)];
+    if (bv.buffer < 0 || bv.buffer >= int(model.buffers.size())) fail("refers to a missing buffer");
+    const auto& buf = model.buffers[size_t(bv.buffer)].data;
+    *stride = bv.byteStride ? bv.byteStride : elem;
+    if (*stride < elem) fail("has a byte stride smaller than its elements");
+    if (bv.byteOffset > buf.size() || bv.byteLength > buf.size() - bv.byteOffset) fail("has a buffer view beyond its buffer");
+    if (count > 0) {
+      // (count - 1) * stride + elem <= byteLength - offset, without overflow
+      if (offset > bv.byteLength || elem > bv.byteLength - offset ||
+          (count - 1) > (bv.byteLength - offset - elem) / *stride)
+        fail("reads beyond its buffer view");
+    }
+    return buf.data() + bv.byteOffset + offset;
+  }
+
+  static double decode(const unsigned char* p, int ctype, bool normalized) {
+    switch (ctype) {
       case TINYGLTF_COMPONENT_TYPE_FLOAT: { float v; std::memcpy(&v, p, 4); return v; }
       case TINYGLTF_COMPONENT_TYPE_DOUBLE: { double v; std::memcpy(&v, p, 8); return v; }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: { uint8_t v = *p; return normalized_ ? v / 255.0 : v; }
-      case TINYGLTF_COMPONENT_TYPE_BYTE: { int8_t v; std::memcpy(&v, p, 1); return normalized_ ? std::max(v / 127.0, -1.0) : v; }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); return normalized_ ? v / 65535.0 : v; }
-      case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); return normalized_ ? std::max(v / 32767.0, -1.0) : v; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: { uint8_t v = *p; return normalized ? v / 255.0 : v; }
+      case TINYGLTF_COMPONENT_TYPE_BYTE: { int8_t v; std::memcpy(&v, p, 1); return normalized ? std::max(v / 127.0, -1.0) : v; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); return normalized ? v / 65535.0 : v; }
+      case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); return normalized ? std::max(v / 32767.0, -1.0) : v; }
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t v; std::memcpy(&v, p, 4); return v; }
       case TINYGLTF_COMPONENT_TYPE_INT: { int32_t v; std::memcpy(&v, p, 4); return v; }
     }
     return 0;
   }
 
- private:
+  template <typename Fail>
+  void materialise_sparse(const tinygltf::Model& model, const tinygltf::Accessor& a, Fail& fail) {
+    const size_t n = size_t(a.sparse.count);
+    if (a.sparse.count < 1 || n > count_) fail("has a sparse count outside 1.." + std::to_string(count_));
+    dense_.resize(count_ * size_t(comps_));
+    for (size_t i = 0; i < count_; ++i)
+      for (int c = 0; c < comps_; ++c) dense_[i * size_t(comps_) + size_t(c)] = get_base(i, c);
+    const int itype = a.sparse.indices.componentType;
+    const int isize = tinygltf::GetComponentSizeInBytes(uint32_t(itype));
+    if (itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+      fail("has sparse indices that are not unsigned integers");
+    size_t istride = 0, vstride = 0;
+    const size_t elem = size_t(comps_) * size_t(csize_);
+    const unsigned char* idx =
+        view_data(model, a.sparse.indices.bufferView, size_t(a.sparse.indices.byteOffset), n, size_t(isize), fail, &istride);
+    const unsigned char* val = view_data(model, a.sparse.values.bufferView, size_t(a.sparse.values.byteOffset), n, elem, fail, &vstride);
+    istride = size_t(isize);  // sparse data is tightly packed
+    vstride = elem;
+    for (size_t k = 0; k < n; ++k) {
+      const double target = decode(idx + k * istride, itype, false);
+      if (!(target >= 0 && target < double(count_))) fail("has a sparse index out of range");
+      for (int c = 0; c < comps_; ++c)
+        dense_[size_t(target) * size_t(comps_) + size_t(c)] = decode(val + k * vstride + size_t(c) * size_t(csize_), ctype_, normalized_);
+    }
+  }
+  double get_base(size_t i, int c) const {
+    return zero_ ? 0.0 : decode(data_ + i * stride_ + size_t(c) * size_t(csize_), ctype_, normalized_);
+  }
+
   const unsigned char* data_ = nullptr;
   size_t count_ = 0, stride_ = 0;
   int comps_ = 0, csize_ = 0, ctype_ = 0;
   bool normalized_ = false, zero_ = false;
+  std::vector<double> dense_;
 };
 
 Texture convert_image(const tinygltf::Image& img, int index) {
@@ -139,56 +268,123 @@ Texture convert_image(const tinygltf::Image& img, int index) {
   return t;
 }
 
-// Images that fail to decode (or external files that are missing) are dropped with the texture,
-// not fatal: the geometry is still useful.
-bool load_image_tolerant(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
-                         const unsigned char* bytes, int size, void*) {
-  int w = 0, h = 0, comp = 0;
-  unsigned char* px = stbi_load_from_memory(bytes, size, &w, &h, &comp, 4);
-  if (!px) return true;
-  image->width = w;
-  image->height = h;
-  image->component = 4;
-  image->bits = 8;
-  image->pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-  image->image.assign(px, px + size_t(w) * h * 4);
-  stbi_image_free(px);
-  return true;
+double number_or(const tinygltf::Value& v, const char* key, double fallback) {
+  if (!v.IsObject() || !v.Has(key) || !v.Get(key).IsNumber()) return fallback;
+  return v.Get(key).GetNumberAsDouble();
 }
+
+// The KHR_texture_transform of a texture reference as a 2x3 matrix (uv' = M [u v 1]^T) and the
+// TEXCOORD set it reads.
+struct UvTransform {
+  double m[6] = {1, 0, 0, 0, 1, 0};
+  int tex_coord = 0;
+  bool identity = true;
+};
+UvTransform uv_transform(const tinygltf::TextureInfo& info) {
+  UvTransform t;
+  t.tex_coord = info.texCoord;
+  auto it = info.extensions.find("KHR_texture_transform");
+  if (it == info.extensions.end() || !it->second.IsObject()) return t;
+  const tinygltf::Value& e = it->second;
+  double ox = 0, oy = 0, sx = 1, sy = 1;
+  const double r = number_or(e, "rotation", 0);
+  if (e.Has("offset") && e.Get("offset").IsArray() && e.Get("offset").ArrayLen() == 2) {
+    ox = e.Get("offset").Get(0).GetNumberAsDouble();
+    oy = e.Get("offset").Get(1).GetNumberAsDouble();
+  }
+  if (e.Has("scale") && e.Get("scale").IsArray() && e.Get("scale").ArrayLen() == 2) {
+    sx = e.Get("scale").Get(0).GetNumberAsDouble();
+    sy = e.Get("scale").Get(1).GetNumberAsDouble();
+  }
+  if (e.Has("texCoord") && e.Get("texCoord").IsInt()) t.tex_coord = e.Get("texCoord").GetNumberAsInt();
+  // T * R * S with R = [cos sin; -sin cos], as the extension defines it.
+  const double c = std::cos(r), s = std::sin(r);
+  const double m[6] = {c * sx, s * sy, ox, -s * sx, c * sy, oy};
+  bool finite = true;
+  for (double x : m) finite &= std::isfinite(x);
+  if (!finite) return t;
+  std::copy(m, m + 6, t.m);
+  t.identity = false;
+  return t;
+}
+
+// A primitive's geometry before it joins the mesh: from accessors or a Draco bitstream.
+struct PrimitiveGeometry {
+  std::vector<double> positions, normals, uvs;  // 3, 3 and 2 per vertex; normals/uvs may be empty
+  std::vector<uint32_t> indices;               // as the primitive's mode lays them out
+  bool from_draco = false;
+};
 
 struct Reader {
   const tinygltf::Model& model;
   const std::string& file;
+  const ReadOptions& options;
+  ReadReport& report;
   Mesh mesh;
   std::map<int, uint32_t> material_index;  // glTF material -> Mesh material
   std::vector<int> texture_of_image;
-  int depth_guard = 0;
+  size_t node_visits = 0;
+  int32_t current_element = -1;
+  std::string current_name, current_path;
+
+  void warn_once(const std::string& w) {
+    if (std::find(report.warnings.begin(), report.warnings.end(), w) == report.warnings.end()) report.warnings.push_back(w);
+  }
+
+  const tinygltf::TextureInfo* base_color_info(int m) const {
+    if (m < 0 || m >= int(model.materials.size())) return nullptr;
+    const tinygltf::Material& gm = model.materials[size_t(m)];
+    if (gm.pbrMetallicRoughness.baseColorTexture.index >= 0) return &gm.pbrMetallicRoughness.baseColorTexture;
+    return nullptr;
+  }
+
+  int texture_for(int tex) {
+    if (tex < 0 || tex >= int(model.textures.size())) return -1;
+    const tinygltf::Texture& gt = model.textures[size_t(tex)];
+    int src = gt.source;
+    if (src < 0) {
+      for (const char* ext : {"EXT_texture_webp", "KHR_texture_basisu", "MSFT_texture_dds"})
+        if (gt.extensions.count(ext))
+          warn_once("texture " + std::to_string(tex) + " has only an " + ext + " image, which cannot be decoded here: it is dropped");
+      return -1;
+    }
+    if (src >= int(model.images.size())) return -1;
+    if (texture_of_image.empty()) texture_of_image.assign(model.images.size(), -2);
+    if (texture_of_image[size_t(src)] == -2) {
+      Texture t = convert_image(model.images[size_t(src)], src);
+      texture_of_image[size_t(src)] = t.rgba.empty() ? -1 : int(mesh.textures.size());
+      if (!t.rgba.empty()) mesh.textures.push_back(std::move(t));
+    }
+    return texture_of_image[size_t(src)];
+  }
 
   uint32_t material(int m) {
     auto it = material_index.find(m);
     if (it != material_index.end()) return it->second;
     Material out;
     if (m >= 0 && m < int(model.materials.size())) {
-      const tinygltf::Material& gm = model.materials[m];
+      const tinygltf::Material& gm = model.materials[size_t(m)];
       out.name = gm.name.empty() ? "material_" + std::to_string(m) : gm.name;
       const auto& f = gm.pbrMetallicRoughness.baseColorFactor;
       for (int k = 0; k < 4 && k < int(f.size()); ++k) out.base_color[k] = float(f[k]);
       out.alpha_mask = gm.alphaMode == "MASK";
       out.alpha_cutoff = float(gm.alphaCutoff);
       out.double_sided = gm.doubleSided;
-      int tex = gm.pbrMetallicRoughness.baseColorTexture.index;
-      if (tex >= 0 && tex < int(model.textures.size())) {
-        int src = model.textures[tex].source;
-        if (src >= 0 && src < int(model.images.size())) {
-          if (texture_of_image.empty()) texture_of_image.assign(model.images.size(), -2);
-          if (texture_of_image[src] == -2) {
-            Texture t = convert_image(model.images[src], src);
-            texture_of_image[src] = t.rgba.empty() ? -1 : int(mesh.textures.size());
-            if (!t.rgba.empty()) mesh.textures.push_back(std::move(t));
-          }
-          out.base_color_texture = texture_of_image[src];
-        }
+      out.base_color_texture = texture_for(gm.pbrMetallicRoughness.baseColorTexture.index);
+      // Exporters such as assimp's write the diffuse colour of the (archived) specular-glossiness
+      // model only: it is the base colour.
+      auto sg = gm.extensions.find("KHR_materials_pbrSpecularGlossiness");
+      if (sg != gm.extensions.end() && sg->second.IsObject()) {
+        const tinygltf::Value& d = sg->second.Get("diffuseFactor");
+        if (d.IsArray() && d.ArrayLen() == 4 && f.size() == 4 && f[0] == 1 && f[1] == 1 && f[2] == 1 && f[3] == 1)
+          for (int k = 0; k < 4; ++k) out.base_color[k] = float(d.Get(k).GetNumberAsDouble());
+        const tinygltf::Value& dt = sg->second.Get("diffuseTexture");
+        if (out.base_color_texture < 0 && dt.IsObject() && dt.Get("index").IsInt())
+          out.base_color_texture = texture_for(dt.Get("index").GetNumberAsInt());
       }
+      for (float& c : out.base_color)
+        if (!std::isfinite(c)) c = 1.f;
+      if (!std::isfinite(out.alpha_cutoff)) out.alpha_cutoff = 0.5f;
     } else {
       out.name = "default";
     }
@@ -198,82 +394,86 @@ struct Reader {
     return id;
   }
 
-  void add_primitive(const tinygltf::Primitive& prim, const M4& world, const std::string& element_name) {
-    int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN)
-      return;  // points and lines carry no surface
+  PrimitiveGeometry geometry_of(const tinygltf::Primitive& prim, int tex_coord) {
+    PrimitiveGeometry g;
+    auto draco = prim.extensions.find("KHR_draco_mesh_compression");
+    if (draco != prim.extensions.end()) {
+      g.from_draco = true;
+      detail::DracoPrimitive d = detail::decode_draco_primitive(model, draco->second, tex_coord, file);
+      g.positions = std::move(d.positions);
+      g.normals = std::move(d.normals);
+      g.uvs = std::move(d.uvs);
+      g.indices = std::move(d.indices);
+      return g;
+    }
     auto pit = prim.attributes.find("POSITION");
-    if (pit == prim.attributes.end()) return;
+    if (pit == prim.attributes.end()) return g;
     AccessorView pos(model, pit->second, file, "POSITION");
     if (pos.components() != 3) throw Error(file + ": POSITION must be a VEC3 accessor");
     const size_t nv = pos.count();
-    const uint32_t base = uint32_t(mesh.vertex_count());
-
-    // Normal matrix = inverse transpose of the upper 3x3; mirrored transforms flip the winding.
-    double a[9] = {world[0], world[1], world[2], world[4], world[5], world[6], world[8], world[9], world[10]};
-    double det = a[0] * (a[4] * a[8] - a[5] * a[7]) - a[3] * (a[1] * a[8] - a[2] * a[7]) + a[6] * (a[1] * a[5] - a[2] * a[4]);
-    for (size_t v = 0; v < nv; ++v) {
-      double x = pos.get(v, 0), y = pos.get(v, 1), z = pos.get(v, 2);
-      for (int k = 0; k < 3; ++k)
-        mesh.positions.push_back(float(world[k] * x + world[4 + k] * y + world[8 + k] * z + world[12 + k]));
-    }
+    if (nv > 3 * kMaxTriangles) throw Error(file + ": a primitive has more than " + std::to_string(3 * kMaxTriangles) + " vertices");
+    g.positions.resize(3 * nv);
+    for (size_t v = 0; v < nv; ++v)
+      for (int k = 0; k < 3; ++k) g.positions[3 * v + size_t(k)] = pos.get(v, k);
     auto nit = prim.attributes.find("NORMAL");
-    bool has_normals = nit != prim.attributes.end();
-    if (has_normals || !mesh.normals.empty()) {
-      if (mesh.normals.size() < 3 * size_t(base)) mesh.normals.resize(3 * size_t(base), 0.f);
-      if (has_normals) {
-        AccessorView nor(model, nit->second, file, "NORMAL");
-        if (nor.count() != nv || nor.components() != 3) throw Error(file + ": NORMAL does not match POSITION");
-        // cofactor matrix = det * inverse transpose
-        double c[9] = {a[4] * a[8] - a[5] * a[7], a[5] * a[6] - a[3] * a[8], a[3] * a[7] - a[4] * a[6],
-                       a[2] * a[7] - a[1] * a[8], a[0] * a[8] - a[2] * a[6], a[1] * a[6] - a[0] * a[7],
-                       a[1] * a[5] - a[2] * a[4], a[2] * a[3] - a[0] * a[5], a[0] * a[4] - a[1] * a[3]};
-        // c is laid out so that n' = sum_j c[3*j + k] * n_j
-        for (size_t v = 0; v < nv; ++v) {
-          double n[3] = {nor.get(v, 0), nor.get(v, 1), nor.get(v, 2)};
-          double r[3];
-          for (int k = 0; k < 3; ++k) r[k] = c[k] * n[0] + c[3 + k] * n[1] + c[6 + k] * n[2];
-          double len = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
-          if (det < 0) len = -len;
-          for (int k = 0; k < 3; ++k) mesh.normals.push_back(len != 0 ? float(r[k] / len) : 0.f);
-        }
-      } else {
-        mesh.normals.resize(mesh.positions.size(), 0.f);
-      }
+    if (nit != prim.attributes.end()) {
+      AccessorView nor(model, nit->second, file, "NORMAL");
+      if (nor.count() != nv || nor.components() != 3) throw Error(file + ": NORMAL does not match POSITION");
+      g.normals.resize(3 * nv);
+      for (size_t v = 0; v < nv; ++v)
+        for (int k = 0; k < 3; ++k) g.normals[3 * v + size_t(k)] = nor.get(v, k);
     }
-    auto tit = prim.attributes.find("TEXCOORD_0");
-    bool has_uv = tit != prim.attributes.end();
-    if (has_uv || !mesh.uvs.empty()) {
-      if (mesh.uvs.size() < 2 * size_t(base)) mesh.uvs.resize(2 * size_t(base), 0.f);
-      if (has_uv) {
-        AccessorView uv(model, tit->second, file, "TEXCOORD_0");
-        if (uv.count() != nv || uv.components() != 2) throw Error(file + ": TEXCOORD_0 does not match POSITION");
-        for (size_t v = 0; v < nv; ++v) {
-          mesh.uvs.push_back(float(uv.get(v, 0)));
-          mesh.uvs.push_back(float(uv.get(v, 1)));
-        }
-      } else {
-        mesh.uvs.resize(2 * mesh.vertex_count(), 0.f);
-      }
+    auto tit = prim.attributes.find("TEXCOORD_" + std::to_string(tex_coord));
+    if (tit != prim.attributes.end()) {
+      AccessorView uv(model, tit->second, file, "TEXCOORD");
+      if (uv.count() != nv || uv.components() != 2) throw Error(file + ": TEXCOORD does not match POSITION");
+      g.uvs.resize(2 * nv);
+      for (size_t v = 0; v < nv; ++v)
+        for (int k = 0; k < 2; ++k) g.uvs[2 * v + size_t(k)] = uv.get(v, k);
     }
-
-    std::vector<uint32_t> idx;
     if (prim.indices >= 0) {
       AccessorView ind(model, prim.indices, file, "index");
       if (ind.components() != 1) throw Error(file + ": indices must be SCALAR");
-      idx.resize(ind.count());
+      g.indices.resize(ind.count());
       for (size_t i = 0; i < ind.count(); ++i) {
         double v = ind.get(i, 0);
-        if (!(v >= 0 && v < double(nv))) throw Error(file + ": index " + std::to_string(v) + " is out of range");
-        idx[i] = uint32_t(v);
+        if (!(v >= 0 && v < double(nv)))
+          throw Error(file + ": index " + std::to_string(int64_t(v)) + " is out of range (" + std::to_string(nv) +
+                      " vertices)");
+        g.indices[i] = uint32_t(v);
       }
     } else {
-      idx.resize(nv);
-      for (size_t i = 0; i < nv; ++i) idx[i] = uint32_t(i);
+      g.indices.resize(nv);
+      for (size_t i = 0; i < nv; ++i) g.indices[i] = uint32_t(i);
     }
+    return g;
+  }
+
+  // The element that the next triangles join: one per node (or per primitive) that has any.
+  uint32_t element() {
+    if (current_element < 0) {
+      current_element = int32_t(mesh.element_names.size());
+      mesh.element_names.push_back(current_name);
+      report.element_paths.push_back(current_path);
+    }
+    return uint32_t(current_element);
+  }
+
+  void add_primitive(const tinygltf::Primitive& prim, const M4& world) {
+    int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN)
+      return;  // points and lines carry no surface
+    const tinygltf::TextureInfo* info = base_color_info(prim.material);
+    const UvTransform uvt = info ? uv_transform(*info) : UvTransform{};
+    PrimitiveGeometry g = geometry_of(prim, uvt.tex_coord);
+    if (g.from_draco) mode = TINYGLTF_MODE_TRIANGLES;  // Draco decodes to a triangle list
+    const size_t nv = g.positions.size() / 3;
+    if (nv == 0) return;
+
     std::vector<uint32_t> tri;
+    const std::vector<uint32_t>& idx = g.indices;
     if (mode == TINYGLTF_MODE_TRIANGLES) {
-      tri.assign(idx.begin(), idx.begin() + (idx.size() / 3) * 3);
+      tri.assign(idx.begin(), idx.begin() + std::ptrdiff_t((idx.size() / 3) * 3));
     } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
       for (size_t i = 2; i < idx.size(); ++i) {
         if (i % 2 == 0) tri.insert(tri.end(), {idx[i - 2], idx[i - 1], idx[i]});
@@ -283,86 +483,184 @@ struct Reader {
       for (size_t i = 2; i < idx.size(); ++i) tri.insert(tri.end(), {idx[0], idx[i - 1], idx[i]});
     }
     if (tri.empty()) return;
-    uint32_t element = uint32_t(mesh.element_names.size());
-    mesh.element_names.push_back(element_name);
-    uint32_t mat = material(prim.material);
+    if (mesh.triangle_count() + tri.size() / 3 > kMaxTriangles)
+      throw Error(file + ": the model has more than " + std::to_string(kMaxTriangles) + " triangles (after instancing)");
+
+    const uint32_t base = uint32_t(mesh.vertex_count());
+    // Normal matrix = inverse transpose of the upper 3x3; mirrored transforms flip the winding.
+    double a[9] = {world[0], world[1], world[2], world[4], world[5], world[6], world[8], world[9], world[10]};
+    double det = a[0] * (a[4] * a[8] - a[5] * a[7]) - a[3] * (a[1] * a[8] - a[2] * a[7]) + a[6] * (a[1] * a[5] - a[2] * a[4]);
+    mesh.positions.reserve(mesh.positions.size() + 3 * nv);
+    for (size_t v = 0; v < nv; ++v) {
+      double x = g.positions[3 * v], y = g.positions[3 * v + 1], z = g.positions[3 * v + 2];
+      for (int k = 0; k < 3; ++k)
+        mesh.positions.push_back(float(world[k] * x + world[4 + k] * y + world[8 + k] * z + world[12 + k]));
+    }
+    if (!g.normals.empty() || !mesh.normals.empty()) {
+      if (mesh.normals.size() < 3 * size_t(base)) mesh.normals.resize(3 * size_t(base), 0.f);
+      if (!g.normals.empty()) {
+        // cofactor matrix = det * inverse transpose, laid out so that n' = sum_j c[3*j + k] * n_j
+        double c[9] = {a[4] * a[8] - a[5] * a[7], a[5] * a[6] - a[3] * a[8], a[3] * a[7] - a[4] * a[6],
+                       a[2] * a[7] - a[1] * a[8], a[0] * a[8] - a[2] * a[6], a[1] * a[6] - a[0] * a[7],
+                       a[1] * a[5] - a[2] * a[4], a[2] * a[3] - a[0] * a[5], a[0] * a[4] - a[1] * a[3]};
+        for (size_t v = 0; v < nv; ++v) {
+          const double* n = &g.normals[3 * v];
+          double r[3];
+          for (int k = 0; k < 3; ++k) r[k] = c[k] * n[0] + c[3 + k] * n[1] + c[6 + k] * n[2];
+          double len = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+          if (det < 0) len = -len;
+          for (int k = 0; k < 3; ++k) mesh.normals.push_back(len != 0 && std::isfinite(len) ? float(r[k] / len) : 0.f);
+        }
+      } else {
+        mesh.normals.resize(mesh.positions.size(), 0.f);
+      }
+    }
+    if (!g.uvs.empty() || !mesh.uvs.empty()) {
+      if (mesh.uvs.size() < 2 * size_t(base)) mesh.uvs.resize(2 * size_t(base), 0.f);
+      if (!g.uvs.empty()) {
+        for (size_t v = 0; v < nv; ++v) {
+          double u = g.uvs[2 * v], w = g.uvs[2 * v + 1];
+          if (!uvt.identity) {
+            const double* m = uvt.m;
+            const double u2 = m[0] * u + m[1] * w + m[2], w2 = m[3] * u + m[4] * w + m[5];
+            u = u2, w = w2;
+          }
+          mesh.uvs.push_back(std::isfinite(u) ? float(u) : 0.f);
+          mesh.uvs.push_back(std::isfinite(w) ? float(w) : 0.f);
+        }
+      } else {
+        mesh.uvs.resize(2 * mesh.vertex_count(), 0.f);
+      }
+    }
+
+    const uint32_t el = element();
+    const uint32_t mat = material(prim.material);
     for (size_t t = 0; t < tri.size(); t += 3) {
       if (det < 0) std::swap(tri[t + 1], tri[t + 2]);
-      for (int i = 0; i < 3; ++i) mesh.triangles.push_back(base + tri[t + i]);
-      mesh.element_ids.push_back(element);
+      for (int i = 0; i < 3; ++i) mesh.triangles.push_back(base + tri[t + size_t(i)]);
+      mesh.element_ids.push_back(el);
       mesh.material_ids.push_back(mat);
     }
   }
 
-  void visit(int node_index, const M4& parent, std::vector<bool>& on_path) {
+  // `named_ancestor`: the name of the closest ancestor that has one, for a mesh whose node and mesh
+  // are both unnamed (tools such as glTF Transform's quantizer add such child nodes).
+  void visit(int node_index, const M4& parent, const std::string& parent_path, const std::string& named_ancestor,
+             std::vector<bool>& on_path, size_t depth) {
     if (node_index < 0 || node_index >= int(model.nodes.size())) throw Error(file + ": a node index is out of range");
-    if (on_path[node_index]) throw Error(file + ": the node hierarchy has a cycle");
-    on_path[node_index] = true;
-    const tinygltf::Node& node = model.nodes[node_index];
+    if (on_path[size_t(node_index)]) throw Error(file + ": the node hierarchy has a cycle");
+    if (depth > kMaxNodeDepth)
+      throw Error(file + ": the node hierarchy is deeper than " + std::to_string(kMaxNodeDepth) + " levels");
+    // A node listed as the child of several parents is drawn once per path: bound the expansion.
+    if (++node_visits > std::max<size_t>(100000, 16 * model.nodes.size()))
+      throw Error(file + ": the node hierarchy reaches " + std::to_string(node_visits) +
+                  " node instances (nodes are shared between parents)");
+    on_path[size_t(node_index)] = true;
+    const tinygltf::Node& node = model.nodes[size_t(node_index)];
     M4 world = multiply(parent, node_matrix(node));
+    const std::string segment = !node.name.empty() ? node.name : "node_" + std::to_string(node_index);
+    const std::string path = parent_path.empty() ? segment : parent_path + "/" + segment;
     if (node.mesh >= 0) {
       if (node.mesh >= int(model.meshes.size())) throw Error(file + ": a node refers to a missing mesh");
-      const tinygltf::Mesh& gm = model.meshes[node.mesh];
-      std::string base = !node.name.empty() ? node.name
-                         : !gm.name.empty() ? gm.name
-                                            : "node_" + std::to_string(node_index);
-      for (size_t p = 0; p < gm.primitives.size(); ++p)
-        add_primitive(gm.primitives[p], world, gm.primitives.size() > 1 ? base + "/" + std::to_string(p) : base);
+      const tinygltf::Mesh& gm = model.meshes[size_t(node.mesh)];
+      const std::string base = !node.name.empty() ? node.name
+                               : !gm.name.empty() ? gm.name
+                               : !named_ancestor.empty() ? named_ancestor
+                                                         : "node_" + std::to_string(node_index);
+      current_element = -1;
+      current_name = base;
+      current_path = path;
+      for (size_t p = 0; p < gm.primitives.size(); ++p) {
+        if (options.elements == ElementMode::primitive) {
+          current_element = -1;
+          current_name = gm.primitives.size() > 1 ? base + "/" + std::to_string(p) : base;
+        }
+        add_primitive(gm.primitives[p], world);
+      }
+      current_element = -1;
     }
-    for (int c : node.children) visit(c, world, on_path);
-    on_path[node_index] = false;
+    for (int c : node.children) visit(c, world, path, node.name.empty() ? named_ancestor : node.name, on_path, depth + 1);
+    on_path[size_t(node_index)] = false;
   }
 };
+
+// Extensions a file may require that Formwerk reads (geometry) or may ignore (appearance only).
+bool supported_required_extension(const std::string& ext) {
+  static const char* const kSupported[] = {
+      "KHR_mesh_quantization", "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_texture_transform",
+      "KHR_materials_unlit", "KHR_materials_pbrSpecularGlossiness", "KHR_materials_emissive_strength",
+      "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_transmission", "KHR_materials_volume",
+      "KHR_materials_clearcoat", "KHR_materials_sheen", "KHR_materials_variants", "EXT_texture_webp",
+      "KHR_texture_basisu", "MSFT_texture_dds"};
+  for (const char* s : kSupported)
+    if (ext == s) return true;
+  return false;
+}
 
 }  // namespace
 
 Mesh read_gltf(const uint8_t* data, size_t size, const std::string& filename, bool binary,
-               const std::string& base_dir) {
+               const ReadOptions& options, ReadReport* report_out) {
+  if (size > 0xffffffffu) throw Error(filename + ": the file is too large");
+  // Checks what tinygltf trusts (buffer views inside their buffers, GLB chunk sizes) and makes
+  // meshopt fallback buffers loadable; the bytes come back rewritten when needed.
+  const detail::PreparedGltf prepared = detail::prepare_gltf(data, size, filename, binary);
+  if (!prepared.bytes.empty()) {
+    data = prepared.bytes.data();
+    size = prepared.bytes.size();
+  }
+  ReadContext ctx;
+  ctx.options = &options;
+  ctx.file = filename;
+  ctx.fallback_buffers = &prepared.fallback_buffers;
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(load_image_tolerant, nullptr);
+  loader.SetImageLoader(load_image, &ctx);
   loader.SetStoreOriginalJSONForExtrasAndExtensions(false);
+  loader.SetFsCallbacks(tinygltf::FsCallbacks{fs_file_exists, fs_expand, fs_read, fs_write, &ctx});
   tinygltf::Model model;
   std::string err, warn;
-  bool ok;
-  if (size > 0xffffffffu) throw Error(filename + ": the file is too large");
-  if (binary) {
-    if (size < 12 || std::memcmp(data, "glTF", 4) != 0) throw Error(filename + ": not a GLB file (missing 'glTF' magic)");
-    ok = loader.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(size), base_dir);
-  } else {
-    ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(data), unsigned(size), base_dir);
+  bool ok = false;
+  try {
+    if (binary) ok = loader.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(size), "");
+    else ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(data), unsigned(size), "");
+  } catch (const std::bad_alloc&) {
+    throw Error(filename + ": invalid glTF: it claims more memory than is available");
+  } catch (const std::exception& e) {
+    throw Error(filename + ": invalid glTF: " + e.what());
   }
+  if (!ctx.image_error.empty()) throw Error(filename + ": " + ctx.image_error);
   if (!ok) {
-    std::string msg = err.empty() ? warn : err;
-    while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
-    for (char& c : msg)
-      if (c == '\n') c = ' ';
-    std::string hint;
-    if (!binary && base_dir.empty() && msg.find("File") != std::string::npos)
-      hint = " (a .gltf that refers to external files cannot be opened on its own: use .glb or embedded buffers)";
-    throw Error(filename + ": invalid glTF: " + (msg.empty() ? "unknown error" : msg) + hint);
+    std::string msg = trimmed_lines(err.empty() ? warn : err);
+    throw Error(filename + ": invalid glTF: " + (msg.empty() ? "unknown error" : msg));
   }
   for (const std::string& ext : model.extensionsRequired)
-    // Quantized attributes are read through normalised integer accessors; the others only add
-    // appearance that Formwerk ignores.
-    if (ext != "KHR_materials_unlit" && ext != "KHR_texture_transform" && ext != "KHR_mesh_quantization")
+    if (!supported_required_extension(ext))
       throw Error(filename + ": glTF requires extension " + ext + ", which Formwerk does not support");
+  detail::decode_meshopt_buffer_views(model, filename);
 
-  Reader r{model, filename, {}, {}, {}, 0};
+  ReadReport report;
+  report.warnings = std::move(ctx.warnings);
+  if (!warn.empty()) {
+    // tinygltf's warnings: missing external images and the like.
+    std::string w = trimmed_lines(warn);
+    if (!w.empty()) report.warnings.push_back(w);
+  }
+  Reader r{model, filename, options, report, {}, {}, {}, 0, -1, {}, {}};
   std::vector<bool> on_path(model.nodes.size(), false);
   std::vector<int> roots;
   if (!model.scenes.empty()) {
     int scene = model.defaultScene >= 0 && model.defaultScene < int(model.scenes.size()) ? model.defaultScene : 0;
-    roots = model.scenes[scene].nodes;
+    roots = model.scenes[size_t(scene)].nodes;
   } else {
     // No scene: every node that is nobody's child is a root.
     std::vector<bool> is_child(model.nodes.size(), false);
     for (const auto& n : model.nodes)
       for (int c : n.children)
-        if (c >= 0 && c < int(is_child.size())) is_child[c] = true;
+        if (c >= 0 && c < int(is_child.size())) is_child[size_t(c)] = true;
     for (size_t i = 0; i < model.nodes.size(); ++i)
       if (!is_child[i]) roots.push_back(int(i));
   }
-  for (int n : roots) r.visit(n, identity_matrix(), on_path);
+  for (int n : roots) r.visit(n, identity_matrix(), "", "", on_path, 0);
   if (r.mesh.triangles.empty()) throw Error(filename + ": the glTF file contains no triangles");
   // Element names must be unique for the user to tell them apart.
   std::map<std::string, int> seen;
@@ -371,6 +669,7 @@ Mesh read_gltf(const uint8_t* data, size_t size, const std::string& filename, bo
     if (k > 0) n += "#" + std::to_string(k);
   }
   check_consistent(r.mesh);
+  if (report_out) *report_out = std::move(report);
   return r.mesh;
 }
 

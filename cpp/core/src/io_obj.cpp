@@ -1,13 +1,21 @@
-// Wavefront OBJ reader and writer. Objects (`o`) and groups (`g`) become elements; polygons are
-// triangulated as fans; each distinct (position, uv, normal) index triple becomes one vertex.
+// Wavefront OBJ reader and writer. Elements are the objects (`o`), else the groups (`g`); polygons
+// are triangulated as fans; each distinct (position, uv, normal) index triple becomes one vertex.
+// Materials take Kd, d/Tr and map_Kd from the `mtllib` libraries the file names.
+#include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <map>
+#include <set>
 #include <sstream>
 #include <tuple>
 #include <unordered_map>
 
+#include <stb_image.h>
+
 #include "formwerk/core/io.h"
+#include "references.h"
 #include "text_scanner.h"
 
 namespace formwerk {
@@ -19,30 +27,105 @@ struct TripleHash {
     return size_t(a * 73856093LL ^ b * 19349663LL ^ c * 83492791LL);
   }
 };
+// The colour, opacity and texture of the named materials from the file's MTL libraries (Kd, d or
+// Tr, map_Kd), resolved like every reference (ReadOptions). A library or texture that cannot be
+// read leaves the material as it was, with a warning; a malformed line in a library is an Error.
+void apply_material_libraries(Mesh& mesh, const std::vector<std::string>& libraries, const ReadOptions& options,
+                              const std::string& filename, std::vector<std::string>& warnings) {
+  std::map<std::string, size_t> index;
+  for (size_t i = 0; i < mesh.materials.size(); ++i) index[mesh.materials[i].name] = i;
+  std::map<std::string, int> texture_of_file;
+  std::set<std::string> defined;
+  for (const std::string& lib : libraries) {
+    std::vector<uint8_t> bytes;
+    std::string why;
+    if (!detail::read_reference(options, lib, &bytes, &why)) {
+      warnings.push_back("material library " + why + ": materials keep their names only");
+      continue;
+    }
+    detail::TextScanner m(bytes.data(), bytes.size(), filename + " (" + lib + ")");
+    Material* current = nullptr;
+    while (!m.at_end()) {
+      m.skip_blanks();
+      const std::string kw = m.token();
+      if (kw == "newmtl") {
+        const std::string name = m.rest_of_line();
+        auto it = index.find(name);
+        current = it == index.end() ? nullptr : &mesh.materials[it->second];
+        if (current) defined.insert(name);
+      } else if (current && kw == "Kd") {
+        for (int k = 0; k < 3; ++k) current->base_color[k] = float(std::clamp(m.number("a colour component"), 0.0, 1.0));
+      } else if (current && (kw == "d" || kw == "Tr")) {
+        const char* before = m.pos();
+        if (m.token() != "-halo") m.set_pos(before);  // "d -halo F": the factor follows
+        const double v = std::clamp(m.number("an opacity"), 0.0, 1.0);
+        current->base_color[3] = float(kw == "d" ? v : 1.0 - v);
+      } else if (current && kw == "map_Kd") {
+        // Options (-s u v w, -o ..., -bm f, -clamp on) come before the file name, the last token.
+        std::string file, t;
+        while (!(t = m.token()).empty()) file = t;
+        if (file.empty()) m.fail("map_Kd names no file");
+        auto cached = texture_of_file.find(file);
+        if (cached != texture_of_file.end()) {
+          current->base_color_texture = cached->second;
+        } else {
+          std::vector<uint8_t> image;
+          int w = 0, h = 0, comp = 0;
+          int id = -1;
+          if (!detail::read_reference(options, file, &image, &why)) {
+            warnings.push_back("texture " + why + ": material '" + current->name + "' keeps its colour only");
+          } else if (image.size() > size_t(INT32_MAX) ||
+                     !stbi_info_from_memory(image.data(), int(image.size()), &w, &h, &comp)) {
+            warnings.push_back("texture '" + file + "' is not an image stb_image decodes: it is dropped");
+          } else if (size_t(w) * size_t(h) > kMaxImagePixels) {
+            throw Error(filename + ": texture '" + file + "' claims " + std::to_string(w) + " x " + std::to_string(h) +
+                        " pixels, more than the limit of " + std::to_string(kMaxImagePixels / 1000000) + " megapixels");
+          } else if (unsigned char* px = stbi_load_from_memory(image.data(), int(image.size()), &w, &h, &comp, 4)) {
+            Texture tex;
+            tex.name = file;
+            tex.width = w;
+            tex.height = h;
+            tex.rgba.assign(px, px + size_t(w) * size_t(h) * 4);
+            stbi_image_free(px);
+            id = int(mesh.textures.size());
+            mesh.textures.push_back(std::move(tex));
+          } else {
+            warnings.push_back("texture '" + file + "' could not be decoded: it is dropped");
+          }
+          texture_of_file[file] = id;
+          current->base_color_texture = id;
+        }
+      }
+      m.next_line();
+    }
+  }
+  for (const Material& mat : mesh.materials)
+    if (!libraries.empty() && mat.name != "default" && !defined.count(mat.name))
+      warnings.push_back("material '" + mat.name + "' is not defined in the material libraries");
+}
+
 }  // namespace
 
-Mesh read_obj(const uint8_t* data, size_t size, const std::string& filename) {
+Mesh read_obj(const uint8_t* data, size_t size, const std::string& filename, const ReadOptions& options,
+              ReadReport* report) {
   detail::TextScanner s(data, size, filename);
   std::vector<float> pos, tex, nor;
   Mesh mesh;
   std::unordered_map<std::tuple<int64_t, int64_t, int64_t>, uint32_t, TripleHash> vertex_of;
-  std::map<std::string, uint32_t> element_of_name, material_of_name;
-  int64_t current_element = -1;
+  std::map<std::string, uint32_t> material_of_name;
   int64_t current_material = -1;
-  std::string pending_name = detail::file_stem(filename);
+  std::vector<std::string> libraries;  // mtllib files, in order
   bool any_uv_face = false, any_normal_face = false;
-  bool named_any = false;  // any `o` or `g` statement: otherwise elements are connected components
-
-  auto element_id = [&]() -> uint32_t {
-    if (current_element < 0) {
-      auto it = element_of_name.find(pending_name);
-      if (it == element_of_name.end()) {
-        it = element_of_name.emplace(pending_name, uint32_t(mesh.element_names.size())).first;
-        mesh.element_names.push_back(pending_name);
-      }
-      current_element = it->second;
-    }
-    return uint32_t(current_element);
+  // Objects (`o`) and groups (`g`) seen, and each triangle's: elements are the objects, else the
+  // groups, else connected components (ElementMode::node).
+  std::vector<std::string> object_names, group_names;
+  std::map<std::string, uint32_t> object_of_name, group_of_name;
+  int64_t current_object = -1, current_group = -1;
+  std::vector<int64_t> triangle_object, triangle_group;
+  auto named = [&](std::vector<std::string>& names, std::map<std::string, uint32_t>& index, const std::string& name) {
+    auto it = index.emplace(name, uint32_t(names.size())).first;
+    if (it->second == names.size()) names.push_back(name);
+    return int64_t(it->second);
   };
   auto resolve = [&](long long idx, size_t count, const char* what) -> int64_t {
     long long r = idx > 0 ? idx - 1 : (idx < 0 ? (long long)count + idx : -1);
@@ -114,17 +197,17 @@ Mesh read_obj(const uint8_t* data, size_t size, const std::string& filename) {
         poly.push_back(vi);
       }
       if (poly.size() < 3) s.fail("a face needs at least 3 vertices");
-      uint32_t el = element_id();
       for (size_t i = 1; i + 1 < poly.size(); ++i) {
         mesh.triangles.insert(mesh.triangles.end(), {poly[0], poly[i], poly[i + 1]});
-        mesh.element_ids.push_back(el);
+        triangle_object.push_back(current_object);
+        triangle_group.push_back(current_group);
         mesh.material_ids.push_back(current_material < 0 ? 0u : uint32_t(current_material));
       }
     } else if (kw == "o" || kw == "g") {
       std::string name = s.rest_of_line();
-      pending_name = name.empty() ? detail::file_stem(filename) : name;
-      named_any = true;
-      current_element = -1;
+      if (name.empty()) name = detail::file_stem(filename);
+      if (kw == "o") current_object = named(object_names, object_of_name, name), current_group = -1;
+      else current_group = named(group_names, group_of_name, name);
     } else if (kw == "usemtl") {
       std::string name = s.rest_of_line();
       auto it = material_of_name.find(name);
@@ -139,7 +222,10 @@ Mesh read_obj(const uint8_t* data, size_t size, const std::string& filename) {
         mesh.materials.push_back(m);
       }
       current_material = it->second;
-    } else if (kw == "l" || kw == "p" || kw == "s" || kw == "mtllib" || kw == "vp" || kw == "usemap" ||
+    } else if (kw == "mtllib") {
+      // Several libraries may follow on one line; names with spaces are rare and ambiguous.
+      while (!s.at_line_end()) libraries.push_back(s.token());
+    } else if (kw == "l" || kw == "p" || kw == "s" || kw == "vp" || kw == "usemap" ||
                kw == "cstype" || kw == "curv" || kw == "surf" || kw == "parm" || kw == "end" || kw == "deg") {
       // Lines, points, smoothing groups, material libraries and free-form data carry no triangles.
     } else {
@@ -148,13 +234,39 @@ Mesh read_obj(const uint8_t* data, size_t size, const std::string& filename) {
     s.next_line();
   }
   if (mesh.triangles.empty()) throw Error(filename + ": the OBJ file contains no faces");
-  if (!named_any) {
+  // Elements: objects if the file has any (faces before the first `o` form one named after the
+  // file), else groups; in primitive mode each also split by material.
+  const bool by_object = !object_names.empty();
+  const bool named_any = by_object || !group_names.empty();
+  std::vector<std::string> paths;
+  if (named_any) {
+    const std::vector<int64_t>& of = by_object ? triangle_object : triangle_group;
+    const std::vector<std::string>& names = by_object ? object_names : group_names;
+    const bool split = options.elements == ElementMode::primitive && mesh.materials.size() > 1;
+    std::map<std::pair<int64_t, int64_t>, uint32_t> element_of;
     mesh.element_ids.clear();
-    mesh.element_names.clear();
+    for (size_t t = 0; t < of.size(); ++t) {
+      const int64_t mat = split ? int64_t(mesh.material_ids[t]) : -1;
+      // Faces before the first object: their group's element, else one named after the file.
+      const bool in_group = of[t] < 0 && triangle_group[t] >= 0;
+      const int64_t key = of[t] >= 0 ? of[t] : in_group ? -2 - triangle_group[t] : -1;
+      auto [it, inserted] = element_of.emplace(std::make_pair(key, mat), uint32_t(mesh.element_names.size()));
+      if (inserted) {
+        const std::string name = of[t] >= 0 ? names[size_t(of[t])]
+                                 : in_group ? group_names[size_t(triangle_group[t])]
+                                            : detail::file_stem(filename);
+        mesh.element_names.push_back(mat < 0 ? name : name + "/" + mesh.materials[size_t(mat)].name);
+        paths.push_back(of[t] >= 0 ? (by_object ? "o " : "g ") + name : in_group ? "g " + name : "");
+      }
+      mesh.element_ids.push_back(it->second);
+    }
   }
   if (!any_uv_face) mesh.uvs.clear();
   if (!any_normal_face) mesh.normals.clear();
   if (mesh.materials.empty()) mesh.material_ids.clear();
+  std::vector<std::string> warnings;
+  if (!mesh.materials.empty()) apply_material_libraries(mesh, libraries, options, filename, warnings);
+  if (report) report->warnings = std::move(warnings);
   if (!mesh.normals.empty()) {
     // Faces without normals in a file that has some: fill from geometry.
     std::vector<float> computed = compute_vertex_normals(mesh);
@@ -165,6 +277,7 @@ Mesh read_obj(const uint8_t* data, size_t size, const std::string& filename) {
   }
   check_consistent(mesh);
   if (!named_any) detail::default_elements(mesh, filename);
+  if (report) report->element_paths = std::move(paths);
   return mesh;
 }
 

@@ -63,8 +63,10 @@ void check_consistent(const Mesh& mesh) {
   const size_t nt = mesh.triangle_count();
   if (!mesh.normals.empty() && mesh.normals.size() != 3 * nv) throw Error("mesh has a wrong number of normals");
   if (!mesh.uvs.empty() && mesh.uvs.size() != 2 * nv) throw Error("mesh has a wrong number of texture coordinates");
-  for (float x : mesh.positions)
-    if (!std::isfinite(x)) throw Error("mesh has a vertex coordinate that is not a finite number (NaN or infinity)");
+  for (size_t i = 0; i < mesh.positions.size(); ++i)
+    if (!std::isfinite(mesh.positions[i]))
+      throw Error("vertex " + std::to_string(i / 3 + 1) + " has a coordinate that is not a finite number (" +
+                  (std::isnan(mesh.positions[i]) ? "NaN" : "infinite or beyond float range") + ")");
   for (uint32_t i : mesh.triangles)
     if (i >= nv) throw Error("mesh has a triangle index out of range (" + std::to_string(i) + " >= " +
                              std::to_string(nv) + " vertices)");

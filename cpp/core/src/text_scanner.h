@@ -1,6 +1,7 @@
 // Internal: a bounds-checked line/token scanner over a byte range, shared by the text readers.
 #pragma once
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
@@ -66,6 +67,7 @@ class TextScanner {
     char* endp = nullptr;
     double v = std::strtod(t.c_str(), &endp);
     if (endp != t.c_str() + t.size()) fail(std::string("expected ") + what + ", found '" + t + "'");
+    if (!std::isfinite(v)) fail(std::string(what) + " '" + t + "' is not a finite number");
     return v;
   }
   long long integer(const char* what) {
