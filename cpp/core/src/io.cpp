@@ -145,6 +145,8 @@ Mesh read_mesh(const std::vector<uint8_t>& bytes, const std::string& filename, c
 }
 
 Mesh read_mesh_file(const std::string& path, const ReadOptions& options, ReadReport* report) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw Error("'" + path + "' is a folder, not a file");
   format_from_filename(path);  // unknown extensions fail before the file is read
   std::vector<uint8_t> bytes = read_file_bytes(path);
   size_t slash = path.find_last_of("/\\");

@@ -490,7 +490,6 @@ struct Reader {
     // Normal matrix = inverse transpose of the upper 3x3; mirrored transforms flip the winding.
     double a[9] = {world[0], world[1], world[2], world[4], world[5], world[6], world[8], world[9], world[10]};
     double det = a[0] * (a[4] * a[8] - a[5] * a[7]) - a[3] * (a[1] * a[8] - a[2] * a[7]) + a[6] * (a[1] * a[5] - a[2] * a[4]);
-    mesh.positions.reserve(mesh.positions.size() + 3 * nv);
     for (size_t v = 0; v < nv; ++v) {
       double x = g.positions[3 * v], y = g.positions[3 * v + 1], z = g.positions[3 * v + 2];
       for (int k = 0; k < 3; ++k)
