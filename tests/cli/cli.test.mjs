@@ -842,3 +842,71 @@ test('crack cracks a static mesh along a pattern or a stroke, and rejects bad pa
   assert.equal(g.code, 2);
   assert.match(g.err, /needs --cracks/);
 });
+
+// Real models (tests/data/real/manifest.json: Debian packages that scripts/setup fetches, variants
+// that tests/data/real/prepare.mjs makes).
+const manifest = JSON.parse(readFileSync(join(root, 'tests/data/real/manifest.json'), 'utf8'));
+const real = (id) => join(root, manifest.models.find((m) => m.id === id).file);
+
+test('info on every real model gives the elements a person counts, with node paths and materials', () => {
+  for (const m of manifest.models) {
+    const j = json('info', join(root, m.file));
+    assert.equal(j.elements.length, m.elements, m.id);
+    assert.equal(j.triangles, m.triangles, m.id);
+    assert.ok(Array.isArray(j.warnings), m.id);
+    for (const e of j.elements) {
+      assert.equal(typeof e.path, 'string', m.id);
+      assert.ok(Array.isArray(e.materials), m.id);
+    }
+  }
+  const house = json('info', real('fzk-haus'));
+  const door = house.elements.find((e) => e.name === 'IfcDoor_Haustuer_2jTRqchjf7oB0yhQ6462T0');
+  assert.ok(door, 'the front door is one element under its IFC name');
+  assert.match(door.path, /IfcBuildingStorey_0\.Erdgeschoss_[^/]+\/IfcDoor_Haustuer_/);
+  assert.ok(door.materials.length >= 2, 'the door keeps its materials');
+});
+
+test('--elements primitive|component divides a file otherwise, for every command; a bad mode is refused', () => {
+  assert.equal(json('info', real('fzk-haus'), '--elements', 'primitive').elements.length, 294);
+  const components = json('info', '--elements', 'component', real('fzk-haus')).elements.length;
+  assert.ok(components > 294, `${components} components`);
+  // A GLB round trip keeps the elements, per node or per primitive.
+  const out = join(dir, 'house-round.glb');
+  assert.equal(run('convert', real('fzk-haus'), out).code, 0);
+  assert.equal(json('info', out).elements.length, 110);
+  assert.equal(run('convert', '--elements', 'primitive', real('fzk-haus'), join(dir, 'house-prims.glb')).code, 0);
+  assert.equal(json('info', join(dir, 'house-prims.glb')).elements.length, 294);
+  const r = run('info', real('fzk-haus'), '--elements', 'object');
+  assert.equal(r.code, 2);
+  assert.match(r.err, /^formwerk: elements must be node, primitive or component, got 'object'/);
+  assert.equal(run('info', real('fzk-haus'), '--elements').code, 2);
+});
+
+test('real models that a module cannot take are refused in one clear line', () => {
+  let r = run('grow', real('sphere-with-hole'), '-o', join(dir, 'g.glb'), '--steps', '2');
+  assert.equal(r.code, 2);
+  assert.match(r.err, /^formwerk: .*the mesh is not closed \(\d+ boundary edges in 1 hole\)/);
+  r = run('lod', real('duck'), '-o', join(dir, 'duck-lod'));
+  assert.equal(r.code, 2);
+  assert.match(r.err, /^formwerk: .*no foliage/);
+  r = run('info', dir);
+  assert.equal(r.code, 2);
+  assert.match(r.err, /is a folder, not a file/);
+  // An OBJ without its .mtl beside it is read with a warning, not refused.
+  const alone = join(dir, 'spider-alone.obj');
+  writeFileSync(alone, readFileSync(real('spider')));
+  r = run('info', alone);
+  assert.equal(r.code, 0);
+  assert.match(r.err, /^formwerk: warning: .*spider\.mtl/);
+});
+
+test('gestalt groups the real house and the engine assembly', () => {
+  for (const id of ['fzk-haus', '2cylinder-engine']) {
+    const out = join(dir, `${id}-groups.json`);
+    const r = run('gestalt', real(id), '--groups-json', out);
+    assert.equal(r.code, 0, `${id}: ${r.err}`);
+    const g = JSON.parse(readFileSync(out, 'utf8'));
+    assert.equal(g.elements.length, manifest.models.find((m) => m.id === id).elements, id);
+    assert.ok(g.groups.length >= 1, id);
+  }
+});

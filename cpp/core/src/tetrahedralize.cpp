@@ -91,13 +91,18 @@ TetMesh tetrahedralize(const Mesh& input, const TetrahedralizeOptions& o) {
   ro.keep_attribute_seams = false;
   RepairReport rep = repair(mesh, ro);
   const ValidationReport& v = rep.after;
-  if (v.non_manifold_edges > 0 || v.non_manifold_vertices > 0)
+  // Holes first: where two holes touch, their vertices are non-manifold too, and "not manifold"
+  // would hide that the surface is simply open.
+  if (v.non_manifold_edges > 0)
     throw Error("the mesh is not manifold (" + std::to_string(v.non_manifold_edges) + " non-manifold edges, " +
                 std::to_string(v.non_manifold_vertices) + " non-manifold vertices); tetrahedralisation needs a watertight surface");
   if (!v.closed)
     throw Error("the mesh is not closed (" + std::to_string(v.boundary_edges) + " boundary edges in " +
                 std::to_string(v.boundary_loops) + (v.boundary_loops == 1 ? " hole" : " holes") +
                 "); tetrahedralisation needs a watertight surface");
+  if (v.non_manifold_vertices > 0)
+    throw Error("the mesh is not manifold (" + std::to_string(v.non_manifold_vertices) +
+                " vertices where parts of the surface touch at a point); tetrahedralisation needs a watertight surface");
 
   // Oriented copy for CGAL checks and the volume estimate.
   std::vector<Epick::Point_3> pts;
@@ -279,12 +284,16 @@ TetDomain tetrahedralize_domain(const std::vector<DomainSurface>& surfaces, cons
     ValidationReport rep = validate(welded);
     if (rep.degenerate_triangles > 0)
       throw Error(who + "the mesh has " + std::to_string(rep.degenerate_triangles) + " degenerate (zero-area) triangles");
-    if (!rep.manifold)
+    // Holes before pinched vertices, which an open surface has where two holes touch.
+    if (rep.non_manifold_edges > 0)
       throw Error(who + "the mesh is not manifold (" + std::to_string(rep.non_manifold_edges) + " non-manifold edges, " +
                   std::to_string(rep.non_manifold_vertices) + " non-manifold vertices)");
     if (!rep.closed)
       throw Error(who + "the mesh is not closed (" + std::to_string(rep.boundary_edges) + " boundary edges in " +
                   std::to_string(rep.boundary_loops) + (rep.boundary_loops == 1 ? " hole" : " holes") + "); growth needs a watertight surface");
+    if (!rep.manifold)
+      throw Error(who + "the mesh is not manifold (" + std::to_string(rep.non_manifold_vertices) +
+                  " vertices where parts of the surface touch at a point)");
     if (!rep.oriented) throw Error(who + "the mesh is not consistently oriented");
     double vol6 = 0;
     const double origin[3] = {0, 0, 0};
