@@ -19,6 +19,18 @@ if(FORMWERK_WASM_THREADS)
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_BINARY_DIR}/formwerk.worker.js ${CMAKE_BINARY_DIR}/formwerk.worker.cjs)
 endif()
 
+if(NOT FORMWERK_WASM_THREADS)
+  # A test variant with a 64 MB heap (tests/wasm/exports.test.mjs): near the limit, every export is
+  # whole or an Error, never cut short.
+  add_executable(formwerk_wasm_small_heap bindings.cpp)
+  target_link_libraries(formwerk_wasm_small_heap PRIVATE core lod gestalt stylize growth formwerk_warnings)
+  set_target_properties(formwerk_wasm_small_heap PROPERTIES OUTPUT_NAME formwerk-small-heap SUFFIX ".mjs"
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  target_link_options(formwerk_wasm_small_heap PRIVATE
+    -lembind -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createFormwerkModule -sENVIRONMENT=node
+    -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=64MB -sINITIAL_MEMORY=16MB -sTOTAL_STACK=5MB)
+endif()
+
 # The wrapper and its .d.ts sit beside the module so that `import ... from "build/wasm/formwerk.js"` works.
 foreach(_f formwerk.js formwerk.d.ts)
   add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/${_f}

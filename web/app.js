@@ -3,10 +3,10 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { WorkerClient } from './worker_client.js';
+import { droppedEntries, modelFromEntries } from './files.js';
 import { RENDER_STYLES, applyRenderStyle } from './render_styles.js';
 
 const $ = (id) => document.getElementById(id);
-const SUPPORTED = ['obj', 'ply', 'stl', 'off', 'gltf', 'glb'];
 
 // ---- worker ---------------------------------------------------------------------------------
 const progressBox = $('progress');
@@ -51,7 +51,7 @@ $('cancel-button').addEventListener('click', async () => {
 
 async function restoreSource(src) {
   if (src.kind === 'sample') await client.call('sample', { name: src.name });
-  else await client.call('load', { bytes: src.bytes.slice(0), name: src.name });
+  else await client.call('load', { bytes: src.bytes.slice(0), name: src.name, files: copyFiles(src.files) });
 }
 
 // ---- three.js scene ---------------------------------------------------------------------------
@@ -239,6 +239,7 @@ function renderInfo() {
     ['Manifold', i.manifold ? 'yes' : `no (${i.non_manifold_edges} edges, ${i.non_manifold_vertices} vertices)`],
     ['Size', i.bounds.max.map((m, k) => fmt(m - i.bounds.min[k])).join(' × ')],
     ['Materials', i.materials.length ? i.materials.join(', ') : 'none'],
+    ...(i.warnings?.length ? [['Read with', i.warnings.join('; ')]] : []),
   ];
   const dl = $('info-list');
   dl.replaceChildren(...rows.flatMap(([k, v]) => {
@@ -251,6 +252,7 @@ function renderInfo() {
   list.replaceChildren(...shown.map((el) => {
     const li = document.createElement('li');
     li.textContent = `${el.name} (${el.triangles})`;
+    if (el.path && el.path !== el.name) li.title = el.path;  // where the object sits in the file
     li.dataset.id = el.id;
     li.addEventListener('click', () => selectElement(el.id));
     return li;
@@ -289,29 +291,35 @@ function showError(message) {
 $('error-close').addEventListener('click', () => { $('error').hidden = true; });
 
 // ---- loading ----------------------------------------------------------------------------------
-async function loadFile(file) {
-  const ext = file.name.split('.').pop().toLowerCase();
-  if (!SUPPORTED.includes(ext)) {
-    showError(`${file.name}: unsupported file type (supported: ${SUPPORTED.map((e) => '.' + e).join(' ')})`);
-    return;
-  }
-  let bytes;
+// One file or several at once (a .gltf with its .bin and images, an OBJ with its .mtl and
+// textures, a folder, a ZIP archive): see files.js for which is the model.
+async function loadFiles(entries) {
+  let picked;
   try {
-    bytes = await file.arrayBuffer();
+    picked = await modelFromEntries(entries);
   } catch (e) {
-    showError(`${file.name}: cannot read the file (${e.message})`);
+    showError(e.message);
     return;
   }
-  const keep = bytes.slice(0);
+  const source = { kind: 'file', name: picked.name, bytes: picked.bytes.buffer.slice(0), files: copyFiles(picked.files) };
   try {
-    const result = await client.call('load', { bytes, name: file.name }, [bytes]);
-    currentSource = { kind: 'file', name: file.name, bytes: keep };
+    const result = await client.call('load', loadMessage(source), transferOf(picked));
+    currentSource = source;
     $('error').hidden = true;
     resetSketchState();
     showModel(result);
   } catch (e) {
     if (!e.cancelled) showError(e.message);
   }
+}
+function copyFiles(files) {
+  return Object.fromEntries(Object.entries(files ?? {}).map(([k, v]) => [k, new Uint8Array(v).slice()]));
+}
+function loadMessage(src) {
+  return { bytes: src.bytes, name: src.name, files: src.files };
+}
+function transferOf(picked) {
+  return [picked.bytes.buffer, ...Object.values(picked.files).map((b) => b.buffer)];
 }
 
 async function loadSample(name) {
@@ -328,8 +336,8 @@ async function loadSample(name) {
 
 $('open-button').addEventListener('click', () => $('file-input').click());
 $('file-input').addEventListener('change', (e) => {
-  const f = e.target.files[0];
-  if (f) loadFile(f);
+  const files = [...e.target.files].map((file) => ({ path: file.name, file }));
+  if (files.length) loadFiles(files);
   e.target.value = '';
 });
 $('sample-select').addEventListener('change', (e) => loadSample(e.target.value));
@@ -372,8 +380,7 @@ window.addEventListener('dragleave', (e) => { if (e.target === document.document
 window.addEventListener('drop', (e) => {
   e.preventDefault();
   viewport.classList.remove('dragging');
-  const f = e.dataTransfer?.files?.[0];
-  if (f) loadFile(f);
+  droppedEntries(e.dataTransfer).then((entries) => { if (entries.length) loadFiles(entries); }, (err) => showError(err.message));
 });
 
 // ---- Gestalt tab ---------------------------------------------------------------------------------

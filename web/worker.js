@@ -311,10 +311,10 @@ const ops = {
     const fw = await formwerkReady;
     return { value: { samples: fw.sampleNames(), threads: fw.threads } };
   },
-  async load({ bytes, name }, progress) {
+  async load({ bytes, name, files }, progress) {
     const fw = await formwerkReady;
     progress('reading ' + name);
-    const mesh = fw.loadMesh(new Uint8Array(bytes), name);
+    const mesh = fw.loadMesh(new Uint8Array(bytes), name, files ? { files } : {});
     try {
       progress('preparing geometry');
       const msg = geometryMessage(mesh, name);

@@ -910,3 +910,20 @@ test('gestalt groups the real house and the engine assembly', () => {
     assert.ok(g.groups.length >= 1, id);
   }
 });
+
+test('the modules take the real CAD parts: tetra, stylize --auto and grow (slivers remeshed first)', () => {
+  for (const id of ['part1', 'hinge']) {
+    const before = json('info', real(id));
+    assert.ok(json('tetra', real(id)).tets > 1000, id);
+    const styled = join(dir, `${id}-styled.glb`);
+    assert.equal(run('stylize', real(id), '--auto', '-o', styled).code, 0, id);
+    assert.ok(json('info', styled).elements.length > 1, `${id}: the pattern's parts`);
+    // These STL exports are fans of slivers, on which TetGen crashed (hinge) or took 40 s (part1).
+    const grown = join(dir, `${id}-grown.glb`);
+    const r = run('grow', real(id), '-o', grown, '--steps', '20');
+    assert.equal(r.code, 0, `${id}: ${r.err}`);
+    const after = json('info', grown);
+    assert.equal(after.closed, true, id);
+    assert.ok(after.bounds.diagonal > before.bounds.diagonal, `${id} did not grow`);
+  }
+});

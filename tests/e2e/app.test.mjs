@@ -4,6 +4,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn, spawnSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, rmSync, readFileSync } from 'node:fs';
+import zlib from 'node:zlib';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -91,6 +92,53 @@ async function dropFile(name, text) {
       target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
     }
   }, [name, text]);
+}
+
+// Drops several files at once, as a file manager does: [{name, bytes (Buffer)}].
+async function dropFiles(files) {
+  await page.evaluate((list) => {
+    const dt = new DataTransfer();
+    for (const f of list) {
+      const bin = atob(f.b64);
+      const bytes = new Uint8Array(bin.length);
+      for (let i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
+      dt.items.add(new File([bytes], f.name, { type: 'application/octet-stream' }));
+    }
+    const target = document.getElementById('viewport');
+    for (const type of ['dragenter', 'dragover', 'drop']) {
+      target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }
+  }, files.map((f) => ({ name: f.name, b64: f.bytes.toString('base64') })));
+}
+
+// A ZIP archive with deflated entries, as file managers write them: [{name, bytes}].
+function makeZip(entries) {
+  const locals = [], centrals = [];
+  let offset = 0;
+  for (const e of entries) {
+    const name = Buffer.from(e.name), data = zlib.deflateRawSync(e.bytes), crc = zlib.crc32(e.bytes);
+    const local = Buffer.alloc(30);
+    local.writeUInt32LE(0x04034b50, 0); local.writeUInt16LE(20, 4); local.writeUInt16LE(8, 8);
+    local.writeUInt32LE(crc, 14); local.writeUInt32LE(data.length, 18); local.writeUInt32LE(e.bytes.length, 22);
+    local.writeUInt16LE(name.length, 26);
+    const central = Buffer.alloc(46);
+    central.writeUInt32LE(0x02014b50, 0); central.writeUInt16LE(20, 4); central.writeUInt16LE(20, 6); central.writeUInt16LE(8, 10);
+    central.writeUInt32LE(crc, 16); central.writeUInt32LE(data.length, 20); central.writeUInt32LE(e.bytes.length, 24);
+    central.writeUInt16LE(name.length, 28); central.writeUInt32LE(offset, 42);
+    locals.push(local, name, data);
+    centrals.push(central, name);
+    offset += 30 + name.length + data.length;
+  }
+  const dir = Buffer.concat(centrals), end = Buffer.alloc(22);
+  end.writeUInt32LE(0x06054b50, 0); end.writeUInt16LE(entries.length, 8); end.writeUInt16LE(entries.length, 10);
+  end.writeUInt32LE(dir.length, 12); end.writeUInt32LE(offset, 16);
+  return Buffer.concat([...locals, dir, end]);
+}
+
+// The files of a real model (tests/data/real/manifest.json) with everything beside it.
+const realFolder = (relative) => join(root, relative);
+function realFiles(folder, names) {
+  return names.map((name) => ({ name, bytes: readFileSync(join(realFolder(folder), name)) }));
 }
 
 const CUBE_OBJ = `# two boxes as groups
@@ -201,8 +249,54 @@ test('a malformed file shows an error and keeps the current model', async () => 
   const s = await canvasStats();
   assert.ok(s.model > 0.03, 'the previous model is no longer shown');
   await dropFile('notes.txt', 'hello');
-  await page.waitForFunction(() => /unsupported file type/.test(document.body.dataset.error), null, { timeout: 5000 });
+  await page.waitForFunction(() => /no model among the files given \(notes\.txt\); supported: \.gltf/.test(document.body.dataset.error), null, { timeout: 5000 });
   await page.click('#error-close');
+});
+
+test('a .gltf dropped with its .bin and texture opens with its nodes as elements; alone it names what is missing', async () => {
+  const truck = realFiles('.deps/draco-src/testdata/CesiumMilkTruck/glTF', ['CesiumMilkTruck.gltf', 'CesiumMilkTruck0.bin', 'CesiumMilkTruck.png']);
+  await dropFiles(truck);
+  await page.waitForFunction(() => document.body.dataset.model === 'CesiumMilkTruck.gltf', null, { timeout: 30000 });
+  await page.waitForTimeout(500);
+  await page.screenshot({ path: join(shots, 'real-milk-truck.png') });
+  const items = await page.locator('#element-list li').allInnerTexts();
+  assert.deepEqual(items.sort(), ['Cesium_Milk_Truck (1872)', 'Wheels (876)', 'Wheels#1 (876)']);
+  assert.doesNotMatch(await page.locator('#info-list').innerText(), /Read with/);
+  const s = await canvasStats();
+  assert.ok(s.model > 0.03, `the truck covers only ${(s.model * 100).toFixed(1)}%`);
+  // The .gltf alone: a readable error that names the buffer; the truck stays.
+  await dropFiles(truck.slice(0, 1));
+  await page.waitForSelector('#error:not([hidden])', { timeout: 20000 });
+  assert.match(await page.locator('#error-text').innerText(), /CesiumMilkTruck\.gltf: .*CesiumMilkTruck0\.bin/);
+  assert.equal(await page.evaluate(() => document.body.dataset.model), 'CesiumMilkTruck.gltf');
+  await page.click('#error-close');
+});
+
+test('an OBJ dropped with its .mtl and textures opens with its groups and materials', async () => {
+  await dropFiles(realFiles('.deps/assimp-src/test/models/OBJ',
+    ['spider.obj', 'spider.mtl', 'wal67ar_small.jpg', 'wal69ar_small.jpg', 'SpiderTex.jpg', 'drkwood2.jpg', 'engineflare1.jpg']));
+  await page.waitForFunction(() => document.body.dataset.model === 'spider.obj', null, { timeout: 30000 });
+  await page.waitForTimeout(500);
+  await page.screenshot({ path: join(shots, 'real-spider.png') });
+  assert.equal(await page.evaluate(() => document.body.dataset.elements), '19');
+  const info = await page.locator('#info-list').innerText();
+  assert.match(info, /Materials\s+.*Skin/);
+  assert.doesNotMatch(info, /Read with/);
+  const s = await canvasStats();
+  assert.ok(s.model > 0.02, `the spider covers only ${(s.model * 100).toFixed(1)}%`);
+});
+
+test('a ZIP of a .gltf and its files opens by drop', async () => {
+  await dropFile('boxes.obj', CUBE_OBJ);
+  await page.waitForFunction(() => document.body.dataset.model === 'boxes.obj', null, { timeout: 20000 });
+  const zip = makeZip(realFiles('.deps/draco-src/testdata/CesiumMilkTruck/glTF', ['CesiumMilkTruck.gltf', 'CesiumMilkTruck0.bin', 'CesiumMilkTruck.png'])
+    .map((f) => ({ name: `truck/${f.name}`, bytes: f.bytes })));
+  await dropFiles([{ name: 'truck.zip', bytes: zip }]);
+  await page.waitForFunction(() => document.body.dataset.model === 'CesiumMilkTruck.gltf' && document.body.dataset.elements === '3', null, { timeout: 30000 });
+  await page.screenshot({ path: join(shots, 'real-milk-truck-zip.png') });
+  // Back to the boxes for the tests that follow.
+  await dropFile('boxes.obj', CUBE_OBJ);
+  await page.waitForFunction(() => document.body.dataset.model === 'boxes.obj', null, { timeout: 20000 });
 });
 
 test('the Open button reads a file and the wireframe toggle changes the rendering', async () => {

@@ -845,7 +845,17 @@ std::vector<uint8_t> serialize(tinygltf::Model& model, bool binary) {
   std::ostringstream out;
   // For .gltf the buffer becomes a base64 data URI.
   if (!writer.WriteGltfSceneToStream(&model, out, !binary, binary)) throw Error("glTF export failed");
+  // A string stream that cannot grow stops writing instead of throwing: check that all of it came
+  // out (for GLB, the length its header declares).
+  if (!out) throw Error("glTF export failed: out of memory (the model is too large)");
   std::string s = out.str();
+  if (binary) {
+    uint32_t declared = 0;
+    if (s.size() >= 12) std::memcpy(&declared, s.data() + 8, 4);
+    if (s.size() < 12 || declared != s.size())
+      throw Error("GLB export failed: " + std::to_string(s.size()) + " bytes written of " + std::to_string(declared) +
+                  " (out of memory?)");
+  }
   return std::vector<uint8_t>(s.begin(), s.end());
 }
 

@@ -319,6 +319,9 @@ std::vector<uint8_t> write_obj(const Mesh& mesh) {
       out << '\n';
     }
   }
+  // A string stream that cannot grow stops writing instead of throwing: without this check a model
+  // near the memory limit would come out cut short.
+  if (!out) throw Error("OBJ export failed: out of memory after " + std::to_string(out.tellp()) + " bytes (the model is too large)");
   std::string s = out.str();
   return std::vector<uint8_t>(s.begin(), s.end());
 }

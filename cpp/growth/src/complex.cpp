@@ -3,6 +3,7 @@
 #include "formwerk/growth/complex.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <unordered_map>
 
@@ -55,6 +56,22 @@ Mesh subdivided(const Mesh& in, double max_edge) {
   }
   return m;
 }
+// CAD exports are often slivers (a part's long faces as fans of 1-degree triangles). TetGen's
+// boundary recovery on such a surface is slow and can crash: true when more than 5% of the
+// triangles are thinner than a tenth of their longest edge.
+bool poorly_shaped(const Mesh& m) {
+  size_t thin = 0;
+  for (size_t t = 0; t < m.triangle_count(); ++t) {
+    const auto a = m.vertex(m.triangles[3 * t]), b = m.vertex(m.triangles[3 * t + 1]), c = m.vertex(m.triangles[3 * t + 2]);
+    auto sq = [](const std::array<float, 3>& p, const std::array<float, 3>& q) {
+      return double(p[0] - q[0]) * (p[0] - q[0]) + double(p[1] - q[1]) * (p[1] - q[1]) + double(p[2] - q[2]) * (p[2] - q[2]);
+    };
+    const double longest = std::max({sq(a, b), sq(b, c), sq(c, a)});
+    const double area = triangle_area(m, t);
+    if (longest > 20 * area) ++thin;
+  }
+  return thin * 20 > m.triangle_count();
+}
 }  // namespace
 
 DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>& obstacles, const ComplexOptions& o)
@@ -65,9 +82,25 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
   std::vector<DomainSurface> surfaces;
   check_consistent(model);
   const double target = o.edge_length > 0 ? o.edge_length : mean_edge_length(model);
-  // A model much coarser than the target length (a 12-triangle box) is refined first (exactly).
-  const Mesh refined = subdivided(model, 3 * target);
-  const Mesh& wood = refined.triangle_count() > model.triangle_count() ? refined : model;
+  // A model much coarser than the target length (a 12-triangle box) is refined first (exactly). A
+  // closed model of slivers without UVs (a CAD part) is remeshed isotropically at the target length
+  // instead, its sharp edges and corners kept, as obstacles are.
+  // Thin features may need a finer length than the mean edge for the remeshed surface to stay
+  // free of self-intersections; if none works the model is subdivided as usual.
+  Mesh refined;
+  if (model.uvs.empty() && validate(model).closed && poorly_shaped(model)) {
+    for (double f : {1.0, 0.5, 0.25}) {
+      RemeshOptions ro;
+      ro.edge_length = f * target;
+      Mesh m = isotropic_remeshed(model, ro);
+      if (!self_intersects(m)) {
+        refined = std::move(m);
+        break;
+      }
+    }
+  }
+  if (refined.triangles.empty()) refined = subdivided(model, 3 * target);
+  const Mesh& wood = refined.triangle_count() > 0 && refined.triangle_count() != model.triangle_count() ? refined : model;
   surfaces.push_back({wood, kWood});
   if (!obstacles.empty()) {
     // Obstacles are remeshed isotropically at 1.5 edge lengths (their sharp edges and corners kept),
