@@ -236,3 +236,47 @@ TEST_F(RealModels, ObjMaterialLibrariesGiveColoursAndTextures) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(RealModels, SparseValuesAndTextureTransformsAreApplied) {
+  // SimpleSparseAccessor: its base grid lies in y <= 1; the sparse values move vertices 8, 10 and
+  // 12 to (1, 2), (3, 3) and (5, 4).
+  const Mesh sparse = read_mesh_file(path_of(".deps/draco-src/testdata/KhronosSampleModels/SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf"));
+  EXPECT_FLOAT_EQ(float(bounds(sparse).max[1]), 4.f);
+  std::set<std::pair<float, float>> lifted;
+  for (size_t v = 0; v < sparse.vertex_count(); ++v)
+    if (sparse.positions[3 * v + 1] > 1.5f) lifted.insert({sparse.positions[3 * v], sparse.positions[3 * v + 1]});
+  EXPECT_EQ(lifted, (std::set<std::pair<float, float>>{{1.f, 2.f}, {3.f, 3.f}, {5.f, 4.f}}));
+  // TextureTransformTest, against the same file with the transforms taken out: "Offset U" reads its
+  // texture shifted by 0.5 in u (v unchanged), "Scale" scaled 1.5x.
+  const std::string dir = ".deps/draco-src/testdata/KhronosSampleModels/TextureTransformTest/glTF/";
+  const Mesh tt = read_mesh_file(path_of(dir + "TextureTransformTest.gltf"));
+  nlohmann::json plain_json = nlohmann::json::parse(read_file_bytes(path_of(dir + "TextureTransformTest.gltf")));
+  for (auto& m : plain_json["materials"]) m["pbrMetallicRoughness"]["baseColorTexture"].erase("extensions");
+  ReadOptions with_bin;
+  with_bin.side_files["TextureTransformTest.bin"] = read_file_bytes(path_of(dir + "TextureTransformTest.bin"));
+  const std::string text = plain_json.dump();
+  const Mesh raw = read_mesh(std::vector<uint8_t>(text.begin(), text.end()), "plain.gltf", with_bin);
+  auto uv_range = [](const Mesh& m, const std::string& material) {
+    float lo[2] = {1e9f, 1e9f}, hi[2] = {-1e9f, -1e9f};
+    for (size_t t = 0; t < m.triangle_count(); ++t) {
+      if (m.materials[m.material_of(t)].name != material) continue;
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 2; ++k) {
+          const float u = m.uvs[2 * m.triangles[3 * t + size_t(i)] + size_t(k)];
+          lo[k] = std::min(lo[k], u), hi[k] = std::max(hi[k], u);
+        }
+    }
+    return std::array<float, 4>{lo[0], lo[1], hi[0], hi[1]};
+  };
+  const auto offset = uv_range(tt, "Offset U"), offset_raw = uv_range(raw, "Offset U");
+  EXPECT_NEAR(offset[0] - offset_raw[0], 0.5f, 1e-5);
+  EXPECT_NEAR(offset[2] - offset_raw[2], 0.5f, 1e-5);
+  EXPECT_NEAR(offset[1] - offset_raw[1], 0.f, 1e-5);
+  const auto scale = uv_range(tt, "Scale"), scale_raw = uv_range(raw, "Scale");
+  EXPECT_NEAR((scale[2] - scale[0]) / (scale_raw[2] - scale_raw[0]), 1.5f, 1e-4);
+  EXPECT_NEAR((scale[3] - scale[1]) / (scale_raw[3] - scale_raw[1]), 1.5f, 1e-4);
+}
+
+}  // namespace

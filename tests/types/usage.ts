@@ -9,6 +9,13 @@ async function main(): Promise<void> {
   const info: MeshInfo = mesh.info();
   const closed: boolean = info.closed;
   const firstName: string = info.elements[0].name;
+  const firstPath: string = info.elements[0].path;
+  const firstMaterials: string[] = info.elements[0].materials;
+  const warnings: string[] | undefined = info.warnings;
+  const house: FormwerkMesh = fw.loadMesh(new Uint8Array(0), 'house.gltf', { elements: 'primitive', files: { 'house.bin': new Uint8Array(0) } });
+  house.delete();
+  // @ts-expect-error elements are node, primitive or component
+  fw.loadMesh(new Uint8Array(0), 'a.glb', { elements: 'object' });
   const g: MeshGeometry = mesh.geometry();
   const positions: Float32Array = g.positions;
   const uvs: Float32Array | null = g.uvs;
@@ -65,6 +72,6 @@ async function main(): Promise<void> {
   fw.tetrahedralize(mesh, { quality: 'high' });
   // @ts-expect-error handles cannot be constructed directly
   new FormwerkMesh();
-  void [closed, firstName, positions, uvs, glb, obj, tets];
+  void [closed, firstName, firstPath, firstMaterials, warnings, positions, uvs, glb, obj, tets];
 }
 void main;
