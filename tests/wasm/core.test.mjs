@@ -2,21 +2,12 @@
 // and errors as natively, through the JS wrapper (formwerk.js) that web pages use.
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
-import { createRequire } from 'node:module';
-import { join, resolve } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { loadFormwerk } from './module.mjs';
 
-const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
-const wasmDir = join(root, 'build', 'wasm');
 let fw;
 
 before(async () => {
-  // The ES-module loader expects CommonJS globals under Node.
-  globalThis.require = createRequire(import.meta.url);
-  globalThis.__dirname = wasmDir;
-  const { createFormwerk } = await import(pathToFileURL(join(wasmDir, 'formwerk.js')).href);
-  fw = await createFormwerk({ wasmBinary: readFileSync(join(wasmDir, 'formwerk.wasm')) });
+  fw = await loadFormwerk();
 });
 
 const enc = (s) => new TextEncoder().encode(s);

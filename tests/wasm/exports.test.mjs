@@ -4,20 +4,12 @@
 // a file cut short (as OBJ and GLB exports once did at 32 MB and 16 MB).
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
-import { createRequire } from 'node:module';
-import { join, resolve } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { loadRawModule } from './module.mjs';
 
-const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
-const wasmDir = join(root, 'build', 'wasm');
 let mod;
 
 before(async () => {
-  globalThis.require = createRequire(import.meta.url);
-  globalThis.__dirname = wasmDir;
-  const { default: create } = await import(pathToFileURL(join(wasmDir, 'formwerk-small-heap.mjs')).href);
-  mod = await create({ wasmBinary: readFileSync(join(wasmDir, 'formwerk-small-heap.wasm')) });
+  mod = await loadRawModule('formwerk-small-heap');
 });
 
 // An n x n grid of quads as OBJ text.

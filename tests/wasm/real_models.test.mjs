@@ -4,20 +4,14 @@
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync, readdirSync, statSync } from 'node:fs';
-import { createRequire } from 'node:module';
-import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { dirname, join } from 'node:path';
+import { loadFormwerk, root } from './module.mjs';
 
-const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
-const wasmDir = join(root, 'build', 'wasm');
 const manifest = JSON.parse(readFileSync(join(root, 'tests/data/real/manifest.json'), 'utf8'));
 let fw;
 
 before(async () => {
-  globalThis.require = createRequire(import.meta.url);
-  globalThis.__dirname = wasmDir;
-  const { createFormwerk } = await import(pathToFileURL(join(wasmDir, 'formwerk.js')).href);
-  fw = await createFormwerk({ wasmBinary: readFileSync(join(wasmDir, 'formwerk.wasm')) });
+  fw = await loadFormwerk();
 });
 
 // A model and, as a browser user would drop them, the other files of its folder.

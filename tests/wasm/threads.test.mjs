@@ -3,30 +3,20 @@
 // 16), and the same results, byte for byte, from the parallel loops (LoD building and evaluation).
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, readFileSync } from 'node:fs';
+import { existsSync } from 'node:fs';
 import { cpus } from 'node:os';
-import { createRequire } from 'node:module';
-import { join, resolve } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
-
-const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
+import { join } from 'node:path';
+import { loadFormwerk, root } from './module.mjs';
 const skip = process.env.FORMWERK_WASM_THREADS === 'OFF' ? 'FORMWERK_WASM_THREADS=OFF: the threaded build was skipped' : false;
 let single, threaded;
 
-async function load(dir) {
-  // The ES-module loader expects CommonJS globals under Node (read when the module is created).
-  globalThis.require = createRequire(import.meta.url);
-  globalThis.__dirname = dir;
-  const { createFormwerk } = await import(pathToFileURL(join(dir, 'formwerk.js')).href);
-  return createFormwerk({ wasmBinary: readFileSync(join(dir, 'formwerk.wasm')) });
-}
 
 before(async () => {
   if (skip) return;
   const dir = join(root, 'build', 'wasm-threads');
   assert.ok(existsSync(join(dir, 'formwerk.worker.cjs')), 'build/wasm-threads is missing: run scripts/build');
-  single = await load(join(root, 'build', 'wasm'));
-  threaded = await load(dir);
+  single = await loadFormwerk(join(root, 'build', 'wasm'));
+  threaded = await loadFormwerk(dir);
 });
 
 test('the threaded build runs on every hardware thread (at most 16), the other on one', { skip }, () => {

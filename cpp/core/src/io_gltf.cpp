@@ -394,6 +394,18 @@ struct Reader {
     return id;
   }
 
+  // An optional vertex attribute with `comps` components into `out` (left empty when absent).
+  void read_attribute(const tinygltf::Primitive& prim, const std::string& name, int comps, size_t nv,
+                      std::vector<double>& out) {
+    auto it = prim.attributes.find(name);
+    if (it == prim.attributes.end()) return;
+    AccessorView a(model, it->second, file, name.c_str());
+    if (a.count() != nv || a.components() != comps) throw Error(file + ": " + name + " does not match POSITION");
+    out.resize(size_t(comps) * nv);
+    for (size_t v = 0; v < nv; ++v)
+      for (int k = 0; k < comps; ++k) out[size_t(comps) * v + size_t(k)] = a.get(v, k);
+  }
+
   PrimitiveGeometry geometry_of(const tinygltf::Primitive& prim, int tex_coord) {
     PrimitiveGeometry g;
     auto draco = prim.extensions.find("KHR_draco_mesh_compression");
@@ -415,22 +427,8 @@ struct Reader {
     g.positions.resize(3 * nv);
     for (size_t v = 0; v < nv; ++v)
       for (int k = 0; k < 3; ++k) g.positions[3 * v + size_t(k)] = pos.get(v, k);
-    auto nit = prim.attributes.find("NORMAL");
-    if (nit != prim.attributes.end()) {
-      AccessorView nor(model, nit->second, file, "NORMAL");
-      if (nor.count() != nv || nor.components() != 3) throw Error(file + ": NORMAL does not match POSITION");
-      g.normals.resize(3 * nv);
-      for (size_t v = 0; v < nv; ++v)
-        for (int k = 0; k < 3; ++k) g.normals[3 * v + size_t(k)] = nor.get(v, k);
-    }
-    auto tit = prim.attributes.find("TEXCOORD_" + std::to_string(tex_coord));
-    if (tit != prim.attributes.end()) {
-      AccessorView uv(model, tit->second, file, "TEXCOORD");
-      if (uv.count() != nv || uv.components() != 2) throw Error(file + ": TEXCOORD does not match POSITION");
-      g.uvs.resize(2 * nv);
-      for (size_t v = 0; v < nv; ++v)
-        for (int k = 0; k < 2; ++k) g.uvs[2 * v + size_t(k)] = uv.get(v, k);
-    }
+    read_attribute(prim, "NORMAL", 3, nv, g.normals);
+    read_attribute(prim, "TEXCOORD_" + std::to_string(tex_coord), 2, nv, g.uvs);
     if (prim.indices >= 0) {
       AccessorView ind(model, prim.indices, file, "index");
       if (ind.components() != 1) throw Error(file + ": indices must be SCALAR");
