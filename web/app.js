@@ -301,9 +301,10 @@ async function loadFiles(entries) {
     showError(e.message);
     return;
   }
+  // The worker takes the bytes; a copy stays here to load the model again after a cancel.
   const source = { kind: 'file', name: picked.name, bytes: picked.bytes.buffer.slice(0), files: copyFiles(picked.files) };
   try {
-    const result = await client.call('load', loadMessage(source), transferOf(picked));
+    const result = await client.call('load', { bytes: picked.bytes.buffer, name: picked.name, files: picked.files }, transferOf(picked));
     currentSource = source;
     $('error').hidden = true;
     resetSketchState();
@@ -314,9 +315,6 @@ async function loadFiles(entries) {
 }
 function copyFiles(files) {
   return Object.fromEntries(Object.entries(files ?? {}).map(([k, v]) => [k, new Uint8Array(v).slice()]));
-}
-function loadMessage(src) {
-  return { bytes: src.bytes, name: src.name, files: src.files };
 }
 function transferOf(picked) {
   return [picked.bytes.buffer, ...Object.values(picked.files).map((b) => b.buffer)];

@@ -30,7 +30,11 @@ test('every sample converts to GLB and reads back identically', () => {
     const glb = s.toGLB();
     assert.equal(new TextDecoder().decode(glb.subarray(0, 4)), 'glTF');
     const back = fw.loadMesh(glb, `${name}.glb`);
-    assert.deepEqual(back.info(), s.info(), name);
+    // The same, but that the file now says where each element is (its node).
+    const withoutPaths = (info) => ({ ...info, elements: info.elements.map(({ path, ...e }) => e) });
+    const readBack = back.info();
+    assert.deepEqual(withoutPaths(readBack), withoutPaths(s.info()), name);
+    assert.deepEqual(readBack.elements.map((e) => e.path), readBack.elements.map((e) => e.name), name);
     back.delete();
     s.delete();
   }
