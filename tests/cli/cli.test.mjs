@@ -927,3 +927,17 @@ test('the modules take the real CAD parts: tetra, stylize --auto and grow (slive
     assert.ok(after.bounds.diagonal > before.bounds.diagonal, `${id} did not grow`);
   }
 });
+
+test('lod builds billboard-cloud levels of the EZ-Tree oak and pine', () => {
+  for (const id of ['ez-oak', 'ez-pine']) {
+    const out = join(dir, `${id}-lod`);
+    const r = run('lod', real(id), '-o', out);
+    assert.equal(r.code, 0, `${id}: ${r.err}`);
+    const report = JSON.parse(readFileSync(join(out, 'report.json'), 'utf8'));
+    const tris = report.levels.map((l) => l.stats.triangles);
+    assert.equal(tris.length, 3, id);
+    for (let i = 1; i < tris.length; ++i) assert.ok(tris[i] < tris[i - 1], `${id}: ${tris}`);
+    assert.ok(tris[2] < report.input.triangles / 5, `${id}: ${tris}`);
+    assert.ok(existsSync(join(out, 'chain.glb')), id);
+  }
+});

@@ -127,9 +127,14 @@ TEST_F(RealModels, CompressedVariantsReadToTheSameTriangles) {
       std::multiset<std::string> a(compressed.element_names.begin(), compressed.element_names.end());
       std::multiset<std::string> b(original.element_names.begin(), original.element_names.end());
       EXPECT_EQ(a, b);
-      // Draco drops degenerate triangles; quantization may make a few more degenerate.
-      const double proper = double(proper_triangles(original));
-      EXPECT_NEAR(double(proper_triangles(compressed)), proper, 0.002 * proper + 1);
+      // meshopt and quantization keep every triangle (a twig tip thinner than the quantisation
+      // step may become degenerate); Draco drops the degenerate ones of the original.
+      if (variant != "draco") {
+        EXPECT_EQ(compressed.triangle_count(), original.triangle_count());
+      } else {
+        const double proper = double(proper_triangles(original));
+        EXPECT_NEAR(double(proper_triangles(compressed)), proper, 0.002 * proper + 1);
+      }
       EXPECT_NEAR(total_area(compressed), total_area(original), 0.002 * total_area(original));
       // Within quantisation (14 bits over the extent) of each other, both ways.
       EXPECT_LT(one_sided_distance(compressed, original), 2e-4 * diagonal);

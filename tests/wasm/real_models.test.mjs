@@ -18,7 +18,8 @@ before(async () => {
 function load(relative, options = {}) {
   const file = join(root, relative);
   const files = {};
-  for (const name of readdirSync(dirname(file))) {
+  // Only formats that refer to other files need them.
+  if (/\.(gltf|obj)$/i.test(file)) for (const name of readdirSync(dirname(file))) {
     const p = join(dirname(file), name);
     if (p !== file && statSync(p).isFile() && statSync(p).size < 64 << 20) files[name] = readFileSync(p);
   }
