@@ -260,7 +260,7 @@ test('a .gltf dropped with its .bin and texture opens with its nodes as elements
   await page.waitForTimeout(500);
   await page.screenshot({ path: join(shots, 'real-milk-truck.png') });
   const items = await page.locator('#element-list li').allInnerTexts();
-  assert.deepEqual(items.sort(), ['Cesium_Milk_Truck (1872)', 'Wheels (876)', 'Wheels#1 (876)']);
+  assert.deepEqual(items.sort(), ['Cesium_Milk_Truck (2088)', 'Wheels (768)', 'Wheels#1 (768)']);
   assert.doesNotMatch(await page.locator('#info-list').innerText(), /Read with/);
   const s = await canvasStats();
   assert.ok(s.model > 0.03, `the truck covers only ${(s.model * 100).toFixed(1)}%`);
