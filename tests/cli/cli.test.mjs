@@ -941,3 +941,18 @@ test('lod builds billboard-cloud levels of the EZ-Tree oak and pine', () => {
     assert.ok(existsSync(join(out, 'chain.glb')), id);
   }
 });
+
+test('every module command on every real model ends in success or one clear line, never a crash', () => {
+  const out = join(dir, 'sweep');
+  for (const m of manifest.models) {
+    const file = join(root, m.file);
+    for (const args of [['gestalt', file, '--groups-json', join(dir, 'sweep.json')], ['stylize-analyze', file], ['tetra', file],
+      ['grow', file, '-o', join(dir, 'sweep.glb'), '--steps', '3'], ['lod', file, '-o', out]]) {
+      const r = run(...args);
+      const what = `${args[0]} ${m.id}`;
+      assert.equal(r.signal, null, `${what} was killed by ${r.signal}`);
+      assert.ok(r.code === 0 || r.code === 2, `${what} exited ${r.code}: ${r.err}`);
+      if (r.code === 2) assert.match(r.err, /^formwerk: [^\n]+\n$/, `${what}: ${r.err}`);
+    }
+  }
+});
