@@ -333,11 +333,15 @@ async function loadSample(name) {
 }
 
 $('open-button').addEventListener('click', () => $('file-input').click());
-$('file-input').addEventListener('change', (e) => {
-  const files = [...e.target.files].map((file) => ({ path: file.name, file }));
-  if (files.length) loadFiles(files);
-  e.target.value = '';
-});
+$('open-folder-button').addEventListener('click', () => $('folder-input').click());
+for (const id of ['file-input', 'folder-input']) {
+  $(id).addEventListener('change', (e) => {
+    // A picked folder's files carry their path inside it.
+    const files = [...e.target.files].map((file) => ({ path: file.webkitRelativePath || file.name, file }));
+    if (files.length) loadFiles(files);
+    e.target.value = '';
+  });
+}
 $('sample-select').addEventListener('change', (e) => loadSample(e.target.value));
 $('fit-button').addEventListener('click', fitView);
 $('wireframe-toggle').addEventListener('change', (e) => {

@@ -286,6 +286,15 @@ test('an OBJ dropped with its .mtl and textures opens with its groups and materi
   assert.ok(s.model > 0.02, `the spider covers only ${(s.model * 100).toFixed(1)}%`);
 });
 
+test('Open folder picks the model in a folder with the files beside it', async () => {
+  await page.setInputFiles('#folder-input', realFolder('.deps/draco-src/testdata/Lantern/glTF'));
+  await page.waitForFunction(() => document.body.dataset.model === 'Lantern.gltf', null, { timeout: 60000 });
+  await page.waitForTimeout(500);
+  await page.screenshot({ path: join(shots, 'real-lantern-folder.png') });
+  assert.equal(await page.evaluate(() => document.body.dataset.elements), '3');
+  assert.doesNotMatch(await page.locator('#info-list').innerText(), /Read with/);
+});
+
 test('a ZIP of a .gltf and its files opens by drop', async () => {
   await dropFile('boxes.obj', CUBE_OBJ);
   await page.waitForFunction(() => document.body.dataset.model === 'boxes.obj', null, { timeout: 20000 });
