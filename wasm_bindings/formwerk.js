@@ -298,9 +298,7 @@ export class Formwerk {
     if (options === null || typeof options !== 'object') throw new TypeError('loadMesh options must be an object');
     for (const key of Object.keys(options))
       if (key !== 'elements' && key !== 'files') throw new Error(`unknown loadMesh option '${key}' (elements, files)`);
-    const elements = options.elements ?? 'node';
-    if (!['node', 'primitive', 'component'].includes(elements))
-      throw new Error(`elements must be node, primitive or component, got '${elements}'`);
+    const elements = String(options.elements ?? 'node');  // checked by the core's reader
     let files;
     if (options.files !== undefined) {
       files = {};

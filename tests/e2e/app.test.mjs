@@ -14,6 +14,9 @@ const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
 const shots = join(root, 'build', 'e2e');
 mkdirSync(shots, { recursive: true });
 let server, baseUrl, context, page, profile;
+// FORMWERK_E2E_ISOLATION=off serves the app without COOP/COEP, so that every test runs on the
+// single-threaded wasm build that embedding pages get (scripts/test browser-single does this).
+const isolated = process.env.FORMWERK_E2E_ISOLATION !== 'off';
 const consoleErrors = [];
 
 // The app's server on a free port: the process and the URL it prints.
@@ -32,7 +35,7 @@ async function startServer(...extra) {
 }
 
 before(async () => {
-  ({ proc: server, url: baseUrl } = await startServer());
+  ({ proc: server, url: baseUrl } = await startServer(...(isolated ? [] : ['--no-isolation'])));
   profile = mkdtempSync(join(tmpdir(), 'formwerk-chromium-'));
   context = await chromium.launchPersistentContext(profile, {
     executablePath: '/usr/bin/chromium',
@@ -186,10 +189,11 @@ test('the app loads and renders the built-in tree sample', async () => {
   const info = await page.locator('#info-list').innerText();
   assert.match(info, /Elements\s+3\b/);
   assert.equal(await page.locator('#error').isHidden(), true);
-  // The server isolates the page, so the worker runs the threaded build on every core (at most 16).
-  assert.equal(await page.evaluate(() => self.crossOriginIsolated), true);
+  // An isolated page's worker runs the threaded build on every core (at most 16), another the
+  // single-threaded build.
+  assert.equal(await page.evaluate(() => self.crossOriginIsolated), isolated);
   const cores = await page.evaluate(() => navigator.hardwareConcurrency);
-  const n = Math.min(16, cores);
+  const n = isolated ? Math.min(16, cores) : 1;
   assert.equal(await page.locator('#engine-info').innerText(), `wasm · ${n} thread${n === 1 ? '' : 's'}`);
 });
 
