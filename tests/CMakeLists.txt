@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 add_executable(core_tests
   core/io_test.cpp core/zip_test.cpp core/repair_test.cpp core/geometry_test.cpp core/rasterizer_test.cpp
   core/aabb_tree_test.cpp core/tetrahedralize_test.cpp core/samples_test.cpp core/tree_generator_test.cpp
-  core/real_models_test.cpp core/io_hostile_test.cpp)
+  core/real_models_test.cpp core/io_hostile_test.cpp core/options_test.cpp)
 target_include_directories(core_tests PRIVATE .)
 target_link_libraries(core_tests PRIVATE core formwerk_warnings GTest::gtest GTest::gtest_main)
 target_compile_definitions(core_tests PRIVATE FORMWERK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,5 +1,9 @@
 # formwerk.mjs + formwerk.wasm (Embind, ES module) and the JS wrapper with its declarations.
-add_executable(formwerk_wasm bindings.cpp)
+# The bindings, one file and one EMSCRIPTEN_BINDINGS block per module, as an object library: every
+# block is linked (a static library would drop the unreferenced ones).
+add_library(formwerk_bindings OBJECT core.cpp lod.cpp gestalt.cpp stylize.cpp growth.cpp)
+target_link_libraries(formwerk_bindings PRIVATE core lod gestalt stylize growth formwerk_warnings)
+add_executable(formwerk_wasm $<TARGET_OBJECTS:formwerk_bindings>)
 target_link_libraries(formwerk_wasm PRIVATE core lod gestalt stylize growth formwerk_warnings)
 set_target_properties(formwerk_wasm PROPERTIES OUTPUT_NAME formwerk SUFFIX ".mjs"
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -22,7 +26,7 @@ endif()
 if(NOT FORMWERK_WASM_THREADS)
   # A test variant with a 64 MB heap (tests/wasm/exports.test.mjs): near the limit, every export is
   # whole or an Error, never cut short.
-  add_executable(formwerk_wasm_small_heap bindings.cpp)
+  add_executable(formwerk_wasm_small_heap $<TARGET_OBJECTS:formwerk_bindings>)
   target_link_libraries(formwerk_wasm_small_heap PRIVATE core lod gestalt stylize growth formwerk_warnings)
   set_target_properties(formwerk_wasm_small_heap PROPERTIES OUTPUT_NAME formwerk-small-heap SUFFIX ".mjs"
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

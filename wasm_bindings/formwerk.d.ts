@@ -454,6 +454,30 @@ export declare class FormwerkMesh {
   delete(): void;
 }
 
+/** One option of a schema (Formwerk.optionsSchema). */
+export interface OptionSpec {
+  key: string;
+  /** The CLI flag, where the CLI offers it. */
+  flag?: string;
+  type: 'number' | 'integer' | 'boolean' | 'choice' | 'numbers' | 'text' | 'object';
+  default?: number | boolean | string | number[];
+  min?: number;
+  max?: number;
+  minOpen?: boolean;
+  maxOpen?: boolean;
+  minCount?: number;
+  maxCount?: number;
+  choices?: string[];
+  unit?: string;
+  help: string;
+  /** What a value must be, as the error messages say it ("in (0, 1) unit-cube units"). */
+  constraint: string;
+}
+export interface OptionSchema {
+  name: string;
+  options: OptionSpec[];
+}
+
 export declare class Formwerk {
   private constructor();
   /** Threads the parallel loops run on: 1 in build/wasm; in build/wasm-threads (pthreads: the page
@@ -461,6 +485,15 @@ export declare class Formwerk {
   readonly threads: number;
   /** Throws Error with a readable message for malformed or unsupported files. */
   loadMesh(data: Uint8Array | ArrayBuffer, fileName: string, options?: LoadOptions): FormwerkMesh;
+  /**
+   * Every option of the JS API as the core declares it, by schema name ("read", "tetrahedralize",
+   * "lod", "lodChain", "lodEvaluate", "gestalt", "gestaltSketch", "gestaltAuto", "stylize",
+   * "stylizePattern", "stylizePrint", "stylizeFeatures", "growth", "growthRun", "cracks",
+   * "crackGeometry"). Calls refuse unknown keys, NaN, infinities and values out of range by name.
+   */
+  optionsSchema(): Record<string, OptionSchema>;
+  /** The MSFT_screencoverage hints of a chain of `levels` (1 to 8) levels, finest first: 0.4 / 3^i. */
+  lodScreenCoverage(levels: number): number[];
   sampleNames(): string[];
   sample(name: string): FormwerkMesh;
   /** Throws Error for open, non-manifold or self-intersecting meshes. */

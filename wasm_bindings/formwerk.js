@@ -19,6 +19,13 @@ export async function createFormwerk(options = {}) {
   return new Formwerk(module);
 }
 
+// Options and other arguments as JSON for the module. NaN and +-Infinity, which JSON cannot carry
+// (JSON.stringify would make them null, read as "not given"), travel as their names, so that the
+// core's option codec refuses them by the option's name, as the CLI does.
+function encode(value) {
+  return JSON.stringify(value ?? {}, (key, v) => (typeof v === 'number' && !Number.isFinite(v) ? String(v) : v));
+}
+
 function toBytes(data) {
   if (data instanceof Uint8Array) return data;
   if (data instanceof ArrayBuffer) return new Uint8Array(data);
@@ -110,7 +117,7 @@ export class GestaltSession {
    * @param {{gallery?: number, embrace?: 'box'|'hull'|'alpha', relief?: number, minFeature?: number, intentWeight?: number}} [options]
    */
   abstractSketch(sketch, options = {}) {
-    const r = this._handle().abstractSketch(JSON.stringify(sketch), JSON.stringify(options));
+    const r = this._handle().abstractSketch(encode(sketch), encode(options));
     try {
       const report = JSON.parse(r.report());
       const meshes = [];
@@ -125,9 +132,9 @@ export class GestaltSession {
    * keeps the split in later conjoinings. Returns the number of groups cut.
    * @param {{width: number, height: number, camera: object, strokes: {points: number[][]}[]}} stroke
    */
-  cut(stroke) { return this._handle().cut(JSON.stringify(stroke)); }
+  cut(stroke) { return this._handle().cut(encode(stroke)); }
   /** The join tool: the elements a lasso encloses become one group (kept). Returns their count. */
-  join(lasso) { return this._handle().join(JSON.stringify(lasso)); }
+  join(lasso) { return this._handle().join(encode(lasso)); }
   /**
    * Alternative `index` of the last abstractSketch repeated on every copy of its group (VF2
    * matching on the proximity graph). Returns {report: {copies, elements}, mesh}; delete the mesh.
@@ -148,7 +155,7 @@ export class GestaltSession {
    *   degree: remove this fraction of the region's elements instead of a target count
    */
   autoAbstract(options) {
-    const r = this._handle().autoAbstract(JSON.stringify(options));
+    const r = this._handle().autoAbstract(encode(options));
     try {
       return { report: JSON.parse(r.report()), mesh: new FormwerkMesh(r.takeMesh(0)) };
     } finally {
@@ -177,13 +184,13 @@ export class StylizeSession {
    * Analyses (thesis Sec. 4.4) of the listed segments (all when none are given): primitive fits,
    * PCA, proposed counts and three ranked suggestions.
    */
-  analysis(ids = []) { return JSON.parse(this._handle().analysis(JSON.stringify(ids))).segments; }
+  analysis(ids = []) { return JSON.parse(this._handle().analysis(encode(ids))).segments; }
   /**
    * A user's selection of segments as one segment (named "a+b+..."), in the place of the first;
    * the segments after the others move up. Returns the merged segment's id.
    * @param {number[]} ids
    */
-  merge(ids) { return this._handle().merge(JSON.stringify(ids)); }
+  merge(ids) { return this._handle().merge(encode(ids)); }
   /** Per triangle of the model its segment (-1 for triangles without area). */
   triangleSegments() { return this._handle().triangleSegments().slice(); }
   /**
@@ -191,14 +198,14 @@ export class StylizeSession {
    * caller deletes the mesh. 'auto' styles every segment with its first suggestion.
    * @param {'auto' | {segment: number, pattern: string, count?: number, spacing?: number, thickness?: number, orientation?: number, seed?: number, band?: number, growth_step?: number, influence_radius?: number, kill_distance?: number, families?: {normal: number[], origin: number, spacing: number}[]}[]} styles
    */
-  apply(styles) { return new FormwerkMesh(this._handle().apply(JSON.stringify(styles))); }
+  apply(styles) { return new FormwerkMesh(this._handle().apply(encode(styles))); }
   /**
    * The assembly for 3D printing: styled parts and unstyled segments as one watertight union,
    * with its printability report (closed, manifold, self-intersections, wall thickness in mm at
    * `printSize` mm for the longest side against the printer's `resolution` in mm).
    */
   printable(styles, options = {}) {
-    const mesh = new FormwerkMesh(this._handle().printable(JSON.stringify(styles), JSON.stringify(options)));
+    const mesh = new FormwerkMesh(this._handle().printable(encode(styles), encode(options)));
     return { mesh, report: JSON.parse(this._handle().printReport()) };
   }
   /**
@@ -208,7 +215,7 @@ export class StylizeSession {
    * @param {number[][]} stroke points [x, y, z] on the surface, in drawing order
    * @param {{sharpAngle?: number, minCopies?: number}} options
    */
-  repetition(stroke, options = {}) { return JSON.parse(this._handle().repetition(JSON.stringify(stroke), JSON.stringify(options))); }
+  repetition(stroke, options = {}) { return JSON.parse(this._handle().repetition(encode(stroke), encode(options))); }
   delete() {
     if (this._h) {
       this._h.delete();
@@ -241,7 +248,7 @@ export class GrowthSession {
    * Paints the growth field with a Gaussian brush (Sec. 6.4.4).
    * @param {{center: number[], radius: number, magnitude?: number, direction?: number[]}} brush
    */
-  paint(brush) { this._handle().paint(JSON.stringify(brush)); }
+  paint(brush) { this._handle().paint(encode(brush)); }
   clearField() { this._handle().clearField(); }
   /** Per surface vertex: position and growth vector (6 floats), for drawing the field. */
   fieldVectors() { return this._handle().fieldVectors().slice(); }
@@ -256,18 +263,18 @@ export class GrowthSession {
    *   pattern?: 'none'|'vertical'|'horizontal'|'mixed', patternStress?: number, patternSeed?: number,
    *   gain?: number, mapping?: 'normal'|'strain'|'tension', curvature?: number, iterations?: number}} [options]
    */
-  enableCracks(options = {}) { this._handle().enableCracks(JSON.stringify(options)); }
+  enableCracks(options = {}) { this._handle().enableCracks(encode(options)); }
   /** Drops the crack model: its cracks and stress. */
   disableCracks() { this._handle().disableCracks(); }
   cracksEnabled() { return this._handle().cracksEnabled(); }
   /** Stress strokes painted on the surface: the cracks follow them (Fig. 6.12). */
-  crackStrokes(strokes) { this._handle().crackStrokes(JSON.stringify(strokes)); }
+  crackStrokes(strokes) { this._handle().crackStrokes(encode(strokes)); }
   /** Crack iterations without growth; returns {crack_edges, crack_components, crack_length, max_stress, new_crack_edges}. */
   crack(count = 1) { return JSON.parse(this._handle().crack(count)); }
   /** The crack model's stats now, without iterating. */
   crackStats() { return JSON.parse(this._handle().crackStats()); }
   /** The surface with the cracks displaced into it; magnification() and crackDepth() then refer to it. */
-  crackedSurface(options = {}) { return new FormwerkMesh(this._handle().crackedSurface(JSON.stringify(options))); }
+  crackedSurface(options = {}) { return new FormwerkMesh(this._handle().crackedSurface(encode(options))); }
   /** Displacement depth per vertex of the last crackedSurface() (0 away from cracks). */
   crackDepth() { return this._handle().crackDepth().slice(); }
   /** The cracks as line segments (6 floats each) on the undisplaced surface. */
@@ -298,14 +305,24 @@ export class Formwerk {
     if (options === null || typeof options !== 'object') throw new TypeError('loadMesh options must be an object');
     for (const key of Object.keys(options))
       if (key !== 'elements' && key !== 'files') throw new Error(`unknown loadMesh option '${key}' (elements, files)`);
-    const elements = String(options.elements ?? 'node');  // checked by the core's reader
     let files;
     if (options.files !== undefined) {
       files = {};
       for (const [name, bytes] of Object.entries(options.files)) files[name] = toBytes(bytes);
     }
-    return new FormwerkMesh(this.module.loadMesh(toBytes(data), String(fileName), elements, files));
+    return new FormwerkMesh(this.module.loadMesh(toBytes(data), String(fileName), encode({ elements: options.elements }), files));
   }
+  /**
+   * Every option of the JS API, declared once in the core: by schema name ("lod", "gestalt",
+   * "growth", ...) the options' key, type, default, range (min, max, minOpen, maxOpen), choices,
+   * unit and help. Calls refuse unknown keys, NaN, infinities and values out of range by name.
+   */
+  optionsSchema() {
+    this._schema ??= JSON.parse(this.module.optionsSchema());
+    return this._schema;
+  }
+  /** The MSFT_screencoverage hints of a chain of `levels` levels, finest first (0.4 / 3^i). */
+  lodScreenCoverage(levels) { return JSON.parse(this.module.lodScreenCoverage(levels)); }
   /** Built-in sample models. */
   sampleNames() { return this.module.sampleNames().split(','); }
   sample(name) { return new FormwerkMesh(this.module.makeSample(String(name))); }
@@ -316,11 +333,9 @@ export class Formwerk {
    *   maxVolume: largest tet volume in mesh units^3 (0 = unbounded)
    */
   tetrahedralize(mesh, options = {}) {
-    const quality = options.quality ?? 2.0;
-    const maxVolume = options.maxVolume ?? 0;
-    const r = this.module.tetrahedralize(mesh._handle(), quality, maxVolume);
+    const r = this.module.tetrahedralize(mesh._handle(), encode(options));
     try {
-      return { stats: JSON.parse(r.stats()), boundary: new FormwerkMesh(r.takeBoundary()) };
+      return { stats: JSON.parse(r.report()), boundary: new FormwerkMesh(r.takeMesh(0)) };
     } finally {
       r.delete();
     }
@@ -332,9 +347,9 @@ export class Formwerk {
    *   epsilon in unit-cube units (0.01); budget in triangles (0 = none); atlasTexels (1048576)
    */
   buildLod(tree, options = {}) {
-    const r = this.module.buildLod(tree._handle(), JSON.stringify(options));
+    const r = this.module.buildLod(tree._handle(), encode(options));
     try {
-      return { stats: JSON.parse(r.stats()), mesh: new FormwerkMesh(r.takeMesh()) };
+      return { stats: JSON.parse(r.report()), mesh: new FormwerkMesh(r.takeMesh(0)) };
     } finally {
       r.delete();
     }
@@ -344,7 +359,7 @@ export class Formwerk {
    * @param {{mode?: 'alpha'|'poly', resolution?: number, views?: number, hemisphere?: boolean}} [options]
    */
   evaluateLod(reference, simplified, options = {}) {
-    return JSON.parse(this.module.evaluateLod(reference._handle(), simplified._handle(), JSON.stringify(options)));
+    return JSON.parse(this.module.evaluateLod(reference._handle(), simplified._handle(), encode(options)));
   }
   /**
    * Gestalt grouping (thesis chapter 5) of the mesh's elements (its named elements, else connected
@@ -354,18 +369,18 @@ export class Formwerk {
    * @param {{neighbours?: number, restarts?: number, similarity?: number, visibility?: boolean, views?: number, triangleGroups?: boolean}} options
    */
   groupElements(mesh, options = {}) {
-    return JSON.parse(this.module.groupElements(mesh._handle(), JSON.stringify(options)));
+    return JSON.parse(this.module.groupElements(mesh._handle(), encode(options)));
   }
   /** The same grouping kept as a session for sketches (same options); delete it when done. */
   gestaltSession(mesh, options = {}) {
-    return new GestaltSession(this.module.gestaltSession(mesh._handle(), JSON.stringify(options)));
+    return new GestaltSession(this.module.gestaltSession(mesh._handle(), encode(options)));
   }
   /**
    * Stylization (thesis chapter 4) of a model's segments; delete() the session when done.
    * @param {{components?: boolean, threshold?: number, seed?: number}} [options]
    */
   stylizeSession(mesh, options = {}) {
-    return new StylizeSession(this.module.stylizeSession(mesh._handle(), JSON.stringify(options)));
+    return new StylizeSession(this.module.stylizeSession(mesh._handle(), encode(options)));
   }
   /**
    * Cambial growth on a deformable simplicial complex (thesis chapter 6.3-6.4); delete() when done.
@@ -374,7 +389,7 @@ export class Formwerk {
    * @param {{speed?: number, subdivision?: number, c?: number, allometric?: boolean, ageStart?: number, ageStep?: number, eccentricity?: number, reverse?: boolean, curvature?: number, tangentialSmoothing?: number, edgeLength?: number, padding?: number}} [options]
    */
   growthSession(model, obstacles = [], options = {}) {
-    return new GrowthSession(this.module.growthSession(model._handle(), obstacles.map((o) => o._handle()), JSON.stringify(options)));
+    return new GrowthSession(this.module.growthSession(model._handle(), obstacles.map((o) => o._handle()), encode(options)));
   }
   /**
    * Precision/recall picture of one orthographic view (thesis Fig. 3.3): RGBA8, light grey true
@@ -395,6 +410,6 @@ export class Formwerk {
   }
   /** One GLB with the levels (finest first) under MSFT_lod, with screen-coverage hints. */
   lodChainGLB(levels, screenCoverage) {
-    return this.module.lodChainGlb(levels.map((l) => l._handle()), JSON.stringify(screenCoverage)).slice();
+    return this.module.lodChainGlb(levels.map((l) => l._handle()), encode(screenCoverage)).slice();
   }
 }

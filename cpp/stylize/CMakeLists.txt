@@ -1,5 +1,5 @@
 # stylize: non-realistic 3D stylization with fill patterns (thesis chapter 4). Depends on core only.
-add_library(stylize STATIC src/segments.cpp src/analysis.cpp src/patterns.cpp src/stylizer.cpp src/evaluation.cpp
+add_library(stylize STATIC src/segments.cpp src/analysis.cpp src/patterns.cpp src/stylizer.cpp src/evaluation.cpp src/options.cpp
   src/distance_field.cpp src/growth_patterns.cpp src/printing.cpp src/repetition.cpp)
 add_library(formwerk::stylize ALIAS stylize)
 target_include_directories(stylize PUBLIC include)

@@ -154,7 +154,7 @@ test('FORMWERK_THREADS: one thread gives the same LoD bytes as all; a bad value 
   assert.notDeepEqual(level('0.3').triangles, level('0.01').triangles);
   const zero = run('lod', tree, '-o', join(dir, 'radius-0'), '--influence-radius', '0');
   assert.equal(zero.code, 2);
-  assert.match(zero.err, /influence radius must be in \(0, 1\)/);
+  assert.match(zero.err, /--influence-radius must be in \(0, 1\)/);
   for (const bad of ['0', 'many', '-1', '5000']) {
     const r = withEnv(bad, 'info', tree);
     assert.equal(r.code, 2, `FORMWERK_THREADS=${bad}`);
@@ -431,7 +431,7 @@ test('abstract --operator alpha takes the ball radius --alpha', () => {
   assert.ok(fitted > 0);
   const bad = run('abstract', stair, '--group', `${steps.id}`, '--operator', 'alpha', '--alpha', '-1', '-o', join(dir, 'x.glb'));
   assert.equal(bad.code, 2);
-  assert.match(bad.err, /alpha radius/);
+  assert.match(bad.err, /--alpha must be a number >= 0/);
 });
 
 test('bad input exits with code 2 and one line on stderr, never a crash', () => {
@@ -606,7 +606,7 @@ test('stylize-analyze and stylize: box-like facade parts get planes, clipped ins
     [['--segment', '0', '--pattern', 'parallel_planes', '--param', 'spacing=0.00001'], /more than 256/],
     [['--segment', '0', '--pattern', 'parallel_planes', '--param', 'thickness=0'], /thickness/],
     [['--segment', '0', '--param', 'count=2'], /needs a --pattern/],
-    [[], /usage/],
+    [[], /needs --segment ID --pattern NAME, or --auto/],
   ]) {
     const bad = run('stylize', facade, '-o', join(dir, 'x-stylized.glb'), ...args);
     assert.equal(bad.code, 2, args.join(' '));
@@ -827,8 +827,8 @@ test('crack cracks a static mesh along a pattern or a stroke, and rejects bad pa
     }
   }
   assert.ok(along / total > 0.85, `the cracks run along the stroke (${along / total})`);
-  for (const [opt, val, msg] of [['--crack-threshold', '-1', /threshold/], ['--tip-stress', '2', /tip stress/],
-    ['--snap-angle', '5', /snap angle/], ['--stress-pattern', 'zigzag', /stress pattern/], ['--cpi', '0', /--cpi/],
+  for (const [opt, val, msg] of [['--crack-threshold', '-1', /threshold/], ['--tip-stress', '2', /--tip-stress must be in \[0, 1\]/],
+    ['--snap-angle', '5', /--snap-angle/], ['--stress-pattern', 'zigzag', /--stress-pattern must be one of none, vertical/], ['--cpi', '0', /--cpi/],
     ['--crack-threshold', 'nan', /--crack-threshold/]]) {
     const r = run('crack', trunk, '-o', join(dir, 'crack-bad.glb'), opt, val);
     assert.equal(r.code, 2, `${opt} ${val}`);
@@ -878,7 +878,7 @@ test('--elements primitive|component divides a file otherwise, for every command
   assert.equal(json('info', join(dir, 'house-prims.glb')).elements.length, 294);
   const r = run('info', real('fzk-haus'), '--elements', 'object');
   assert.equal(r.code, 2);
-  assert.match(r.err, /^formwerk: elements must be node, primitive or component, got 'object'/);
+  assert.match(r.err, /^formwerk: --elements must be one of node, primitive, component, got 'object'/);
   assert.equal(run('info', real('fzk-haus'), '--elements').code, 2);
 });
 

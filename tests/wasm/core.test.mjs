@@ -134,13 +134,13 @@ test('billboard clouds and their evaluation through wasm', () => {
   assert.equal(new TextDecoder().decode(chain.subarray(0, 4)), 'glTF');
   assert.ok(new TextDecoder().decode(chain).includes('MSFT_lod'));
   assert.throws(() => fw.buildLod(fw.sample('torus')), /foliage/);
-  assert.throws(() => fw.buildLod(tree, { epsilon: 'big' }), /wrong type/);
+  assert.throws(() => fw.buildLod(tree, { epsilon: 'big' }), /epsilon must be a number, got 'big'/);
   // The kept wood as it is (woodError 0) has more triangles than simplified (the default).
   const kept = fw.buildLod(tree, { epsilon: 0.035, woodError: 0 });
   assert.ok(stats.wood_triangles < kept.stats.wood_triangles, `wood ${stats.wood_triangles} vs ${kept.stats.wood_triangles}`);
   kept.mesh.delete();
-  assert.throws(() => fw.buildLod(tree, { woodError: 2 }), /wood error/);
-  assert.throws(() => fw.buildLod(tree, { influenceRadius: 0 }), /influence radius/);
+  assert.throws(() => fw.buildLod(tree, { woodError: 2 }), /woodError must be in \[0, 1\]/);
+  assert.throws(() => fw.buildLod(tree, { influenceRadius: 0 }), /influenceRadius must be in \(0, 1\)/);
   assert.throws(() => fw.evaluateLod(tree, mesh, { mode: 'x' }), /mode/);
   assert.throws(() => fw.lodChainGLB([mesh, within.mesh], [0.1, 0.4]), /decrease/);
   within.mesh.delete();
@@ -180,7 +180,7 @@ test('a sketch through wasm: a closed stroke around a window row of the facade s
   moved.mesh.delete();
   assert.throws(() => session.transfer(9), /no such alternative/);
   assert.throws(() => session.abstractSketch({ ...sketch, strokes: [] }), /no strokes/);
-  assert.throws(() => session.abstractSketch(sketch, { embrace: 'blob' }), /embracing shape/);
+  assert.throws(() => session.abstractSketch(sketch, { embrace: 'blob' }), /embrace must be one of box, hull, alpha/);
   session.delete();
   assert.throws(() => session.grouping(), /deleted/);
   facade.delete();
@@ -233,7 +233,7 @@ test('Gestalt grouping through wasm matches the CLI and groups the facade window
   const quick = fw.groupElements(facade, { visibility: false, restarts: 1 });
   assert.ok(quick.groups.length >= 3);
   assert.throws(() => fw.groupElements(facade, { neighbours: 0 }), /neighbours/);
-  assert.throws(() => fw.groupElements(facade, { similarity: 3 }), /threshold/);
+  assert.throws(() => fw.groupElements(facade, { similarity: 3 }), /similarity must be in \(0, 1\]/);
   facade.delete();
 });
 
@@ -379,7 +379,7 @@ test('cracks: a growing trunk cracks, the displaced surface is closed, strokes a
     assert.equal(g.cracksEnabled(), false);
     assert.throws(() => g.crackStrokes([{ points: [[0, 0, 0], [0, 1, 0]] }]), /enable cracking/);
     assert.throws(() => g.enableCracks({ threshold: -1 }), /threshold/);
-    assert.throws(() => g.enableCracks({ tipStress: 3 }), /tip stress/);
+    assert.throws(() => g.enableCracks({ tipStress: 3 }), /tipStress must be in \[0, 1\]/);
     g.enableCracks({ threshold: 0.15, pattern: 'vertical' });
     assert.equal(g.cracksEnabled(), true);
     const st = g.step(10);

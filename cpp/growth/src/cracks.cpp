@@ -1,6 +1,7 @@
 // Bark cracking (thesis Sec. 6.5): stress, relaxation, separation tensor, crack insertion and the
 // transfer of stress and cracks through the growth complex's remeshing. See cracks.h.
 #include "formwerk/growth/cracks.h"
+#include "formwerk/growth/options.h"
 
 #include <Eigen/Dense>
 
@@ -31,12 +32,9 @@ uint64_t pair_key(uint32_t a, uint32_t b) {
   return (uint64_t(a) << 32) | b;
 }
 
+// The options the faces offer are checked against their schema (growth/options.cpp); this is the rest.
 void check_options(const CrackOptions& o) {
-  if (!(o.threshold > 0) || !std::isfinite(o.threshold)) throw Error("cracks: the threshold must be a positive number");
-  if (o.cracks_per_iteration < 1 || o.cracks_per_iteration > 100000) throw Error("cracks: cracks per iteration (CPI) must be in [1, 100000]");
-  if (o.relaxation_steps < 0 || o.relaxation_steps > 100) throw Error("cracks: relaxation steps per iteration (RPI) must be in [0, 100]");
-  if (!(o.tip_stress >= 0 && o.tip_stress <= 1)) throw Error("cracks: the tip stress (alpha) must be in [0, 1]");
-  if (!(o.snap_angle >= 0 && o.snap_angle <= kPi + 1e-12)) throw Error("cracks: the snap angle (ESA) must be in [0, pi] radians");
+  check_crack_options(o);
   if (!(o.relaxation_rate > 0 && o.relaxation_rate <= 1)) throw Error("cracks: the relaxation rate must be in (0, 1]");
 }
 

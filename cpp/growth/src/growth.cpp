@@ -7,25 +7,17 @@
 #include <unordered_map>
 
 #include "formwerk/core/error.h"
+#include "formwerk/growth/options.h"
 #include "geometry.h"
 
 namespace formwerk::growth {
 
 namespace {
+// The options the faces offer are checked against their schema (growth/options.cpp); these are the rest.
 void check_options(const GrowthOptions& o) {
-  auto finite = [](double x) { return std::isfinite(x); };
-  if (!finite(o.speed) || std::fabs(o.speed) > 1) throw Error("growth speed must be a finite number in [-1, 1] (tenths of the diagonal per step)");
-  if (!(o.subdivision >= 0.1 && o.subdivision <= 2)) throw Error("subdivision length must be in [0.1, 2]");
-  if (!(o.c > 0 && o.c <= 20)) throw Error("species parameter c must be in (0, 20]");
-  if (!(o.age_start >= 0 && finite(o.age_start))) throw Error("start age must be a finite number >= 0");
-  if (!(o.age_step >= 0 && o.age_step <= 1)) throw Error("age step must be in [0, 1]");
-  if (!(o.eccentricity >= -1 && o.eccentricity <= 1)) throw Error("eccentricity must be in [-1, 1]");
-  if (!(o.curvature >= 0 && o.curvature <= 1)) throw Error("curvature weight must be in [0, 1]");
-  if (!(o.tangential_smoothing >= 0 && o.tangential_smoothing <= 1)) throw Error("tangential smoothing must be in [0, 1]");
+  check_growth_options(o);
   const double ul = norm(o.up);
-  if (!(ul > 0) || !finite(ul)) throw Error("the up direction must be a non-zero vector");
-  if (!(o.edge_length >= 0 && finite(o.edge_length))) throw Error("edge length must be a finite number >= 0");
-  if (!(o.padding >= 0 && o.padding <= 10)) throw Error("padding must be in [0, 10]");
+  if (!(ul > 0) || !std::isfinite(ul)) throw Error("the up direction must be a non-zero vector");
   if (o.sub_iterations < 1 || o.sub_iterations > 50) throw Error("sub-iterations must be in [1, 50]");
 }
 
@@ -297,7 +289,7 @@ Mesh GrowthSimulator::surface(std::vector<uint32_t>* vertex_ids, std::vector<flo
 }
 
 GrowResult grow(const Mesh& model, const std::vector<Mesh>& obstacles, const GrowthOptions& options, const GrowRun& run) {
-  if (run.steps < 1 || run.steps > 100000) throw Error("steps must be in [1, 100000]");
+  growth_run_schema().check("steps", run.steps);
   if (run.rings_every < 0) throw Error("rings-every must be >= 0");
   GrowthSimulator sim(model, obstacles, options);
   for (const GrowthBrush& b : run.field) sim.paint(b);

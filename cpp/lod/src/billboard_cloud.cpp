@@ -3,6 +3,7 @@
 // by quality (Eq. 3.4), split where the threshold is missed, merge where a parent passes, then
 // texture baking with the core rasteriser into one atlas.
 #include "formwerk/lod/billboard_cloud.h"
+#include "formwerk/lod/options.h"
 
 #include <algorithm>
 #include <chrono>
@@ -389,17 +390,14 @@ void copy_triangles(Mesh& dst, const Mesh& src, const std::vector<uint32_t>& tri
 }
 
 
-void check_lod_options(const LodOptions& o) {
-  if (!(o.epsilon > 0 && o.epsilon < 1)) throw Error("epsilon must be in (0, 1) unit-cube units");
-  if (!(o.quality_threshold > 0 && o.quality_threshold <= 1)) throw Error("the quality threshold must be in (0, 1]");
-  if (!(o.influence_radius > 0 && o.influence_radius < 1)) throw Error("the influence radius must be in (0, 1) unit-cube units");
+// The options the faces offer are checked against their schema (lod/options.cpp); these are the rest.
+void check_build_options(const LodOptions& o) {
+  check_lod_options(o);
   if (!(o.initial_size > 0 && o.initial_size <= 2)) throw Error("the initial sub-graph size must be in (0, 2] unit-cube units");
-  if (!(o.wood_error >= 0 && o.wood_error <= 1)) throw Error("the wood error must be in [0, 1] (a fraction of epsilon)");
   if (o.strip_sections < 1 || o.strip_sections > 16) throw Error("strip sections must be between 1 and 16");
-  if (o.atlas_texels < 1024 || o.atlas_texels > (size_t(1) << 26)) throw Error("the atlas texel budget must be between 1024 and 64M");
   if (!(o.bake_view_spread >= 0 && o.bake_view_spread < 80)) throw Error("the baking view spread must be in [0, 80) degrees");
   if (o.triangle_budget > 0 && o.triangle_budget < 4)
-    throw Error("a triangle budget below 4 cannot hold a billboard cross (2 quads)");
+    throw Error("budget below 4 triangles cannot hold a billboard cross (2 quads)");
 }
 
 }  // namespace
@@ -440,13 +438,13 @@ BillboardCloudBuilder::BillboardCloudBuilder(const Mesh& tree) : a_(std::make_un
 BillboardCloudBuilder::~BillboardCloudBuilder() = default;
 
 LodResult build_billboard_cloud(const Mesh& tree, const LodOptions& o) {
-  check_lod_options(o);
+  check_build_options(o);
   return BillboardCloudBuilder(tree).build(o);
 }
 
 LodResult BillboardCloudBuilder::build(const LodOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  check_lod_options(o);
+  check_build_options(o);
   const Mesh& tree = a_->tree;
   const double unit = a_->unit;
   const TreeParts& parts = a_->parts;

@@ -1,6 +1,7 @@
 // Precision and recall of rendered pixels after Neubert et al. as used in Kratt et al. (thesis
 // Sec. 3.4, Eq. 3.5-3.6), over Poisson-disk view directions (min. distance 0.1).
 #include "formwerk/lod/evaluation.h"
+#include "formwerk/lod/options.h"
 
 #include <algorithm>
 #include <cctype>
@@ -34,9 +35,8 @@ bool is_leaf_name(const std::string& n) {
 }
 
 void check_options(const SilhouetteOptions& o) {
-  if (o.resolution < 8 || o.resolution > 4096) throw Error("evaluation resolution must be between 8 and 4096 pixels");
-  if (o.coverage_resolution < 8 || o.coverage_resolution > 4096)
-    throw Error("coverage resolution must be between 8 and 4096 pixels");
+  lod_evaluate_schema().check("resolution", o.resolution);
+  lod_evaluate_schema().check("coverageResolution", o.coverage_resolution);
   if (o.coverage_samples < 1 || o.coverage_samples > 16) throw Error("coverage samples must be between 1 and 16");
   if (!(o.frame_margin >= 1 && o.frame_margin <= 10)) throw Error("frame margin must be between 1 and 10");
 }
