@@ -418,7 +418,7 @@ test('abstract --auto reaches a target element count; --direction turns the grid
   assert.ok(few.exemplars < many.exemplars, `${few.exemplars} ${many.exemplars}`);
   const badKeep = run('abstract', facade, '--auto', '--target-elements', '20', '--keep', '2', '-o', join(dir, 'x.glb'));
   assert.equal(badKeep.code, 2);
-  assert.match(badKeep.err, /kept fraction/);
+  assert.match(badKeep.err, /--keep must be in \(0, 1\), got 2/);
 });
 
 test('abstract --operator alpha takes the ball radius --alpha', () => {
