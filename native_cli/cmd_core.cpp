@@ -1,7 +1,6 @@
 // formwerk info, convert, tetra, sample: the core's commands.
 #include <chrono>
 #include <iostream>
-#include <memory>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -30,15 +29,22 @@ const OptionSchema& convert_schema() {
   return schema;
 }
 
-const OptionSchema& output_schema(const char* name, const char* meta, const char* help) {
-  // One schema per distinct output help; the commands below ask for theirs by name.
-  static std::vector<std::unique_ptr<OptionSchema>> made;
-  for (const auto& s : made)
-    if (s->name() == name) return *s;
-  auto s = std::make_unique<OptionSchema>(name);
-  s->text("output", "").cli_flag("-o").meta(meta).no_default().describe(help);
-  made.push_back(std::move(s));
-  return *made.back();
+const OptionSchema& tetra_output_schema() {
+  static const OptionSchema schema = [] {
+    OptionSchema s("tetraOutput");
+    s.text("output", "").cli_flag("-o").meta("OUT").no_default().describe("write the tets (.vtk) or their boundary surface (.glb .gltf .obj .stl)");
+    return s;
+  }();
+  return schema;
+}
+
+const OptionSchema& sample_output_schema() {
+  static const OptionSchema schema = [] {
+    OptionSchema s("sampleOutput");
+    s.text("output", "").cli_flag("-o").meta("OUT").no_default().describe("the model file");
+    return s;
+  }();
+  return schema;
 }
 
 void write_vtk(const TetMesh& m, const std::string& path) {
@@ -126,10 +132,10 @@ std::vector<Command> core_commands() {
                {}, 1, 1, {}, cmd_info});
   c.push_back({"convert", "IN OUT [options]", "Convert between formats (by extension).", {&convert_schema()}, 2, 2, {}, cmd_convert});
   c.push_back({"tetra", "IN [options]", "Tetrahedralise a closed mesh with TetGen; JSON stats to stdout.",
-               {&tetrahedralize_schema(), &output_schema("tetraOutput", "OUT", "write the tets (.vtk) or their boundary surface (.glb .gltf .obj .stl)")},
+               {&tetrahedralize_schema(), &tetra_output_schema()},
                1, 1, {}, cmd_tetra});
   c.push_back({"sample", "NAME -o OUT [options]", "Write a built-in sample: " + sample_list() + ". The tree options apply to tree and conifer.",
-               {&output_schema("sampleOutput", "OUT", "the model file"), &tree_schema()}, 1, 1, {}, cmd_sample});
+               {&sample_output_schema(), &tree_schema()}, 1, 1, {}, cmd_sample});
   return c;
 }
 

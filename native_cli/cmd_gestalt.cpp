@@ -66,10 +66,7 @@ gestalt::GroupingOptions grouping_from(const Invocation& a) {
   gestalt::GroupingOptions o = gestalt::grouping_options(a.values(gestalt::grouping_schema()), OptionFace::cli);
   if (a.has("--view")) {
     const std::vector<uint8_t> bytes = read_file_bytes(a.value("--view"));
-    const std::string text(bytes.begin(), bytes.end());
-    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-    const double aspect = j.is_object() && j.contains("aspect") && j["aspect"].is_number() ? j["aspect"].get<double>() : 1.0;
-    o.visibility.cameras = {gestalt::parse_camera(text, aspect)};
+    o.visibility.cameras = {gestalt::view_camera(std::string(bytes.begin(), bytes.end()))};
     o.use_visibility = true;
   }
   return o;

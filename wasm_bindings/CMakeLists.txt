@@ -36,7 +36,8 @@ if(NOT FORMWERK_WASM_THREADS)
 endif()
 
 # The wrapper and its .d.ts sit beside the module so that `import ... from "build/wasm/formwerk.js"` works.
-foreach(_f formwerk.js formwerk.d.ts)
+foreach(_f formwerk.js formwerk.d.ts js/common.js js/mesh.js js/mesh.d.ts js/lod.js js/lod.d.ts js/gestalt.js js/gestalt.d.ts
+    js/stylize.js js/stylize.d.ts js/growth.js js/growth.d.ts)
   add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/${_f}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${_f} ${CMAKE_BINARY_DIR}/${_f}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_f})

@@ -136,14 +136,30 @@ val zip_stored(val entries) {
   return val(typed_memory_view(bytes.size(), bytes.data()));
 }
 
-// Every option schema of the core and the modules, by name (the web app's forms, the .d.ts test).
+// Every option schema of the core and the modules that the JS API reads.
+const std::vector<const OptionSchema*>& api_schemas() {
+  static const std::vector<const OptionSchema*> all = {
+      &read_schema(),          &tetrahedralize_schema(),        &tree_schema(),
+      &lod::lod_options_schema(), &lod::lod_chain_schema(),     &lod::lod_evaluate_schema(),
+      &gestalt::grouping_schema(), &gestalt::sketch_schema(),   &gestalt::auto_abstraction_schema(),
+      &stylize::stylize_schema(), &stylize::pattern_schema(),   &stylize::print_schema(),
+      &stylize::features_schema(), &growth::growth_schema(),    &growth::growth_run_schema(),
+      &growth::crack_schema(),  &growth::crack_geometry_schema()};
+  return all;
+}
+
+// The schemas by name (the web app's forms, the .d.ts test).
 std::string options_schema() {
-  return guarded([&] {
-    return schemas_json({&read_schema(), &tetrahedralize_schema(), &tree_schema(), &lod::lod_options_schema(), &lod::lod_chain_schema(),
-                         &lod::lod_evaluate_schema(), &gestalt::grouping_schema(), &gestalt::sketch_schema(),
-                         &gestalt::auto_abstraction_schema(), &stylize::stylize_schema(), &stylize::pattern_schema(),
-                         &stylize::print_schema(), &stylize::features_schema(), &growth::growth_schema(), &growth::growth_run_schema(),
-                         &growth::crack_schema(), &growth::crack_geometry_schema()});
+  return guarded([&] { return schemas_json(api_schemas()); });
+}
+
+// Checks an options object against the schema `name` (as the call that takes it would), without
+// doing the work: a page refuses a bad value before it starts a long job.
+void check_options(const std::string& name, const std::string& options_json) {
+  guarded([&] {
+    for (const OptionSchema* s : api_schemas())
+      if (s->name() == name) return (void)options(*s, options_json), 0;
+    throw Error("there is no option schema '" + name + "'");
   });
 }
 
@@ -183,4 +199,5 @@ EMSCRIPTEN_BINDINGS(formwerk_core) {
   function("tetrahedralize", &tetrahedralize_mesh, allow_raw_pointers());
   function("zipStored", &zip_stored);
   function("optionsSchema", &options_schema);
+  function("checkOptions", &check_options);
 }

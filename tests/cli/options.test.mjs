@@ -79,3 +79,10 @@ test('the README CLI reference is the binary\'s --help-all', () => {
   const r = spawnSync(join(root, 'scripts', 'cli-reference'), ['--check'], { encoding: 'utf8', env: { ...process.env, FORMWERK_BIN: bin } });
   assert.equal(r.status, 0, r.stderr);
 });
+
+test('the README\'s thesis index lists every equation and section the headers cite', () => {
+  const r = spawnSync(join(root, 'scripts', 'thesis-index'), ['--check'], { encoding: 'utf8' });
+  assert.equal(r.status, 0, r.stderr);
+  const readme = spawnSync('grep', ['-c', '^| Eq. 5.14 |', join(root, 'README.md')], { encoding: 'utf8' });
+  assert.equal(readme.stdout.trim(), '1', 'Eq. 5.14 (the volume-weighted F1) has a row');
+});

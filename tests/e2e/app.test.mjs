@@ -197,6 +197,43 @@ test('the app loads and renders the built-in tree sample', async () => {
   assert.equal(await page.locator('#engine-info').innerText(), `wasm · ${n} thread${n === 1 ? '' : 's'}`);
 });
 
+test('the page\'s option controls show the core\'s defaults and ranges; a bad value is refused by the core, by name', async () => {
+  await page.goto(baseUrl);
+  await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 60000 });
+  const controls = await page.evaluate(() => {
+    const schema = window.formwerkApp.optionSchema();
+    return [...document.querySelectorAll('[data-option]')].map((el) => {
+      const [name, key] = el.dataset.option.split('.');
+      return { id: el.id, type: el.type, value: el.value, min: el.min, max: el.max, scale: el.dataset.optionScale === 'pi' ? Math.PI : 1,
+        spec: schema[name]?.options.find((o) => o.key === key) ?? null };
+    });
+  });
+  assert.ok(controls.length >= 20, `${controls.length} controls carry an option`);
+  for (const c of controls) {
+    assert.ok(c.spec, `${c.id} names an option of the schema`);
+    if (c.id === 'stylize-lobes') continue;  // the sample shown (crown: 4) sets it
+    const shown = (v) => +(v / c.scale).toPrecision(12);
+    if (c.spec.type === 'numbers') assert.equal(c.value, c.spec.default.map(shown).join(','), c.id);
+    else if (c.spec.type === 'choice') assert.equal(c.value, c.spec.default, c.id);
+    else assert.equal(Number(c.value), shown(c.spec.default), `${c.id}: the core's default`);
+    if (c.type === 'number') {
+      if (c.spec.min !== undefined) assert.equal(Number(c.min), shown(c.spec.min), `${c.id}: the core's minimum`);
+      if (c.spec.max !== undefined) assert.equal(Number(c.max), shown(c.spec.max), `${c.id}: the core's maximum`);
+    } else if (c.type === 'range') {
+      if (c.spec.min !== undefined) assert.ok(Number(c.min) >= shown(c.spec.min) - 1e-9, `${c.id}: the slider stays in the core's range`);
+      if (c.spec.max !== undefined) assert.ok(Number(c.max) <= shown(c.spec.max) + 1e-9, `${c.id}: the slider stays in the core's range`);
+    }
+  }
+  // The page does not check the levels itself: the core refuses them and names the option.
+  await page.click('[data-tab="lod"]');
+  await page.fill('#lod-levels', '0.01,5');
+  await page.click('#lod-build');
+  await page.waitForFunction(() => /levels must be 1 to 8 numbers in \(0, 1\) unit-cube units, got 0.01,5/.test(document.body.dataset.error || ''), null, { timeout: 20000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.model), 'tree', 'the model stays');
+  await page.click('#error-close');
+  await page.click('[data-tab="info"]');  // the tests after this one start on the Info tab
+});
+
 test('without cross-origin isolation the app runs the single-threaded build', async () => {
   const { proc: plain, url } = await startServer('--no-isolation');
   const other = await context.newPage();
@@ -884,7 +921,7 @@ test('the Growth tab grows the trunk around a sign, paints growth, shows UVs and
   await page.click('#growth-reset');
   await page.fill('#growth-c', '-1');
   await page.click('#growth-start');
-  await page.waitForFunction(() => document.getElementById('error')?.textContent.includes('species parameter'), null, { timeout: 30000 });
+  await page.waitForFunction(() => document.getElementById('error')?.textContent.includes('c must be in (0, 20], got -1'), null, { timeout: 30000 });
   assert.equal(await page.evaluate(() => document.body.dataset.growthStep), undefined);
   await page.fill('#growth-c', '2');
   await page.uncheck('#growth-section');

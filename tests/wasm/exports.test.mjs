@@ -26,7 +26,7 @@ function gridObj(n) {
 
 for (const format of ['obj', 'glb']) {
   test(`${format.toUpperCase()} exports near the heap limit are whole or an Error`, () => {
-    const grid = mod.loadMesh(gridObj(150), 'grid.obj', 'node', undefined);
+    const grid = mod.loadMesh(gridObj(150), 'grid.obj', JSON.stringify({ elements: 'node' }), undefined);
     const base = grid.triangles().slice();
     let failed = null, largest = 0;
     for (let copies = 1; copies <= 64 && !failed; copies *= 2) {

@@ -31,6 +31,11 @@ test('optionsSchema: every module declares its options once, with defaults insid
     }
   assert.deepEqual(fw.lodScreenCoverage(3).map((x) => +x.toFixed(4)), [0.4, 0.1333, 0.0444]);
   assert.throws(() => fw.lodScreenCoverage(9), /1 to 8 levels/);
+  // checkOptions: the same refusals without doing any work.
+  fw.checkOptions('lodChain', { levels: [0.01, 0.2] });
+  assert.throws(() => fw.checkOptions('lodChain', { levels: [0.01, 5] }), /levels must be 1 to 8 numbers in \(0, 1\) unit-cube units, got 0.01,5 \(5 is out of range\)/);
+  assert.throws(() => fw.checkOptions('growth', { speed: NaN }), /speed must be a finite number, got NaN/);
+  assert.throws(() => fw.checkOptions('nosuch', {}), /there is no option schema 'nosuch'/);
 });
 
 test('NaN, infinities, unknown keys and negative budgets are refused by name, as the CLI refuses them', () => {

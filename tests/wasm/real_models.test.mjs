@@ -93,7 +93,7 @@ test('loadMesh options: files, elements, and readable errors for bad ones', () =
   assert.deepEqual(info.warnings, []);
   const alone = readFileSync(join(root, truck));
   assert.throws(() => fw.loadMesh(alone, 'CesiumMilkTruck.gltf'), /CesiumMilkTruck0\.bin' was not given with the model/);
-  assert.throws(() => fw.loadMesh(alone, 'x.gltf', { elements: 'object' }), /elements must be node, primitive or component/);
+  assert.throws(() => fw.loadMesh(alone, 'x.gltf', { elements: 'object' }), /elements must be one of node, primitive, component, got 'object'/);
   assert.throws(() => fw.loadMesh(alone, 'x.gltf', { element: 'node' }), /unknown loadMesh option 'element'/);
   const house = fw.loadMesh(readFileSync(join(root, 'build/corpus/fzk-haus.glb')), 'fzk-haus.glb');
   const door = house.info().elements.find((e) => e.name.startsWith('IfcDoor_Haustuer'));

@@ -10,12 +10,6 @@
 namespace formwerk::gestalt {
 namespace {
 
-// A camera object's optional "aspect" (width over height of the view it was drawn in).
-double camera_aspect(const std::string& json) {
-  const nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
-  return j.is_object() && j.contains("aspect") && j["aspect"].is_number() ? j["aspect"].get<double>() : 1.0;
-}
-
 // The abstraction settings the sketch, automatic and operator abstractions share.
 void add_shape_options(OptionSchema& s, bool embrace) {
   const SketchOptions d;
@@ -28,6 +22,12 @@ void add_shape_options(OptionSchema& s, bool embrace) {
 }
 
 }  // namespace
+
+Camera view_camera(const std::string& json) {
+  const nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
+  const double aspect = j.is_object() && j.contains("aspect") && j["aspect"].is_number() ? j["aspect"].get<double>() : 1.0;
+  return parse_camera(json, aspect);
+}
 
 const OptionSchema& grouping_schema() {
   static const OptionSchema schema = [] {
@@ -61,7 +61,7 @@ GroupingOptions grouping_options(const OptionValues& v, OptionFace face) {
     o.preferred_direction = {d[0], d[1], d[2]};
   }
   if (v.given("view")) {
-    o.visibility.cameras = {parse_camera(v.text("view"), camera_aspect(v.text("view")))};
+    o.visibility.cameras = {view_camera(v.text("view"))};
     o.use_visibility = true;
   }
   return o;

@@ -16,6 +16,10 @@ const OptionSchema& grouping_schema();
 // The grouping options; `view` (a camera object's JSON) is read when given.
 GroupingOptions grouping_options(const OptionValues& values, OptionFace face = OptionFace::api);
 
+// A camera object {eye, target, up, fov} or {view, projection}, with an optional "aspect" (width
+// over height of the view it was drawn in): the `view` option's value, or a CLI --view file.
+Camera view_camera(const std::string& json);
+
 // "gestaltSketch": sketch-driven abstraction (gallery, intentWeight, embrace, minFeature, relief).
 const OptionSchema& sketch_schema();
 SketchOptions sketch_options(const OptionValues& values);
