@@ -194,7 +194,14 @@ Mesh read_model(const std::string& path, ReadReport* report) {
   return m;
 }
 
-bool progress_is_shown() { return isatty(STDERR_FILENO); }
+bool stderr_is_terminal() { return isatty(STDERR_FILENO); }
+
+bool progress_is_shown() {
+  const char* env = std::getenv("FORMWERK_PROGRESS");
+  if (env && std::string(env) == "1") return true;
+  if (env && std::string(env) == "0") return false;
+  return stderr_is_terminal();
+}
 
 void progress(const std::string& stage) {
   if (progress_is_shown()) std::fprintf(stderr, "formwerk: %s\n", stage.c_str());

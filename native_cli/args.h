@@ -57,7 +57,10 @@ extern ReadOptions g_read_options;
 Mesh read_model(const std::string& path, ReadReport* report = nullptr);
 // A stage of the work on stderr, when stderr is a terminal.
 void progress(const std::string& stage);
+// Stage lines and progress on stderr: when it is a terminal, or always with FORMWERK_PROGRESS=1 (never
+// with FORMWERK_PROGRESS=0).
 bool progress_is_shown();
+bool stderr_is_terminal();
 bool ends_with(const std::string& s, const std::string& suffix);
 void write_text_atomically(const std::string& path, const std::string& text);
 

@@ -2,7 +2,10 @@
 // (thesis chapter 6).
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
@@ -26,8 +29,9 @@ const OptionSchema& grow_command_schema() {
     s.text("ringsOut", "").meta("R.glb").no_default().describe("the --rings-every snapshots, nested, one element each");
     s.text("animationOut", "").meta("ANIM.zip").no_default()
         .describe("the surface at step 0 and every --animation-every steps, one GLB per frame (step_00000.glb, ...) and animation.json, zipped");
-    s.text("stats", "").meta("STATS.json").no_default()
-        .describe("per step: interface vertices and triangles, tets, minimum tet quality, inverted tets (always 0), volume, milliseconds, ...");
+    s.text("stats", "").meta("STATS.jsonl").no_default()
+        .describe("one JSON line per step, written as the run goes (JSON Lines; the first line is the input as step 0): interface "
+                  "vertices and triangles, tets, minimum tet quality, inverted tets (always 0), volume, milliseconds, ...");
     s.boolean("check", false).describe("run the full invariant checker after every step");
     s.boolean("cracks", false).describe("bark cracking coupled to the growth (Sec. 6.5): OUT.glb and the frames are the displaced crack geometry");
     return s;
@@ -268,6 +272,60 @@ nlohmann::ordered_json grow_summary(const growth::GrowResult& r, const growth::G
   return j;
 }
 
+// SIGINT and SIGTERM during grow: the run ends after the step in progress and writes what it has;
+// a second signal ends the process at once.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+  std::signal(sig, SIG_DFL);
+}
+
+// Stops on SIGINT/SIGTERM while it lives (the previous handlers come back after).
+struct StopOnSignal {
+  using Handler = void (*)(int);
+  Handler old_int, old_term;
+  StopOnSignal() {
+    g_stop_signal = 0;
+    old_int = std::signal(SIGINT, on_stop_signal);
+    old_term = std::signal(SIGTERM, on_stop_signal);
+  }
+  ~StopOnSignal() {
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+  }
+  bool stopped() const { return g_stop_signal != 0; }
+};
+
+// The --stats stream: one JSON line per step, flushed as it is written.
+struct StatsStream {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file{nullptr, std::fclose};
+  explicit StatsStream(const std::string& path) {
+    if (path.empty()) return;
+    file.reset(std::fopen(path.c_str(), "w"));
+    if (!file) throw Error("cannot write " + path);
+  }
+  void add(const growth::StepStats& st) {
+    if (!file) return;
+    const std::string line = growth::step_stats_json(st) + "\n";
+    if (std::fwrite(line.data(), 1, line.size(), file.get()) != line.size() || std::fflush(file.get()) != 0)
+      throw Error("writing the stats failed (disk full?)");
+  }
+};
+
+// The progress line of a run: step, vertices, the last step's milliseconds; at most once a second.
+struct GrowProgress {
+  std::chrono::steady_clock::time_point last{};
+  bool shown = progress_is_shown(), tty = shown && stderr_is_terminal();
+  void add(const growth::StepStats& st, int steps) {
+    if (!shown || st.step == 0) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (st.step != steps && now - last < std::chrono::seconds(1)) return;
+    last = now;
+    std::fprintf(stderr, "%sformwerk: step %d of %d, %zu vertices, %.0f ms%s", tty ? "\r" : "", st.step, steps, st.interface_vertices,
+                 st.ms, tty && st.step != steps ? "" : "\n");
+  }
+};
+
 int cmd_grow(const Invocation& a) {
   const std::string out_path = a.required("-o");
   const growth::GrowthOptions o = growth::growth_options(a.values(growth::growth_schema()));
@@ -277,10 +335,14 @@ int cmd_grow(const Invocation& a) {
   const Mesh model = read_model(a.positional[0]);
   std::vector<Mesh> obstacles;
   for (const std::string& p : a.all("--obstacle")) obstacles.push_back(read_model(p));
-  run.progress = [&](int k, int n) {
-    if (progress_is_shown() && (k % 10 == 0 || k == n)) std::fprintf(stderr, "\rformwerk: growing, step %d of %d%s", k, n, k == n ? "\n" : "");
-    return true;
+  StatsStream stats(cv.given("stats") ? cv.text("stats") : "");
+  GrowProgress line;
+  run.on_step = [&](const growth::StepStats& st) {
+    stats.add(st);
+    line.add(st, run.steps);
   };
+  const StopOnSignal signals;
+  run.stop = [&] { return signals.stopped(); };
   Animation animation;
   animation.manifest = {{"every", run.frames_every}, {"frames", nlohmann::ordered_json::array()}};
   run.on_frame = [&](int step, const Mesh& surface, const std::vector<float>& mag) { animation.add(step, surface, mag); };
@@ -317,8 +379,11 @@ int cmd_grow(const Invocation& a) {
     write_file_atomically(cv.text("animationOut"), write_zip(animation.frames));
   }
   if (run.cracks && a.has("--crack-lines")) write_crack_lines(a.value("--crack-lines"), r.crack_lines);
-  if (cv.given("stats")) write_text_atomically(cv.text("stats"), growth::stats_json(r.steps));
   nlohmann::ordered_json j = grow_summary(r, run);
+  if (r.stopped) {
+    j["stopped"] = true;
+    j["steps_requested"] = run.steps;
+  }
   if (run.frames_every > 0) j["animation_frames"] = animation.frames.size() - 1;
   if (run.cracks) {
     j["vertices"] = out.vertex_count();
@@ -326,6 +391,10 @@ int cmd_grow(const Invocation& a) {
   }
   j["seconds"] = seconds;
   std::printf("%s\n", j.dump().c_str());
+  if (r.stopped) {
+    std::fprintf(stderr, "formwerk: stopped by a signal after step %zu of %d; wrote that step's surface\n", r.steps.size(), run.steps);
+    return 130;
+  }
   return 0;
 }
 

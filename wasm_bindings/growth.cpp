@@ -23,8 +23,7 @@ class GrowthHandle {
       growth::growth_run_schema().check("steps", count);
       std::vector<growth::StepStats> st;
       for (int k = 0; k < count; ++k) st.push_back(sim_.step(k + 1 == count));
-      const nlohmann::json j = nlohmann::json::parse(growth::stats_json({st.back()}));
-      nlohmann::json e = j["steps"][0];
+      nlohmann::ordered_json e = nlohmann::ordered_json::parse(growth::step_stats_json(st.back()));
       double ms = 0;
       for (const auto& s : st) ms += s.ms;
       e["ms_total"] = ms;

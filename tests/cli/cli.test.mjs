@@ -1,7 +1,7 @@
 // CLI tests: run build/native/bin/formwerk as a user would and check JSON, files and exit codes.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawnSync } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync, readFileSync, existsSync, readdirSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
@@ -19,6 +19,12 @@ function json(...args) {
   const r = run(...args);
   assert.equal(r.code, 0, `formwerk ${args.join(' ')} failed: ${r.err}`);
   return JSON.parse(r.out);
+}
+// A JSON Lines file as an array (every line must parse).
+function jsonLines(path) {
+  const text = readFileSync(path, 'utf8');
+  assert.ok(text.endsWith('\n'), 'the last line is whole');
+  return text.trimEnd().split('\n').map((l) => JSON.parse(l));
 }
 function file(name, content) {
   const p = join(dir, name);
@@ -629,10 +635,12 @@ test('grow writes a closed grown surface, per-step stats without inverted tets, 
     '--rings-out', rings, '--check');
   assert.equal(j.steps, 12);
   assert.equal(j.inverted_tets, 0);
-  const s = JSON.parse(readFileSync(stats, 'utf8'));
-  assert.equal(s.steps.length, 12);
-  let volume = 0;
-  for (const [i, e] of s.steps.entries()) {
+  const lines = jsonLines(stats);
+  assert.equal(lines.length, 13, 'step 0 (the input) and one line per step');
+  assert.equal(lines[0].step, 0);
+  let volume = lines[0].volume;
+  assert.ok(volume > 0);
+  for (const [i, e] of lines.slice(1).entries()) {
     assert.equal(e.step, i + 1);
     assert.equal(e.inverted_tets, 0);
     for (const k of ['interface_vertices', 'interface_triangles', 'tets', 'min_tet_quality', 'volume', 'ms']) assert.ok(k in e, k);
@@ -768,6 +776,52 @@ test('grow follows a painted field: a brush with magnitude 3 grows its side furt
 
 // ---- bark cracks (thesis Sec. 6.5) ----
 
+test('grow: a progress line at most once a second, stats streamed per step, SIGINT keeps the last step and exits 130', async () => {
+  const trunk = join(dir, 'stop-trunk.glb');
+  assert.equal(run('sample', 'trunk', '-o', trunk).code, 0);
+  const out = join(dir, 'stopped.glb'), stats = join(dir, 'stopped.jsonl');
+  const child = spawn(bin, ['grow', trunk, '-o', out, '--steps', '100000', '--stats', stats],
+    { env: { ...process.env, FORMWERK_PROGRESS: '1' } });
+  let stdout = '', stderr = '';
+  child.stdout.on('data', (d) => { stdout += d; });
+  child.stderr.on('data', (d) => { stderr += d; });
+  const t0 = Date.now();
+  // Stop once the stream holds a few steps (it is written as the run goes).
+  while (!(existsSync(stats) && readFileSync(stats, 'utf8').split('\n').length > 20)) {
+    assert.ok(Date.now() - t0 < 60000, 'the stats stream grows');
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  await new Promise((r) => setTimeout(r, 2500));
+  child.kill('SIGINT');
+  const code = await new Promise((r) => child.on('close', (c) => r(c)));
+  const seconds = (Date.now() - t0) / 1000;
+  assert.equal(code, 130, stderr);
+  const summary = JSON.parse(stdout);
+  assert.equal(summary.stopped, true);
+  assert.ok(summary.steps > 20 && summary.steps < 100000);
+  const lines = jsonLines(stats);
+  assert.equal(lines.length, summary.steps + 1, 'the input and every finished step');
+  assert.equal(lines.at(-1).step, summary.steps);
+  assert.equal(lines.at(-1).interface_vertices, summary.interface_vertices);
+  const info = json('info', out);
+  assert.equal(info.closed, true);
+  assert.equal(info.manifold, true);
+  assert.equal(info.triangles, summary.interface_triangles, 'the surface of the last finished step');
+  const progress = stderr.split('\n').filter((l) => /^formwerk: step \d+ of 100000, \d+ vertices, \d+ ms$/.test(l));
+  assert.ok(progress.length >= 2, stderr);
+  assert.ok(progress.length <= seconds + 2, `${progress.length} progress lines in ${seconds.toFixed(1)} s`);
+  assert.match(stderr, /stopped by a signal after step \d+ of 100000/);
+});
+
+test('grow: the trunk beside the Growth tab\'s sign obstacle (where TetGen failed inside) grows', () => {
+  const trunk = join(dir, 'sign-trunk.glb');
+  assert.equal(run('sample', 'trunk', '-o', trunk).code, 0);
+  const sign = join(root, 'tests', 'data', 'growth', 'sign_beside_trunk.obj');
+  const j = json('grow', trunk, '-o', join(dir, 'sign-grown.glb'), '--obstacle', sign, '--steps', '5', '--check');
+  assert.equal(j.steps, 5);
+  assert.equal(j.inverted_tets, 0);
+});
+
 test('grow --cracks writes closed displaced bark, crack lines and crack stats per step', () => {
   const trunk = join(dir, 'crack-trunk.glb');
   assert.equal(run('sample', 'trunk', '-o', trunk).code, 0);
@@ -787,13 +841,13 @@ test('grow --cracks writes closed displaced bark, crack lines and crack stats pe
   let edges = 0;
   for (const l of c.cracks) edges += l.length - 1;
   assert.equal(edges, j.cracks.crack_edges, 'the polylines hold every crack edge once');
-  const s = JSON.parse(readFileSync(stats, 'utf8'));
-  assert.equal(s.steps.length, 60);
-  for (const e of s.steps) {
+  const steps = jsonLines(stats).slice(1);
+  assert.equal(steps.length, 60);
+  for (const e of steps) {
     assert.ok('crack_edges' in e && 'crack_components' in e && 'max_stress' in e);
     assert.equal(e.crack_edges_lost, 0);
   }
-  assert.ok(s.steps[59].crack_edges >= s.steps[30].crack_edges, 'cracks stay');
+  assert.ok(steps[59].crack_edges >= steps[30].crack_edges, 'cracks stay');
   // Cracking is seeded: the same run gives the same cracks.
   const again = json('grow', trunk, '-o', join(dir, 'cracked-again.glb'), '--steps', '60', '--cracks', '--cpi', '8', '--snap-angle', '0.4pi');
   assert.equal(again.cracks.crack_edges, j.cracks.crack_edges);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "formwerk/core/vec.h"
 #include "formwerk/core/error.h"
 #include "formwerk/core/random.h"
 #include "formwerk/core/repair.h"
@@ -15,7 +16,6 @@
 namespace formwerk::growth {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // An open tube of radius r along y, from y = 0 to `height`, with jittered vertices (so that no mesh
 // direction is preferred) and alternating diagonals.
@@ -625,7 +625,7 @@ TEST(GrowthCracks, GrowWritesTheDisplacedSurfaceAndCrackLines) {
   EXPECT_FALSE(r.crack_lines.empty());
   EXPECT_TRUE(validate(r.surface).closed);
   EXPECT_GT(r.steps.back().crack.crack_edges, 0u);
-  const std::string json = stats_json(r.steps);
+  const std::string json = step_stats_json(r.steps.back());
   EXPECT_NE(json.find("\"crack_edges\""), std::string::npos);
   EXPECT_NE(json.find("\"crack_length_carried\""), std::string::npos);
 }

@@ -357,6 +357,33 @@ TEST(Growth, RandomSpeedFieldsForAThousandStepsKeepEveryInvariant) {
   }
 }
 
+TEST(Growth, StepStatsGiveTheQualityAndAngleDistributionsBehindTheirMinima) {
+  GrowthOptions o;
+  o.speed = 0.03;
+  GrowthSimulator sim(make_uv_sphere(1.f, 24, 12), {}, o);
+  const StepStats start = sim.current_stats();
+  EXPECT_EQ(start.step, 0);
+  EXPECT_GT(start.volume, 0);
+  StepStats st;
+  for (int k = 0; k < 40; ++k) st = sim.step(true);
+  const auto& q = st.tet_quality_percentiles;
+  const auto& a = st.interface_angle_percentiles_deg;
+  EXPECT_LE(st.min_tet_quality, q[0] + 1e-6);
+  EXPECT_LE(q[0], q[1]);
+  EXPECT_LE(q[1], q[2]);
+  EXPECT_GT(q[2], 0.3) << "the median tet is far from a sliver";
+  EXPECT_LE(q[2], 1.0);
+  EXPECT_LE(st.min_interface_angle_deg, a[0] + 1e-4);
+  EXPECT_LE(a[0], a[1]);
+  EXPECT_LE(a[1], a[2]);
+  EXPECT_GT(a[2], 30.0) << "the median interface triangle is well shaped";
+  EXPECT_LE(a[2], 60.0 + 1e-6) << "the smallest angle of a triangle is at most 60 degrees";
+  EXPECT_LE(st.tets_near_floor, st.tets);
+  const std::string j = step_stats_json(st);
+  for (const char* key : {"\"tet_quality_p1\"", "\"tet_quality_median\"", "\"interface_angle_p5_deg\"", "\"tets_near_quality_floor\""})
+    EXPECT_NE(j.find(key), std::string::npos) << key;
+}
+
 TEST(Growth, BadInputGivesClearErrors) {
   Mesh open = make_uv_sphere(1.f, 12, 6);
   open.triangles.resize(open.triangles.size() - 3);
@@ -414,7 +441,7 @@ TEST(Growth, StatsJsonHasOneEntryPerStep) {
   GrowResult r = grow(make_uv_sphere(1.f, 24, 12), {}, o, run);
   ASSERT_EQ(r.steps.size(), 30u);
   EXPECT_EQ(r.rings.size(), 4u);
-  const std::string j = stats_json(r.steps);
+  const std::string j = step_stats_json(r.steps.back());
   EXPECT_NE(j.find("\"inverted_tets\":0"), std::string::npos);
   EXPECT_NE(j.find("\"step\":30"), std::string::npos);
   // The rings are nested: each snapshot encloses the previous one's vertices.

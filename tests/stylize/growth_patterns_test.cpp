@@ -5,6 +5,7 @@
 #include <map>
 
 #include "core/test_util.h"
+#include "formwerk/core/vec.h"
 #include "formwerk/core/aabb_tree.h"
 #include "formwerk/core/error.h"
 #include "formwerk/core/repair.h"
@@ -22,7 +23,6 @@ using formwerk::test::all_triangles;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 using Vec = std::array<double, 3>;
 
 // A closed vase: a surface of revolution about y (a bulb, a neck and a lip).

@@ -3,7 +3,11 @@
 // each by the option's name.
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { loadFormwerk } from './module.mjs';
+import { spawnSync } from 'node:child_process';
+import { cpSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { loadFormwerk, root } from './module.mjs';
 
 let fw;
 
@@ -89,4 +93,20 @@ test('growth: the step count has the CLI range; speeds outside [-1, 1] are refus
   } finally {
     trunk.delete();
   }
+});
+
+test('the .d.ts option members are the schemas: names, types, defaults and ranges (scripts/dts-options --check)', () => {
+  const script = join(root, 'scripts', 'dts-options');
+  const ok = spawnSync(script, ['--check'], { encoding: 'utf8' });
+  assert.equal(ok.status, 0, ok.stderr);
+  const lod = readFileSync(join(root, 'wasm_bindings', 'js', 'lod.d.ts'), 'utf8');
+  assert.match(lod, /epsilon\?: number;/);
+  assert.match(lod, /in \(0, 1\) unit-cube units; default 0\.01\./);
+  // A default edited by hand in a declaration is found.
+  const dir = mkdtempSync(join(tmpdir(), 'fw-dts-'));
+  cpSync(join(root, 'wasm_bindings', 'js'), dir, { recursive: true });
+  writeFileSync(join(dir, 'lod.d.ts'), lod.replace('default 0.01.', 'default 0.02.'));
+  const bad = spawnSync(script, ['--check'], { encoding: 'utf8', env: { ...process.env, FORMWERK_DTS_DIR: dir } });
+  assert.equal(bad.status, 1);
+  assert.match(bad.stderr, /lod\.d\.ts differs from the option schemas/);
 });

@@ -1,23 +1,28 @@
 // Declarations of the Gestalt module's part of the JS API (thesis chapter 5).
 import type { FormwerkMesh } from './mesh.js';
 
+/** A camera: column-major 4x4 matrices (three.js matrixWorldInverse / projectionMatrix), or eye/target/up/fov. */
+export type Camera = { view: number[]; projection: number[] } | { eye: number[]; target: number[]; up?: number[]; fov?: number; height_world?: number; near?: number; far?: number; aspect?: number };
+
 export interface GroupingOptions {
-  /** Proximity-graph neighbours per element (default 6, 1..64). */
+  // <options gestalt> written by scripts/dts-options from the schema; edit the module's options.cpp
+  /** Proximity graph neighbours per element; a whole number in [1, 64]; default 6. */
   neighbours?: number;
-  /** Threshold variations tried (default 3, 1..20). */
+  /** Threshold variations tried; a whole number in [1, 20]; default 3. */
   restarts?: number;
-  /** Shape-distance threshold ts of similarity groups (default 0.06, in (0, 1]). */
+  /** Shape-distance threshold ts of similar elements; in (0, 1]; default 0.06. */
   similarity?: number;
-  /** Weight data and label costs by element visibility and group dominance (default true). */
+  /** False: no element visibility / group dominance weighting (Eq. 5.12); default true. */
   visibility?: boolean;
-  /** View directions for visibility (default 48). */
+  /** Visibility: view directions on the sphere; a whole number in [1, 2000]; default 48. */
   views?: number;
-  /** Also return each triangle's group index (`triangle_groups`). */
-  triangleGroups?: boolean;
-  /** Favour groups along this direction (Fig. 5.22). */
+  /** Favour groups along this direction (Fig. 5.22); 3 numbers. */
   direction?: [number, number, number];
-  /** View-dependent visibility from this camera (Sec. 5.7.3): matrices, or eye/target/fov (with aspect). */
-  view?: { view: number[]; projection: number[] } | { eye: number[]; target: number[]; up?: number[]; fov?: number; height_world?: number; aspect?: number };
+  /** View-dependent visibility from this camera {eye, target, up, fov} or {view, projection}, optional aspect (Sec. 5.7.3). */
+  view?: Camera;
+  /** Also return each triangle's group index; default false. */
+  triangleGroups?: boolean;
+  // </options>
 }
 
 export type GroupType = 'proximity' | 'similarity' | 'regularity';
@@ -42,33 +47,42 @@ export interface SketchStroke {
 export interface Sketch {
   width: number;
   height: number;
-  /** Column-major 4x4 matrices (three.js matrixWorldInverse / projectionMatrix), or eye/target/up/fov. */
-  camera: { view: number[]; projection: number[] } | { eye: number[]; target: number[]; up?: number[]; fov?: number; height_world?: number; near?: number; far?: number };
+  camera: Camera;
   strokes: SketchStroke[];
 }
 
 export interface SketchOptions {
-  /** Alternatives at most (4). */
+  // <options gestaltSketch> written by scripts/dts-options from the schema; edit the module's options.cpp
+  /** Alternatives at most (the CLI writes them as OUT.alt2.glb ...); a whole number in [1, 64]; default 4. */
   gallery?: number;
-  embrace?: 'box' | 'hull' | 'alpha';
-  /** Base shape: depth the bas-relief keeps (0.3). */
-  relief?: number;
-  /** Summarization: smallest gap between exemplars, mesh units (0). */
-  minFeature?: number;
-  /** wc of Eq. 5.13 (0.2). */
+  /** Weight wc of the stroke intent (Eq. 5.13); in [0, 1]; default 0.2. */
   intentWeight?: number;
+  /** Embracing shape: a box along the group's axes, its convex hull or alpha shape; one of box, hull, alpha; default 'hull'. */
+  embrace?: 'box' | 'hull' | 'alpha';
+  /** Summarize: smallest gap between exemplars; a number >= 0 mesh units; default 0. */
+  minFeature?: number;
+  /** Base shape: the depth the bas-relief keeps; in (0, 1]; default 0.3. */
+  relief?: number;
+  // </options>
 }
 
 export interface AutoAbstractionOptions {
-  /** Stop once at most this many elements remain (>= 1). */
+  // <options gestaltAuto> written by scripts/dts-options from the schema; edit the module's options.cpp
+  /** Abstract until at most N elements remain; a whole number in [1, 1000000000]. */
   targetElements?: number;
-  /** Or: remove this fraction (0..1) of the region's elements. */
+  /** Remove this fraction of the region's elements (instead of targetElements); in (0, 1). */
   degree?: number;
-  /** A sketch whose points outline the area to abstract (elements whose centroid is inside). */
+  /** A sketch outlining the elements that may be abstracted (all without one). */
   lasso?: Sketch;
-  /** A visible row keeps this fraction of its elements (0.5), a hidden one half as many. */
+  /** A visible row keeps F of its elements, a hidden one F/2; in (0, 1); default 0.5. */
   keep?: number;
+  /** Embracing shape: a box along the group's axes, its convex hull or alpha shape; one of box, hull, alpha; default 'hull'. */
+  embrace?: 'box' | 'hull' | 'alpha';
+  /** Summarize: smallest gap between exemplars; a number >= 0 mesh units; default 0. */
   minFeature?: number;
+  /** Base shape: the depth the bas-relief keeps; in (0, 1]; default 0.3. */
+  relief?: number;
+  // </options>
 }
 
 export interface AutoAbstractionReport {

@@ -2,21 +2,22 @@
 import type { FormwerkMesh } from './mesh.js';
 
 export interface LodOptions {
-  /** Validity distance epsilon, unit-cube units (default 0.01; thesis levels 0.01, 0.025, 0.035). */
+  // <options lod> written by scripts/dts-options from the schema; edit the module's options.cpp
+  /** A single level with this epsilon: faces within it of a billboard are valid; in (0, 1) unit-cube units; default 0.01. */
   epsilon?: number;
-  /** At most this many triangles, a quad counting 2 (default 0 = no budget). */
+  /** A single level within this many triangles, a quad counting 2 (0 = no budget); a whole number in [0, 1000000000] triangles; default 0. */
   budget?: number;
-  /** Quality threshold in (0, 1] (default 0.7). */
+  /** Quality threshold a sub-graph needs to become billboards (Eq. 3.4); in (0, 1]; default 0.7. */
   threshold?: number;
-  /** Metaball occlusion weighting (default true). */
+  /** False: quality by coverage alone (no metaball occlusion weighting); default true. */
   occlusion?: boolean;
-  /** The kept wood is simplified within this fraction of epsilon, in [0, 1] (default 0.5; 0 = as is). */
+  /** The kept wood is simplified within F x epsilon (0 = as it is); in [0, 1]; default 0.5. */
   woodError?: number;
-  /** Metaball influence radius, unit-cube units in (0, 1) (default 0.01; at least twice the median
-   * leaf size is used). */
+  /** Metaball influence radius (at least twice the median leaf size is used); in (0, 1) unit-cube units; default 0.01. */
   influenceRadius?: number;
-  /** Billboard atlas texel budget (default 1048576). */
+  /** Billboard texture budget per level; a whole number in [1024, 67108864] texels; default 1048576. */
   atlasTexels?: number;
+  // </options>
 }
 
 export interface LodStats {
@@ -45,13 +46,18 @@ export interface LodEvaluation {
 }
 
 export interface LodEvaluationOptions {
-  /** 'alpha' (default): leaf textures alpha-tested; 'poly': every polygon opaque. */
+  // <options lodEvaluate> written by scripts/dts-options from the schema; edit the module's options.cpp
+  /** Leaves alpha-tested, or every polygon opaque; one of alpha, poly; default 'alpha'. */
   mode?: 'alpha' | 'poly';
-  /** Pixels per side (default 256). */
+  /** Pixels per image side; a whole number in [8, 4096] pixels; default 256. */
   resolution?: number;
-  /** Number of view directions (default 40). */
+  /** Evaluate the first N of the Poisson-disk view directions (min. distance 0.1 rad, about 800 on the sphere; 0 = all); a whole number in [0, 1000000]; default 40. */
   views?: number;
+  /** Views from the upper hemisphere only; default false. */
   hemisphere?: boolean;
+  /** Pixels per side for the coverage error; a whole number in [8, 4096] pixels; default 64. */
+  coverageResolution?: number;
+  // </options>
 }
 
 /** Formwerk's methods of this module (formwerk.d.ts merges them into Formwerk). */

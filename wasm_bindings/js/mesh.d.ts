@@ -39,8 +39,10 @@ export interface MeshInfo {
 }
 
 export interface LoadOptions {
-  /** What an element is (default 'node'): a glTF node with all its primitives, an OBJ object (else group); 'primitive': each glTF primitive, each OBJ object and material; 'component': connected components. */
+  // <options read> written by scripts/dts-options from the schema; edit the module's options.cpp
+  /** What an element is: a glTF node that carries a mesh (all its primitives), an OBJ object (else its groups) | one per glTF primitive, or per OBJ object or group and material | connected components (PLY, STL, OFF: always); one of node, primitive, component; default 'node'. */
   elements?: 'node' | 'primitive' | 'component';
+  // </options>
   /** The files that came with the model (a .gltf's buffers and images, an OBJ's .mtl and textures), by the name the model refers to them with. */
   files?: Record<string, Uint8Array | ArrayBuffer>;
 }
@@ -90,10 +92,12 @@ export interface TetStats {
 }
 
 export interface TetrahedralizeOptions {
-  /** Radius-edge ratio bound (TetGen -q), default 2.0; 0 = off; otherwise >= 1.0. */
+  // <options tetrahedralize> written by scripts/dts-options from the schema; edit the module's options.cpp
+  /** Radius-edge ratio bound (0 = off, else at least 1.0); in [0, 100]; default 2. */
   quality?: number;
-  /** Largest tet volume in mesh units cubed (TetGen -a), default 0 = unbounded. */
+  /** Largest tet volume (0 = unbounded); a number >= 0 mesh units^3; default 0. */
   maxVolume?: number;
+  // </options>
 }
 
 

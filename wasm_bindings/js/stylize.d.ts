@@ -33,23 +33,66 @@ export interface SegmentAnalysis {
 export interface SegmentStyle {
   segment: number;
   pattern: FillPattern;
-  /** Primitives per family; 0 = the analysis's proposal. Splines: strands; spirals: turns; space colonization: attractors; voronoi: seeds (up to 4096). */
+  // <options stylizePattern> written by scripts/dts-options from the schema; edit the module's options.cpp
+  /** Primitives per family or axis (0 = proposed; splines: strands, spirals: turns, space colonization: attractors, voronoi: seeds); a whole number in [0, 4096]; default 0. */
   count?: number;
-  /** Mesh units; > 0 overrides count (spirals: between turns; voronoi: cell size). */
+  /** Distance between primitives (> 0 overrides count); a number >= 0 mesh units; default 0. */
   spacing?: number;
-  /** Fraction of the segment's bounding-box diagonal (default 0.03); growth patterns: strand diameter. */
+  /** Of the diagonal: slab thickness, tube radius, strand diameter; in (0, 1); default 0.03. */
   thickness?: number;
-  /** Radians about the main axis. */
+  /** Rotation about the main axis; in [-1000000, 1000000] radians; default 0. */
   orientation?: number;
+  /** Of the random patterns; a whole number in [0, 9007199254740991]; default 1. */
   seed?: number;
-  /** Growth patterns: depth band of the seeds below the strands, fraction of the largest side (0.01). */
+  /** Growth seeds' depth band, of the largest side; in [0, 1); default 0.01. */
   band?: number;
-  /** Space colonization, fractions of the diagonal: node length (0.015), attraction radius (0.2), kill distance (0.03). */
+  /** Space colonization: branch node length, of the diagonal; in (0, 1]; default 0.015. */
   growth_step?: number;
+  /** Space colonization: attractors farther from every node do not pull, of the diagonal; in (0, 10]; default 0.2. */
   influence_radius?: number;
+  /** Space colonization: attractors this close are reached, of the diagonal; in (0, 10]; default 0.03. */
   kill_distance?: number;
+  // </options>
   /** Plane patterns: families aligned to stroked repetitions (a Repetition's axis as normal, origin, spacing), replacing the first families. */
   families?: { normal: [number, number, number]; origin: number; spacing: number }[];
+}
+
+/** Segmentation of a stylization session. */
+export interface StylizeOptions {
+  // <options stylize> written by scripts/dts-options from the schema; edit the module's options.cpp
+  /** One segment per connected component; default false. */
+  components?: boolean;
+  /** A tree crown's leaves as N lobes, each wrapped into a segment (0 = off); a whole number in [0, 64]; default 0. */
+  lobes?: number;
+  /** Automatic segmentation: each element split into parts of similar shape diameter (CGAL SDF, K levels, graph cut; 0 = off); a whole number in [0, 16]; default 0. */
+  sdfClusters?: number;
+  /** The SDF graph cut's smoothing: higher, fewer parts; in [0, 1]; default 0.26. */
+  sdfSmoothing?: number;
+  /** RANSAC consensus distance, a fraction of the diagonal; in (0, 1); default 0.01. */
+  threshold?: number;
+  /** Of the RANSAC fits and the lobes; a whole number in [0, 9007199254740991]; default 1. */
+  seed?: number;
+  // </options>
+}
+
+/** The printable union (Sec. 4.5). */
+export interface PrintOptions {
+  // <options stylizePrint> written by scripts/dts-options from the schema; edit the module's options.cpp
+  /** The model's longest side when printed; in (0, 1000000] mm; default 100. */
+  printSize?: number;
+  /** The thinnest wall the printer makes; in (0, 1000] mm; default 0.4. */
+  resolution?: number;
+  // </options>
+}
+
+/** Finding the repetition a stroke follows (Sec. 4.4.2). */
+export interface RepetitionOptions {
+  // <options stylizeFeatures> written by scripts/dts-options from the schema; edit the module's options.cpp
+  /** An edge is sharp when its faces' normals are further apart; in (0, 180) degrees; default 80. */
+  sharpAngle?: number;
+  /** The copies a repetition needs; a whole number in [2, 1000]; default 3. */
+  minCopies?: number;
+  // </options>
 }
 
 /** A repetition of the sharp edge path a stroke follows (thesis Sec. 4.4.2). Mesh units. */
@@ -93,9 +136,9 @@ export declare class StylizeSession {
   /** Throws Error for a segment styled twice, absurd options or a segment too thin for the pattern. The mesh must be deleted. */
   apply(styles: 'auto' | SegmentStyle[]): FormwerkMesh;
   /** Throws Error for parts that cannot be united (open, self-intersecting). The mesh must be deleted. */
-  printable(styles: 'auto' | SegmentStyle[], options?: { printSize?: number; resolution?: number }): { mesh: FormwerkMesh; report: PrintReport };
+  printable(styles: 'auto' | SegmentStyle[], options?: PrintOptions): { mesh: FormwerkMesh; report: PrintReport };
   /** Throws Error for a stroke along no sharp edge, or one without regularly spaced copies. */
-  repetition(stroke: [number, number, number][], options?: { sharpAngle?: number; minCopies?: number }): Repetition;
+  repetition(stroke: [number, number, number][], options?: RepetitionOptions): Repetition;
   delete(): void;
 }
 
@@ -106,5 +149,5 @@ export interface StylizeMethods {
    * crown's leaves as this many wrapped lobe segments (0 = off); sdfClusters: automatic
    * segmentation, each element split into parts by shape diameter (0 = off, up to 16).
    */
-  stylizeSession(mesh: FormwerkMesh, options?: { components?: boolean; lobes?: number; sdfClusters?: number; sdfSmoothing?: number; threshold?: number; seed?: number }): StylizeSession;
+  stylizeSession(mesh: FormwerkMesh, options?: StylizeOptions): StylizeSession;
 }

@@ -132,31 +132,28 @@ void append(Mesh& mesh, const Mesh& other) {
   }
 }
 
-double triangle_area(const Mesh& m, size_t t) {
-  const float* a = &m.positions[3 * size_t(m.triangles[3 * t])];
-  const float* b = &m.positions[3 * size_t(m.triangles[3 * t + 1])];
-  const float* d = &m.positions[3 * size_t(m.triangles[3 * t + 2])];
-  const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
-  const double v[3] = {double(d[0]) - a[0], double(d[1]) - a[1], double(d[2]) - a[2]};
-  const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
-  return 0.5 * std::sqrt(x * x + y * y + z * z);
+Vec3 triangle_normal(const Mesh& mesh, uint32_t a, uint32_t b, uint32_t c) {
+  const auto at = [&](uint32_t v) {
+    const float* p = &mesh.positions[3 * size_t(v)];
+    return Vec3{p[0], p[1], p[2]};
+  };
+  const Vec3 pa = at(a);
+  return cross(sub(at(b), pa), sub(at(c), pa));
 }
+
+Vec3 triangle_normal(const Mesh& mesh, size_t t) {
+  return triangle_normal(mesh, mesh.triangles[3 * t], mesh.triangles[3 * t + 1], mesh.triangles[3 * t + 2]);
+}
+
+double triangle_area(const Mesh& m, size_t t) { return 0.5 * norm(triangle_normal(m, t)); }
 
 std::vector<float> compute_vertex_normals(const Mesh& mesh) {
   std::vector<double> acc(mesh.positions.size(), 0.0);
   for (size_t t = 0; t < mesh.triangle_count(); ++t) {
     const uint32_t* f = &mesh.triangles[3 * t];
-    double p[3][3];
+    const Vec3 n = triangle_normal(mesh, t);
     for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) p[i][k] = mesh.positions[3 * f[i] + k];
-    double u[3], v[3];
-    for (int k = 0; k < 3; ++k) {
-      u[k] = p[1][k] - p[0][k];
-      v[k] = p[2][k] - p[0][k];
-    }
-    double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-    for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) acc[3 * f[i] + k] += n[k];  // |n| = 2 * area: area weighting
+      for (int k = 0; k < 3; ++k) acc[3 * f[i] + k] += n[size_t(k)];  // |n| = 2 * area: area weighting
   }
   std::vector<float> out(acc.size(), 0.f);
   for (size_t v = 0; v < mesh.vertex_count(); ++v) {

@@ -11,12 +11,7 @@
 namespace formwerk {
 
 namespace {
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 normalized(const Vec3& a) {
+Vec3 camera_axis(const Vec3& a) {
   double n = std::sqrt(dot(a, a));
   if (!(n > 0)) throw Error("camera vectors must be non-zero");
   return {a[0] / n, a[1] / n, a[2] / n};
@@ -24,10 +19,10 @@ Vec3 normalized(const Vec3& a) {
 }  // namespace
 
 Camera Camera::look_at(const Vec3& eye, const Vec3& target, const Vec3& up) {
-  Vec3 f = normalized(sub(target, eye));
+  Vec3 f = camera_axis(sub(target, eye));
   Vec3 s = cross(f, up);
   if (dot(s, s) < 1e-24) throw Error("camera up vector is parallel to the view direction");
-  s = normalized(s);
+  s = camera_axis(s);
   Vec3 u = cross(s, f);
   Camera c;
   c.view = {s[0], u[0], -f[0], 0, s[1], u[1], -f[1], 0, s[2], u[2], -f[2], 0,
@@ -47,7 +42,7 @@ Camera& Camera::set_orthographic(double l, double r, double b, double t, double 
 Camera& Camera::set_perspective(double fovy_deg, double aspect, double n, double f) {
   if (!(fovy_deg > 0 && fovy_deg < 180 && aspect > 0 && n > 0 && f > n))
     throw Error("perspective camera needs 0 < fov < 180 degrees, aspect > 0, 0 < near < far");
-  double t = 1.0 / std::tan(fovy_deg * 3.14159265358979323846 / 360.0);
+  double t = 1.0 / std::tan(fovy_deg * kPi / 360.0);
   projection = {t / aspect, 0, 0, 0, 0, t, 0, 0, 0, 0, (f + n) / (n - f), -1, 0, 0, 2 * f * n / (n - f), 0};
   orthographic = false;
   return *this;
@@ -55,7 +50,7 @@ Camera& Camera::set_perspective(double fovy_deg, double aspect, double n, double
 
 Camera Camera::orthographic_fit(const Bounds& bounds, const Vec3& toward_eye, double aspect) {
   if (bounds.empty) throw Error("cannot frame an empty mesh");
-  Vec3 d = normalized(toward_eye);
+  Vec3 d = camera_axis(toward_eye);
   Vec3 c = bounds.center();
   double r = std::max(bounds.diagonal() / 2, 1e-12);
   Vec3 eye{c[0] + 2 * r * d[0], c[1] + 2 * r * d[1], c[2] + 2 * r * d[2]};

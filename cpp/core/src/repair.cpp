@@ -35,15 +35,7 @@ struct PositionEq {
 };
 
 bool zero_area(const Mesh& m, const uint32_t* f) {
-  double p[3][3];
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) p[i][k] = m.positions[3 * f[i] + k];
-  double u[3], v[3];
-  for (int k = 0; k < 3; ++k) {
-    u[k] = p[1][k] - p[0][k];
-    v[k] = p[2][k] - p[0][k];
-  }
-  double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  const Vec3 n = triangle_normal(m, f[0], f[1], f[2]);
   return n[0] == 0 && n[1] == 0 && n[2] == 0;
 }
 

@@ -7,18 +7,12 @@
 #include "formwerk/core/error.h"
 #include "formwerk/core/random.h"
 #include "formwerk/core/tree_generator.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk {
 
 namespace {
-const float kPi = 3.14159265358979f;
-
 using V3 = std::array<float, 3>;
-V3 sub(V3 a, V3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-V3 add(V3 a, V3 b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-V3 scale(V3 a, float s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-V3 cross(V3 a, V3 b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
-float norm(V3 a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 V3 normalize(V3 a) {
   float n = norm(a);
   return n > 0 ? scale(a, 1.f / n) : V3{0, 1, 0};
@@ -81,7 +75,7 @@ Mesh revolve(const std::vector<std::array<float, 2>>& profile, int segments, con
   const uint32_t bottom = b.vertex({0, profile.front()[1], 0}, {0, -1, 0});
   for (const auto& [r, y] : profile)
     for (int s = 0; s < segments; ++s) {
-      const float ph = 2 * kPi * float(s) / segments;
+      const float ph = 2 * kPif * float(s) / segments;
       b.vertex({r * std::cos(ph), y, r * std::sin(ph)}, {0, 1, 0}, float(s) / segments, y);
     }
   const uint32_t top = b.vertex({0, profile.back()[1], 0}, {0, 1, 0});
@@ -132,7 +126,7 @@ Mesh make_vase() {
   std::vector<std::array<float, 2>> profile;
   for (int i = 0; i <= 48; ++i) {
     const float t = float(i) / 48;
-    profile.push_back({0.32f + 0.3f * std::sin(kPi * t * 1.25f) + 0.12f * t * t * t, 1.7f * t});
+    profile.push_back({0.32f + 0.3f * std::sin(kPif * t * 1.25f) + 0.12f * t * t * t, 1.7f * t});
   }
   Mesh m;
   add_element(m, revolve(profile, 64, "vase"), "vase");
@@ -213,7 +207,7 @@ Mesh make_toy() {
     const float x = a ? 0.95f : -0.95f;
     add_element(m, make_tube({x, 0.3f, -0.85f}, {x, 0.3f, 0.85f}, 0.05f, 0.05f, 12), "axle_" + std::to_string(a));
     for (float z : {-0.75f, 0.75f})  // the torus's axis turned from y onto the axle (z)
-      add_element(m, placed(make_torus(0.2f, 0.09f, 32, 12), {x, 0.3f, z}, kPi / 2, kPi / 2), "wheel_" + std::to_string(a) + (z < 0 ? "r" : "l"));
+      add_element(m, placed(make_torus(0.2f, 0.09f, 32, 12), {x, 0.3f, z}, kPif / 2, kPif / 2), "wheel_" + std::to_string(a) + (z < 0 ? "r" : "l"));
   }
   paint(m, {{"", colour("beech", 0.82f, 0.64f, 0.42f)}, {"axle", colour("steel", 0.55f, 0.56f, 0.6f)},
             {"wheel", colour("red", 0.75f, 0.18f, 0.14f)}});  // in the order of first use, as GLB keeps them
@@ -287,10 +281,10 @@ Mesh make_uv_sphere(float radius, int segments, int rings) {
   uint32_t north = b.vertex({0, radius, 0}, {0, 1, 0}, 0.5f, 0.f);
   std::vector<uint32_t> ring_start;
   for (int r = 1; r < rings; ++r) {
-    float th = kPi * float(r) / rings;
+    float th = kPif * float(r) / rings;
     ring_start.push_back(uint32_t(b.m.vertex_count()));
     for (int s = 0; s < segments; ++s) {
-      float ph = 2 * kPi * float(s) / segments;
+      float ph = 2 * kPif * float(s) / segments;
       V3 n{std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)};
       b.vertex(scale(n, radius), n, float(s) / segments, float(r) / rings);
     }
@@ -310,9 +304,9 @@ Mesh make_torus(float R, float r, int nu, int nv) {
   if (!(R > r && r > 0) || nu < 3 || nv < 3) throw Error("torus needs major > minor > 0 radii and >= 3 segments");
   Builder b;
   for (int i = 0; i < nu; ++i) {
-    float u = 2 * kPi * float(i) / nu;
+    float u = 2 * kPif * float(i) / nu;
     for (int j = 0; j < nv; ++j) {
-      float v = 2 * kPi * float(j) / nv;
+      float v = 2 * kPif * float(j) / nv;
       V3 n{std::cos(v) * std::cos(u), std::sin(v), std::cos(v) * std::sin(u)};
       V3 p{(R + r * std::cos(v)) * std::cos(u), r * std::sin(v), (R + r * std::cos(v)) * std::sin(u)};
       b.vertex(p, n, float(i) / nu, float(j) / nv);
@@ -340,7 +334,7 @@ Mesh make_tube(const std::array<float, 3>& a, const std::array<float, 3>& c, flo
   float slope = (ra - rb) / len;
   std::vector<uint32_t> bottom, top;
   for (int s = 0; s < segments; ++s) {
-    float ph = 2 * kPi * float(s) / segments;
+    float ph = 2 * kPif * float(s) / segments;
     V3 radial = add(scale(u, std::cos(ph)), scale(v, std::sin(ph)));
     V3 n = normalize(add(radial, scale(w, slope)));
     bottom.push_back(b.vertex(add(a, scale(radial, ra)), n, float(s) / segments, 1.f));
@@ -354,7 +348,7 @@ Mesh make_tube(const std::array<float, 3>& a, const std::array<float, 3>& c, flo
   uint32_t cb = b.vertex(a, scale(w, -1.f)), ct = b.vertex(c, w);
   std::vector<uint32_t> capb, capt;
   for (int s = 0; s < segments; ++s) {
-    float ph = 2 * kPi * float(s) / segments;
+    float ph = 2 * kPif * float(s) / segments;
     V3 radial = add(scale(u, std::cos(ph)), scale(v, std::sin(ph)));
     capb.push_back(b.vertex(add(a, scale(radial, ra)), scale(w, -1.f)));
     capt.push_back(b.vertex(add(c, scale(radial, rb)), w));

@@ -9,6 +9,7 @@
 
 #include "formwerk/core/error.h"
 #include "formwerk/core/samples.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk {
 
@@ -16,7 +17,6 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using SM = CGAL::Surface_mesh<K::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
-constexpr float kPi = 3.14159265358979f;
 
 // A closed tube with `rings` rings along its axis (well-shaped side triangles) and closed caps made of
 // concentric rings (rounded by `dome` x radius).
@@ -39,7 +39,7 @@ Mesh ring_tube(std::array<float, 3> a, std::array<float, 3> c, float ra, float r
   std::vector<std::pair<float, float>> profile;  // (axial offset from a along w, radius)
   const int cap_rings = 4;
   for (int i = cap_rings; i >= 1; --i) {
-    const float ang = 0.5f * kPi * float(i) / float(cap_rings + 1);
+    const float ang = 0.5f * kPif * float(i) / float(cap_rings + 1);
     profile.push_back({-dome * ra * std::sin(ang), ra * std::cos(ang)});
   }
   for (int i = 0; i <= rings; ++i) {
@@ -47,14 +47,14 @@ Mesh ring_tube(std::array<float, 3> a, std::array<float, 3> c, float ra, float r
     profile.push_back({t * len, ra + (rb - ra) * t});
   }
   for (int i = 1; i <= cap_rings; ++i) {
-    const float ang = 0.5f * kPi * float(i) / float(cap_rings + 1);
+    const float ang = 0.5f * kPif * float(i) / float(cap_rings + 1);
     profile.push_back({len + dome * rb * std::sin(ang), rb * std::cos(ang)});
   }
   std::vector<std::vector<uint32_t>> ring_ids;
   for (size_t i = 0; i < profile.size(); ++i) {
     std::vector<uint32_t> ids;
     for (int s = 0; s < segments; ++s)
-      ids.push_back(vertex(0, profile[i].second, 2 * kPi * (float(s) + 0.5f * float(i % 2)) / float(segments), profile[i].first));
+      ids.push_back(vertex(0, profile[i].second, 2 * kPif * (float(s) + 0.5f * float(i % 2)) / float(segments), profile[i].first));
     ring_ids.push_back(ids);
   }
   const uint32_t bottom = vertex(0, 0, 0, -dome * ra), top = vertex(0, 0, 0, len + dome * rb);

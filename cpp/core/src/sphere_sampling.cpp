@@ -6,13 +6,13 @@
 
 #include "formwerk/core/error.h"
 #include "formwerk/core/random.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk {
 
 std::vector<std::array<double, 3>> poisson_disk_sphere(const SphereSamplingOptions& o) {
-  const double pi = 3.14159265358979323846;
   const double r = o.min_geodesic_distance;
-  if (!(r > 0) || !(r <= pi)) throw Error("minimum geodesic distance must be in (0, pi] radians");
+  if (!(r > 0) || !(r <= kPi)) throw Error("minimum geodesic distance must be in (0, kPi] radians");
   if (o.max_failed_attempts < 1) throw Error("max_failed_attempts must be at least 1");
   // Chord length equivalent of the geodesic distance: |a - b| = 2 sin(r / 2).
   const double min_dot = std::cos(r);
@@ -29,7 +29,7 @@ std::vector<std::array<double, 3>> poisson_disk_sphere(const SphereSamplingOptio
     const double u = rng.uniform();
     const double v = rng.uniform();
     const double z = 2.0 * u - 1.0;
-    const double phi = 2.0 * pi * v;
+    const double phi = 2.0 * kPi * v;
     const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
     // y is up in Formwerk, so the hemisphere test is on the second coordinate.
     std::array<double, 3> d{s * std::cos(phi), z, s * std::sin(phi)};

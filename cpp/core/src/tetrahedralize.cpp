@@ -20,6 +20,7 @@
 
 #include "formwerk/core/error.h"
 #include "formwerk/core/repair.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk {
 
@@ -44,6 +45,7 @@ std::string tetgen_message(int code) {
     case 4: return "TetGen found a very small input feature (nearly coincident vertices or edges)";
     case 5: return "TetGen found two nearly coincident input faces";
     case 10: return "TetGen found an input error";
+    case 2: return "TetGen failed on an internal inconsistency (error 2)";
     default: return "TetGen failed with internal error " + std::to_string(code);
   }
 }
@@ -71,6 +73,7 @@ void run_tetgen(const std::string& switches, tetgenio& in, tetgenio& out, size_t
   try {
     ::tetrahedralize(const_cast<char*>(switches.c_str()), &in, &out);
   } catch (int code) {
+    if (code == 2) throw TetGenInternalError(tetgen_message(code));
     throw Error(tetgen_message(code));
   }
   if (out.numberoftetrahedra <= 0) throw Error("TetGen produced no tetrahedra");
@@ -179,7 +182,7 @@ TetQuality tet_quality(const TetMesh& m) {
   q.min_dihedral_deg = 180;
   q.max_dihedral_deg = 0;
   q.min_volume = m.tet_count() ? 1e300 : 0;
-  const double rad2deg = 180.0 / 3.14159265358979323846;
+  const double rad2deg = 180.0 / kPi;
   static const int F[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
   for (size_t t = 0; t < m.tet_count(); ++t) {
     const double* p[4];

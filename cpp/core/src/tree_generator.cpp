@@ -8,27 +8,22 @@
 
 #include "formwerk/core/error.h"
 #include "formwerk/core/random.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk {
 
 namespace {
 
-const double kPi = 3.14159265358979323846;
 using V = std::array<double, 3>;
-V add(V a, V b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-V sub(V a, V b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-V mul(V a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-double dot(V a, V b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-V cross(V a, V b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
 V unit(V a) {
-  double n = std::sqrt(dot(a, a));
-  return n > 1e-300 ? mul(a, 1.0 / n) : V{0, 1, 0};
+  const double n = norm(a);
+  return n > 1e-300 ? scale(a, 1.0 / n) : V{0, 1, 0};  // up for a zero vector
 }
 V any_perpendicular(V d) { return unit(cross(d, std::fabs(d[1]) < 0.9 ? V{0, 1, 0} : V{1, 0, 0})); }
 // Rotates v about the unit axis k by angle a (Rodrigues).
 V rotate(V v, V k, double a) {
   double c = std::cos(a), s = std::sin(a);
-  return add(add(mul(v, c), mul(cross(k, v), s)), mul(k, dot(k, v) * (1 - c)));
+  return add(add(scale(v, c), scale(cross(k, v), s)), scale(k, dot(k, v) * (1 - c)));
 }
 
 struct Branch {
@@ -60,7 +55,7 @@ void sample_branch(const Branch& b, double t, V& p, V& d, double& r) {
   double x = std::min(std::max(t, 0.0), 1.0) * double(n);
   size_t i = std::min(n - 1, size_t(x));
   double f = x - double(i);
-  p = add(mul(b.points[i], 1 - f), mul(b.points[i + 1], f));
+  p = add(scale(b.points[i], 1 - f), scale(b.points[i + 1], f));
   d = unit(sub(b.points[i + 1], b.points[i]));
   r = b.radii[i] * (1 - f) + b.radii[i + 1] * f;
 }
@@ -79,8 +74,8 @@ Branch grow_branch(V start, V dir, double length, double radius, int level, doub
     // Random bend plus tropism towards (or away from) the vertical.
     V wobble{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
     // Trunks stay nearly straight (conifers have an excurrent leader); branches wander more.
-    d = unit(add(add(d, mul(wobble, level == 0 ? 0.03 : 0.12)), V{0, tropism * (level == 0 ? 0.2 : 1.0) * 0.35, 0}));
-    p = add(p, mul(d, step));
+    d = unit(add(add(d, scale(wobble, level == 0 ? 0.03 : 0.12)), V{0, tropism * (level == 0 ? 0.2 : 1.0) * 0.35, 0}));
+    p = add(p, scale(d, step));
   }
   return b;
 }
@@ -97,14 +92,14 @@ void append_tube(Mesh& m, const Branch& b, int segments, uint32_t element) {
       V prev = unit(sub(b.points[i], b.points[i - 1]));
       V axis = cross(prev, d);
       double s = std::sqrt(dot(axis, axis));
-      if (s > 1e-12) u = unit(rotate(u, mul(axis, 1 / s), std::asin(std::min(1.0, s))));
-      u = unit(sub(u, mul(d, dot(u, d))));
+      if (s > 1e-12) u = unit(rotate(u, scale(axis, 1 / s), std::asin(std::min(1.0, s))));
+      u = unit(sub(u, scale(d, dot(u, d))));
     }
     V w = cross(d, u);
     for (int k = 0; k < segments; ++k) {
       double a = 2 * kPi * k / segments;
-      V n = add(mul(u, std::cos(a)), mul(w, std::sin(a)));
-      V p = add(b.points[i], mul(n, b.radii[i]));
+      V n = add(scale(u, std::cos(a)), scale(w, std::sin(a)));
+      V p = add(b.points[i], scale(n, b.radii[i]));
       m.positions.insert(m.positions.end(), {float(p[0]), float(p[1]), float(p[2])});
       m.normals.insert(m.normals.end(), {float(n[0]), float(n[1]), float(n[2])});
       m.uvs.insert(m.uvs.end(), {float(k) / segments, float(i) / float(rings - 1) * float(b.length * 4)});
@@ -124,7 +119,7 @@ void append_tube(Mesh& m, const Branch& b, int segments, uint32_t element) {
   // Caps (fans over the end rings) keep every branch a closed solid.
   for (int end = 0; end < 2; ++end) {
     size_t ring = end ? rings - 1 : 0;
-    V d = end ? unit(sub(b.points[rings - 1], b.points[rings - 2])) : mul(unit(sub(b.points[1], b.points[0])), -1);
+    V d = end ? unit(sub(b.points[rings - 1], b.points[rings - 2])) : scale(unit(sub(b.points[1], b.points[0])), -1);
     uint32_t c = uint32_t(m.vertex_count());
     V p = b.points[ring];
     m.positions.insert(m.positions.end(), {float(p[0]), float(p[1]), float(p[2])});
@@ -250,15 +245,15 @@ Mesh generate_tree(const TreeOptions& o) {
       V out = any_perpendicular(d);
       out = rotate(out, d, rng.uniform(0, 2 * kPi));
       V axis;  // from petiole to tip
-      if (o.species == TreeSpecies::conifer) axis = unit(add(mul(d, 0.9), mul(out, 0.6)));
-      else axis = unit(add(add(mul(out, 1.0), mul(d, 0.5)), V{0, rng.uniform(-0.2, 0.6), 0}));
+      if (o.species == TreeSpecies::conifer) axis = unit(add(scale(d, 0.9), scale(out, 0.6)));
+      else axis = unit(add(add(scale(out, 1.0), scale(d, 0.5)), V{0, rng.uniform(-0.2, 0.6), 0}));
       V across = unit(cross(axis, V{rng.uniform(-0.4, 0.4), 1, rng.uniform(-0.4, 0.4)}));
       V n = unit(cross(across, axis));
       const double len = size * rng.uniform(0.75, 1.25);
       const double half = 0.5 * len * sp.leaf_width;
-      V base = add(p, mul(out, r));
-      V c0 = sub(base, mul(across, half)), c1 = add(base, mul(across, half));
-      V c2 = add(c1, mul(axis, len)), c3 = add(c0, mul(axis, len));
+      V base = add(p, scale(out, r));
+      V c0 = sub(base, scale(across, half)), c1 = add(base, scale(across, half));
+      V c2 = add(c1, scale(axis, len)), c3 = add(c0, scale(axis, len));
       const uint32_t v0 = uint32_t(m.vertex_count());
       const V corners[4] = {c0, c1, c2, c3};
       const float uv[8] = {0, 1, 1, 1, 1, 0, 0, 0};

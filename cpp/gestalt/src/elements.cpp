@@ -11,6 +11,7 @@
 #include "formwerk/core/random.h"
 #include "formwerk/core/repair.h"
 #include "formwerk/core/surface_sampling.h"
+#include "formwerk/core/vec.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/convex_hull_3.h>
@@ -21,10 +22,6 @@ namespace {
 
 constexpr size_t kQuantiles = 64;
 
-double dist2(const Point3& a, const Point3& b) {
-  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
-  return x * x + y * y + z * z;
-}
 
 // Every edge (welded endpoints) used by exactly two of the element's triangles.
 bool is_closed(const Mesh& m, const std::vector<uint32_t>& tris, const std::vector<uint32_t>& weld) {

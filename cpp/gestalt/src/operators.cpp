@@ -14,6 +14,7 @@
 
 #include "formwerk/core/error.h"
 #include "formwerk/core/pca.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk::gestalt {
 
@@ -21,10 +22,6 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
-Point3 sub(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Point3 cross(const Point3& a, const Point3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
-double norm(const Point3& a) { return std::sqrt(dot(a, a)); }
 
 void check_members(const std::vector<Element>& el, const std::vector<uint32_t>& members) {
   if (members.empty()) throw Error("an abstraction needs a group with at least one element");

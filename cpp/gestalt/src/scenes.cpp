@@ -7,12 +7,12 @@
 #include "formwerk/core/error.h"
 #include "formwerk/core/random.h"
 #include "formwerk/core/samples.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk::gestalt {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // A scene under construction: elements tagged with their truth group; repeated ones can be
 // jittered and dropped.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
 #include <unordered_map>
 
 #include "formwerk/core/error.h"
@@ -15,6 +16,19 @@
 namespace formwerk::growth {
 
 namespace {
+
+// The 1st, 5th and 50th percentile of the values (zeros when there are none); reorders them.
+std::array<double, 3> percentiles(std::vector<float>& v) {
+  std::array<double, 3> out{0, 0, 0};
+  if (v.empty()) return out;
+  const double at[3] = {0.01, 0.05, 0.5};
+  for (int k = 0; k < 3; ++k) {
+    const auto nth = v.begin() + std::ptrdiff_t(at[k] * double(v.size() - 1));
+    std::nth_element(v.begin(), nth, v.end());
+    out[size_t(k)] = *nth;
+  }
+  return out;
+}
 // A model much coarser than the target edge length is refined (1-to-4 midpoint subdivision, which
 // keeps its shape exactly and interpolates its UVs) until no edge is longer than max_edge.
 Mesh subdivided(const Mesh& in, double max_edge) {
@@ -102,25 +116,35 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
   if (refined.triangles.empty()) refined = subdivided(model, 3 * target);
   const Mesh& wood = refined.triangle_count() > 0 && refined.triangle_count() != model.triangle_count() ? refined : model;
   surfaces.push_back({wood, kWood});
-  if (!obstacles.empty()) {
-    // Obstacles are remeshed isotropically at 1.5 edge lengths (their sharp edges and corners kept),
-    // so that the air next to them is meshed finely enough for the front to approach them through
-    // flips. (Uniform subdivision made needles of a post's long faces, and TetGen four times the tets.)
+  for (const Mesh& m : obstacles) check_consistent(m);
+  DomainOptions dopt;
+  dopt.padding = o.padding;
+  dopt.edge_length = o.edge_length;
+  // Obstacles are remeshed isotropically at 1.5 edge lengths (their sharp edges and corners kept),
+  // so that the air next to them is meshed finely enough for the front to approach them through
+  // flips. (Uniform subdivision made needles of a post's long faces, and TetGen four times the tets.)
+  // TetGen's boundary recovery fails on some configurations (a sign plate beside a trunk at exactly
+  // 1.5): then the obstacles are remeshed at the next length and TetGen runs again.
+  TetDomain dom;
+  const double obstacle_lengths[] = {1.5, 1.25, 1.75, 1.0};
+  for (size_t attempt = 0;; ++attempt) {
+    surfaces.resize(1);
     for (const Mesh& m : obstacles) {
-      check_consistent(m);
       RemeshOptions ro;
-      ro.edge_length = 1.5 * target;
+      ro.edge_length = obstacle_lengths[attempt] * target;
       try {
         surfaces.push_back({isotropic_remeshed(m, ro), kObstacle});
       } catch (const Error& e) {
         throw Error("obstacle " + std::to_string(surfaces.size()) + ": " + e.what());
       }
     }
+    try {
+      dom = tetrahedralize_domain(surfaces, dopt);
+      break;
+    } catch (const TetGenInternalError&) {
+      if (obstacles.empty() || attempt + 1 == std::size(obstacle_lengths)) throw;
+    }
   }
-  DomainOptions dopt;
-  dopt.padding = o.padding;
-  dopt.edge_length = o.edge_length;
-  TetDomain dom = tetrahedralize_domain(surfaces, dopt);
   edge_length_ = dom.edge_length;
 
   const size_t nv = dom.tets.point_count(), nt = dom.tets.tet_count();
@@ -536,10 +560,18 @@ ComplexStats DeformableComplex::stats() const {
     return x;
   };
   double min_angle = 180;
+  std::vector<float> qualities, angles;
+  qualities.reserve(tet_count_);
+  const double near_floor = 1.1 * options_.min_quality;
   for (const Tet& T : tets_) {
     if (T.dead) continue;
     const Vec3 &a = pos_[size_t(T.v[0])], &b = pos_[size_t(T.v[1])], &c = pos_[size_t(T.v[2])], &d = pos_[size_t(T.v[3])];
-    if (T.label != kObstacle) s.min_tet_quality = std::min(s.min_tet_quality, quality(a, b, c, d));
+    if (T.label != kObstacle) {
+      const double q = quality(a, b, c, d);
+      s.min_tet_quality = std::min(s.min_tet_quality, q);
+      qualities.push_back(float(q));
+      if (q < near_floor) ++s.tets_near_floor;
+    }
     if (orient(a, b, c, d) <= 0) ++s.inverted_tets;
     if (T.label != kWood) continue;
     v6 += det6(a, b, c, d);
@@ -547,10 +579,13 @@ ComplexStats DeformableComplex::stats() const {
       if (T.n[f] < 0 || tets_[size_t(T.n[f])].label != kAir) continue;
       ++s.interface_triangles;
       int32_t fv[3] = {T.v[kFace[f][0]], T.v[kFace[f][1]], T.v[kFace[f][2]]};
+      double smallest = 180;
       for (int i = 0; i < 3; ++i) {
         if (parent[size_t(fv[i])] < 0) parent[size_t(fv[i])] = fv[i];
-        min_angle = std::min(min_angle, angle_deg(pos_[size_t(fv[i])], pos_[size_t(fv[(i + 1) % 3])], pos_[size_t(fv[(i + 2) % 3])]));
+        smallest = std::min(smallest, angle_deg(pos_[size_t(fv[i])], pos_[size_t(fv[(i + 1) % 3])], pos_[size_t(fv[(i + 2) % 3])]));
       }
+      min_angle = std::min(min_angle, smallest);
+      angles.push_back(float(smallest));
       int32_t r0 = find(fv[0]);
       for (int i = 1; i < 3; ++i) {
         int32_t ri = find(fv[i]);
@@ -569,6 +604,8 @@ ComplexStats DeformableComplex::stats() const {
   }
   s.wood_volume = v6 / 6.0;
   s.min_interface_angle_deg = s.interface_triangles ? min_angle : 0;
+  s.tet_quality_percentiles = percentiles(qualities);
+  s.interface_angle_percentiles_deg = percentiles(angles);
   return s;
 }
 

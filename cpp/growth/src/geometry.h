@@ -1,4 +1,5 @@
-// Small vector helpers, the exact orientation predicate and tet quality for the growth module.
+// The exact orientation predicate, tet quality and small geometric queries for the growth module
+// (vector helpers: formwerk/core/vec.h).
 #pragma once
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -7,28 +8,13 @@
 #include <cmath>
 #include <limits>
 
+#include "formwerk/core/vec.h"
 #include "formwerk/growth/complex.h"
 
 namespace formwerk::growth {
 
 // Face f of a positively oriented tet (opposite vertex f), listed so that its normal points out.
 inline constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-
-inline Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-inline Vec3 scale(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-inline void add_to(Vec3& a, const Vec3& b) {
-  a[0] += b[0];
-  a[1] += b[1];
-  a[2] += b[2];
-}
-inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
-inline double dist2(const Vec3& a, const Vec3& b) { return dot(sub(a, b), sub(a, b)); }
-inline Vec3 lerp(const Vec3& a, const Vec3& b, double t) { return add(a, scale(sub(b, a), t)); }
 
 // Six times the signed volume (floating point; for magnitudes, never for signs).
 inline double det6(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {

@@ -254,17 +254,33 @@ StepStats GrowthSimulator::step(bool full_stats) {
   }
   st.step = steps_;
   st.speed = base;
-  if (full_stats) {
-    ComplexStats cs = complex_.stats();
-    st.interface_vertices = cs.interface_vertices;
-    st.interface_triangles = cs.interface_triangles;
-    st.tets = cs.tets;
-    st.frozen_vertices = cs.frozen_vertices;
-    st.components = cs.components;
-    st.min_tet_quality = cs.min_tet_quality;
-    st.min_interface_angle_deg = cs.min_interface_angle_deg;
-    st.volume = cs.wood_volume;
-    st.inverted_tets = cs.inverted_tets;
+  if (full_stats) add_counts(st);
+  return st;
+}
+
+void GrowthSimulator::add_counts(StepStats& st) const {
+  const ComplexStats cs = complex_.stats();
+  st.interface_vertices = cs.interface_vertices;
+  st.interface_triangles = cs.interface_triangles;
+  st.tets = cs.tets;
+  st.frozen_vertices = cs.frozen_vertices;
+  st.components = cs.components;
+  st.min_tet_quality = cs.min_tet_quality;
+  st.min_interface_angle_deg = cs.min_interface_angle_deg;
+  st.volume = cs.wood_volume;
+  st.inverted_tets = cs.inverted_tets;
+  st.tet_quality_percentiles = cs.tet_quality_percentiles;
+  st.interface_angle_percentiles_deg = cs.interface_angle_percentiles_deg;
+  st.tets_near_floor = cs.tets_near_floor;
+}
+
+StepStats GrowthSimulator::current_stats() const {
+  StepStats st;
+  st.step = steps_;
+  add_counts(st);
+  if (cracks_) {
+    st.cracks = true;
+    st.crack = cracks_->stats();
   }
   return st;
 }
@@ -307,6 +323,7 @@ GrowResult grow(const Mesh& model, const std::vector<Mesh>& obstacles, const Gro
     run.on_frame(step, m, mag);
   };
   if (run.frames_every > 0 && run.on_frame) frame(0);
+  if (run.on_step) run.on_step(sim.current_stats());
   for (int k = 0; k < run.steps; ++k) {
     if (run.progress && !run.progress(k, run.steps)) throw Cancelled();
     r.steps.push_back(sim.step(true));
@@ -314,10 +331,15 @@ GrowResult grow(const Mesh& model, const std::vector<Mesh>& obstacles, const Gro
       InvariantReport rep = sim.complex().check();
       if (!rep.ok) throw Error("invariant violated after step " + std::to_string(k + 1) + ": " + rep.message);
     }
+    if (run.on_step) run.on_step(r.steps.back());
     if (run.rings_every > 0 && (k + 1) % run.rings_every == 0) r.rings.push_back(sim.surface());
     if (run.frames_every > 0 && run.on_frame && (k + 1) % run.frames_every == 0) frame(k + 1);
+    if (k + 1 < run.steps && run.stop && run.stop()) {
+      r.stopped = true;
+      break;
+    }
   }
-  if (run.progress) run.progress(run.steps, run.steps);
+  if (run.progress) run.progress(int(r.steps.size()), run.steps);
   if (run.cracks) {
     r.surface = sim.cracked_surface(run.crack_geometry, &r.magnification);
     r.crack_lines = sim.crack_lines();
@@ -357,46 +379,48 @@ std::vector<float> local_texture_scale(const Mesh& m) {
   return out;
 }
 
-std::string stats_json(const std::vector<StepStats>& steps) {
-  nlohmann::json j;
-  j["steps"] = nlohmann::json::array();
-  for (const StepStats& s : steps) {
-    nlohmann::json e;
-    e["step"] = s.step;
-    e["interface_vertices"] = s.interface_vertices;
-    e["interface_triangles"] = s.interface_triangles;
-    e["tets"] = s.tets;
-    e["min_tet_quality"] = s.min_tet_quality;
-    e["min_interface_angle_deg"] = s.min_interface_angle_deg;
-    e["inverted_tets"] = s.inverted_tets;
-    e["volume"] = s.volume;
-    e["frozen_vertices"] = s.frozen_vertices;
-    e["components"] = s.components;
-    e["speed"] = s.speed;
-    e["ms"] = s.ms;
-    e["moved"] = s.deform.moved;
-    e["blocked"] = s.deform.blocked;
-    e["frozen_now"] = s.deform.frozen;
-    e["flips"] = s.deform.flips;
-    e["edge_removals"] = s.deform.edge_removals;
-    e["multi_face_removals"] = s.deform.multi_face_removals;
-    e["splits"] = s.deform.splits;
-    e["collapses"] = s.deform.collapses;
-    if (s.cracks) {
-      e["crack_ms"] = s.crack_ms;
-      e["crack_edges"] = s.crack.crack_edges;
-      e["crack_components"] = s.crack.crack_components;
-      e["crack_length"] = s.crack.crack_length;
-      e["max_stress"] = s.crack.max_stress;
-      e["total_stress"] = s.crack.total_stress;
-      e["new_crack_edges"] = s.crack.new_edges;
-      e["crack_edges_lost"] = s.transfer.edges_lost;
-      e["crack_surface_rebuilt"] = s.transfer.rebuilt;
-      e["crack_length_carried"] = s.transfer.length_before > 0 ? s.transfer.length_carried / s.transfer.length_before : 1.0;
-    }
-    j["steps"].push_back(e);
+std::string step_stats_json(const StepStats& s) {
+  nlohmann::ordered_json e;
+  e["step"] = s.step;
+  e["interface_vertices"] = s.interface_vertices;
+  e["interface_triangles"] = s.interface_triangles;
+  e["tets"] = s.tets;
+  e["min_tet_quality"] = s.min_tet_quality;
+  e["min_interface_angle_deg"] = s.min_interface_angle_deg;
+  e["tet_quality_p1"] = s.tet_quality_percentiles[0];
+  e["tet_quality_p5"] = s.tet_quality_percentiles[1];
+  e["tet_quality_median"] = s.tet_quality_percentiles[2];
+  e["tets_near_quality_floor"] = s.tets_near_floor;
+  e["interface_angle_p1_deg"] = s.interface_angle_percentiles_deg[0];
+  e["interface_angle_p5_deg"] = s.interface_angle_percentiles_deg[1];
+  e["interface_angle_median_deg"] = s.interface_angle_percentiles_deg[2];
+  e["inverted_tets"] = s.inverted_tets;
+  e["volume"] = s.volume;
+  e["frozen_vertices"] = s.frozen_vertices;
+  e["components"] = s.components;
+  e["speed"] = s.speed;
+  e["ms"] = s.ms;
+  e["moved"] = s.deform.moved;
+  e["blocked"] = s.deform.blocked;
+  e["frozen_now"] = s.deform.frozen;
+  e["flips"] = s.deform.flips;
+  e["edge_removals"] = s.deform.edge_removals;
+  e["multi_face_removals"] = s.deform.multi_face_removals;
+  e["splits"] = s.deform.splits;
+  e["collapses"] = s.deform.collapses;
+  if (s.cracks) {
+    e["crack_ms"] = s.crack_ms;
+    e["crack_edges"] = s.crack.crack_edges;
+    e["crack_components"] = s.crack.crack_components;
+    e["crack_length"] = s.crack.crack_length;
+    e["max_stress"] = s.crack.max_stress;
+    e["total_stress"] = s.crack.total_stress;
+    e["new_crack_edges"] = s.crack.new_edges;
+    e["crack_edges_lost"] = s.transfer.edges_lost;
+    e["crack_surface_rebuilt"] = s.transfer.rebuilt;
+    e["crack_length_carried"] = s.transfer.length_before > 0 ? s.transfer.length_carried / s.transfer.length_before : 1.0;
   }
-  return j.dump();
+  return e.dump();
 }
 
 }  // namespace formwerk::growth

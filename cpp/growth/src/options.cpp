@@ -1,4 +1,11 @@
+// The growth module's option schemas, and the names and JSON the faces give crack options in.
 #include "formwerk/growth/options.h"
+
+#include <nlohmann/json.hpp>
+
+#include "formwerk/core/error.h"
+#include "formwerk/core/vec.h"
+#include "formwerk/growth/cracks.h"
 
 namespace formwerk::growth {
 
@@ -82,7 +89,7 @@ const OptionSchema& crack_schema() {
     s.integer("cpi", d.cracks_per_iteration).range(1, 100000).describe("crack edges per iteration (CPI, Table 6.2)");
     s.integer("rpi", d.relaxation_steps).range(0, 100).describe("relaxation steps per iteration (RPI)");
     s.number("tipStress", d.tip_stress).range(0, 1).meta("A").describe("share of the stress added at new crack tips (alpha)");
-    s.number("snapAngle", d.snap_angle).range(0, 3.14159265358979323846).in("radians").meta("R")
+    s.number("snapAngle", d.snap_angle).range(0, kPi).in("radians").meta("R")
         .describe("edge snap angle ESA (radians, or e.g. 0.4pi on the CLI)");
     s.choice("pattern", "none", {"none", "vertical", "horizontal", "mixed"}).cli_flag("--stress-pattern")
         .describe("initial stress pattern of the species");
@@ -152,6 +159,59 @@ CrackGeometryOptions crack_geometry_options(const OptionValues& v) {
   o.seed = uint64_t(v.integer("seed"));
   o.check_intersections = v.boolean("checkIntersections");
   return o;
+}
+
+// ---- Crack options by name and from JSON ---------------------------------------------------------
+
+StressPattern stress_pattern_from_name(const std::string& name) {
+  if (name == "none") return StressPattern::kNone;
+  if (name == "vertical") return StressPattern::kVertical;
+  if (name == "horizontal") return StressPattern::kHorizontal;
+  if (name == "mixed") return StressPattern::kMixed;
+  throw Error("cracks: the stress pattern must be vertical, horizontal, mixed or none (got '" + name + "')");
+}
+
+CrackCoupling::Mapping stress_mapping_from_name(const std::string& name) {
+  if (name == "normal") return CrackCoupling::Mapping::kNormalGrowth;
+  if (name == "strain") return CrackCoupling::Mapping::kStrain;
+  if (name == "tension") return CrackCoupling::Mapping::kTensionOnly;
+  throw Error("cracks: the stress mapping must be normal, strain or tension (got '" + name + "')");
+}
+
+std::vector<StressStroke> stress_strokes_from_json(const std::string& text) {
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded()) throw Error("strokes: not valid JSON");
+  const nlohmann::json* list = &j;
+  if (j.is_object() && j.contains("strokes")) list = &j["strokes"];
+  if (!list->is_array()) throw Error("strokes: expected an array of strokes (or {\"strokes\": [...]})");
+  std::vector<StressStroke> out;
+  for (const auto& st : *list) {
+    if (!st.is_object() || !st.contains("points") || !st["points"].is_array()) throw Error("strokes: every stroke needs a \"points\" array");
+    StressStroke s;
+    for (const auto& p : st["points"]) {
+      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
+        throw Error("strokes: a point must be [x, y, z]");
+      s.points.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+    }
+    for (const char* key : {"radius", "stress"}) {
+      if (!st.contains(key) || st[key].is_null()) continue;
+      if (!st[key].is_number()) throw Error(std::string("strokes: \"") + key + "\" must be a number");
+      (std::string(key) == "radius" ? s.radius : s.stress) = st[key].get<double>();
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::string crack_stats_json(const CrackStats& s) {
+  nlohmann::ordered_json j;
+  j["crack_edges"] = s.crack_edges;
+  j["crack_components"] = s.crack_components;
+  j["crack_length"] = s.crack_length;
+  j["max_stress"] = s.max_stress;
+  j["total_stress"] = s.total_stress;
+  j["new_crack_edges"] = s.new_edges;
+  return j.dump();
 }
 
 }  // namespace formwerk::growth

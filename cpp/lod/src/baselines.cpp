@@ -8,6 +8,7 @@
 #include "formwerk/core/error.h"
 #include "formwerk/core/random.h"
 #include "formwerk/core/transform.h"
+#include "formwerk/core/vec.h"
 #include "formwerk/lod/billboard.h"
 #include "formwerk/lod/billboard_atlas.h"
 
@@ -44,7 +45,7 @@ Mesh crossed_quads(const Mesh& tree, const CrossedQuadsOptions& o) {
   BillboardGroup g;
   g.source_triangles = tris;
   for (int k = 0; k < o.quads; ++k) {
-    const double th = M_PI * k / o.quads;
+    const double th = kPi * k / o.quads;
     const double a[3] = {std::cos(th), 0, std::sin(th)};
     double lo = std::numeric_limits<double>::max(), hi = -lo;
     for (size_t v = 0; v < tree.vertex_count(); ++v) {

@@ -10,12 +10,12 @@
 #include "formwerk/core/parallel.h"
 #include "formwerk/core/rasterizer.h"
 #include "formwerk/core/transform.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk::lod {
 
 namespace {
 
-double length(const Point3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 
 // The given triangles of `src` as a mesh of their own (materials and textures kept).
 Mesh subset(const Mesh& src, const std::vector<uint32_t>& tris) {
@@ -63,7 +63,7 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
   // Tiles sized by their share of the budget (packing loses some space), packed in shelves.
   const double usable = 0.85 * double(atlas_texels);
   for (Tile& t : tiles) {
-    const double lu = length(t.q.u), lv = length(t.q.v);
+    const double lu = norm(t.q.u), lv = norm(t.q.v);
     const double texels = std::max(16.0, usable * t.q.area() / std::max(total_area, 1e-300));
     t.w = std::clamp(int(std::sqrt(texels * lu / std::max(lv, 1e-300))), 2, 2048);
     t.h = std::clamp(int(texels / t.w), 2, 2048);
@@ -128,7 +128,7 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
     const Vec3 center{t.q.corner[0] + 0.5 * (t.q.u[0] + t.q.v[0]), t.q.corner[1] + 0.5 * (t.q.u[1] + t.q.v[1]),
                       t.q.corner[2] + 0.5 * (t.q.u[2] + t.q.v[2])};
     const Vec3 eye{center[0] + n[0] * 2 * d, center[1] + n[1] * 2 * d, center[2] + n[2] * 2 * d};
-    const double lu = length(t.q.u), lv = length(t.q.v);
+    const double lu = norm(t.q.u), lv = norm(t.q.v);
     Camera cam = Camera::look_at(eye, center, {t.q.v[0] / lv, t.q.v[1] / lv, t.q.v[2] / lv});
     cam.set_orthographic(-lu / 2, lu / 2, -lv / 2, lv / 2, 0.5 * d, 3.5 * d);
     RasterOptions ro;
@@ -144,7 +144,7 @@ AtlasInfo bake_billboards(const Mesh& source, const std::vector<BillboardGroup>&
     if (view_spread_deg > 0) {
       // Oblique projections onto the quad's plane (a shear in eye space) from four directions
       // tilted by the spread towards +-u and +-v.
-      const double k = std::tan(view_spread_deg * M_PI / 180.0);
+      const double k = std::tan(view_spread_deg * kPi / 180.0);
       const double z0 = -2 * d;  // the quad's plane in eye space
       const double shears[4][2] = {{k, 0}, {-k, 0}, {0, k}, {0, -k}};
       RasterOptions low;

@@ -18,6 +18,7 @@
 #include "formwerk/core/error.h"
 #include "formwerk/core/pca.h"
 #include "formwerk/core/repair.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk::lod {
 
@@ -28,9 +29,6 @@ using SurfaceMesh = CGAL::Surface_mesh<K::Point_3>;
 using Skeletonization = CGAL::Mean_curvature_flow_skeletonization<SurfaceMesh>;
 using P3 = std::array<double, 3>;
 
-double dist2(const P3& a, const P3& b) {
-  return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
-}
 
 // A wood piece's local skeleton: nodes, edges, and the node of each of its (welded) vertices.
 struct Piece {

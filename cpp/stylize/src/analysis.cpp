@@ -8,6 +8,7 @@
 // - ellipsoid: in the PCA frame, six samples give x^2 A + y^2 B + z^2 C + x D + y E + z F = 1;
 // - cone: three samples' tangent planes meet at the apex; the axis is the normal of the plane
 //   through the unit directions from the apex (they make one angle with it).
+#include "formwerk/core/vec.h"
 #include "formwerk/stylize/analysis.h"
 
 #include <Eigen/Dense>
@@ -24,15 +25,6 @@ namespace formwerk::stylize {
 namespace {
 
 using V3 = std::array<double, 3>;
-V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-V3 cross(const V3& a, const V3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
-double norm(const V3& a) { return std::sqrt(dot(a, a)); }
-V3 scaled(const V3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-V3 unit(const V3& a) {
-  const double l = norm(a);
-  return l > 0 ? scaled(a, 1 / l) : V3{0, 0, 0};
-}
 
 struct Samples {
   std::vector<V3> p, n;
@@ -70,7 +62,7 @@ double segment_distance_2d(double x, double y, double ax, double ay, double bx, 
 double cone_distance(const PrimitiveFit& f, const V3& x) {
   const V3 v = sub(x, f.center);
   const double h = dot(v, f.axes[0]);
-  const double r = norm(sub(v, scaled(f.axes[0], h)));
+  const double r = norm(sub(v, scale(f.axes[0], h)));
   const double a = f.size[0], H = f.size[1];
   if (!(H > 0)) {
     if (h * std::cos(a) + r * std::sin(a) < 0) return norm(v);  // beyond the apex
@@ -107,12 +99,12 @@ bool box_hypothesis(const Samples& s, Random& rng, PrimitiveFit& f) {
     if (std::fabs(dot(s.n[c], e0)) < 0.17) j = int64_t(c);  // within 10 degrees of orthogonal
   }
   if (j < 0) return false;
-  const V3 e1 = unit(sub(s.n[size_t(j)], scaled(e0, dot(s.n[size_t(j)], e0))));
+  const V3 e1 = normalized(sub(s.n[size_t(j)], scale(e0, dot(s.n[size_t(j)], e0))));
   const V3 e2 = cross(e0, e1);
   f.axes = {e0, e1, e2};
   V3 c{0, 0, 0};
   for (int k = 0; k < 3; ++k) {
-    const int64_t hi = sample_along(s, f.axes[size_t(k)], 0.94, rng), lo = sample_along(s, scaled(f.axes[size_t(k)], -1), 0.94, rng);
+    const int64_t hi = sample_along(s, f.axes[size_t(k)], 0.94, rng), lo = sample_along(s, scale(f.axes[size_t(k)], -1), 0.94, rng);
     if (hi < 0 || lo < 0) return false;
     const double a = dot(s.p[size_t(hi)], f.axes[size_t(k)]), b = dot(s.p[size_t(lo)], f.axes[size_t(k)]);
     if (!(a > b)) return false;
@@ -158,17 +150,17 @@ bool cone_hypothesis(const Samples& s, Random& rng, PrimitiveFit& f) {
   const Eigen::Vector3d apex = A.partialPivLu().solve(b);
   f.center = {apex[0], apex[1], apex[2]};
   V3 u[3];
-  for (int r = 0; r < 3; ++r) u[r] = unit(sub(s.p[i[r]], f.center));
-  V3 axis = unit(cross(sub(u[1], u[0]), sub(u[2], u[0])));
+  for (int r = 0; r < 3; ++r) u[r] = normalized(sub(s.p[i[r]], f.center));
+  V3 axis = normalized(cross(sub(u[1], u[0]), sub(u[2], u[0])));
   if (norm(axis) == 0) return false;
-  if (dot(axis, u[0]) < 0) axis = scaled(axis, -1);
+  if (dot(axis, u[0]) < 0) axis = scale(axis, -1);
   const double c = dot(axis, u[0]);
-  if (!(c > std::cos(80 * M_PI / 180) && c < std::cos(2 * M_PI / 180))) return false;
+  if (!(c > std::cos(80 * kPi / 180) && c < std::cos(2 * kPi / 180))) return false;
   f.size = {std::acos(c), 0, 0};
   // The sampled normals must face away from the axis (an outward cone surface).
   for (int r = 0; r < 3; ++r) {
     const V3 v = sub(s.p[i[r]], f.center);
-    const V3 radial = unit(sub(v, scaled(axis, dot(v, axis))));
+    const V3 radial = normalized(sub(v, scale(axis, dot(v, axis))));
     if (dot(radial, s.n[i[r]]) < 0.5) return false;
   }
   // The base: a sample whose normal runs along the axis gives the base plane's height.
@@ -178,7 +170,7 @@ bool cone_hypothesis(const Samples& s, Random& rng, PrimitiveFit& f) {
     if (!(f.size[1] > 0)) return false;
   }
   const V3 helper = std::fabs(axis[0]) < 0.9 ? V3{1, 0, 0} : V3{0, 1, 0};
-  const V3 a1 = unit(cross(axis, helper));
+  const V3 a1 = normalized(cross(axis, helper));
   f.axes = {axis, a1, cross(axis, a1)};
   return true;
 }
@@ -241,7 +233,7 @@ SegmentAnalysis analyze_segment(const Mesh& solid, const AnalysisOptions& o) {
     const float* p0 = &solid.positions[3 * size_t(solid.triangles[3 * size_t(t)])];
     const float* p1 = &solid.positions[3 * size_t(solid.triangles[3 * size_t(t) + 1])];
     const float* p2 = &solid.positions[3 * size_t(solid.triangles[3 * size_t(t) + 2])];
-    s.n.push_back(unit(cross(V3{double(p1[0]) - p0[0], double(p1[1]) - p0[1], double(p1[2]) - p0[2]},
+    s.n.push_back(normalized(cross(V3{double(p1[0]) - p0[0], double(p1[1]) - p0[1], double(p1[2]) - p0[2]},
                              V3{double(p2[0]) - p0[0], double(p2[1]) - p0[1], double(p2[2]) - p0[2]})));
   }
   // Extents along the PCA axes, and the flatness check: a segment without thickness has no volume.

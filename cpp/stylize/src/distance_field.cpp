@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "formwerk/core/vec.h"
+
 namespace formwerk::stylize {
 
 namespace {
@@ -16,7 +18,7 @@ DistanceField::DistanceField(const Mesh& solid) : solid_(solid), tree_(solid) {
   for (size_t t = 0; t < solid.triangle_count(); ++t) {
     const Vec3 a = vertex(solid, solid.triangles[3 * t]), b = vertex(solid, solid.triangles[3 * t + 1]),
                c = vertex(solid, solid.triangles[3 * t + 2]);
-    normals_[t] = unit(cross(sub(b, a), sub(c, a)));
+    normals_[t] = normalized(cross(sub(b, a), sub(c, a)));
   }
 }
 
@@ -53,9 +55,9 @@ Vec3 DistanceField::push_inside(const Vec3& p, double d) const {
     const double s = depth(x);
     // Inward: away from the nearest point when inside, towards it (and beyond) when outside; on the
     // surface (where that direction is rounding noise) against the face's normal.
-    Vec3 in = s > 0 ? unit(sub(x, c.point)) : unit(sub(c.point, x));
-    if (c.distance <= 1e-9 * d) in = mul(normals_[c.triangle], -1);
-    x = add(c.point, mul(in, d * 1.02));
+    Vec3 in = s > 0 ? normalized(sub(x, c.point)) : normalized(sub(c.point, x));
+    if (c.distance <= 1e-9 * d) in = scale(normals_[c.triangle], -1);
+    x = add(c.point, scale(in, d * 1.02));
     const double now = depth(x);
     if (now > best_depth) best_depth = now, best = x;
     if (now >= d) return x;
@@ -67,7 +69,7 @@ bool DistanceField::crossing(const Vec3& a, const Vec3& b, Vec3& hit) const {
   const Vec3 dir = sub(b, a);
   const double len = norm(dir);
   if (!(len > 0)) return false;
-  const auto h = tree_.first_hit(a, mul(dir, 1 / len));
+  const auto h = tree_.first_hit(a, scale(dir, 1 / len));
   if (!h || h->distance > len) return false;
   hit = h->point;
   return true;
@@ -80,15 +82,15 @@ std::vector<Vec3> catmull_rom(const std::vector<Vec3>& controls, double step) {
   for (size_t i = 0; i + 1 < controls.size(); ++i) {
     // Centripetal parameterisation (alpha = 1/2): no cusps or self-intersections within a segment.
     Vec3 p0 = at(long(i) - 1), p1 = at(long(i)), p2 = at(long(i) + 1), p3 = at(long(i) + 2);
-    if (i == 0) p0 = sub(mul(p1, 2), p2);                     // mirrored ends
-    if (i + 2 >= controls.size()) p3 = sub(mul(p2, 2), p1);
+    if (i == 0) p0 = sub(scale(p1, 2), p2);                     // mirrored ends
+    if (i + 2 >= controls.size()) p3 = sub(scale(p2, 2), p1);
     const double t0 = 0, t1 = t0 + std::sqrt(std::max(norm(sub(p1, p0)), 1e-12)),
                  t2 = t1 + std::sqrt(std::max(norm(sub(p2, p1)), 1e-12)), t3 = t2 + std::sqrt(std::max(norm(sub(p3, p2)), 1e-12));
     const int n = std::max(1, int(std::ceil(norm(sub(p2, p1)) / step)));
     for (int k = 0; k < n; ++k) {
       const double t = t1 + (t2 - t1) * k / n;
       auto lerp = [](const Vec3& a, const Vec3& b, double ta, double tb, double s) {
-        return add(mul(a, (tb - s) / (tb - ta)), mul(b, (s - ta) / (tb - ta)));
+        return add(scale(a, (tb - s) / (tb - ta)), scale(b, (s - ta) / (tb - ta)));
       };
       const Vec3 a1 = lerp(p0, p1, t0, t1, t), a2 = lerp(p1, p2, t1, t2, t), a3 = lerp(p2, p3, t2, t3, t);
       const Vec3 b1 = lerp(a1, a2, t0, t2, t), b2 = lerp(a2, a3, t1, t3, t);
@@ -114,27 +116,26 @@ Mesh sweep_tube(const std::vector<Vec3>& in_centres, const std::vector<double>& 
   // then each frame is the previous one rotated onto the next tangent (parallel transport).
   std::vector<Vec3> tangent(c.size());
   for (size_t i = 0; i < c.size(); ++i)
-    tangent[i] = unit(sub(c[std::min(i + 1, c.size() - 1)], c[i ? i - 1 : 0]));
+    tangent[i] = normalized(sub(c[std::min(i + 1, c.size() - 1)], c[i ? i - 1 : 0]));
   Vec3 t0 = tangent[0];
   Vec3 helper = std::fabs(t0[0]) < 0.6 ? Vec3{1, 0, 0} : std::fabs(t0[1]) < 0.6 ? Vec3{0, 1, 0} : Vec3{0, 0, 1};
-  Vec3 normal = unit(cross(t0, helper));
-  const double pi = 3.14159265358979323846;
+  Vec3 normal = normalized(cross(t0, helper));
   for (size_t i = 0; i < c.size(); ++i) {
     if (i > 0) {
       const Vec3 axis = cross(tangent[i - 1], tangent[i]);
       const double s = norm(axis), co = dot(tangent[i - 1], tangent[i]);
       if (s > 1e-12) {  // Rodrigues rotation of the normal about axis by the angle between tangents
-        const Vec3 k = mul(axis, 1 / s);
+        const Vec3 k = scale(axis, 1 / s);
         const double angle = std::atan2(s, co);
-        normal = add(add(mul(normal, std::cos(angle)), mul(cross(k, normal), std::sin(angle))),
-                     mul(k, dot(k, normal) * (1 - std::cos(angle))));
+        normal = add(add(scale(normal, std::cos(angle)), scale(cross(k, normal), std::sin(angle))),
+                     scale(k, dot(k, normal) * (1 - std::cos(angle))));
       }
-      normal = unit(sub(normal, mul(tangent[i], dot(normal, tangent[i]))));  // against drift
+      normal = normalized(sub(normal, scale(tangent[i], dot(normal, tangent[i]))));  // against drift
     }
     const Vec3 binormal = cross(tangent[i], normal);
     for (int s = 0; s < sides; ++s) {
-      const double ph = 2 * pi * s / sides;
-      const Vec3 p = add(c[i], mul(add(mul(normal, std::cos(ph)), mul(binormal, std::sin(ph))), r[i]));
+      const double ph = 2 * kPi * s / sides;
+      const Vec3 p = add(c[i], scale(add(scale(normal, std::cos(ph)), scale(binormal, std::sin(ph))), r[i]));
       m.positions.insert(m.positions.end(), {float(p[0]), float(p[1]), float(p[2])});
     }
   }

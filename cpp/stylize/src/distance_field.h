@@ -8,7 +8,7 @@
 
 #include "formwerk/core/aabb_tree.h"
 #include "formwerk/core/mesh.h"
-#include "vec3.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk::stylize {
 

@@ -28,12 +28,12 @@
 #include "formwerk/core/random.h"
 #include "formwerk/core/samples.h"
 #include "formwerk/core/surface_sampling.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk::stylize {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 struct Context {
   const Mesh& solid;
@@ -65,9 +65,9 @@ std::vector<Vec3> band_points(Context& c, size_t n, double lo, double hi) {
     const uint32_t t = tris[i];
     const Vec3 p0 = vertex(c.solid, c.solid.triangles[3 * t]), p1 = vertex(c.solid, c.solid.triangles[3 * t + 1]),
                p2 = vertex(c.solid, c.solid.triangles[3 * t + 2]);
-    const Vec3 normal = unit(cross(sub(p1, p0), sub(p2, p0)));
+    const Vec3 normal = normalized(cross(sub(p1, p0), sub(p2, p0)));
     const double d = c.rng.uniform(lo, hi);
-    const Vec3 p = sub(samples[i], mul(normal, d));
+    const Vec3 p = sub(samples[i], scale(normal, d));
     if (c.field.depth(p) >= 0.5 * d) out.push_back(p);
   }
   return out;
@@ -128,12 +128,12 @@ Mesh random_splines(Context& c, const std::string& prefix) {
         const Vec3 d = sub(pool[i], path.back());
         const double l = norm(d);
         if (l < 0.6 * step || l > 1.4 * step) continue;
-        if (k > 1 && dot(mul(d, 1 / l), dir) < 0.35) continue;
+        if (k > 1 && dot(scale(d, 1 / l), dir) < 0.35) continue;
         next.push_back(i);
       }
       if (next.empty()) break;
       const Vec3 q = pool[next[c.rng.below(next.size())]];
-      dir = unit(sub(q, path.back()));
+      dir = normalized(sub(q, path.back()));
       path.push_back(q);
     }
     if (path.size() < 3) continue;
@@ -154,7 +154,7 @@ double largest_circle(const Context& c, const Vec3& centre, const Vec3& u, const
     int outside = 0;
     for (int i = 0; i < samples; ++i) {
       const double ph = 2 * kPi * (i + 0.5) / samples;
-      if (c.field.depth(add(centre, add(mul(u, radius * std::cos(ph)), mul(v, radius * std::sin(ph))))) < 0) ++outside;
+      if (c.field.depth(add(centre, add(scale(u, radius * std::cos(ph)), scale(v, radius * std::sin(ph))))) < 0) ++outside;
     }
     return double(outside) / samples <= threshold;
   };
@@ -184,7 +184,7 @@ Mesh spirals(Context& c, const std::string& prefix) {
   const double max_radius = 0.5 * std::hypot(c.f.hi[1] - c.f.lo[1], c.f.hi[2] - c.f.lo[2]);
   const int bases = 48;
   std::vector<double> radius(bases + 1);
-  auto base = [&](double h) { return add(add(mul(e0, h), mul(e1, m1)), mul(e2, m2)); };
+  auto base = [&](double h) { return add(add(scale(e0, h), scale(e1, m1)), scale(e2, m2)); };
   for (int i = 0; i <= bases; ++i) radius[size_t(i)] = largest_circle(c, base(lo + length * i / bases), e1, e2, max_radius);
   double turns = c.o.count > 0 ? c.o.count : std::max(1, c.a.counts[0]);
   if (c.o.spacing > 0) turns = length / c.o.spacing;
@@ -209,7 +209,7 @@ Mesh spirals(Context& c, const std::string& prefix) {
       continue;
     }
     const double ph = c.o.orientation + 2 * kPi * turns * t;
-    piece.push_back(add(base(lo + length * t), add(mul(e1, rho * std::cos(ph)), mul(e2, rho * std::sin(ph)))));
+    piece.push_back(add(base(lo + length * t), add(scale(e1, rho * std::cos(ph)), scale(e2, rho * std::sin(ph)))));
   }
   flush();
   if (out.triangles.empty()) throw Error("no spiral fits into the segment (thinner strands?)");
@@ -225,8 +225,8 @@ Mesh space_colonization(Context& c, const std::string& prefix) {
   if (attractors.size() < 2) throw Error("the segment is too thin for space colonization of this thickness");
   // The root: the middle of the segment's base along its main axis (else the lowest attractor).
   const Vec3 e0 = c.f.axes[0];
-  Vec3 root = add(add(mul(e0, c.f.lo[0] + 2 * r_root), mul(c.f.axes[1], 0.5 * (c.f.lo[1] + c.f.hi[1]))),
-                  mul(c.f.axes[2], 0.5 * (c.f.lo[2] + c.f.hi[2])));
+  Vec3 root = add(add(scale(e0, c.f.lo[0] + 2 * r_root), scale(c.f.axes[1], 0.5 * (c.f.lo[1] + c.f.hi[1]))),
+                  scale(c.f.axes[2], 0.5 * (c.f.lo[2] + c.f.hi[2])));
   root = c.field.push_inside(root, r_root);
   if (c.field.depth(root) < r_min) {
     root = *std::min_element(attractors.begin(), attractors.end(), [&](const Vec3& x, const Vec3& y) { return dot(x, e0) < dot(y, e0); });
@@ -247,7 +247,7 @@ Mesh space_colonization(Context& c, const std::string& prefix) {
       if (closest == attractors.size() || nearest_d[i] < nearest_d[closest]) closest = i;
       if (nearest_d[i] < di) {
         Vec3& acc = pull[nearest[i]];
-        acc = add(acc, unit(sub(attractors[i], node[nearest[i]])));
+        acc = add(acc, normalized(sub(attractors[i], node[nearest[i]])));
       }
     }
     if (closest == attractors.size()) break;  // every attractor reached
@@ -255,7 +255,7 @@ Mesh space_colonization(Context& c, const std::string& prefix) {
     const size_t first_new = node.size();
     for (const auto& [n, acc] : pull) {
       if (norm(acc) < 1e-9) continue;
-      Vec3 p = add(node[n], mul(unit(acc), D));
+      Vec3 p = add(node[n], scale(normalized(acc), D));
       p = c.field.push_inside(p, r_min);
       bool duplicate = distance(p, node[n]) < 0.2 * D;
       for (size_t k = first_new; k < node.size() && !duplicate; ++k) duplicate = distance(p, node[k]) < 0.2 * D;
@@ -381,13 +381,13 @@ Mesh voronoi(Context& c, const std::string& prefix) {
     const Delaunay::Cell_handle other = ch->neighbor(i);
     Vec3 B;
     if (dt.is_infinite(other)) {
-      Vec3 normal = unit(cross(sub(p1, p0), sub(p2, p0)));
-      if (dot(normal, sub(vec(ch->vertex(i)->point()), p0)) > 0) normal = mul(normal, -1);
-      B = add(A, mul(normal, 2 * c.a.diagonal));
+      Vec3 normal = normalized(cross(sub(p1, p0), sub(p2, p0)));
+      if (dot(normal, sub(vec(ch->vertex(i)->point()), p0)) > 0) normal = scale(normal, -1);
+      B = add(A, scale(normal, 2 * c.a.diagonal));
     } else {
       B = vec(dt.dual(other));
     }
-    const Vec3 u = unit(sub(B, A));
+    const Vec3 u = normalized(sub(B, A));
     if (norm(u) == 0) continue;
     const Vec3 F = vec(CGAL::circumcenter(ch->vertex((i + 1) & 3)->point(), ch->vertex((i + 2) & 3)->point(),
                                           ch->vertex((i + 3) & 3)->point()));
@@ -395,7 +395,7 @@ Mesh voronoi(Context& c, const std::string& prefix) {
     double best = 1e300;
     Vec3 hit{0, 0, 0};
     for (double sign : {1.0, -1.0}) {
-      const auto h = tree.first_hit(F, mul(u, sign));
+      const auto h = tree.first_hit(F, scale(u, sign));
       if (!h) continue;
       const double s = sign * h->distance;
       if (s >= sA && s <= sB && std::fabs(s) < std::fabs(best)) best = s, hit = h->point;
@@ -465,7 +465,7 @@ Mesh voronoi(Context& c, const std::string& prefix) {
     std::vector<Vec3> curve;
     for (int k = 0; k <= pieces; ++k) {
       const double t = double(k) / pieces;
-      curve.push_back(k == 0 ? inner[i] : k == pieces ? inner[j] : add(mul(nodes[i], 1 - t), mul(nodes[j], t)));
+      curve.push_back(k == 0 ? inner[i] : k == pieces ? inner[j] : add(scale(nodes[i], 1 - t), scale(nodes[j], t)));
     }
     // Thinner at the ends, inside the joints: a strut as thick as its joint would touch the
     // joint's sphere along a circle, and the union of tangent surfaces leaves slivers that do not

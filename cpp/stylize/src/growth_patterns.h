@@ -7,7 +7,7 @@
 #include "formwerk/core/mesh.h"
 #include "formwerk/stylize/analysis.h"
 #include "formwerk/stylize/patterns.h"
-#include "vec3.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk::stylize {
 

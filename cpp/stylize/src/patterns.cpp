@@ -153,7 +153,7 @@ PatternFrame pattern_frame(const Mesh& solid, const SegmentAnalysis& a, PatternK
       if (chosen.size() == 3) break;
       if (!std::isfinite(f.origin) || !(f.spacing >= 0) || !std::isfinite(f.spacing))
         throw Error("an aligned plane family needs a finite origin and a spacing >= 0");
-      V3 n = unit(f.normal);
+      V3 n = normalized(f.normal);
       if (!(norm(n) > 0.5)) throw Error("an aligned plane family's normal must be a non-zero vector");
       for (const V3& prev : chosen)
         if (std::fabs(dot(prev, n)) > 0.98) throw Error("two aligned plane families are (nearly) parallel");
@@ -170,8 +170,8 @@ PatternFrame pattern_frame(const Mesh& solid, const SegmentAnalysis& a, PatternK
       }
       V3 v = rest[pick];
       rest.erase(rest.begin() + long(pick));
-      for (const V3& prev : chosen) v = sub(v, mul(prev, dot(v, prev)));
-      chosen.push_back(unit(v));
+      for (const V3& prev : chosen) v = sub(v, scale(prev, dot(v, prev)));
+      chosen.push_back(normalized(v));
     }
     e0 = chosen[0], e1 = chosen[1], e2 = chosen[2];
   }

@@ -8,7 +8,7 @@
 #include "formwerk/stylize/analysis.h"
 #include "formwerk/stylize/patterns.h"
 #include "growth_patterns.h"
-#include "vec3.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk::stylize {
 

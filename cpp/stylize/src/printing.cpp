@@ -31,7 +31,7 @@
 #include "alpha_wrap.h"
 #include "printing_internal.h"
 #include "surface_mesh.h"
-#include "vec3.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk::stylize {
 
@@ -84,7 +84,7 @@ ExactMesh exact_slabs(const Mesh& solid, const std::vector<Slab>& slabs, const P
     if (!(std::fabs(det) > 1e-6)) throw Error("the plane pattern's families are (nearly) parallel");
     // x with r0.x = s0, r1.x = s1, r2.x = s2 (Cramer's rule).
     auto corner = [&](double s0, double s1, double s2) {
-      const Vec3 x = mul(add(add(mul(cross(r1, r2), s0), mul(cross(r2, r0), s1)), mul(cross(r0, r1), s2)), 1 / det);
+      const Vec3 x = scale(add(add(scale(cross(r1, r2), s0), scale(cross(r2, r0), s1)), scale(cross(r0, r1), s2)), 1 / det);
       return Exact::Point_3(x[0], x[1], x[2]);
     };
     const double lo1 = f.lo[ax[1]] - pad, hi1 = f.hi[ax[1]] + pad, lo2 = f.lo[ax[2]] - pad, hi2 = f.hi[ax[2]] + pad;
@@ -310,7 +310,7 @@ Mesh round_for_print(const ExactMesh& exact, double diagonal) {
   Mesh best = rounded_mesh(current);
   for (int round = 1; round <= 4 && !clean(best); ++round) {
     const double collapse = std::pow(10.0, round - 7) * diagonal;
-    PMP::experimental::remove_almost_degenerate_faces(current, std::cos((176.0 - 4 * round) / 180 * 3.14159265358979),
+    PMP::experimental::remove_almost_degenerate_faces(current, std::cos((176.0 - 4 * round) / 180 * kPi),
                                                       std::max(20.0, 1000.0 / std::pow(4.0, round)), collapse);
     current.collect_garbage();
     Mesh candidate = rounded_mesh(current);
@@ -388,9 +388,9 @@ PrintReport print_report(const Mesh& surface, const PrintOptions& o) {
       return Vec3{q[0], q[1], q[2]};
     };
     const Vec3 a = corner(0), p1 = corner(1), p2 = corner(2);
-    const Vec3 inward = mul(unit(cross(sub(p1, a), sub(p2, a))), r.volume < 0 ? 1 : -1);
+    const Vec3 inward = scale(normalized(cross(sub(p1, a), sub(p2, a))), r.volume < 0 ? 1 : -1);
     if (norm(inward) == 0) continue;
-    const auto hit = tree.first_hit(add(samples[i], mul(inward, eps)), inward);
+    const auto hit = tree.first_hit(add(samples[i], scale(inward, eps)), inward);
     if (hit) thickness.push_back((hit->distance + eps) * r.scale);
   }
   if (!thickness.empty()) {

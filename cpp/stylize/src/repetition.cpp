@@ -8,12 +8,12 @@
 #include "formwerk/core/aabb_tree.h"
 #include "formwerk/core/error.h"
 #include "formwerk/core/repair.h"
-#include "vec3.h"
+#include "formwerk/core/vec.h"
 
 namespace formwerk::stylize {
 
 namespace {
-constexpr double kDegree = 3.14159265358979323846 / 180;
+constexpr double kDegree = kPi / 180;
 
 double model_diagonal(const Mesh& m) {
   const Bounds b = bounds(m);
@@ -25,7 +25,7 @@ double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = sub(b, a);
   const double l2 = dot(ab, ab);
   const double t = l2 > 0 ? std::clamp(dot(sub(p, a), ab) / l2, 0.0, 1.0) : 0.0;
-  return distance(p, add(a, mul(ab, t)));
+  return distance(p, add(a, scale(ab, t)));
 }
 }  // namespace
 
@@ -48,7 +48,7 @@ SharpEdges sharp_edges(const Mesh& model, const SharpEdgeOptions& o) {
   std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> faces_of;
   for (uint32_t t = 0; t < welded.triangle_count(); ++t) {
     const uint32_t* c = &welded.triangles[3 * size_t(t)];
-    normal[t] = unit(cross(sub(out.points[c[1]], out.points[c[0]]), sub(out.points[c[2]], out.points[c[0]])));
+    normal[t] = normalized(cross(sub(out.points[c[1]], out.points[c[0]]), sub(out.points[c[2]], out.points[c[0]])));
     for (int k = 0; k < 3; ++k) faces_of[std::minmax(c[k], c[(k + 1) % 3])].push_back(t);
   }
   const double cos_sharp = std::cos(o.angle * kDegree);
@@ -76,18 +76,18 @@ SharpEdges sharp_edges(const Mesh& model, const SharpEdgeOptions& o) {
     if (used[first] || !(length(first) > 0)) continue;
     used[first] = 1;
     uint32_t a = out.edges[first][0], b = out.edges[first][1];
-    const Vec3 dir = unit(sub(out.points[b], out.points[a]));
+    const Vec3 dir = normalized(sub(out.points[b], out.points[a]));
     std::vector<uint32_t> chain{first};
     for (int side = 0; side < 2; ++side) {
       uint32_t& tip = side == 0 ? b : a;
-      const Vec3 want = side == 0 ? dir : mul(dir, -1);
+      const Vec3 want = side == 0 ? dir : scale(dir, -1);
       for (;;) {
         int best = -1;
         double best_cos = cos_straight;
         for (uint32_t e : at[tip]) {
           if (used[e]) continue;
           const uint32_t other = out.edges[e][0] == tip ? out.edges[e][1] : out.edges[e][0];
-          const double c = dot(unit(sub(out.points[other], out.points[tip])), want);
+          const double c = dot(normalized(sub(out.points[other], out.points[tip])), want);
           if (c >= best_cos) best = int(e), best_cos = c;
         }
         if (best < 0) break;
@@ -100,7 +100,7 @@ SharpEdges sharp_edges(const Mesh& model, const SharpEdgeOptions& o) {
     p.start = out.points[a], p.end = out.points[b];
     p.length = distance(p.start, p.end);
     if (!(p.length > 0)) continue;
-    p.direction = unit(sub(p.end, p.start));
+    p.direction = normalized(sub(p.end, p.start));
     p.edges = std::move(chain);
     out.paths.push_back(std::move(p));
   }
@@ -122,12 +122,12 @@ Repetition detect_repetition(const Mesh& model, const SharpEdges& sharp, const s
   const double diagonal = model_diagonal(model);
   if (!(diagonal > 0)) throw Error("the model has no extent");
   // The stroke: its direction (first to last point), length and middle.
-  const Vec3 d0 = unit(sub(stroke.back(), stroke.front()));
+  const Vec3 d0 = normalized(sub(stroke.back(), stroke.front()));
   double lo = 1e300, hi = -1e300;
   Vec3 mid{0, 0, 0};
   for (const auto& p : stroke) {
     lo = std::min(lo, dot(p, d0)), hi = std::max(hi, dot(p, d0));
-    mid = add(mid, mul(p, 1.0 / double(stroke.size())));
+    mid = add(mid, scale(p, 1.0 / double(stroke.size())));
   }
   const double stroke_length = hi - lo;
   const double cos_tol = std::cos(o.orientation_tolerance * kDegree);
@@ -155,8 +155,8 @@ Repetition detect_repetition(const Mesh& model, const SharpEdges& sharp, const s
   const SharpPath& stroked = sharp.paths[size_t(anchor)];
   Repetition r;
   r.stroked_path = uint32_t(anchor);
-  r.direction = dot(stroked.direction, d0) >= 0 ? stroked.direction : mul(stroked.direction, -1);
-  const Vec3 anchor_mid = mul(add(stroked.start, stroked.end), 0.5);
+  r.direction = dot(stroked.direction, d0) >= 0 ? stroked.direction : scale(stroked.direction, -1);
+  const Vec3 anchor_mid = scale(add(stroked.start, stroked.end), 0.5);
   const double tol = o.spacing_tolerance * diagonal;
   // The facade under the stroke: the surface nearest the stroke's middle, or one of the stroked
   // edge's two faces (at an edge the nearest face is either); the one whose copies run longest.
@@ -169,7 +169,7 @@ Repetition detect_repetition(const Mesh& model, const SharpEdges& sharp, const s
       const auto q = model.vertex(tri[k]);
       return Vec3{q[0], q[1], q[2]};
     };
-    facades.push_back(unit(cross(sub(corner(1), corner(0)), sub(corner(2), corner(0)))));
+    facades.push_back(normalized(cross(sub(corner(1), corner(0)), sub(corner(2), corner(0)))));
     for (const auto& fn : sharp.normals[stroked.edges.front()]) facades.push_back(fn);
   }
   struct Run {
@@ -180,17 +180,17 @@ Repetition detect_repetition(const Mesh& model, const SharpEdges& sharp, const s
   };
   auto run_across = [&](Vec3 n) {
     Run out;
-    n = unit(sub(n, mul(r.direction, dot(n, r.direction))));
+    n = normalized(sub(n, scale(r.direction, dot(n, r.direction))));
     if (!(norm(n) > 0.5)) return out;
     out.normal = n;
-    out.axis = unit(cross(n, r.direction));
+    out.axis = normalized(cross(n, r.direction));
     // Copies: same orientation, similar length, on the same facade; their offsets across the stroke.
     std::vector<std::pair<double, uint32_t>> offsets;
     for (size_t i = 0; i < sharp.paths.size(); ++i) {
       const SharpPath& p = sharp.paths[i];
       if (std::fabs(dot(p.direction, r.direction)) < cos_tol) continue;
       if (std::fabs(p.length - stroked.length) > o.length_tolerance * stroked.length) continue;
-      const Vec3 m = sub(mul(add(p.start, p.end), 0.5), anchor_mid);
+      const Vec3 m = sub(scale(add(p.start, p.end), 0.5), anchor_mid);
       if (std::fabs(dot(m, n)) > o.facade_tolerance * diagonal) continue;
       offsets.push_back({dot(m, out.axis), uint32_t(i)});
     }

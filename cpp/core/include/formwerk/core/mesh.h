@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "formwerk/core/vec.h"
+
 namespace formwerk {
 
 // An RGBA8 image, row-major, first row at the top (as in PNG files).
@@ -68,6 +70,12 @@ void check_consistent(const Mesh& mesh);
 // Appends `other` to `mesh`, offsetting indices, and gives `other`'s elements new ids after the
 // existing ones. Attributes present in only one of the two are filled with zeros.
 void append(Mesh& mesh, const Mesh& other);
+
+// The normal of the triangle (a, b, c) of vertex indices, (b - a) x (c - a) in double precision:
+// counter-clockwise, not normalised (its length is twice the area; zero for a degenerate triangle).
+Vec3 triangle_normal(const Mesh& mesh, uint32_t a, uint32_t b, uint32_t c);
+// The same for triangle t (no range check).
+Vec3 triangle_normal(const Mesh& mesh, size_t t);
 
 // Area of triangle t (no range check), in mesh units squared, computed in double precision.
 double triangle_area(const Mesh& mesh, size_t t);

@@ -4,9 +4,18 @@
 #include <cstdint>
 #include <vector>
 
+#include "formwerk/core/error.h"
 #include "formwerk/core/mesh.h"
 
 namespace formwerk {
+
+// TetGen stopped on an internal inconsistency (one of its assertions; TetGen 1.5's boundary recovery
+// reaches them on some inputs) rather than on a property of the input that an option names. A caller
+// that can change the input a little (remeshing an obstacle) may try again.
+class TetGenInternalError : public Error {
+ public:
+  explicit TetGenInternalError(const std::string& message) : Error(message) {}
+};
 
 struct TetrahedralizeOptions {
   double quality = 2.0;      // radius-edge ratio bound (TetGen -q); 0 = no quality refinement;

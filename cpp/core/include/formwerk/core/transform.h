@@ -2,9 +2,10 @@
 #pragma once
 #include <array>
 
+#include "formwerk/core/vec.h"
+
 namespace formwerk {
 
-using Vec3 = std::array<double, 3>;
 using Mat4 = std::array<double, 16>;  // column-major (OpenGL/glTF/three.js layout)
 
 Mat4 identity_matrix();

@@ -69,6 +69,12 @@ struct ComplexStats {
   double wood_volume = 0;
   size_t components = 0;
   size_t inverted_tets = 0;        // exact test; 0 always           // connected components of the interface
+  // The distributions behind the minima: the 1st, 5th and 50th percentile of the tet quality (wood and
+  // air tets) and of each interface triangle's smallest angle (degrees), and how many tets lie within
+  // 10% above the quality floor (ComplexOptions::min_quality: a move stops where a tet would cross it).
+  std::array<double, 3> tet_quality_percentiles{0, 0, 0};
+  std::array<double, 3> interface_angle_percentiles_deg{0, 0, 0};
+  size_t tets_near_floor = 0;
 };
 
 // Per-vertex geometry of the interface (index by vertex id; zero away from the interface).

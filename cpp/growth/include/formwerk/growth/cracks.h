@@ -22,12 +22,12 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
-#include <unordered_map>
-#include <utility>
 #include <vector>
 
 #include "formwerk/core/mesh.h"
+#include "formwerk/core/vec.h"
 #include "formwerk/growth/complex.h"
 
 namespace formwerk::growth {
@@ -42,7 +42,7 @@ struct CrackOptions {
   double tip_stress = 0.4;         // alpha (Table 6.2, [0, 1]): share of a failing node's separation stress
                                    // added along its opening direction at each new crack tip (kept there,
                                    // by vertex id, until the tip cracks on)
-  double snap_angle = 0.4 * 3.14159265358979323846;  // ESA (Table 6.2, [0, pi] radians): within a fan
+  double snap_angle = 0.4 * kPi;  // ESA (Table 6.2, [0, pi] radians): within a fan
                                    // corner of angle theta, a new crack edge snaps onto the nearer of the
                                    // corner's two edges when it lies within (ESA / pi) * theta / 2 of it;
                                    // 0 never snaps (always splits the crossed edge), pi always snaps
@@ -128,8 +128,11 @@ class CrackSimulator {
   // vertex (default: the indices); the growth complex's ids let update_surface follow its remeshing.
   // Throws formwerk::Error for bad input or options.
   explicit CrackSimulator(const Mesh& surface, const CrackOptions& options = {}, std::vector<uint32_t> vertex_ids = {});
+  ~CrackSimulator();
+  CrackSimulator(CrackSimulator&&) noexcept;
+  CrackSimulator& operator=(CrackSimulator&&) noexcept;
 
-  const CrackOptions& options() const { return options_; }
+  const CrackOptions& options() const;
   void set_options(const CrackOptions& options);  // validated
 
   // Initial stress (added to what is there).
@@ -137,7 +140,7 @@ class CrackSimulator {
   void apply_strokes(const std::vector<StressStroke>& strokes);
   void add_curvature_stress(double weight);  // W x |curvature tensor| x a tenth of the diagonal
   void set_face_stress(size_t face, const Sym3& stress);  // projected onto the face's plane
-  const Sym3& face_stress(size_t face) const { return stress_[face]; }
+  const Sym3& face_stress(size_t face) const;
 
   // One iteration: the nodes above the threshold crack (largest first, up to CPI edges, tips re-checked
   // at once), then RPI relaxation steps.
@@ -148,7 +151,7 @@ class CrackSimulator {
   // surface lives (the complex) and gives the new vertex's id, or returns false (then the crack snaps
   // or waits). Without one, edges are split in this simulator's own surface, new ids after the largest.
   using EdgeSplitter = std::function<bool(uint32_t a, uint32_t b, double t, uint32_t* new_id)>;
-  void set_edge_splitter(EdgeSplitter splitter) { splitter_ = std::move(splitter); }
+  void set_edge_splitter(EdgeSplitter splitter);
   // The surface after a growth step: faces found by their vertex ids keep their stress (projected onto
   // their new plane) plus the coupling's increment; new faces take the area-weighted stress of the old
   // faces around their vertices (or their split parents); crack edges follow splits and collapses.
@@ -164,95 +167,24 @@ class CrackSimulator {
 
   // The current surface (its positions and triangles; new crack vertices included) and ids.
   Mesh surface() const;
-  const std::vector<uint32_t>& vertex_ids() const { return ids_; }
-  size_t face_count() const { return faces_.size(); }
+  const std::vector<uint32_t>& vertex_ids() const;
+  size_t face_count() const;
   // Crack edges as pairs of indices into surface()'s vertices, and as pairs of persistent ids.
   std::vector<std::array<uint32_t, 2>> crack_edges() const;
   std::vector<std::array<uint32_t, 2>> crack_edge_ids() const;
   // The persistent ids of the vertices whose interface edges must not be collapsed (crack vertices).
   std::vector<uint32_t> crack_vertex_ids() const;
   // The ids of the vertices that became crack vertices since the last call (for locking them).
-  std::vector<uint32_t> take_new_crack_vertex_ids() { return std::exchange(newly_cracked_, {}); }
+  std::vector<uint32_t> take_new_crack_vertex_ids();
   // Separation stress of the most stressed node at each vertex (0 at none).
   std::vector<double> separation_stress() const;
   CrackStats stats() const;
   // Mean edge length of the surface it was made from, mesh units (the scale of crack widths).
-  double mean_edge_length() const { return mean_edge_; }
+  double mean_edge_length() const;
 
  private:
-  CrackStats stats(bool separation) const;
-  std::vector<std::array<uint32_t, 2>> crack_edges_unsorted() const;
-  std::vector<uint32_t> newly_cracked_;
-  struct Corner {
-    uint32_t face;
-    uint8_t corner;
-  };
-  void load(const Mesh& surface, std::vector<uint32_t> vertex_ids);
-  void build_adjacency(bool check_fans);
-  std::vector<Sym3> face_curvature(bool absolute) const;
-  void fan(uint32_t v, std::vector<Corner>& out, bool& closed) const;
-  void sectors(uint32_t v, std::vector<std::vector<Corner>>& out) const;
-  double separation(const std::vector<Corner>& sector, Vec3* opening) const;
-  struct CornerForce;
-  // A node's sums over its corners: the tensile and compressive forces, their m() terms, the link.
-  struct NodeSum {
-    Vec3 Fp{0, 0, 0}, Fm{0, 0, 0};
-    Sym3 sum{0, 0, 0, 0, 0, 0};
-    double link = 0;
-    void add(const CornerForce& cf);
-  };
-  double separation(const NodeSum& node, uint32_t vertex, Vec3* opening) const;
-  void mark_crack_vertices(std::vector<uint8_t>& out) const;
-  std::vector<uint8_t> scratch_need_, scratch_on_crack_;  // per iteration (kept to save allocations)
-  std::vector<NodeSum> scratch_sums_;
-  std::vector<uint32_t> scratch_node_;
-  double best_separation(uint32_t v, std::vector<Corner>* sector, Vec3* opening) const;
-  size_t crack_at(uint32_t v, double value, const std::vector<Corner>& sector, const Vec3& opening,
-                  std::vector<uint32_t>& tips, size_t& split_count);
-  bool split_edge(uint32_t face, int edge, double t, uint32_t* new_vertex, const uint32_t* given_id = nullptr);
-  void remove_face(uint32_t f);
-  bool collapse_edge(uint32_t a, uint32_t b, CrackTransfer& transfer);
-  void add_growth_stress(const std::vector<Vec3>& before, const CrackCoupling& coupling);
-  Sym3 growth_increment(const Vec3& p0, const Vec3& p1, const Vec3& p2, uint32_t f, const Vec3& n,
-                        const CrackCoupling& coupling, const Sym3* shape, bool tension_only) const;
-  std::vector<Vec3> prev_;                   // positions before the growth step, while following events
-  std::vector<uint32_t> index_of_;           // local index by vertex id, while following events
-  void add_tip_stress(uint32_t v, const Vec3& opening, double amount);
-  bool is_crack(uint32_t f, int e) const { return (crack_[f] >> e) & 1u; }
-  void set_crack(uint32_t f, int e);
-  int edge_index(uint32_t f, uint32_t a, uint32_t b) const;  // edge (a, b) of face f in either direction, or -1
-  Vec3 face_normal(uint32_t f, double* area) const;
-  void project(uint32_t f);
-
-  CrackOptions options_;
-  std::vector<Vec3> pos_;
-  std::vector<uint32_t> ids_;
-  std::vector<std::array<uint32_t, 3>> faces_;
-  std::vector<std::array<int32_t, 3>> adj_;  // face across edge k = (v[k], v[k+1]), -1 on a boundary
-  std::vector<uint8_t> crack_;               // bit k: edge k is a crack edge
-  std::vector<Sym3> stress_;
-  std::vector<Sym3> plus_, minus_;           // tensile and compressive parts, during an iteration's cracking
-  struct CornerForce {
-    Vec3 fp{0, 0, 0}, fm{0, 0, 0};  // tensile and compressive force on the corner's vertex
-    double link = 0;                // length of the edge opposite the corner
-    bool valid = false;             // the face has area
-  };
-  std::vector<CornerForce> corner_force_;   // 3 per face, with plus_ and minus_
-  std::vector<uint8_t> cached_;              // per face: plus_, minus_ and corner_force_ are current
-  bool split_valid_ = false;
-  std::pair<Sym3, Sym3> plus_scratch(uint32_t f) const;
-  void corner_forces(uint32_t f, int c, const std::pair<Sym3, Sym3>& parts, CornerForce& out) const;
-  void cache_face(uint32_t f);
-  std::vector<int32_t> vface_;               // one face per vertex
-  std::unordered_map<uint32_t, Sym3> tips_;  // stress added at crack tips (by vertex id), until they crack
-  std::vector<uint8_t> inert_;
-  std::vector<uint8_t> wait_;                // by vertex id: iterations until the node is evaluated again
-  void wake(uint32_t v);               // per vertex: cracking it changed nothing (until its fan changes)
-  uint32_t next_id_ = 0;
-  double unit_ = 1;                          // a tenth of the bounding-box diagonal
-  double mean_edge_ = 1;
-  EdgeSplitter splitter_;
-  CrackStats last_;
+  struct State;  // the surface, its stress and cracks, and per-iteration scratch (src/crack_state.h)
+  std::unique_ptr<State> s_;
 };
 
 struct CrackGeometryOptions {

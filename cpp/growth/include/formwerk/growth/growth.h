@@ -3,6 +3,7 @@
 // growth-ring snapshots. GrowthSimulator keeps the state between steps (the web app calls step());
 // grow() runs a whole simulation.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -51,6 +52,10 @@ struct StepStats {
   size_t interface_vertices = 0, interface_triangles = 0, tets = 0, frozen_vertices = 0, components = 0;
   double min_tet_quality = 0;
   double min_interface_angle_deg = 0;
+  // The distributions (ComplexStats): 1st, 5th, 50th percentile; tets within 10% of the quality floor.
+  std::array<double, 3> tet_quality_percentiles{0, 0, 0};
+  std::array<double, 3> interface_angle_percentiles_deg{0, 0, 0};
+  size_t tets_near_floor = 0;
   size_t inverted_tets = 0;
   double volume = 0;
   double speed = 0;  // s_e without the field, mesh units per step
@@ -72,6 +77,9 @@ class GrowthSimulator {
   // One growth step; `full_stats` also counts inverted tets and the minimum quality over all tets
   // (O(total size); the step's ms excludes it).
   StepStats step(bool full_stats = true);
+  // The counts of the current state (step, interface, tets, quality, volume) without a step, e.g. the
+  // input's as step 0 of a run.
+  StepStats current_stats() const;
   int steps_done() const { return steps_; }
   double age() const { return options_.age_start + options_.age_step * steps_; }
   double speed_at(double age) const;  // s(t), without SG
@@ -118,6 +126,7 @@ class GrowthSimulator {
 
  private:
   void follow_events(bool append = false);
+  void add_counts(StepStats& st) const;
   void attach_splitter();
   std::unique_ptr<CrackSimulator> cracks_;
   CrackCoupling coupling_;
@@ -141,6 +150,9 @@ struct GrowRun {
   std::function<void(int step, const Mesh& surface, const std::vector<float>& magnification)> on_frame;
   std::vector<GrowthBrush> field;  // painted before the first step
   std::function<bool(int step, int steps)> progress;  // return false to cancel (throws Cancelled)
+  std::function<void(const StepStats&)> on_step;  // the input's counts as step 0, then each step's stats as it ends
+  std::function<bool()> stop;  // polled after each step: true ends the run there, with the steps done
+                               // (GrowResult::stopped; the surface is the last finished step's)
   // Bark cracking (Sec. 6.5): with `cracks`, the frames and the result are the displaced crack geometry.
   bool cracks = false;
   CrackOptions crack;
@@ -156,6 +168,7 @@ struct GrowResult {
   std::vector<float> magnification;  // texture magnification per surface vertex (empty without UVs)
   std::vector<StepStats> steps;
   std::vector<Mesh> rings;  // the nested snapshots, oldest first
+  bool stopped = false;     // GrowRun::stop ended the run before its last step
 };
 
 GrowResult grow(const Mesh& model, const std::vector<Mesh>& obstacles, const GrowthOptions& options, const GrowRun& run);
@@ -165,7 +178,8 @@ GrowResult grow(const Mesh& model, const std::vector<Mesh>& obstacles, const Gro
 // and this grows: see GrowthSimulator::surface's texture magnification (Sec. 6.4.6).
 std::vector<float> local_texture_scale(const Mesh& mesh);
 
-// The stats as the CLI writes them: {"steps":[{"step":1,"interface_vertices":N,...}, ...]}.
-std::string stats_json(const std::vector<StepStats>& steps);
+// One step's stats as a JSON object on one line: {"step":1,"interface_vertices":N,...} (the CLI's
+// --stats writes one per line, JSON Lines).
+std::string step_stats_json(const StepStats& step);
 
 }  // namespace formwerk::growth
