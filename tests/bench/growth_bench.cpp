@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -176,17 +177,82 @@ nlohmann::ordered_json crack_case(const std::string& name, const Mesh& model, in
   j["invariants_ok"] = rep.ok;
   return j;
 }
+
+// Scaling (issue "Growth at scale"): growth three times faster than the default (SG 0.03, constant) from a small
+// closed input until the interface has `max_vertices` vertices (or `max_steps` steps). The steps run
+// as the app runs them (without the sweep over all tets); every 10th step the counts are taken (not
+// timed). Per band of interface vertices the median microseconds per interface vertex and step, and
+// the ratio of the largest band's to the smallest's (the target: at most 1.5, and 2.5 us natively).
+nlohmann::ordered_json scaling_case(const std::string& name, const Mesh& model, int max_steps, size_t max_vertices) {
+  GrowthOptions o;
+  o.speed = 0.03;
+  o.allometric = false;  // constant speed: the Weibull speed dies down before the surface is large
+  GrowthSimulator sim(model, {}, o);
+  nlohmann::ordered_json samples = nlohmann::ordered_json::array();
+  const size_t bands[] = {1000, 2000, 5000, 10000, 20000, 40000, 80000};
+  std::vector<std::vector<double>> per_band(std::size(bands) - 1);
+  ComplexStats cs = sim.complex().stats();
+  std::vector<double> window;
+  int k = 0;
+  while (k < max_steps && cs.interface_vertices < max_vertices) {
+    const double ms = sim.step(false).ms;
+    ++k;
+    window.push_back(ms);
+    for (size_t b = 0; b + 1 < std::size(bands); ++b)
+      if (cs.interface_vertices >= bands[b] && cs.interface_vertices < bands[b + 1]) per_band[b].push_back(1000 * ms / double(cs.interface_vertices));
+    if (k % 10 == 0) {
+      cs = sim.complex().stats();
+      std::sort(window.begin(), window.end());
+      samples.push_back({{"step", k}, {"interface_vertices", cs.interface_vertices}, {"tets", cs.tets}, {"ms_median", window[window.size() / 2]}});
+      window.clear();
+      std::fprintf(stderr, "%s: step %d, %zu vertices, %zu tets\n", name.c_str(), k, cs.interface_vertices, cs.tets);
+    }
+  }
+  nlohmann::ordered_json j, by_band = nlohmann::ordered_json::array();
+  double lo = 0, hi = 0;
+  for (size_t b = 0; b + 1 < std::size(bands); ++b) {
+    std::vector<double>& v = per_band[b];
+    if (v.size() < 5) continue;
+    std::sort(v.begin(), v.end());
+    const double m = v[v.size() / 2];
+    by_band.push_back({{"interface_vertices", std::to_string(bands[b]) + "-" + std::to_string(bands[b + 1])}, {"steps", v.size()},
+                       {"us_per_vertex_median", m}});
+    if (lo == 0) lo = m;
+    hi = m;
+  }
+  j["name"] = name;
+  j["speed"] = o.speed;
+  j["steps"] = k;
+  j["final_interface_vertices"] = cs.interface_vertices;
+  j["final_tets"] = cs.tets;
+  j["bands"] = by_band;
+  j["largest_over_smallest_band"] = lo > 0 ? hi / lo : 0;
+  j["samples"] = samples;
+  return j;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false, cracks_only = false;
+  bool quick = false, cracks_only = false, scaling_only = false;
   for (int i = 1; i < argc; ++i) {
     quick |= std::strcmp(argv[i], "--quick") == 0;
-    cracks_only |= std::strcmp(argv[i], "--cracks") == 0;  // only the crack case
+    cracks_only |= std::strcmp(argv[i], "--cracks") == 0;    // only the crack case
+    scaling_only |= std::strcmp(argv[i], "--scaling") == 0;  // only the scaling cases
   }
   nlohmann::ordered_json out;
   out["options"] = {{"speed", GrowthOptions{}.speed}, {"subdivision", GrowthOptions{}.subdivision}, {"c", GrowthOptions{}.c}};
   out["cases"] = nlohmann::ordered_json::array();
+  // Scaling: from about 1-2k interface vertices to 40k (quick: 10k).
+  out["scaling"] = nlohmann::ordered_json::array();
+  if (!cracks_only) {
+    const size_t limit = quick ? 10000 : 40000;
+    out["scaling"].push_back(scaling_case("sphere_2k", make_uv_sphere(1.f, 64, 32), 1500, limit));
+    out["scaling"].push_back(scaling_case("trunk", make_sample("trunk"), 1500, limit));
+  }
+  if (scaling_only) {
+    std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  }
   // 4k: a UV sphere of 3962 vertices; 10k: a torus of 10240 vertices.
   if (!cracks_only) {
     out["cases"].push_back(run_case("sphere_4k", make_uv_sphere(1.f, 90, 45), quick ? 200 : 1000, 200));
