@@ -4,6 +4,7 @@
 // from a run without checks, and with the checker after every step), vertex and tet counts, and the
 // invariants checked after every step (inverted tets, closed manifold interface, non-decreasing volume).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -191,15 +192,24 @@ nlohmann::ordered_json scaling_case(const std::string& name, const Mesh& model, 
   nlohmann::ordered_json samples = nlohmann::ordered_json::array();
   const size_t bands[] = {1000, 2000, 5000, 10000, 20000, 40000, 80000};
   std::vector<std::vector<double>> per_band(std::size(bands) - 1);
+  // The same per phase of deform(): motion, remeshing (splits, collapses), improving bad tets.
+  std::vector<std::array<std::vector<double>, 3>> phase_band(std::size(bands) - 1);
   ComplexStats cs = sim.complex().stats();
   std::vector<double> window;
   int k = 0;
   while (k < max_steps && cs.interface_vertices < max_vertices) {
-    const double ms = sim.step(false).ms;
+    const StepStats st = sim.step(false);
+    const double ms = st.ms;
     ++k;
     window.push_back(ms);
+    const double per = 1000 / double(cs.interface_vertices);
     for (size_t b = 0; b + 1 < std::size(bands); ++b)
-      if (cs.interface_vertices >= bands[b] && cs.interface_vertices < bands[b + 1]) per_band[b].push_back(1000 * ms / double(cs.interface_vertices));
+      if (cs.interface_vertices >= bands[b] && cs.interface_vertices < bands[b + 1]) {
+        per_band[b].push_back(ms * per);
+        phase_band[b][0].push_back(st.deform.motion_ms * per);
+        phase_band[b][1].push_back(st.deform.remesh_ms * per);
+        phase_band[b][2].push_back(st.deform.improve_ms * per);
+      }
     if (k % 10 == 0) {
       cs = sim.complex().stats();
       std::sort(window.begin(), window.end());
@@ -215,8 +225,15 @@ nlohmann::ordered_json scaling_case(const std::string& name, const Mesh& model, 
     if (v.size() < 5) continue;
     std::sort(v.begin(), v.end());
     const double m = v[v.size() / 2];
-    by_band.push_back({{"interface_vertices", std::to_string(bands[b]) + "-" + std::to_string(bands[b + 1])}, {"steps", v.size()},
-                       {"us_per_vertex_median", m}});
+    nlohmann::ordered_json band = {{"interface_vertices", std::to_string(bands[b]) + "-" + std::to_string(bands[b + 1])},
+                                   {"steps", v.size()}, {"us_per_vertex_median", m}};
+    const char* phases[3] = {"motion_us_per_vertex_median", "remesh_us_per_vertex_median", "improve_us_per_vertex_median"};
+    for (int p = 0; p < 3; ++p) {
+      std::vector<double>& w = phase_band[b][size_t(p)];
+      std::sort(w.begin(), w.end());
+      band[phases[p]] = w[w.size() / 2];
+    }
+    by_band.push_back(band);
     if (lo == 0) lo = m;
     hi = m;
   }

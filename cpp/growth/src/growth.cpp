@@ -408,6 +408,9 @@ std::string step_stats_json(const StepStats& s) {
   e["multi_face_removals"] = s.deform.multi_face_removals;
   e["splits"] = s.deform.splits;
   e["collapses"] = s.deform.collapses;
+  e["motion_ms"] = s.deform.motion_ms;
+  e["remesh_ms"] = s.deform.remesh_ms;
+  e["improve_ms"] = s.deform.improve_ms;
   if (s.cracks) {
     e["crack_ms"] = s.crack_ms;
     e["crack_edges"] = s.crack.crack_edges;

@@ -5,6 +5,7 @@
 // Every operation checks positivity with the exact predicate and commits through replace(), which
 // verifies that the new tets close up against the cavity's boundary before anything changes.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "formwerk/core/error.h"
@@ -995,6 +996,7 @@ struct ComplexOps {
 
   // ---- Quality passes over the work-list ---------------------------------------------------------
   void quality_passes() {
+    const auto t_remesh = std::chrono::steady_clock::now();
     const double split2 = std::pow(c.options_.split_length * c.edge_length_, 2);
     const double collapse2 = std::pow(c.options_.collapse_length * c.edge_length_, 2);
     const double sliver = c.options_.sliver_quality;
@@ -1047,6 +1049,8 @@ struct ComplexOps {
         break;
       }
     }
+    const auto t_improve = std::chrono::steady_clock::now();
+    if (st) st->remesh_ms += std::chrono::duration<double, std::milli>(t_improve - t_remesh).count();
     // 3. Improve the bad tets among those created or reshaped (the list grows as operations run).
     for (size_t i = 0; i < c.work_tets_.size() && i < 2000000; ++i) {
       const int32_t ti = c.work_tets_[i];
@@ -1055,6 +1059,7 @@ struct ComplexOps {
       if (qt >= sliver || (T(ti).tried > 0 && qt > 0.7 * T(ti).tried)) continue;
       if (!improve_tet(ti) && !T(ti).dead) T(ti).tried = float(qt);
     }
+    if (st) st->improve_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_improve).count();
   }
 };
 
@@ -1088,6 +1093,7 @@ DeformStats DeformableComplex::deform(const std::vector<Vec3>& displacement, con
     pending.push_back(int32_t(v));
     if (track_uv) starts.push_back({int32_t(v), pos_[v]});
   }
+  const auto t_motion = std::chrono::steady_clock::now();
   for (int it = 0; it < max_sub_iterations && !pending.empty(); ++it) {
     ++st.sub_iterations;
     next.clear();
@@ -1106,6 +1112,7 @@ DeformStats DeformableComplex::deform(const std::vector<Vec3>& displacement, con
     pending.swap(next);
   }
   st.blocked = pending.size();
+  st.motion_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_motion).count();
   for (const Start& sv : starts) {
     if (!alive(uint32_t(sv.v))) continue;
     const Vec3& n = geometry->normals[size_t(sv.v)];

@@ -93,6 +93,9 @@ struct DeformStats {
   size_t frozen = 0;        // vertices frozen at an obstacle, another front or the box this time
   size_t flips = 0, edge_removals = 0, multi_face_removals = 0, collapses = 0, splits = 0, smoothed = 0;
   size_t sub_iterations = 0;
+  // Wall time of deform()'s phases, milliseconds: moving the vertices through their stars (with their
+  // flips and removals), splitting and collapsing interface edges, improving the bad tets left.
+  double motion_ms = 0, remesh_ms = 0, improve_ms = 0;
 };
 
 class DeformableComplex {
