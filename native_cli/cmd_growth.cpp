@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -296,16 +297,18 @@ struct StopOnSignal {
   bool stopped() const { return g_stop_signal != 0; }
 };
 
-// The --stats stream: one JSON line per step, flushed as it is written.
+// The --stats stream: one JSON line per step, flushed as it is written. The file is made with the
+// first line (step 0, once the complex is built), so a model that cannot be read leaves none.
 struct StatsStream {
+  std::string path;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file{nullptr, std::fclose};
-  explicit StatsStream(const std::string& path) {
-    if (path.empty()) return;
-    file.reset(std::fopen(path.c_str(), "w"));
-    if (!file) throw Error("cannot write " + path);
-  }
+  explicit StatsStream(std::string p) : path(std::move(p)) {}
   void add(const growth::StepStats& st) {
-    if (!file) return;
+    if (path.empty()) return;
+    if (!file) {
+      file.reset(std::fopen(path.c_str(), "w"));
+      if (!file) throw Error("cannot write " + path);
+    }
     const std::string line = growth::step_stats_json(st) + "\n";
     if (std::fwrite(line.data(), 1, line.size(), file.get()) != line.size() || std::fflush(file.get()) != 0)
       throw Error("writing the stats failed (disk full?)");

@@ -811,6 +811,13 @@ test('grow: a progress line at most once a second, stats streamed per step, SIGI
   assert.ok(progress.length >= 2, stderr);
   assert.ok(progress.length <= seconds + 2, `${progress.length} progress lines in ${seconds.toFixed(1)} s`);
   assert.match(stderr, /stopped by a signal after step \d+ of 100000/);
+  // A model that cannot be read leaves no stats file; a stats path that cannot be written is exit 2.
+  const none = join(dir, 'none.jsonl');
+  assert.equal(run('grow', file('broken.obj', 'v 0 0 0\nf 1 2 3\n'), '-o', join(dir, 'none.glb'), '--stats', none).code, 2);
+  assert.equal(existsSync(none), false);
+  const r = run('grow', trunk, '-o', join(dir, 'nostats.glb'), '--steps', '2', '--stats', join(dir, 'no', 'such', 'dir', 's.jsonl'));
+  assert.equal(r.code, 2);
+  assert.match(r.err, /cannot write .*s\.jsonl/);
 });
 
 test('grow: the trunk beside the Growth tab\'s sign obstacle (where TetGen failed inside) grows', () => {
