@@ -12,6 +12,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/alpha_wrap_3.h>
+
+#include "formwerk/core/io.h"
 #include "formwerk/core/repair.h"
 #include "formwerk/core/samples.h"
 #include "formwerk/growth/growth.h"
@@ -179,6 +184,40 @@ nlohmann::ordered_json crack_case(const std::string& name, const Mesh& model, in
   return j;
 }
 
+// A scanned shape made closed: the Stanford bunny's zippered range scan (open at its base; from Debian's
+// Draco source package, which scripts/setup unpacks into .deps) wrapped by CGAL's alpha wrap with a ball
+// of 1/26 of its diagonal: about 1.5k vertices, closed, manifold and free of self-intersections, as
+// growth needs. An empty mesh when the file is missing.
+Mesh wrapped_scan(const std::string& path) {
+  Mesh scan;
+  try {
+    scan = read_mesh_file(path);
+  } catch (const std::exception&) {
+    return {};
+  }
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  std::vector<K::Point_3> pts;
+  for (size_t v = 0; v < scan.vertex_count(); ++v)
+    pts.emplace_back(scan.positions[3 * v], scan.positions[3 * v + 1], scan.positions[3 * v + 2]);
+  std::vector<std::array<size_t, 3>> faces;
+  for (size_t t = 0; t < scan.triangle_count(); ++t)
+    faces.push_back({scan.triangles[3 * t], scan.triangles[3 * t + 1], scan.triangles[3 * t + 2]});
+  const double alpha = bounds(scan).diagonal() / 26;
+  CGAL::Surface_mesh<K::Point_3> wrap;
+  CGAL::alpha_wrap_3(pts, faces, alpha, alpha / 30, wrap);
+  Mesh out;
+  std::vector<uint32_t> index(wrap.number_of_vertices());
+  uint32_t n = 0;
+  for (auto v : wrap.vertices()) {
+    index[size_t(v)] = n++;
+    const auto& p = wrap.point(v);
+    for (int k = 0; k < 3; ++k) out.positions.push_back(float(p[k]));
+  }
+  for (auto f : wrap.faces())
+    for (auto v : wrap.vertices_around_face(wrap.halfedge(f))) out.triangles.push_back(index[size_t(v)]);
+  return out;
+}
+
 // Scaling (issue "Growth at scale"): growth three times faster than the default (SG 0.03, constant) from a small
 // closed input until the interface has `max_vertices` vertices (or `max_steps` steps). The steps run
 // as the app runs them (without the sweep over all tets); every 10th step the counts are taken (not
@@ -251,10 +290,23 @@ nlohmann::ordered_json scaling_case(const std::string& name, const Mesh& model, 
 
 int main(int argc, char** argv) {
   bool quick = false, cracks_only = false, scaling_only = false;
+  std::string scan_path = ".deps/draco-src/testdata/bun_zipper.ply", write_scan;
   for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--scan") == 0 && i + 1 < argc) scan_path = argv[++i];              // the scanned shape
+    if (std::strcmp(argv[i], "--write-scan") == 0 && i + 1 < argc) write_scan = argv[++i];  // write it, and stop
     quick |= std::strcmp(argv[i], "--quick") == 0;
     cracks_only |= std::strcmp(argv[i], "--cracks") == 0;    // only the crack case
     scaling_only |= std::strcmp(argv[i], "--scaling") == 0;  // only the scaling cases
+  }
+  if (!write_scan.empty()) {
+    const Mesh scan = wrapped_scan(scan_path);
+    if (scan.triangles.empty()) {
+      std::fprintf(stderr, "growth_bench: cannot read %s\n", scan_path.c_str());
+      return 2;
+    }
+    write_mesh_file(scan, write_scan);
+    std::fprintf(stderr, "%s: %zu vertices, %zu triangles\n", write_scan.c_str(), scan.vertex_count(), scan.triangle_count());
+    return 0;
   }
   nlohmann::ordered_json out;
   out["options"] = {{"speed", GrowthOptions{}.speed}, {"subdivision", GrowthOptions{}.subdivision}, {"c", GrowthOptions{}.c}};
@@ -265,6 +317,9 @@ int main(int argc, char** argv) {
     const size_t limit = quick ? 10000 : 40000;
     out["scaling"].push_back(scaling_case("sphere_2k", make_uv_sphere(1.f, 64, 32), 1500, limit));
     out["scaling"].push_back(scaling_case("trunk", make_sample("trunk"), 1500, limit));
+    const Mesh scan = wrapped_scan(scan_path);
+    if (scan.triangles.empty()) out["scaling_skipped"] = "the scanned shape (" + scan_path + ") is missing: run scripts/setup";
+    else out["scaling"].push_back(scaling_case("bunny_scan", scan, 1500, limit));
   }
   if (scaling_only) {
     std::printf("%s\n", out.dump(2).c_str());

@@ -384,6 +384,39 @@ TEST(Growth, StepStatsGiveTheQualityAndAngleDistributionsBehindTheirMinima) {
     EXPECT_NE(j.find(key), std::string::npos) << key;
 }
 
+// Fast growth (issue "Growth at scale"): the front sweeps through the coarse tets of the padding box.
+// Without the thickening ahead of the front (ComplexOptions::ahead_split) the box's vertices gathered
+// fans of hundreds of the front's faces (slivers that no operation repaired, each step's cost growing
+// with them), and without the smoothing away from the worst tet a vertex squashed against the front
+// stayed squashed. Here the largest star of a free vertex stays that of a well-shaped mesh and few tets
+// sit near the quality floor (the wood behind the front keeps its coarse interior: its stars may be
+// larger), while the volume never decreases and no tet inverts.
+TEST(Growth, AFastFrontLeavesNoFansOfSliversAhead) {
+  GrowthOptions o;
+  o.speed = 0.03;
+  o.allometric = false;
+  GrowthSimulator sim(make_uv_sphere(1.f, 64, 32), {}, o);
+  double volume = sim.current_stats().volume;
+  StepStats st;
+  for (int k = 0; k < 100; ++k) {
+    st = sim.step(k % 20 == 19);
+    if (k % 20 != 19) continue;
+    EXPECT_EQ(st.inverted_tets, 0u);
+    EXPECT_GE(st.volume, volume);
+    volume = st.volume;
+  }
+  const ComplexStats cs = sim.complex().stats();
+  std::printf("fast front: %zu interface vertices, %zu tets, largest free star %zu tets in the air (%zu in the wood), "
+              "%zu tets near the floor, quality p1 %.3f p5 %.3f, interface angle p1 %.1f deg\n",
+              cs.interface_vertices, cs.tets, cs.max_free_vertex_tets[0], cs.max_free_vertex_tets[1], cs.tets_near_floor, cs.tet_quality_percentiles[0],
+              cs.tet_quality_percentiles[1], cs.interface_angle_percentiles_deg[0]);
+  // Without both (measured): a star of 250 tets in the air, 67 tets near the floor, p5 quality 0.08.
+  EXPECT_GT(cs.interface_vertices, 4000u) << "the sphere grew";
+  EXPECT_LT(cs.max_free_vertex_tets[0], 180u) << "no fan ahead of the front";
+  EXPECT_LT(double(cs.tets_near_floor), 0.0002 * double(cs.tets));
+  EXPECT_GT(cs.tet_quality_percentiles[1], 0.12) << "95% of the tets are better than the sliver threshold";
+}
+
 TEST(Growth, BadInputGivesClearErrors) {
   Mesh open = make_uv_sphere(1.f, 12, 6);
   open.triangles.resize(open.triangles.size() - 3);

@@ -93,6 +93,8 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
   if (!(o.min_quality > 0 && o.min_quality < 0.5)) throw Error("minimum tet quality must be in (0, 0.5)");
   if (!(o.sliver_quality >= o.min_quality && o.sliver_quality < 1)) throw Error("sliver quality must be in [minimum quality, 1)");
   if (!(o.contact_gap > 0 && o.contact_gap < 1)) throw Error("contact gap must be in (0, 1) edge lengths");
+  if (!(o.ahead_split == 0 || (o.ahead_split >= 1 && o.ahead_split <= 100)))
+    throw Error("the split length ahead of the front must be 0 (off) or in [1, 100] interface split lengths");
   std::vector<DomainSurface> surfaces;
   check_consistent(model);
   const double target = o.edge_length > 0 ? o.edge_length : mean_edge_length(model);
@@ -562,9 +564,15 @@ ComplexStats DeformableComplex::stats() const {
   double min_angle = 180;
   std::vector<float> qualities, angles;
   qualities.reserve(tet_count_);
+  std::vector<uint32_t> incident(pos_.size(), 0);
+  std::vector<uint8_t> in_wood(pos_.size(), 0);
   const double near_floor = 1.1 * options_.min_quality;
   for (const Tet& T : tets_) {
     if (T.dead) continue;
+    for (int k = 0; k < 4; ++k) {
+      ++incident[size_t(T.v[k])];
+      if (T.label == kWood) in_wood[size_t(T.v[k])] = 1;
+    }
     const Vec3 &a = pos_[size_t(T.v[0])], &b = pos_[size_t(T.v[1])], &c = pos_[size_t(T.v[2])], &d = pos_[size_t(T.v[3])];
     if (T.label != kObstacle) {
       const double q = quality(a, b, c, d);
@@ -596,6 +604,10 @@ ComplexStats DeformableComplex::stats() const {
   for (size_t v = 0; v < pos_.size(); ++v) {
     if (flags_[v] & kDeadFlag) continue;
     ++s.vertices;
+    if (!(flags_[v] & (kInterfaceFlag | kHullFlag | kObstacleFlag))) {
+      size_t& m = s.max_free_vertex_tets[in_wood[v] ? 1 : 0];
+      m = std::max<size_t>(m, incident[v]);
+    }
     if (flags_[v] & kInterfaceFlag) {
       ++s.interface_vertices;
       if (flags_[v] & kFrozenFlag) ++s.frozen_vertices;

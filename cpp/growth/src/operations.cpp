@@ -767,21 +767,38 @@ struct ComplexOps {
     const Vec3 target = scale(sum, 1.0 / count);
     std::vector<double>& qn = c.s_q_;
     qn.resize(S.size());
-    for (double w : {1.0, 0.5, 0.25}) {
-      const Vec3 x = lerp(P(v), target, w);
+    // Moves v to x when that improves its worst tet.
+    auto moved_to = [&](const Vec3& x) {
       double new_min = 1;
       for (size_t i = 0; i < S.size() && new_min > old_min; ++i) {
         qn[i] = q_at(T(S[i]), v, x);
         new_min = std::min(new_min, qn[i]);
       }
-      if (new_min > old_min) {
-        c.pos_[size_t(v)] = x;
-        for (size_t i = 0; i < S.size(); ++i) T(S[i]).q = qn[i];
-        touch_star(S);
-        if (st) ++st->smoothed;
-        return true;
-      }
-    }
+      if (!(new_min > old_min)) return false;
+      c.pos_[size_t(v)] = x;
+      for (size_t i = 0; i < S.size(); ++i) T(S[i]).q = qn[i];
+      touch_star(S);
+      if (st) ++st->smoothed;
+      return true;
+    };
+    for (double w : {1.0, 0.5, 0.25})
+      if (moved_to(lerp(P(v), target, w))) return true;
+    // Then away from the worst tet's face opposite v (roughly the ascent of the worst quality), by up to
+    // 0.4 edge lengths: what frees a vertex that an advancing front squashes against its faces, where
+    // the centroid of its neighbours lies on the front itself.
+    int32_t worst = -1;
+    for (int32_t ti : S)
+      if (worst < 0 || q(T(ti)) < q(T(worst))) worst = ti;
+    const Tet& tw = T(worst);
+    const int iv = index_of(tw, v);
+    const Vec3 &fa = P(tw.v[kFace[iv][0]]), &fb = P(tw.v[kFace[iv][1]]), &fc = P(tw.v[kFace[iv][2]]);
+    Vec3 n = cross(sub(fb, fa), sub(fc, fa));
+    const double ln = norm(n);
+    if (!(ln > 0)) return false;
+    n = scale(n, 1 / ln);
+    if (dot(n, sub(P(v), fa)) < 0) n = scale(n, -1);
+    for (double w : {0.4, 0.2, 0.1})
+      if (moved_to(add(P(v), scale(n, w * c.edge_length_)))) return true;
     return false;
   }
 
@@ -994,6 +1011,31 @@ struct ComplexOps {
     return kBlocked;
   }
 
+  // DSC's thickening: the tets at the interface keep its resolution on the side the front moves
+  // into. An edge from interface vertex v into that region (air when growing, wood when shrinking)
+  // longer than sqrt(len2) is split at its midpoint. Without it a coarse vertex ahead of a growing
+  // front ends up joined to hundreds of the front's faces: fans of slivers that no flip, smoothing or
+  // collapse repairs, which made a step's cost grow faster than the surface.
+  void split_long_edges_ahead(int32_t v, double len2) {
+    const uint8_t ahead = c.options_.volume_sign < 0 ? kWood : kAir;
+    for (int guard = 0; guard < 16; ++guard) {
+      star(v, c.s_star_);
+      int32_t far = -1, start = -1;
+      double far2 = len2;
+      for (int32_t ti : c.s_star_) {
+        const Tet& t = T(ti);
+        if (t.label != ahead) continue;
+        for (int k = 0; k < 4; ++k) {
+          const int32_t w = t.v[k];
+          if (w == v) continue;
+          const double d2 = dist2(P(v), P(w));
+          if (d2 > far2) far2 = d2, far = w, start = ti;
+        }
+      }
+      if (far < 0 || split(v, far, start) < 0) return;
+    }
+  }
+
   // ---- Quality passes over the work-list ---------------------------------------------------------
   void quality_passes() {
     const auto t_remesh = std::chrono::steady_clock::now();
@@ -1006,6 +1048,7 @@ struct ComplexOps {
     // about as far, so its edges have not crossed a threshold), or at least a twentieth of an edge.
     const double min_recheck = 0.05 * c.edge_length_;
     const double split_len = std::sqrt(split2), collapse_len = std::sqrt(collapse2);
+    const double ahead2 = split2 * c.options_.ahead_split * c.options_.ahead_split;
     for (size_t i = 0; i < c.work_.size(); ++i) {
       const int32_t v = int32_t(c.work_[i]);
       if (!c.alive(uint32_t(v)) || !(F(v) & DeformableComplex::kInterfaceFlag)) continue;
@@ -1048,6 +1091,7 @@ struct ComplexOps {
         }
         break;
       }
+      if (ahead2 > 0 && c.alive(uint32_t(v))) split_long_edges_ahead(v, ahead2);
     }
     const auto t_improve = std::chrono::steady_clock::now();
     if (st) st->remesh_ms += std::chrono::duration<double, std::milli>(t_improve - t_remesh).count();

@@ -33,6 +33,10 @@ struct ComplexOptions {
                                // another part of the front, and are frozen there (precise contact)
   double split_length = 1.8;   // interface edges longer than this many edge lengths are split
   double collapse_length = 0.45;  // interface edges shorter than this many edge lengths are collapsed
+  double ahead_split = 4;      // DSC's thickening: an edge from the interface into the region the front
+                               // moves into (the air when growing, the wood when shrinking) longer than
+                               // this many split lengths is split, so the coarse vertices ahead never
+                               // gather fans of the front's faces (0 = off)
   int volume_sign = 0;         // +1: no collapse may shrink the wood (growth), -1: none may enlarge it
                                // (reversed growth), 0: either; set per deform() by the simulator
 };
@@ -75,6 +79,10 @@ struct ComplexStats {
   std::array<double, 3> tet_quality_percentiles{0, 0, 0};
   std::array<double, 3> interface_angle_percentiles_deg{0, 0, 0};
   size_t tets_near_floor = 0;
+  // The most tets around one free vertex (not on the interface, box or an obstacle) in the air [0] and
+  // in the wood [1]. About 20-40 in a well-shaped mesh; hundreds where a coarse vertex gathered a fan of
+  // the front's faces.
+  std::array<size_t, 2> max_free_vertex_tets{0, 0};
 };
 
 // Per-vertex geometry of the interface (index by vertex id; zero away from the interface).
