@@ -154,6 +154,7 @@ DeformableComplex::DeformableComplex(const Mesh& model, const std::vector<Mesh>&
   for (size_t i = 0; i < nv; ++i) pos_[i] = {dom.tets.points[3 * i], dom.tets.points[3 * i + 1], dom.tets.points[3 * i + 2]};
   checked_at_.assign(nv, Vec3{1e300, 1e300, 1e300});  // every vertex is checked the first time
   slack_.assign(nv, 0.f);
+  stuck_.assign(nv, 0);
   vtet_.assign(nv, -1);
   flags_.assign(nv, 0);
   vmark_.assign(nv, 0);

@@ -208,7 +208,11 @@ StepStats GrowthSimulator::step(bool full_stats) {
   const std::vector<Vec3>& normals = geometry_.normals;
   const std::vector<Vec3>& laplacian = geometry_.laplacian;
   displacement_.assign(complex_.vertex_capacity(), Vec3{0, 0, 0});
+  // Once the Weibull speed has died down (below a billionth of an edge length a step) nothing moves:
+  // the tangential smoothing alone would only shift the surface within itself, at a step's full cost.
+  const bool still = std::fabs(base) < 1e-9 * complex_.edge_length();
   for (uint32_t v : complex_.interface_vertices()) {
+    if (still) break;
     if (!complex_.alive(v) || complex_.is_frozen(v)) continue;
     const Vec3& n = normals[v];
     Vec3 d = n;

@@ -520,6 +520,7 @@ struct ComplexOps {
     c.topo_.push_back(0);
     c.checked_at_.push_back(Vec3{1e300, 1e300, 1e300});
     c.slack_.push_back(0.f);
+    c.stuck_.push_back(0);
     c.target_.push_back(p);
     if (!c.uv_.empty()) c.uv_.insert(c.uv_.end(), {0.f, 0.f});
     return m;
@@ -1127,14 +1128,19 @@ DeformStats DeformableComplex::deform(const std::vector<Vec3>& displacement, con
   std::vector<Start> starts;
   const bool track_uv = !uv_.empty() && geometry && geometry->normals.size() >= pos_.size() &&
                         geometry->uv_jacobian.size() >= pos_.size();
+  // A vertex that stayed blocked where it was in the last calls (squeezed against a contact, say) is
+  // tried again only every 2nd, 4th, then 8th call: each try costs its star's removals and flips.
+  std::vector<Start> tried;
   for (uint32_t v : interface_list_) {
     if (!alive(v) || is_frozen(v)) continue;
     const Vec3& d = displacement[v];
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(d[size_t(k)])) throw Error("deform: a displacement is not finite");
     if (d[0] == 0 && d[1] == 0 && d[2] == 0) continue;
+    if (stuck_[v] >= 2 && work_stamp_ % (1u << std::min(stuck_[v] - 1, 3)) != 0) continue;
     target_[v] = add(pos_[v], d);
     pending.push_back(int32_t(v));
+    tried.push_back({int32_t(v), pos_[v]});
     if (track_uv) starts.push_back({int32_t(v), pos_[v]});
   }
   const auto t_motion = std::chrono::steady_clock::now();
@@ -1156,6 +1162,11 @@ DeformStats DeformableComplex::deform(const std::vector<Vec3>& displacement, con
     pending.swap(next);
   }
   st.blocked = pending.size();
+  for (const Start& sv : tried)
+    if (alive(uint32_t(sv.v))) {
+      uint8_t& k = stuck_[size_t(sv.v)];
+      k = pos_[size_t(sv.v)] == sv.p ? uint8_t(std::min(k + 1, 250)) : 0;
+    }
   st.motion_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_motion).count();
   for (const Start& sv : starts) {
     if (!alive(uint32_t(sv.v))) continue;

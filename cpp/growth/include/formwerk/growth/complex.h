@@ -206,6 +206,7 @@ class DeformableComplex {
   std::vector<uint32_t> topo_;    // stamp: the vertex's star changed by an operation in this deform()
   std::vector<Vec3> checked_at_;  // where the vertex was when its interface edges were last checked
   std::vector<float> slack_;      // then: how far its edge lengths were from the split and collapse lengths
+  std::vector<uint8_t> stuck_;    // deform() calls in a row that left the vertex blocked where it was
   std::vector<uint32_t> work_;    // vertices whose stars changed since the quality passes last ran
   std::vector<int32_t> work_tets_;  // tets created or reshaped since then
   std::vector<uint32_t> tmark_;   // work-list membership stamp per tet
