@@ -289,7 +289,7 @@ nlohmann::ordered_json scaling_case(const std::string& name, const Mesh& model, 
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false, cracks_only = false, scaling_only = false;
+  bool quick = false, cracks_only = false, scaling_only = false, no_scaling = false;
   std::string scan_path = ".deps/draco-src/testdata/bun_zipper.ply", write_scan;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--scan") == 0 && i + 1 < argc) scan_path = argv[++i];              // the scanned shape
@@ -297,6 +297,7 @@ int main(int argc, char** argv) {
     quick |= std::strcmp(argv[i], "--quick") == 0;
     cracks_only |= std::strcmp(argv[i], "--cracks") == 0;    // only the crack case
     scaling_only |= std::strcmp(argv[i], "--scaling") == 0;  // only the scaling cases
+    no_scaling |= std::strcmp(argv[i], "--no-scaling") == 0;  // all but the scaling cases
   }
   if (!write_scan.empty()) {
     const Mesh scan = wrapped_scan(scan_path);
@@ -313,7 +314,7 @@ int main(int argc, char** argv) {
   out["cases"] = nlohmann::ordered_json::array();
   // Scaling: from about 1-2k interface vertices to 40k (quick: 10k).
   out["scaling"] = nlohmann::ordered_json::array();
-  if (!cracks_only) {
+  if (!cracks_only && !no_scaling) {
     const size_t limit = quick ? 10000 : 40000;
     out["scaling"].push_back(scaling_case("sphere_2k", make_uv_sphere(1.f, 64, 32), 1500, limit));
     out["scaling"].push_back(scaling_case("trunk", make_sample("trunk"), 1500, limit));
