@@ -463,6 +463,28 @@ TEST(Growth, BadInputGivesClearErrors) {
   GrowthBrush br;
   br.radius = -1;
   EXPECT_THROW(sim.paint(br), Error);
+  for (double ahead : {0.5, -1.0, 1000.0, std::numeric_limits<double>::quiet_NaN()}) {
+    ComplexOptions co;
+    co.ahead_split = ahead;
+    EXPECT_THROW(DeformableComplex(make_uv_sphere(1.f, 12, 6), {}, co), Error) << ahead;
+  }
+}
+
+// Once the Weibull speed has died down (an age far past its peak) a step moves nothing: the tangential
+// smoothing alone would shift the surface within itself and, on a curved surface, shrink it slightly.
+TEST(Growth, AStepWhoseSpeedHasDiedDownMovesNothing) {
+  GrowthOptions o;
+  o.age_start = 40;  // s(40) = 80 exp(-1600) = 0 for c = 2
+  GrowthSimulator sim(make_uv_sphere(1.f, 24, 12), {}, o);
+  const StepStats before = sim.current_stats();
+  StepStats st;
+  for (int k = 0; k < 5; ++k) {
+    st = sim.step(true);
+    EXPECT_EQ(st.deform.moved, 0u);
+    EXPECT_EQ(st.deform.blocked, 0u);
+  }
+  EXPECT_EQ(st.volume, before.volume);
+  EXPECT_EQ(st.interface_vertices, before.interface_vertices);
 }
 
 TEST(Growth, StatsJsonHasOneEntryPerStep) {
